@@ -1,0 +1,48 @@
+//! Model benchmarks: one GRN step (25 and 100 proteins), developing one genome, generation 0
+//! with the viability filter, and one mutation. `cargo bench --bench model`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use watchmaker::model::grn::{Grn, Scratch};
+use watchmaker::model::viability::random_generation;
+use watchmaker::model::{DevParams, Genome, MutationRate, Protein, Viability, develop, mutate, seeded_rng};
+
+fn genome_with(proteins: usize, seed: u64) -> Genome {
+    let mut rng = seeded_rng(seed);
+    let mut g = Genome::random(&mut rng);
+    while g.proteins.len() < proteins {
+        g.proteins.push(Protein::random_non_output(&mut rng));
+    }
+    g
+}
+
+fn grn_step(c: &mut Criterion) {
+    for n in [25, 100] {
+        let grn = Grn::new(&genome_with(n, 1));
+        let mut state = grn.initial_state();
+        let mut scratch = Scratch::default();
+        c.bench_function(&format!("grn_step_{n}_proteins"), |b| {
+            b.iter(|| grn.step(black_box(&mut state), &mut scratch))
+        });
+    }
+}
+
+fn development(c: &mut Criterion) {
+    // Robot 1 of generation 0, seed 1: a genome the viability filter keeps.
+    let typical = random_generation(1, DevParams::default(), Viability::default()).remove(0);
+    let cells = typical.body_plan.blocks.len();
+    c.bench_function(&format!("develop_seed1_robot1_{cells}_blocks"), |b| {
+        b.iter(|| develop(black_box(&typical.genome), DevParams::default()))
+    });
+    c.bench_function("generation0_of_9_with_viability", |b| {
+        b.iter(|| random_generation(black_box(1), DevParams::default(), Viability::default()))
+    });
+    let parent = typical.genome;
+    let mut rng = seeded_rng(2);
+    c.bench_function("mutate_rate_0.1", |b| {
+        b.iter(|| mutate(black_box(&parent), MutationRate::default(), &mut rng))
+    });
+}
+
+criterion_group!(benches, grn_step, development);
+criterion_main!(benches);

@@ -1,0 +1,435 @@
+//! The command line: parses with clap and dispatches to the model and storage. Every failure
+//! becomes one line on stderr and a non-zero exit; nothing here panics on user input.
+
+use crate::model::growth::{DEFAULT_MAX_STEM_CELLS, DEFAULT_MAX_STEPS};
+use crate::model::viability::{self, Individual};
+use crate::model::{DevParams, Genome, MutationRate, Viability, develop, mutate, seeded_rng};
+use crate::storage::{self, DevelopmentReport, Format, Provenance, SavedGenome};
+use clap::{Args, Parser, Subcommand};
+use serde::Serialize;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "watchmaker",
+    version,
+    about = "Breed modular robots grown by a gene regulatory network"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Draw a random genome from a seed (RON on stdout unless --json or -o FILE.json).
+    RandomGenome {
+        #[arg(long)]
+        seed: u64,
+        #[command(flatten)]
+        output: OutputArgs,
+        #[command(flatten)]
+        dev: DevArgs,
+    },
+    /// Grow a genome and print its body plan and growth log (FILE or - for stdin).
+    Develop {
+        file: PathBuf,
+        /// Print the body plan and the growth log as JSON.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        dev: DevArgs,
+    },
+    /// Write a mutant of a genome (never a clone of it).
+    Mutate {
+        file: PathBuf,
+        #[arg(long)]
+        seed: u64,
+        /// Probability that each gene is hit.
+        #[arg(long, default_value_t = crate::model::mutation::DEFAULT_RATE)]
+        rate: f64,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// Convert a genome file between RON and JSON, by the extensions of IN and OUT.
+    Convert { input: PathBuf, output: PathBuf },
+    /// The nine robots of generation 0, with the viability filter.
+    Population {
+        #[arg(long)]
+        seed: u64,
+        /// Print the generation as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Redraw robots with fewer blocks than this (0: no minimum).
+        #[arg(long, default_value_t = Viability::default().min_blocks)]
+        min_blocks: usize,
+        /// Redraw robots with fewer actuated hinges than this (0: no minimum).
+        #[arg(long, default_value_t = Viability::default().min_hinges)]
+        min_hinges: usize,
+        /// Also save the nine genomes into this folder (created if missing).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        dev: DevArgs,
+    },
+}
+
+#[derive(Args, Debug)]
+pub struct OutputArgs {
+    /// Write to this file instead of stdout; an existing file is never replaced (a free
+    /// name like FILE-1.ron is chosen and reported).
+    #[arg(short = 'o', long = "output")]
+    out: Option<PathBuf>,
+    /// Write JSON instead of RON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct DevArgs {
+    /// Development steps T (default: the file's, else 20).
+    #[arg(long)]
+    steps: Option<usize>,
+    /// Stem cells S, the zygote included (default: the file's, else 10).
+    #[arg(long)]
+    stems: Option<usize>,
+}
+
+impl DevArgs {
+    fn params(&self, base: DevParams) -> Result<DevParams, String> {
+        DevParams::new(
+            self.steps.unwrap_or(base.max_steps),
+            self.stems.unwrap_or(base.max_stem_cells),
+        )
+        .map_err(|e| e.to_string())
+    }
+}
+
+/// Runs the command line; the binary's `main` is just this.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let mut out = io::stdout().lock();
+    match run(cli, &mut out) {
+        Ok(()) => ExitCode::SUCCESS,
+        // `watchmaker develop g.ron | head` closes the pipe early: not an error.
+        Err(Failure::Io(e)) if e.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = writeln!(io::stderr(), "watchmaker: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+#[derive(Debug)]
+pub enum Failure {
+    Message(String),
+    Io(io::Error),
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Message(m) => f.write_str(m),
+            Failure::Io(e) => write!(f, "writing output: {e}"),
+        }
+    }
+}
+
+impl From<String> for Failure {
+    fn from(m: String) -> Self {
+        Failure::Message(m)
+    }
+}
+
+impl From<storage::FileError> for Failure {
+    fn from(e: storage::FileError) -> Self {
+        Failure::Message(e.to_string())
+    }
+}
+
+impl From<io::Error> for Failure {
+    fn from(e: io::Error) -> Self {
+        Failure::Io(e)
+    }
+}
+
+pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), Failure> {
+    let Some(command) = cli.command else {
+        writeln!(
+            out,
+            "Watchmaker {}: the window is not built yet; these commands are:\n",
+            env!("CARGO_PKG_VERSION")
+        )?;
+        let mut cmd = <Cli as clap::CommandFactory>::command();
+        write!(out, "{}", cmd.render_help())?;
+        return Ok(());
+    };
+    match command {
+        Command::RandomGenome { seed, output, dev } => {
+            let params = dev.params(DevParams::default())?;
+            let genome = Genome::random(&mut seeded_rng(seed));
+            let provenance = Provenance {
+                seed: Some(seed),
+                ..Provenance::new()
+            };
+            emit(out, &SavedGenome::new(genome, params, provenance), &output)
+        }
+        Command::Develop { file, json, dev } => {
+            let saved = storage::load(&file)?;
+            let params = dev.params(saved.params())?;
+            let (growth, organism) = develop(&saved.genome, params);
+            let plan = organism.body_plan();
+            if json {
+                out.write_all(
+                    storage::to_text(&DevelopmentReport::new(&growth, &plan), Format::Json).as_bytes(),
+                )?;
+            } else {
+                write_summary(out, &file, &saved.genome, &growth, &plan)?;
+            }
+            Ok(())
+        }
+        Command::Mutate {
+            file,
+            seed,
+            rate,
+            output,
+        } => {
+            let rate = MutationRate::new(rate).map_err(|e| e.to_string())?;
+            let parent = storage::load(&file)?;
+            let child = mutate(&parent.genome, rate, &mut seeded_rng(seed));
+            let provenance = Provenance {
+                seed: Some(seed),
+                generation: Some(parent.provenance.generation.unwrap_or(0) + 1),
+                parent: Some(file.display().to_string()),
+                mutation_rate: Some(rate.get()),
+                ..Provenance::new()
+            };
+            emit(
+                out,
+                &SavedGenome::new(child, parent.params(), provenance),
+                &output,
+            )
+        }
+        Command::Convert { input, output } => {
+            let format = Format::from_path(&output)
+                .ok_or_else(|| format!("{}: the output needs a .ron or .json extension", output.display()))?;
+            let saved = storage::load(&input)?;
+            let written = storage::save_new(&output, &saved, format)?;
+            report_written(&output, &written);
+            Ok(())
+        }
+        Command::Population {
+            seed,
+            json,
+            min_blocks,
+            min_hinges,
+            out: dir,
+            dev,
+        } => {
+            let params = dev.params(DevParams::default())?;
+            let viability = Viability {
+                min_blocks,
+                min_hinges,
+            };
+            let robots = viability::random_generation(seed, params, viability);
+            if let Some(dir) = &dir {
+                save_generation(dir, seed, params, &robots)?;
+            }
+            if json {
+                let doc = PopulationReport::new(seed, params, viability, &robots);
+                out.write_all(storage::to_text(&doc, Format::Json).as_bytes())?;
+            } else {
+                write_population(out, seed, params, viability, &robots)?;
+            }
+            Ok(())
+        }
+    }
+}
+
+/// Writes a genome document to `-o FILE` or stdout.
+fn emit(out: &mut impl Write, saved: &SavedGenome, args: &OutputArgs) -> Result<(), Failure> {
+    let by_extension = args.out.as_deref().and_then(Format::from_path);
+    let format = match (args.json, by_extension) {
+        (true, Some(Format::Ron)) => {
+            return Err("--json conflicts with an output file ending in .ron"
+                .to_string()
+                .into());
+        }
+        (true, _) => Format::Json,
+        (false, Some(f)) => f,
+        (false, None) => Format::Ron,
+    };
+    match &args.out {
+        Some(path) => {
+            let written = storage::save_new(path, saved, format)?;
+            report_written(path, &written);
+        }
+        None => out.write_all(storage::to_text(saved, format).as_bytes())?,
+    }
+    Ok(())
+}
+
+fn report_written(asked: &Path, written: &Path) {
+    let note = if asked == written {
+        format!("wrote {}", written.display())
+    } else {
+        format!("{} exists; wrote {} instead", asked.display(), written.display())
+    };
+    let _ = writeln!(io::stderr(), "{note}");
+}
+
+fn write_summary(
+    out: &mut impl Write,
+    file: &Path,
+    genome: &Genome,
+    growth: &crate::model::Growth,
+    plan: &crate::model::BodyPlan,
+) -> io::Result<()> {
+    use crate::model::ProteinKind::*;
+    let counts = plan.counts();
+    let (lo, hi) = plan.bounding_box();
+    let extent = plan.extent();
+    let stems = growth.action_table().rows.first().map_or(0, Vec::len);
+    writeln!(
+        out,
+        "genome {}: {} proteins ({} outputs, {} inputs, {} regulatory), beta {:.4}, delta {:.4}",
+        file.display(),
+        genome.proteins.len(),
+        genome.count(Output),
+        genome.count(Input),
+        genome.count(Regulatory),
+        genome.beta,
+        genome.delta
+    )?;
+    writeln!(
+        out,
+        "growth: {} of at most {} steps, {} of at most {} stem cells",
+        growth.steps.len(),
+        growth.params.max_steps,
+        stems,
+        growth.params.max_stem_cells
+    )?;
+    writeln!(
+        out,
+        "blocks: {} (noop {}, hinge {}, motor {}); actuated hinges: {}",
+        counts.total(),
+        counts.noop,
+        counts.hinge,
+        counts.motor,
+        plan.actuated_hinges()
+    )?;
+    writeln!(
+        out,
+        "bounding box: x {}..{}, y {}..{}, z {}..{} ({} x {} x {} blocks)",
+        lo.x, hi.x, lo.y, hi.y, lo.z, hi.z, extent.x, extent.y, extent.z
+    )?;
+    writeln!(
+        out,
+        "\nactions per step and stem cell (Figure 6: SyD n = symmetric division creating stem n, AsD, Diff, Turn R/L/T/B, SpD):"
+    )?;
+    write!(out, "{}", growth.action_table())
+}
+
+#[derive(Serialize)]
+struct PopulationReport {
+    seed: u64,
+    generation: u32,
+    max_steps: usize,
+    max_stem_cells: usize,
+    viability: Viability,
+    robots: Vec<RobotSummary>,
+}
+
+#[derive(Serialize)]
+struct RobotSummary {
+    /// 1..=9, as the window numbers the pads.
+    robot: usize,
+    counts: crate::model::BlockCounts,
+    actuated_hinges: usize,
+    extent: [i32; 3],
+    draws: u32,
+    viable: bool,
+}
+
+impl PopulationReport {
+    fn new(seed: u64, params: DevParams, viability: Viability, robots: &[Individual]) -> Self {
+        PopulationReport {
+            seed,
+            generation: 0,
+            max_steps: params.max_steps,
+            max_stem_cells: params.max_stem_cells,
+            viability,
+            robots: robots
+                .iter()
+                .enumerate()
+                .map(|(i, r)| RobotSummary {
+                    robot: i + 1,
+                    counts: r.body_plan.counts(),
+                    actuated_hinges: r.body_plan.actuated_hinges(),
+                    extent: r.body_plan.extent().into(),
+                    draws: r.draws,
+                    viable: r.viable,
+                })
+                .collect(),
+        }
+    }
+}
+
+fn write_population(
+    out: &mut impl Write,
+    seed: u64,
+    params: DevParams,
+    viability: Viability,
+    robots: &[Individual],
+) -> io::Result<()> {
+    writeln!(
+        out,
+        "generation 0, seed {seed}: {} steps, {} stem cells; redraw below {} blocks or {} actuated hinges",
+        params.max_steps, params.max_stem_cells, viability.min_blocks, viability.min_hinges
+    )?;
+    writeln!(
+        out,
+        "robot  blocks  noop  hinge  motor  actuated  size      draws  viable"
+    )?;
+    for (i, r) in robots.iter().enumerate() {
+        let c = r.body_plan.counts();
+        let e = r.body_plan.extent();
+        writeln!(
+            out,
+            "{:>5}  {:>6}  {:>4}  {:>5}  {:>5}  {:>8}  {:<8}  {:>5}  {}",
+            i + 1,
+            c.total(),
+            c.noop,
+            c.hinge,
+            c.motor,
+            r.body_plan.actuated_hinges(),
+            format!("{}x{}x{}", e.x, e.y, e.z),
+            r.draws,
+            if r.viable { "yes" } else { "no" }
+        )?;
+    }
+    Ok(())
+}
+
+fn save_generation(dir: &Path, seed: u64, params: DevParams, robots: &[Individual]) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?;
+    for (slot, r) in robots.iter().enumerate() {
+        let provenance = Provenance {
+            seed: Some(seed),
+            generation: Some(0),
+            slot: Some(slot as u32),
+            draws: Some(r.draws),
+            ..Provenance::new()
+        };
+        let saved = SavedGenome::new(r.genome.clone(), params, provenance);
+        let path = dir.join(format!("gen0-robot{}.ron", slot + 1));
+        let written = storage::save_new(&path, &saved, Format::Ron)?;
+        report_written(&path, &written);
+    }
+    Ok(())
+}
+
+/// Defaults shown in `--help` come from the model; these keep the doc strings honest.
+const _: () = assert!(DEFAULT_MAX_STEPS == 20 && DEFAULT_MAX_STEM_CELLS == 10);

@@ -1,0 +1,33 @@
+//! The model of the paper, as plain Rust: no Bevy types, no I/O, no global state. Everything
+//! is deterministic given its inputs; randomness enters only through a seeded RNG argument.
+
+pub mod body_plan;
+pub mod genome;
+pub mod grn;
+pub mod growth;
+pub mod hormones;
+pub mod mutation;
+pub mod viability;
+
+pub use body_plan::{Block, BlockCounts, BlockKind, BodyPlan};
+pub use genome::{Genome, GenomeError, Protein, ProteinKind};
+pub use growth::{Action, DevParams, Growth, Organism, Orientation, Turn, Voxel, develop};
+pub use mutation::{MutationRate, mutate};
+pub use viability::{Individual, Viability};
+
+use rand::SeedableRng;
+
+/// The one generator behind everything that must replay: ChaCha8, named explicitly so a
+/// seed means the same genome on every platform and every version of this app.
+pub type SeededRng = rand_chacha::ChaCha8Rng;
+
+pub fn seeded_rng(seed: u64) -> SeededRng {
+    SeededRng::seed_from_u64(seed)
+}
+
+/// An independent stream of `seed` for slot `slot` of a generation.
+pub fn slot_rng(seed: u64, slot: usize) -> SeededRng {
+    let mut rng = seeded_rng(seed);
+    rng.set_stream(slot as u64);
+    rng
+}

@@ -1,0 +1,309 @@
+//! The `watchmaker` binary, run as a user would: its output, its files, its errors.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+/// A fresh folder under the system temp dir, removed when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(module: &str, line: u32) -> Self {
+        let name = format!(
+            "watchmaker-it-{}-{line}-{}",
+            module.replace("::", "-"),
+            std::process::id()
+        );
+        let dir = std::env::temp_dir().join(name);
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        Scratch(dir)
+    }
+
+    fn path(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+fn watchmaker(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_watchmaker"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+fn with_stdin(args: &[&str], dir: &Path, input: &[u8]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_watchmaker"))
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(input).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn ok(out: &Output) -> String {
+    assert!(
+        out.status.success(),
+        "failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout.clone()).unwrap()
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+#[test]
+fn random_genome_then_develop_is_byte_identical_twice() {
+    let dir = Scratch::new(module_path!(), line!());
+    let genome = ok(&watchmaker(
+        &["random-genome", "--seed", "1", "--json"],
+        dir.path(),
+    ));
+    fs::write(dir.path().join("g.json"), &genome).unwrap();
+    let a = watchmaker(&["develop", "g.json", "--json"], dir.path());
+    let b = watchmaker(&["develop", "g.json", "--json"], dir.path());
+    assert_eq!(ok(&a), ok(&b));
+    let doc: serde_json::Value = serde_json::from_str(&ok(&a)).unwrap();
+    assert!(!doc["blocks"].as_array().unwrap().is_empty());
+    assert!(doc["steps"].is_array());
+    // Same seed, same genome, byte for byte.
+    assert_eq!(
+        genome,
+        ok(&watchmaker(
+            &["random-genome", "--seed", "1", "--json"],
+            dir.path()
+        ))
+    );
+}
+
+#[test]
+fn develop_prints_the_figure_6_table() {
+    let dir = Scratch::new(module_path!(), line!());
+    let genome = ok(&watchmaker(&["random-genome", "--seed", "1"], dir.path()));
+    let out = ok(&with_stdin(&["develop", "-"], dir.path(), genome.as_bytes()));
+    assert!(out.contains("blocks: "), "{out}");
+    assert!(out.contains("bounding box: "), "{out}");
+    let table: Vec<&str> = out
+        .lines()
+        .skip_while(|l| !l.trim_start().starts_with("step"))
+        .collect();
+    assert!(table.len() >= 2, "{out}");
+    assert!(table[1].contains("Birth"), "{out}");
+}
+
+#[test]
+fn steps_and_stems_on_the_command_line_change_the_growth() {
+    let dir = Scratch::new(module_path!(), line!());
+    let genome = ok(&watchmaker(&["random-genome", "--seed", "4"], dir.path()));
+    fs::write(dir.path().join("g.ron"), &genome).unwrap();
+    let short = ok(&watchmaker(
+        &["develop", "g.ron", "--json", "--steps", "1"],
+        dir.path(),
+    ));
+    let doc: serde_json::Value = serde_json::from_str(&short).unwrap();
+    assert_eq!(doc["max_steps"], 1);
+    assert!(doc["steps"].as_array().unwrap().len() <= 1);
+    let bad = watchmaker(&["develop", "g.ron", "--steps", "0"], dir.path());
+    assert!(!bad.status.success());
+    assert!(
+        stderr(&bad).contains("max_steps = 0 is outside 1..=200"),
+        "{}",
+        stderr(&bad)
+    );
+}
+
+#[test]
+fn mutate_writes_a_different_genome_with_its_provenance() {
+    let dir = Scratch::new(module_path!(), line!());
+    fs::write(
+        dir.path().join("p.ron"),
+        ok(&watchmaker(&["random-genome", "--seed", "2"], dir.path())),
+    )
+    .unwrap();
+    let out = watchmaker(
+        &["mutate", "p.ron", "--seed", "5", "-o", "child.json"],
+        dir.path(),
+    );
+    ok(&out);
+    let child: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("child.json")).unwrap()).unwrap();
+    assert_eq!(child["provenance"]["parent"], "p.ron");
+    assert_eq!(child["provenance"]["generation"], 1);
+    assert_eq!(child["provenance"]["mutation_rate"], 0.1);
+    // Writing again never replaces the first child.
+    let again = watchmaker(
+        &["mutate", "p.ron", "--seed", "6", "-o", "child.json"],
+        dir.path(),
+    );
+    ok(&again);
+    assert!(stderr(&again).contains("child-1.json"), "{}", stderr(&again));
+    assert!(dir.path().join("child-1.json").exists());
+    let bad_rate = watchmaker(&["mutate", "p.ron", "--seed", "5", "--rate", "2"], dir.path());
+    assert!(!bad_rate.status.success());
+    assert!(
+        stderr(&bad_rate).contains("mutation rate 2.0 is outside"),
+        "{}",
+        stderr(&bad_rate)
+    );
+}
+
+#[test]
+fn convert_round_trips_and_never_overwrites() {
+    let dir = Scratch::new(module_path!(), line!());
+    let ron = ok(&watchmaker(&["random-genome", "--seed", "3"], dir.path()));
+    fs::write(dir.path().join("a.ron"), &ron).unwrap();
+    ok(&watchmaker(&["convert", "a.ron", "b.json"], dir.path()));
+    ok(&watchmaker(&["convert", "b.json", "c.ron"], dir.path()));
+    assert_eq!(fs::read_to_string(dir.path().join("c.ron")).unwrap(), ron);
+    let json = fs::read_to_string(dir.path().join("b.json")).unwrap();
+    assert_eq!(
+        json,
+        ok(&watchmaker(
+            &["random-genome", "--seed", "3", "--json"],
+            dir.path()
+        ))
+    );
+    ok(&watchmaker(&["convert", "b.json", "a.ron"], dir.path()));
+    assert_eq!(
+        fs::read_to_string(dir.path().join("a.ron")).unwrap(),
+        ron,
+        "a.ron untouched"
+    );
+    assert!(dir.path().join("a-1.ron").exists());
+    let bad = watchmaker(&["convert", "a.ron", "out.txt"], dir.path());
+    assert!(!bad.status.success() && stderr(&bad).contains(".ron or .json"));
+}
+
+#[test]
+fn population_lists_nine_viable_robots() {
+    let dir = Scratch::new(module_path!(), line!());
+    let out = ok(&watchmaker(&["population", "--seed", "1"], dir.path()));
+    let rows: Vec<&str> = out.lines().skip(2).collect();
+    assert_eq!(rows.len(), 9, "{out}");
+    let doc: serde_json::Value = serde_json::from_str(&ok(&watchmaker(
+        &["population", "--seed", "1", "--json", "--out", "gen"],
+        dir.path(),
+    )))
+    .unwrap();
+    let robots = doc["robots"].as_array().unwrap();
+    assert_eq!(robots.len(), 9);
+    for r in robots {
+        assert!(r["actuated_hinges"].as_u64().unwrap() >= 1);
+        assert!(r["counts"]["noop"].as_u64().unwrap() + r["counts"]["hinge"].as_u64().unwrap() >= 1);
+        assert_eq!(r["viable"], true);
+    }
+    for k in 1..=9 {
+        let saved = dir.path().join(format!("gen/gen0-robot{k}.ron"));
+        let summary = ok(&watchmaker(
+            &["develop", saved.to_str().unwrap(), "--json"],
+            dir.path(),
+        ));
+        let doc: serde_json::Value = serde_json::from_str(&summary).unwrap();
+        assert_eq!(
+            doc["actuated_hinges"],
+            robots[k - 1]["actuated_hinges"],
+            "robot {k} grows again the same"
+        );
+    }
+}
+
+/// The seven bad files of the model issue, plus a few more a user could make.
+#[test]
+fn bad_files_give_one_line_naming_the_problem_and_no_panic() {
+    let dir = Scratch::new(module_path!(), line!());
+    let good = ok(&watchmaker(&["random-genome", "--seed", "1"], dir.path()));
+    let json = ok(&watchmaker(
+        &["random-genome", "--seed", "1", "--json"],
+        dir.path(),
+    ));
+    let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let edited = |f: &dyn Fn(&mut serde_json::Value)| {
+        let mut d = doc.clone();
+        f(&mut d);
+        serde_json::to_string_pretty(&d).unwrap()
+    };
+    let cases: Vec<(&str, String, &str)> = vec![
+        (
+            "truncated.ron",
+            good[..good.len() / 3].to_string(),
+            "truncated.ron: line ",
+        ),
+        (
+            "tag64.json",
+            edited(&|d| d["genome"]["proteins"][12]["enhancer"] = 64.into()),
+            "proteins[12].enhancer = 64 is outside 0..=63",
+        ),
+        (
+            "beta.json",
+            edited(&|d| d["genome"]["beta"] = 7.0.into()),
+            "beta = 7.0 is outside [0.5, 2.0]",
+        ),
+        (
+            "short.json",
+            edited(&|d| {
+                d["genome"]["hormones"].as_array_mut().unwrap().pop();
+            }),
+            "hormones has 7743 checkpoints, expected exactly 7744",
+        ),
+        (
+            "nan.ron",
+            nan_checkpoint(&good),
+            "hormones[0] = NaN is not a finite number in [-1, 1]",
+        ),
+        (
+            "late.json",
+            edited(&|d| d["genome"]["proteins"].as_array_mut().unwrap().swap(3, 20)),
+            "the 9 output proteins must come first",
+        ),
+        (
+            "newer.json",
+            edited(&|d| d["format_version"] = 2.into()),
+            "format_version 2 is newer than this Watchmaker reads (1)",
+        ),
+        (
+            "tag300.json",
+            edited(&|d| d["genome"]["proteins"][0]["id"] = 300.into()),
+            "genome.proteins[0].id",
+        ),
+        (
+            "garbage.ron",
+            "\u{0}\u{1}not a genome".into(),
+            "garbage.ron: line 1",
+        ),
+    ];
+    for (name, text, expected) in cases {
+        fs::write(dir.path().join(name), &text).unwrap();
+        let out = watchmaker(&["develop", name], dir.path());
+        let err = stderr(&out);
+        assert!(!out.status.success(), "{name} was accepted");
+        assert_eq!(out.status.code(), Some(1), "{name}: {err}");
+        assert!(err.contains(expected), "{name}: expected {expected:?} in {err:?}");
+        assert_eq!(err.lines().count(), 1, "{name}: one line, got {err:?}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+        assert!(out.stdout.is_empty());
+    }
+    let missing = watchmaker(&["develop", "no/such.ron"], dir.path());
+    assert!(!missing.status.success() && stderr(&missing).contains("no/such.ron: no such file"));
+}
+
+fn nan_checkpoint(ron: &str) -> String {
+    let start = ron.find("hormones: [").expect("hormones in the RON") + "hormones: [".len();
+    let rest = &ron[start..];
+    let value_start = start + rest.find(|c: char| c == '-' || c.is_ascii_digit()).unwrap();
+    let value_end = value_start + ron[value_start..].find(',').unwrap();
+    format!("{}NaN{}", &ron[..value_start], &ron[value_end..])
+}
