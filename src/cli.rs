@@ -327,7 +327,7 @@ fn write_summary(
     )?;
     writeln!(
         out,
-        "\nactions per step and stem cell (Figure 6: SyD n = symmetric division creating stem n, AsD, Diff, Turn R/L/T/B, SpD):"
+        "\nactions per step and stem cell (Figure 6: SyDn = symmetric division creating stem n, AsD, Diff, Turn R/L/T/B, SpD):"
     )?;
     write!(out, "{}", growth.action_table())
 }

@@ -123,7 +123,7 @@ impl Orientation {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(tag = "action")]
 pub enum Action {
-    /// `new_stem` is the stem identifier of the daughter (the paper's "SyD n").
+    /// `new_stem` is the stem identifier of the daughter (the paper's "SyDn").
     SymmetricDivision {
         new_stem: u32,
     },
@@ -136,10 +136,10 @@ pub enum Action {
 }
 
 impl Action {
-    /// The paper's Figure 6 abbreviation: SyD n, AsD, Diff, TurnR/L/T/B, SpD.
+    /// The paper's Figure 6 abbreviation: SyDn, AsD, Diff, TurnR/L/T/B, SpD.
     pub fn abbreviation(&self) -> String {
         match self {
-            Action::SymmetricDivision { new_stem } => format!("SyD {new_stem}"),
+            Action::SymmetricDivision { new_stem } => format!("SyD{new_stem}"),
             Action::AsymmetricDivision => "AsD".into(),
             Action::Differentiation => "Diff".into(),
             Action::Rotation { turn } => match turn {
@@ -462,12 +462,17 @@ impl Growth {
     /// stem cell ever created. Cells read "Birth" in the row a stem cell appears, "-" once it
     /// has differentiated, and are empty before its birth.
     pub fn action_table(&self) -> ActionTable {
+        // One column per stem identifier the log mentions, so every index below is in range.
         let columns = 1 + self
             .steps
             .iter()
             .flat_map(|step| &step.actions)
-            .filter(|a| matches!(a.action, Action::SymmetricDivision { .. }))
-            .count();
+            .map(|a| match a.action {
+                Action::SymmetricDivision { new_stem } => a.stem.max(new_stem),
+                _ => a.stem,
+            })
+            .max()
+            .unwrap_or(0) as usize;
         let mut rows = vec![vec![String::new(); columns]];
         rows[0][0] = "Birth".into();
         let mut ended = vec![false; columns];
@@ -731,7 +736,7 @@ mod tests {
             rows,
             vec![
                 vec!["Birth", ""],
-                vec!["SyD 1", "Birth"],
+                vec!["SyD1", "Birth"],
                 vec!["TurnB", "Diff"],
                 vec!["SpD", "-"]
             ]
@@ -759,10 +764,14 @@ mod tests {
         let replayed = growth.organism_at(growth.steps.len()).unwrap();
         prop_assert_eq!(&replayed, &organism);
         prop_assert_eq!(replayed.body_plan(), plan);
-        for k in 0..growth.steps.len() {
-            let before = growth.organism_at(k).unwrap().cells().len();
-            let after = growth.organism_at(k + 1).unwrap().cells().len();
-            prop_assert!(after >= before);
+        // Step k's actors are exactly the stem cells living after step k - 1, in ascending
+        // identifier: cells born during a step act from the next one.
+        for (k, step) in growth.steps.iter().enumerate() {
+            let before = growth.organism_at(k).unwrap();
+            let living: Vec<u32> = before.living_stems().into_iter().map(|(s, _)| s).collect();
+            let acted: Vec<u32> = step.actions.iter().map(|a| a.stem).collect();
+            prop_assert_eq!(acted, living, "step {}", k);
+            prop_assert_eq!(step.t as usize, k);
         }
         Ok(())
     }

@@ -121,6 +121,26 @@ mod tests {
     }
 
     #[test]
+    fn set_inputs_reads_time_along_i_and_the_stem_along_j() {
+        let mut g = Genome::random(&mut seeded_rng(4));
+        let k = 9u8;
+        let base = usize::from(k) * CHECKPOINTS_PER_SURFACE;
+        g.hormones[base] = -1.0; // (i, j) = (0, 0): t = 0, s = 0
+        g.hormones[base + 110] = 1.0; // (10, 0): last step, s = 0
+        g.hormones[base + 10] = 0.0; // (0, 10): t = 0, last stem
+        let inputs = [(3usize, k)];
+        let mut state = vec![0.5; 5];
+        let mut at = |t, s| {
+            set_inputs(&g, &inputs, &mut state, (t, 20), (s, 10));
+            state[3]
+        };
+        assert_eq!(at(0, 0), 0.0);
+        assert_eq!(at(19, 0), INPUT_MAX);
+        assert_eq!(at(0, 9), INPUT_MAX / 2.0);
+        assert_eq!(state[..3], [0.5; 3], "only the inputs are set");
+    }
+
+    #[test]
     fn axes_follow_the_spec() {
         assert_eq!(axis(0, 1), 0.0);
         assert_eq!(axis(19, 20), 1.0);
