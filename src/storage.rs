@@ -200,14 +200,6 @@ fn present<'de, D: Deserializer<'de>>(d: D) -> Result<bool, D::Error> {
 
 /// Parses a document in `format`; the message says where and what went wrong.
 pub fn parse<T: DeserializeOwned>(text: &str, format: Format) -> Result<T, String> {
-    let located = |path: &serde_path_to_error::Path, message: String| {
-        let path = path.to_string();
-        if path == "." {
-            message
-        } else {
-            format!("{path}: {message}")
-        }
-    };
     match format {
         Format::Json => {
             let mut de = serde_json::Deserializer::from_str(text);
@@ -217,26 +209,43 @@ pub fn parse<T: DeserializeOwned>(text: &str, format: Format) -> Result<T, Strin
             Ok(value)
         }
         Format::Ron => {
-            let mut de = ron::Deserializer::from_str(text).map_err(|e| e.to_string())?;
+            let mut de = ron::Deserializer::from_str(text).map_err(|e| ron_message(text, &e, None))?;
             let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
                 let path = e.path().clone();
-                let spanned = de.span_error(e.into_inner());
-                let message = located(&path, spanned.code.to_string());
-                // An error on the last line of a cut-off file is best named as such.
-                let last_line = text.trim_end().lines().count().max(1);
-                let cut_off = spanned.span.start.line >= last_line && !text.trim_end().ends_with(')');
-                let hint = if cut_off {
-                    " (the file ends there: is it truncated?)"
-                } else {
-                    ""
-                };
-                let at = spanned.span.start;
-                format!("line {}, column {}: {message}{hint}", at.line, at.col)
+                ron_message(text, &de.span_error(e.into_inner()), Some(&path))
             })?;
-            de.end().map_err(|e| de.span_error(e).to_string())?;
+            de.end().map_err(|e| ron_message(text, &de.span_error(e), None))?;
             Ok(value)
         }
     }
+}
+
+/// `genome.beta: message`; "." is the document itself and "?" a place the path lost track of.
+fn located(path: &serde_path_to_error::Path, message: String) -> String {
+    match path.to_string().as_str() {
+        "." | "?" => message,
+        p => format!("{p}: {message}"),
+    }
+}
+
+fn ron_message(text: &str, e: &ron::error::SpannedError, path: Option<&serde_path_to_error::Path>) -> String {
+    let code = e.code.to_string();
+    let message = match path {
+        Some(path) => located(path, code),
+        None => code,
+    };
+    // An error on the last line of a cut-off file is best named as such.
+    let last_line = text.trim_end().lines().count().max(1);
+    let cut_off = e.span.start.line >= last_line && !text.trim_end().ends_with(')');
+    let hint = if cut_off {
+        " (the file ends there: is it truncated?)"
+    } else {
+        ""
+    };
+    format!(
+        "line {}, column {}: {message}{hint}",
+        e.span.start.line, e.span.start.col
+    )
 }
 
 /// Reads a genome document: a saved file, or a bare genome (which gets the default
@@ -537,66 +546,5 @@ mod tests {
             assert!(err.contains(expected), "expected {expected:?} in {err:?}");
             assert!(!err.contains('\n'), "one line: {err:?}");
         }
-    }
-
-    /// A fresh folder under the system temp dir, removed when dropped.
-    struct Scratch(PathBuf);
-
-    impl Scratch {
-        fn new(name: &str) -> Self {
-            let dir = std::env::temp_dir().join(format!("watchmaker-unit-{name}-{}", std::process::id()));
-            let _ = fs::remove_dir_all(&dir);
-            fs::create_dir_all(&dir).unwrap();
-            Scratch(dir)
-        }
-
-        fn path(&self) -> &Path {
-            &self.0
-        }
-    }
-
-    impl Drop for Scratch {
-        fn drop(&mut self) {
-            let _ = fs::remove_dir_all(&self.0);
-        }
-    }
-
-    #[test]
-    fn write_new_never_overwrites_and_leaves_no_temporary_files() {
-        let dir = Scratch::new("write");
-        let path = dir.path().join("g.ron");
-        let first = write_new(&path, b"one").unwrap();
-        let second = write_new(&path, b"two").unwrap();
-        let third = write_new(&path, b"three").unwrap();
-        assert_eq!(first, path);
-        assert_eq!(second, dir.path().join("g-1.ron"));
-        assert_eq!(third, dir.path().join("g-2.ron"));
-        assert_eq!(fs::read(&path).unwrap(), b"one");
-        assert_eq!(fs::read(&second).unwrap(), b"two");
-        let names: Vec<_> = fs::read_dir(dir.path())
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
-        assert_eq!(names.len(), 3, "{names:?}");
-        let missing = write_new(&dir.path().join("nope/g.ron"), b"x").unwrap_err();
-        assert!(missing.message.contains("does not exist"), "{missing}");
-    }
-
-    #[test]
-    fn an_oversized_or_missing_file_is_refused_before_parsing() {
-        let dir = Scratch::new("load");
-        let big = dir.path().join("big.ron");
-        fs::write(&big, vec![b' '; (MAX_FILE_BYTES + 10) as usize]).unwrap();
-        assert!(load(&big).unwrap_err().message.contains("larger than"));
-        assert!(
-            load(&dir.path().join("none.ron"))
-                .unwrap_err()
-                .message
-                .contains("no such file")
-        );
-        assert!(load(dir.path()).unwrap_err().message.contains("folder"));
-        let binary = dir.path().join("bin.ron");
-        fs::write(&binary, [0xff, 0xfe, 0x00]).unwrap();
-        assert!(load(&binary).unwrap_err().message.contains("UTF-8"));
     }
 }

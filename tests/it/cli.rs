@@ -1,36 +1,10 @@
 //! The `watchmaker` binary, run as a user would: its output, its files, its errors.
 
+use crate::Scratch;
 use std::fs;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
-
-/// A fresh folder under the system temp dir, removed when dropped.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(module: &str, line: u32) -> Self {
-        let name = format!(
-            "watchmaker-it-{}-{line}-{}",
-            module.replace("::", "-"),
-            std::process::id()
-        );
-        let dir = std::env::temp_dir().join(name);
-        let _ = fs::remove_dir_all(&dir);
-        fs::create_dir_all(&dir).unwrap();
-        Scratch(dir)
-    }
-
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = fs::remove_dir_all(&self.0);
-    }
-}
 
 fn watchmaker(args: &[&str], dir: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_watchmaker"))
@@ -68,7 +42,7 @@ fn stderr(out: &Output) -> String {
 
 #[test]
 fn random_genome_then_develop_is_byte_identical_twice() {
-    let dir = Scratch::new(module_path!(), line!());
+    let dir = Scratch::new(&format!("cli-{}", line!()));
     let genome = ok(&watchmaker(
         &["random-genome", "--seed", "1", "--json"],
         dir.path(),
@@ -92,7 +66,7 @@ fn random_genome_then_develop_is_byte_identical_twice() {
 
 #[test]
 fn develop_prints_the_figure_6_table() {
-    let dir = Scratch::new(module_path!(), line!());
+    let dir = Scratch::new(&format!("cli-{}", line!()));
     let genome = ok(&watchmaker(&["random-genome", "--seed", "1"], dir.path()));
     let out = ok(&with_stdin(&["develop", "-"], dir.path(), genome.as_bytes()));
     assert!(out.contains("blocks: "), "{out}");
@@ -107,7 +81,7 @@ fn develop_prints_the_figure_6_table() {
 
 #[test]
 fn steps_and_stems_on_the_command_line_change_the_growth() {
-    let dir = Scratch::new(module_path!(), line!());
+    let dir = Scratch::new(&format!("cli-{}", line!()));
     let genome = ok(&watchmaker(&["random-genome", "--seed", "4"], dir.path()));
     fs::write(dir.path().join("g.ron"), &genome).unwrap();
     let short = ok(&watchmaker(
@@ -128,7 +102,7 @@ fn steps_and_stems_on_the_command_line_change_the_growth() {
 
 #[test]
 fn mutate_writes_a_different_genome_with_its_provenance() {
-    let dir = Scratch::new(module_path!(), line!());
+    let dir = Scratch::new(&format!("cli-{}", line!()));
     fs::write(
         dir.path().join("p.ron"),
         ok(&watchmaker(&["random-genome", "--seed", "2"], dir.path())),
@@ -163,7 +137,7 @@ fn mutate_writes_a_different_genome_with_its_provenance() {
 
 #[test]
 fn convert_round_trips_and_never_overwrites() {
-    let dir = Scratch::new(module_path!(), line!());
+    let dir = Scratch::new(&format!("cli-{}", line!()));
     let ron = ok(&watchmaker(&["random-genome", "--seed", "3"], dir.path()));
     fs::write(dir.path().join("a.ron"), &ron).unwrap();
     ok(&watchmaker(&["convert", "a.ron", "b.json"], dir.path()));
@@ -190,7 +164,7 @@ fn convert_round_trips_and_never_overwrites() {
 
 #[test]
 fn population_lists_nine_viable_robots() {
-    let dir = Scratch::new(module_path!(), line!());
+    let dir = Scratch::new(&format!("cli-{}", line!()));
     let out = ok(&watchmaker(&["population", "--seed", "1"], dir.path()));
     let rows: Vec<&str> = out.lines().skip(2).collect();
     assert_eq!(rows.len(), 9, "{out}");
@@ -224,7 +198,7 @@ fn population_lists_nine_viable_robots() {
 /// The seven bad files of the model issue, plus a few more a user could make.
 #[test]
 fn bad_files_give_one_line_naming_the_problem_and_no_panic() {
-    let dir = Scratch::new(module_path!(), line!());
+    let dir = Scratch::new(&format!("cli-{}", line!()));
     let good = ok(&watchmaker(&["random-genome", "--seed", "1"], dir.path()));
     let json = ok(&watchmaker(
         &["random-genome", "--seed", "1", "--json"],

@@ -1,0 +1,45 @@
+//! Genome files on disk: atomic writes that never overwrite, and reads that refuse what is
+//! not a genome before parsing it.
+
+use crate::Scratch;
+use std::fs;
+use watchmaker::storage::{MAX_FILE_BYTES, load, write_new};
+
+#[test]
+fn write_new_never_overwrites_and_leaves_no_temporary_files() {
+    let dir = Scratch::new("write");
+    let path = dir.path().join("g.ron");
+    let first = write_new(&path, b"one").unwrap();
+    let second = write_new(&path, b"two").unwrap();
+    let third = write_new(&path, b"three").unwrap();
+    assert_eq!(first, path);
+    assert_eq!(second, dir.path().join("g-1.ron"));
+    assert_eq!(third, dir.path().join("g-2.ron"));
+    assert_eq!(fs::read(&path).unwrap(), b"one");
+    assert_eq!(fs::read(&second).unwrap(), b"two");
+    let names: Vec<_> = fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 3, "{names:?}");
+    let missing = write_new(&dir.path().join("nope/g.ron"), b"x").unwrap_err();
+    assert!(missing.message.contains("does not exist"), "{missing}");
+}
+
+#[test]
+fn an_oversized_or_missing_file_is_refused_before_parsing() {
+    let dir = Scratch::new("load");
+    let big = dir.path().join("big.ron");
+    fs::write(&big, vec![b' '; (MAX_FILE_BYTES + 10) as usize]).unwrap();
+    assert!(load(&big).unwrap_err().message.contains("larger than"));
+    assert!(
+        load(&dir.path().join("none.ron"))
+            .unwrap_err()
+            .message
+            .contains("no such file")
+    );
+    assert!(load(dir.path()).unwrap_err().message.contains("folder"));
+    let binary = dir.path().join("bin.ron");
+    fs::write(&binary, [0xff, 0xfe, 0x00]).unwrap();
+    assert!(load(&binary).unwrap_err().message.contains("UTF-8"));
+}
