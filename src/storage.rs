@@ -45,13 +45,6 @@ impl Format {
             _ => Format::Ron,
         }
     }
-
-    pub fn extension(self) -> &'static str {
-        match self {
-            Format::Ron => "ron",
-            Format::Json => "json",
-        }
-    }
 }
 
 /// Where a genome came from, so a lineage can be traced and replayed.

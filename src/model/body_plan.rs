@@ -98,12 +98,6 @@ impl BodyPlan {
         self.blocks.iter().enumerate().map(|(i, b)| (b.pos, i)).collect()
     }
 
-    /// Face neighbours of block `i`, as block indices.
-    pub fn neighbours(&self, i: usize) -> Vec<usize> {
-        let index = self.index();
-        face_neighbours(&index, self.blocks[i].pos).collect()
-    }
-
     /// Hinge block indices in birth order: position k in this list is hinge number k.
     pub fn hinges(&self) -> Vec<usize> {
         (0..self.blocks.len())

@@ -4,7 +4,6 @@
 
 use rand::{Rng, RngExt, seq::SliceRandom};
 use serde::{Deserialize, Serialize};
-use std::fmt;
 
 /// Precision `p` of the GRN: every tag is in `0..PRECISION`.
 pub const PRECISION: u8 = 64;
@@ -219,12 +218,6 @@ impl Genome {
 
     pub fn count(&self, kind: ProteinKind) -> usize {
         self.proteins.iter().filter(|p| p.kind == kind).count()
-    }
-}
-
-impl fmt::Display for ProteinKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        fmt::Debug::fmt(self, f)
     }
 }
 
