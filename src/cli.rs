@@ -237,11 +237,11 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), Failure> {
             if let Some(dir) = &dir {
                 save_generation(dir, seed, params, &robots)?;
             }
+            let report = PopulationReport::new(seed, params, viability, &robots);
             if json {
-                let doc = PopulationReport::new(seed, params, viability, &robots);
-                out.write_all(storage::to_text(&doc, Format::Json).as_bytes())?;
+                out.write_all(storage::to_text(&report, Format::Json).as_bytes())?;
             } else {
-                write_population(out, seed, params, viability, &robots)?;
+                write_population(out, &report)?;
             }
             Ok(())
         }
@@ -291,7 +291,8 @@ fn write_summary(
     let counts = plan.counts();
     let (lo, hi) = plan.bounding_box();
     let extent = plan.extent();
-    let stems = growth.action_table().rows.first().map_or(0, Vec::len);
+    let table = growth.action_table();
+    let stems = table.rows.first().map_or(0, Vec::len);
     writeln!(
         out,
         "genome {}: {} proteins ({} outputs, {} inputs, {} regulatory), beta {:.4}, delta {:.4}",
@@ -329,7 +330,7 @@ fn write_summary(
         out,
         "\nactions per step and stem cell (Figure 6: SyDn = symmetric division creating stem n, AsD, Diff, Turn R/L/T/B, SpD):"
     )?;
-    write!(out, "{}", growth.action_table())
+    write!(out, "{table}")
 }
 
 #[derive(Serialize)]
@@ -377,35 +378,30 @@ impl PopulationReport {
     }
 }
 
-fn write_population(
-    out: &mut impl Write,
-    seed: u64,
-    params: DevParams,
-    viability: Viability,
-    robots: &[Individual],
-) -> io::Result<()> {
+/// The text form of the same rows `--json` prints.
+fn write_population(out: &mut impl Write, report: &PopulationReport) -> io::Result<()> {
+    let v = report.viability;
     writeln!(
         out,
-        "generation 0, seed {seed}: {} steps, {} stem cells; redraw below {} blocks or {} actuated hinges",
-        params.max_steps, params.max_stem_cells, viability.min_blocks, viability.min_hinges
+        "generation 0, seed {}: {} steps, {} stem cells; redraw below {} blocks or {} actuated hinges",
+        report.seed, report.max_steps, report.max_stem_cells, v.min_blocks, v.min_hinges
     )?;
     writeln!(
         out,
         "robot  blocks  noop  hinge  motor  actuated  size      draws  viable"
     )?;
-    for (i, r) in robots.iter().enumerate() {
-        let c = r.body_plan.counts();
-        let e = r.body_plan.extent();
+    for r in &report.robots {
+        let (c, [x, y, z]) = (r.counts, r.extent);
         writeln!(
             out,
             "{:>5}  {:>6}  {:>4}  {:>5}  {:>5}  {:>8}  {:<8}  {:>5}  {}",
-            i + 1,
+            r.robot,
             c.total(),
             c.noop,
             c.hinge,
             c.motor,
-            r.body_plan.actuated_hinges(),
-            format!("{}x{}x{}", e.x, e.y, e.z),
+            r.actuated_hinges,
+            format!("{x}x{y}x{z}"),
             r.draws,
             if r.viable { "yes" } else { "no" }
         )?;

@@ -274,10 +274,14 @@ impl Organism {
     /// SPEC 4's enabling rules; Differentiation and Rotation are always possible.
     pub fn enabled(&self, stem: u32) -> Result<Enabled, GrowthError> {
         let (_, pos, plan) = self.stem(stem)?;
+        Ok(self.enabled_at(pos, plan))
+    }
+
+    fn enabled_at(&self, pos: Voxel, plan: Orientation) -> Enabled {
         let ahead = self.is_free(&(pos + plan.forward));
         let two_ahead = self.is_free(&(pos + 2 * plan.forward));
         let can_add_stem = self.stems.len() < self.max_stem_cells;
-        Ok([ahead && can_add_stem, ahead, true, true, ahead && two_ahead])
+        [ahead && can_add_stem, ahead, true, true, ahead && two_ahead]
     }
 
     fn push(&mut self, cell: Cell) -> usize {
@@ -299,7 +303,7 @@ impl Organism {
     /// Performs one stem cell's action: the only place an organism changes.
     pub fn apply(&mut self, stem: u32, action: Action) -> Result<(), GrowthError> {
         let (index, pos, plan) = self.stem(stem)?;
-        let enabled = self.enabled(stem)?;
+        let enabled = self.enabled_at(pos, plan);
         let d = plan.forward;
         let disabled = Err(GrowthError::Disabled { stem, action });
         match action {
