@@ -1,6 +1,7 @@
 //! One integration-test binary (it links once): the CLI as a user runs it, and files on disk.
 
 mod cli;
+mod sim;
 mod storage;
 
 use std::fs;

@@ -1,0 +1,251 @@
+//! From a body plan to rigid segments and hinges (SPEC 5), as plain data: which blocks and
+//! half-blocks move together, where each revolute joint sits and what torque it may apply.
+//! The Bevy spawning in `world.rs` and the bare-Rapier benchmark both build from this.
+
+use super::physics::{HINGE_MASS_KG, MOTOR_MASS_KG, MOTOR_TORQUE_NM, NOOP_MASS_KG};
+use crate::model::body_plan::{BLOCK_EDGE_M, FACES};
+use crate::model::{BlockKind, BodyPlan, Voxel};
+use bevy::math::Vec3;
+use std::collections::HashMap;
+
+/// One collider: a whole block, or one half of a hinge block.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Part {
+    pub block: usize,
+    pub kind: BlockKind,
+    /// Centre in the robot's frame, metres (block 0's centre is the origin).
+    pub centre: Vec3,
+    /// Cuboid half-extents, metres.
+    pub half_extents: Vec3,
+    pub mass_kg: f32,
+}
+
+/// Blocks joined rigidly: one dynamic rigid body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    pub parts: Vec<Part>,
+}
+
+impl Segment {
+    /// The body's origin: its first part's centre, so segment 0's origin is the core block.
+    pub fn origin(&self) -> Vec3 {
+        self.parts[0].centre
+    }
+}
+
+/// A hinge whose halves fell into different segments: a revolute joint between them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Joint {
+    /// Hinge number in birth order (SPEC 6), counted over all hinges, locked ones included.
+    pub hinge: usize,
+    pub block: usize,
+    /// Segment of the base half (the joint's first body) and of the moving half.
+    pub base: usize,
+    pub moving: usize,
+    /// Joint anchor, the hinge block's centre, in the robot's frame.
+    pub anchor: Vec3,
+    /// Unit hinge axis in the robot's frame.
+    pub axis: Vec3,
+    /// Motor blocks touching the hinge; 0 means it swings freely.
+    pub motors: usize,
+}
+
+impl Joint {
+    pub fn actuated(&self) -> bool {
+        self.motors > 0
+    }
+
+    /// The most torque its motors may apply together (SPEC 5).
+    pub fn max_torque_nm(&self) -> f32 {
+        self.motors as f32 * MOTOR_TORQUE_NM
+    }
+
+    /// Every third hinge (index mod 3 == 2) gets the opposite target (SPEC 6).
+    pub fn inverted(&self) -> bool {
+        self.hinge % 3 == 2
+    }
+}
+
+/// A body plan cut into rigid segments and the joints between them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Assembly {
+    /// Segment 0 holds block 0, the core.
+    pub segments: Vec<Segment>,
+    pub joints: Vec<Joint>,
+    /// Hinge numbers whose two halves ended up in one segment (a closed loop).
+    pub locked_hinges: Vec<usize>,
+}
+
+impl Assembly {
+    pub fn of(plan: &BodyPlan) -> Assembly {
+        let blocks = &plan.blocks;
+        let index: HashMap<Voxel, usize> = blocks.iter().enumerate().map(|(i, b)| (b.pos, i)).collect();
+        // Part 2i is block i (or its base half); part 2i+1 is a hinge's moving half.
+        let mut sets = UnionFind::new(2 * blocks.len());
+        let face_part = |i: usize, dir: Voxel| -> usize {
+            let b = &blocks[i];
+            if b.kind == BlockKind::Hinge && b.forward == Some(dir) {
+                2 * i + 1
+            } else {
+                2 * i
+            }
+        };
+        for (i, b) in blocks.iter().enumerate() {
+            for f in FACES {
+                let dir = Voxel::from(f);
+                if let Some(&j) = index.get(&(b.pos + dir))
+                    && i < j
+                {
+                    sets.union(face_part(i, dir), face_part(j, -dir));
+                }
+            }
+        }
+
+        let edge = BLOCK_EDGE_M as f32;
+        let centre_of = |i: usize| to_vec3(blocks[i].pos - blocks[0].pos) * edge;
+        let mut parts: Vec<(usize, Part)> = Vec::new();
+        for (i, b) in blocks.iter().enumerate() {
+            let centre = centre_of(i);
+            match (b.kind, b.forward) {
+                (BlockKind::Hinge, Some(forward)) => {
+                    // Split across the forward axis: two slabs half a block thick.
+                    let f = to_vec3(forward);
+                    let half = (Vec3::splat(edge) - f.abs() * edge / 2.0) / 2.0;
+                    for (part, side) in [(2 * i, -1.0), (2 * i + 1, 1.0)] {
+                        let part_centre = centre + f * side * edge / 4.0;
+                        parts.push((
+                            part,
+                            Part::new(i, BlockKind::Hinge, part_centre, half, HINGE_MASS_KG / 2.0),
+                        ));
+                    }
+                }
+                (kind, _) => {
+                    // A hinge without a forward axis cannot be split; it stays whole (and locked).
+                    let mass = match kind {
+                        BlockKind::Noop => NOOP_MASS_KG,
+                        BlockKind::Hinge => HINGE_MASS_KG,
+                        BlockKind::Motor => MOTOR_MASS_KG,
+                    };
+                    parts.push((2 * i, Part::new(i, kind, centre, Vec3::splat(edge / 2.0), mass)));
+                }
+            }
+        }
+
+        // Segments numbered in order of their first part, so the core's is segment 0.
+        let mut segment_of_root: HashMap<usize, usize> = HashMap::new();
+        let mut segments: Vec<Segment> = Vec::new();
+        let mut segment_of_part = vec![usize::MAX; 2 * blocks.len()];
+        for (id, part) in parts {
+            let root = sets.find(id);
+            let s = *segment_of_root.entry(root).or_insert_with(|| {
+                segments.push(Segment { parts: Vec::new() });
+                segments.len() - 1
+            });
+            segments[s].parts.push(part);
+            segment_of_part[id] = s;
+        }
+
+        let motors = plan.motors_per_hinge();
+        let mut joints = Vec::new();
+        let mut locked_hinges = Vec::new();
+        for (hinge, &i) in plan.hinges().iter().enumerate() {
+            let (base, moving) = (segment_of_part[2 * i], segment_of_part[2 * i + 1]);
+            let split = moving != usize::MAX && base != moving;
+            let Some(axis) = blocks[i].axis.filter(|_| split) else {
+                locked_hinges.push(hinge);
+                continue;
+            };
+            joints.push(Joint {
+                hinge,
+                block: i,
+                base,
+                moving,
+                anchor: centre_of(i),
+                axis: to_vec3(axis),
+                motors: motors[hinge],
+            });
+        }
+        Assembly {
+            segments,
+            joints,
+            locked_hinges,
+        }
+    }
+
+    /// All parts, whatever segment they are in.
+    pub fn parts(&self) -> impl Iterator<Item = &Part> {
+        self.segments.iter().flat_map(|s| s.parts.iter())
+    }
+
+    pub fn mass_kg(&self) -> f32 {
+        self.parts().map(|p| p.mass_kg).sum()
+    }
+
+    /// The lowest point of any part, relative to the robot's origin (metres).
+    pub fn lowest_point(&self) -> f32 {
+        self.parts()
+            .map(|p| p.centre.y - p.half_extents.y)
+            .fold(f32::INFINITY, f32::min)
+    }
+
+    /// Horizontal centre of the parts' bounding box, relative to the robot's origin.
+    pub fn footprint_centre(&self) -> Vec3 {
+        let (lo, hi) = self.bounds();
+        Vec3::new((lo.x + hi.x) / 2.0, 0.0, (lo.z + hi.z) / 2.0)
+    }
+
+    /// The radius of a sphere about the bounding box's centre that holds the robot in any
+    /// pose it can take by rotating rigidly: half the box's diagonal.
+    pub fn reach(&self) -> f32 {
+        let (lo, hi) = self.bounds();
+        (hi - lo).length() / 2.0
+    }
+
+    fn bounds(&self) -> (Vec3, Vec3) {
+        self.parts()
+            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
+                (
+                    lo.min(p.centre - p.half_extents),
+                    hi.max(p.centre + p.half_extents),
+                )
+            })
+    }
+}
+
+impl Part {
+    fn new(block: usize, kind: BlockKind, centre: Vec3, half_extents: Vec3, mass_kg: f32) -> Self {
+        Part {
+            block,
+            kind,
+            centre,
+            half_extents,
+            mass_kg,
+        }
+    }
+}
+
+fn to_vec3(v: Voxel) -> Vec3 {
+    Vec3::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+struct UnionFind(Vec<usize>);
+
+impl UnionFind {
+    fn new(n: usize) -> Self {
+        UnionFind((0..n).collect())
+    }
+
+    fn find(&mut self, mut x: usize) -> usize {
+        while self.0[x] != x {
+            self.0[x] = self.0[self.0[x]];
+            x = self.0[x];
+        }
+        x
+    }
+
+    fn union(&mut self, a: usize, b: usize) {
+        let (ra, rb) = (self.find(a), self.find(b));
+        // The smaller root wins, so a segment's root never depends on union order.
+        self.0[ra.max(rb)] = ra.min(rb);
+    }
+}

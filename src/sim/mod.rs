@@ -1,0 +1,53 @@
+//! The simulation layer: Bevy plugins that need no window. The window and the headless mode
+//! add exactly these; nothing here knows about meshes, cameras or the panel.
+
+pub mod assembly;
+pub mod measure;
+pub mod oscillator;
+pub mod physics;
+pub mod population;
+pub mod world;
+
+use bevy::prelude::*;
+
+/// Ordering across the sim's files. `Spawn` runs in `PreUpdate`; in `FixedUpdate`, `Control`
+/// comes before Rapier's step and `Tick` then `Measure` after its writeback.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SimSet {
+    Spawn,
+    Control,
+    Tick,
+    Measure,
+}
+
+/// Everything the window and the headless mode share. Needs `Time` and transforms from the
+/// host app (`MinimalPlugins` + `TransformPlugin`, or `DefaultPlugins`).
+pub fn plugin(app: &mut App) {
+    app.add_plugins((
+        population::plugin,
+        physics::plugin,
+        oscillator::plugin,
+        world::plugin,
+        measure::plugin,
+    ));
+}
+
+/// A headless app: the sim plugins on `MinimalPlugins`, one fixed 60 Hz physics step per
+/// `update()` and no sleeping between them, so it runs as fast as the CPU allows.
+pub fn headless_app(population: population::Population) -> App {
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, bevy::transform::TransformPlugin))
+        .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
+        .insert_resource(population)
+        .add_plugins(plugin);
+    app.finish();
+    app.cleanup();
+    app
+}
+
+/// Runs `app` until the sim clock has counted `steps` physics steps since the last drop.
+pub fn run_steps(app: &mut App, steps: u64) {
+    while app.world().resource::<oscillator::SimClock>().steps() < steps {
+        app.update();
+    }
+}

@@ -1,0 +1,152 @@
+//! The paper's controller (SPEC 6) and the clock it reads: 5 s holding every actuated hinge at
+//! 0, then a 6 s square wave between -pi/3 and +pi/3, every third hinge inverted.
+
+use super::SimSet;
+use super::physics::{HINGE_LIMIT_RAD, MOTOR_DAMPING_NMS_PER_RAD, MOTOR_STIFFNESS_NM_PER_RAD, STEP_S};
+use super::world::{Frozen, Hinge};
+use bevy::prelude::*;
+use bevy_rapier3d::prelude::*;
+
+/// Seconds after the drop during which the robots settle with their hinges held straight.
+pub const SETTLE_S: f64 = 5.0;
+/// Period of the oscillation; the first half drives towards -pi/3.
+pub const CYCLE_S: f64 = 6.0;
+pub const MIN_SPEED: f32 = 0.25;
+pub const MAX_SPEED: f32 = 8.0;
+
+/// Simulated time since the robots were dropped, counted in physics steps so it never drifts.
+#[derive(Resource, Debug, Clone, PartialEq)]
+pub struct SimClock {
+    steps: u64,
+    paused: bool,
+    speed: f32,
+}
+
+impl Default for SimClock {
+    fn default() -> Self {
+        SimClock {
+            steps: 0,
+            paused: false,
+            speed: 1.0,
+        }
+    }
+}
+
+/// What the controller is doing at a given time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Settling,
+    /// `first_half` drives normal hinges towards -pi/3, the second half towards +pi/3.
+    Oscillating {
+        first_half: bool,
+    },
+}
+
+impl SimClock {
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    pub fn seconds(&self) -> f64 {
+        self.steps as f64 * STEP_S
+    }
+
+    pub fn phase(&self) -> Phase {
+        phase_at(self.seconds())
+    }
+
+    pub fn paused(&self) -> bool {
+        self.paused
+    }
+
+    pub fn set_paused(&mut self, paused: bool) {
+        self.paused = paused;
+    }
+
+    /// Simulated seconds per real second in the window, clamped to x0.25..x8.
+    pub fn speed(&self) -> f32 {
+        self.speed
+    }
+
+    pub fn set_speed(&mut self, speed: f32) {
+        self.speed = if speed.is_finite() {
+            speed.clamp(MIN_SPEED, MAX_SPEED)
+        } else {
+            1.0
+        };
+    }
+
+    /// Back to the drop; pause and speed stay as the user set them.
+    pub fn restart(&mut self) {
+        self.steps = 0;
+    }
+}
+
+pub fn phase_at(t: f64) -> Phase {
+    if t < SETTLE_S {
+        Phase::Settling
+    } else {
+        Phase::Oscillating {
+            first_half: (t - SETTLE_S).rem_euclid(CYCLE_S) < CYCLE_S / 2.0,
+        }
+    }
+}
+
+/// The angle hinge number `hinge` (birth order) is driven towards at time `t`.
+pub fn target_angle(t: f64, hinge: usize) -> f32 {
+    let target = match phase_at(t) {
+        Phase::Settling => return 0.0,
+        Phase::Oscillating { first_half: true } => -HINGE_LIMIT_RAD,
+        Phase::Oscillating { first_half: false } => HINGE_LIMIT_RAD,
+    };
+    if hinge % 3 == 2 { -target } else { target }
+}
+
+pub(super) fn plugin(app: &mut App) {
+    app.init_resource::<SimClock>()
+        .add_systems(PreUpdate, follow_clock_settings)
+        .add_systems(FixedUpdate, drive_hinges.in_set(SimSet::Control))
+        .add_systems(FixedUpdate, tick.in_set(SimSet::Tick));
+}
+
+/// The fixed loop runs on virtual time, so pausing and speeding up the clock is done there.
+fn follow_clock_settings(clock: Res<SimClock>, mut time: ResMut<Time<Virtual>>) {
+    if !clock.is_changed() {
+        return;
+    }
+    if clock.paused != time.is_paused() {
+        if clock.paused {
+            time.pause();
+        } else {
+            time.unpause();
+        }
+    }
+    if clock.speed != time.relative_speed() {
+        time.set_relative_speed(clock.speed);
+    }
+}
+
+fn tick(mut clock: ResMut<SimClock>) {
+    clock.steps += 1;
+}
+
+/// Sets each actuated hinge's servo target for the coming step; writes only on a change so
+/// Rapier's joint is not rebuilt every step.
+fn drive_hinges(clock: Res<SimClock>, mut hinges: Query<(&Hinge, &mut ImpulseJoint), Without<Frozen>>) {
+    let t = clock.seconds();
+    for (hinge, mut joint) in &mut hinges {
+        if !hinge.actuated {
+            continue;
+        }
+        let target = target_angle(t, hinge.hinge);
+        let current = joint.data.as_ref().motor(JointAxis::AngX).map(|m| m.target_pos);
+        if current != Some(target) {
+            joint.data.as_mut().set_motor_position(
+                JointAxis::AngX,
+                target,
+                MOTOR_STIFFNESS_NM_PER_RAD,
+                MOTOR_DAMPING_NMS_PER_RAD,
+            );
+        }
+    }
+}

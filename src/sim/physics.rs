@@ -1,0 +1,96 @@
+//! Physics configuration (SPEC 5): every physical constant in one place, Rapier stepping at a
+//! fixed 60 Hz inside `FixedUpdate`, and the ground everyone stands on.
+
+use super::SimSet;
+use bevy::prelude::*;
+use bevy_rapier3d::prelude::*;
+use bevy_rapier3d::rapier::dynamics::IntegrationParameters;
+use std::f32::consts::FRAC_PI_3;
+
+/// Physics steps per simulated second.
+pub const PHYSICS_HZ: f64 = 60.0;
+pub const STEP_S: f64 = 1.0 / PHYSICS_HZ;
+pub const NOOP_MASS_KG: f32 = 0.040;
+pub const HINGE_MASS_KG: f32 = 0.050;
+pub const MOTOR_MASS_KG: f32 = 0.080;
+/// Torque one motor block adds to a hinge it touches.
+pub const MOTOR_TORQUE_NM: f32 = 0.4;
+/// Coulomb friction of every block and of the ground (Rapier averages the two).
+pub const FRICTION: f32 = 0.8;
+pub const GRAVITY_M_S2: f32 = 9.81;
+/// Hinge travel either side of straight.
+pub const HINGE_LIMIT_RAD: f32 = FRAC_PI_3;
+/// Servo gain of an actuated hinge. With Rapier's force-based motor model the servo torque is
+/// `stiffness x error + damping x velocity error`, clamped to the hinge's maximum torque; at
+/// 10 N m/rad one motor (0.4 N m) saturates beyond 0.04 rad (2.3 deg) of error, so over a swing
+/// the hinge pushes with exactly its maximum torque until it is within 2 deg of the target.
+pub const MOTOR_STIFFNESS_NM_PER_RAD: f32 = 10.0;
+/// With the stiffness, a 50 ms time constant near the target: the servo brakes before a stop
+/// instead of slamming into it at the ~50 rad/s that 0.4 N m gives a 5 cm arm. Rapier's
+/// limits only act once crossed, so a slam overshot them by up to 1 rad (measured).
+pub const MOTOR_DAMPING_NMS_PER_RAD: f32 = 0.5;
+/// Viscous damping of a hinge no motor touches: it swings freely, losing a little energy.
+pub const FREE_HINGE_DAMPING_NMS_PER_RAD: f32 = 0.002;
+/// Gap between a robot's lowest point and the ground when it is dropped.
+pub const DROP_HEIGHT_M: f32 = 0.01;
+/// Solver passes per step, and Gauss-Seidel sweeps inside each. Rapier's defaults (4 and 1)
+/// let the hinges of the long chains of generation 0 (20 hinges) pass their limits by up to
+/// 0.6 rad; 8 x 8 keeps every hinge of that run within 0.02 rad of them (tests/it/sim.rs).
+pub const SOLVER_ITERATIONS: usize = 8;
+pub const INTERNAL_PGS_ITERATIONS: usize = 8;
+/// Half the side of the square ground slab.
+pub const GROUND_HALF_SIDE_M: f32 = 100.0;
+/// Collision group of the ground; robot `k` uses group bit `k`, so robots only meet the ground.
+pub const GROUND_GROUP: Group = Group::GROUP_32;
+
+/// The ground slab's top face is the plane y = 0.
+#[derive(Component, Debug)]
+pub struct Ground;
+
+pub(super) fn plugin(app: &mut App) {
+    let integration_parameters = IntegrationParameters {
+        dt: STEP_S as f32,
+        num_solver_iterations: SOLVER_ITERATIONS,
+        num_internal_pgs_iterations: INTERNAL_PGS_ITERATIONS,
+        ..default()
+    };
+    let rapier_configuration = RapierConfiguration {
+        gravity: Vec3::NEG_Y * GRAVITY_M_S2,
+        ..RapierConfiguration::new(1.0)
+    };
+    app.insert_resource(Time::<Fixed>::from_hz(PHYSICS_HZ))
+        .insert_resource(TimestepMode::Fixed {
+            dt: STEP_S as f32,
+            substeps: 1,
+        })
+        .add_plugins(
+            RapierPhysicsPlugin::<NoUserData>::default()
+                .with_custom_initialization(RapierContextInitialization::InitializeDefaultRapierContext {
+                    integration_parameters,
+                    rapier_configuration,
+                })
+                .in_fixed_schedule(),
+        )
+        .configure_sets(
+            FixedUpdate,
+            (
+                SimSet::Control.before(PhysicsSet::SyncBackend),
+                (SimSet::Tick, SimSet::Measure)
+                    .chain()
+                    .after(PhysicsSet::Writeback),
+            ),
+        )
+        .add_systems(Startup, spawn_ground);
+}
+
+fn spawn_ground(mut commands: Commands) {
+    commands.spawn((
+        Name::new("Ground"),
+        Ground,
+        RigidBody::Fixed,
+        Collider::cuboid(GROUND_HALF_SIDE_M, 0.5, GROUND_HALF_SIDE_M),
+        Friction::coefficient(FRICTION),
+        CollisionGroups::new(GROUND_GROUP, Group::ALL),
+        Transform::from_xyz(0.0, -0.5, 0.0),
+    ));
+}

@@ -1,0 +1,190 @@
+//! The population (SPEC 7) as a resource: the nine robots of the current generation, the
+//! settings that made them and the lineage so far. Changing it bumps an epoch; `world.rs`
+//! sees that and respawns the robots.
+
+use crate::model::viability::{self, GENERATION_SIZE, Individual};
+use crate::model::{DevParams, Genome, MutationRate, Viability, mutate, slot_rng};
+use bevy::prelude::*;
+use serde::Serialize;
+
+/// What the next generation is made with; the window's settings panel edits these.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Settings {
+    pub rate: MutationRate,
+    pub params: DevParams,
+    pub viability: Viability,
+    /// Generation 0 is drawn from this; generation g > 0 from a seed derived from it and g.
+    pub seed: u64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            rate: MutationRate::default(),
+            params: DevParams::default(),
+            viability: Viability::default(),
+            seed: 1,
+        }
+    }
+}
+
+/// Robot `slot` (0-based) of generation `generation`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct RobotRef {
+    pub generation: u32,
+    pub slot: usize,
+}
+
+/// How one generation was made, enough to make it again.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GenerationRecord {
+    pub generation: u32,
+    pub seed: u64,
+    /// None for a random generation (or a hand-made one).
+    pub parent: Option<RobotRef>,
+    pub settings: Settings,
+}
+
+#[derive(Resource, Debug)]
+pub struct Population {
+    generation: u32,
+    robots: Vec<Individual>,
+    /// One record per generation so far, the current one last.
+    lineage: Vec<GenerationRecord>,
+    pub settings: Settings,
+    epoch: u64,
+}
+
+impl Population {
+    /// Generation 0 of `settings.seed`.
+    pub fn random(settings: Settings) -> Self {
+        let mut population = Population::from_individuals(settings, Vec::new());
+        population.new_random(settings.seed);
+        population
+    }
+
+    /// A generation made by hand (tests, or robots built outside the watchmaker loop); up to
+    /// nine robots.
+    pub fn from_individuals(settings: Settings, robots: Vec<Individual>) -> Self {
+        assert!(
+            robots.len() <= GENERATION_SIZE,
+            "at most {GENERATION_SIZE} robots"
+        );
+        Population {
+            generation: 0,
+            lineage: vec![GenerationRecord {
+                generation: 0,
+                seed: settings.seed,
+                parent: None,
+                settings,
+            }],
+            robots,
+            settings,
+            epoch: 0,
+        }
+    }
+
+    pub fn generation(&self) -> u32 {
+        self.generation
+    }
+
+    pub fn robots(&self) -> &[Individual] {
+        &self.robots
+    }
+
+    pub fn lineage(&self) -> &[GenerationRecord] {
+        &self.lineage
+    }
+
+    pub fn current(&self) -> &GenerationRecord {
+        self.lineage.last().expect("a population always has a generation")
+    }
+
+    /// Bumped by every change that needs the robots respawned.
+    pub fn epoch(&self) -> u64 {
+        self.epoch
+    }
+
+    /// A fresh lineage: generation 0 of nine random genomes from `seed`.
+    pub fn new_random(&mut self, seed: u64) {
+        self.settings.seed = seed;
+        let s = self.settings;
+        self.robots = viability::random_generation(seed, s.params, s.viability);
+        self.generation = 0;
+        self.lineage = vec![GenerationRecord {
+            generation: 0,
+            seed,
+            parent: None,
+            settings: s,
+        }];
+        self.epoch += 1;
+    }
+
+    /// The next generation: nine viable mutants of robot `slot` (0-based).
+    pub fn evolve(&mut self, slot: usize) -> Result<(), PopulationError> {
+        let parent = self.robots.get(slot).ok_or(PopulationError::NoSuchRobot(slot))?;
+        let generation = self.generation + 1;
+        let seed = generation_seed(self.settings.seed, generation);
+        let s = self.settings;
+        self.robots = viability::offspring(&parent.genome, s.rate, seed, s.params, s.viability);
+        self.push_generation(seed, Some(slot));
+        Ok(())
+    }
+
+    /// A new generation around a genome from outside (a loaded file): slot 0 is `genome`
+    /// unchanged, slots 1..9 are viable mutants of it.
+    pub fn adopt(&mut self, genome: Genome) {
+        let generation = self.generation + 1;
+        let seed = generation_seed(self.settings.seed, generation);
+        let s = self.settings;
+        let mut robots = vec![Individual::grow(genome.clone(), s.params)];
+        robots.extend((1..GENERATION_SIZE).map(|slot| {
+            let mut rng = slot_rng(seed, slot);
+            viability::draw_until_viable(|| mutate(&genome, s.rate, &mut rng), s.params, s.viability)
+        }));
+        self.robots = robots;
+        self.push_generation(seed, None);
+    }
+
+    /// Drops the same robots again from the start.
+    pub fn restart(&mut self) {
+        self.epoch += 1;
+    }
+
+    fn push_generation(&mut self, seed: u64, parent_slot: Option<usize>) {
+        let parent = parent_slot.map(|slot| RobotRef {
+            generation: self.generation,
+            slot,
+        });
+        self.generation += 1;
+        self.lineage.push(GenerationRecord {
+            generation: self.generation,
+            seed,
+            parent,
+            settings: self.settings,
+        });
+        self.epoch += 1;
+    }
+}
+
+#[derive(Debug, thiserror::Error, PartialEq, Eq)]
+pub enum PopulationError {
+    #[error("there is no robot {} in this generation (robots are 1..=9)", .0 + 1)]
+    NoSuchRobot(usize),
+}
+
+/// The seed of generation `generation` of a lineage started from `seed` (SplitMix64 of both,
+/// so neighbouring generations get unrelated streams).
+pub fn generation_seed(seed: u64, generation: u32) -> u64 {
+    let mut z = seed ^ u64::from(generation).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+pub(super) fn plugin(app: &mut App) {
+    // The app supplies its own Population; this default is generation 0 of seed 1.
+    if !app.world().contains_resource::<Population>() {
+        app.insert_resource(Population::random(Settings::default()));
+    }
+}

@@ -1,0 +1,444 @@
+//! The simulation on `MinimalPlugins`: assembly of hand-built body plans, the controller,
+//! the arena and the unstable-robot guard, asserted on the world after real physics steps.
+
+use bevy::prelude::*;
+use bevy_rapier3d::prelude::*;
+use std::f32::consts::FRAC_PI_3;
+use watchmaker::model::{Block, BlockKind, BodyPlan, DevParams, Genome, Individual, Voxel, seeded_rng};
+use watchmaker::sim::measure::{Measurements, hinge_angle};
+use watchmaker::sim::oscillator::SimClock;
+use watchmaker::sim::physics::MOTOR_TORQUE_NM;
+use watchmaker::sim::population::{Population, Settings};
+use watchmaker::sim::world::{Arena, Hinge, Segment};
+use watchmaker::sim::{headless_app, run_steps};
+
+const SETTLED: u64 = 300; // 5 s
+const RUN: u64 = 660; // 11 s
+
+fn v(x: i32, y: i32, z: i32) -> Voxel {
+    Voxel::new(x, y, z)
+}
+
+fn noop(x: i32, y: i32, z: i32) -> Block {
+    Block::new(v(x, y, z), BlockKind::Noop)
+}
+
+fn motor(x: i32, y: i32, z: i32) -> Block {
+    Block::new(v(x, y, z), BlockKind::Motor)
+}
+
+fn hinge(pos: Voxel, axis: Voxel, forward: Voxel) -> Block {
+    Block {
+        axis: Some(axis),
+        forward: Some(forward),
+        ..Block::new(pos, BlockKind::Hinge)
+    }
+}
+
+/// An app whose generation is these body plans (the genomes are placeholders).
+fn app_with(plans: Vec<BodyPlan>) -> App {
+    let settings = Settings::default();
+    let robots = plans
+        .into_iter()
+        .map(|body_plan| Individual {
+            body_plan,
+            ..Individual::grow(Genome::random(&mut seeded_rng(0)), DevParams::default())
+        })
+        .collect();
+    let mut app = headless_app(Population::from_individuals(settings, robots));
+    app.update();
+    app
+}
+
+fn generation_zero(seed: u64) -> App {
+    let mut app = headless_app(Population::random(Settings {
+        seed,
+        ..Settings::default()
+    }));
+    app.update();
+    app
+}
+
+fn count<C: Component>(app: &mut App) -> usize {
+    app.world_mut().query::<&C>().iter(app.world()).count()
+}
+
+/// Every hinge's current angle, by (slot, hinge number).
+fn angles(app: &mut App) -> Vec<((usize, usize), f32)> {
+    let world = app.world_mut();
+    let hinges: Vec<(usize, usize, Entity, Entity, Vec3)> = world
+        .query::<&Hinge>()
+        .iter(world)
+        .map(|h| (h.slot, h.hinge, h.base, h.moving, h.axis))
+        .collect();
+    hinges
+        .into_iter()
+        .map(|(slot, n, base, moving, axis)| {
+            let rot = |e| world.get::<Transform>(e).unwrap().rotation;
+            ((slot, n), hinge_angle(rot(base), rot(moving), axis))
+        })
+        .collect()
+}
+
+fn angle_of(app: &mut App, slot: usize, n: usize) -> f32 {
+    angles(app).into_iter().find(|(k, _)| *k == (slot, n)).unwrap().1
+}
+
+/// N N H M N along +x, the hinge turning about +y.
+fn line_with_one_hinge() -> BodyPlan {
+    BodyPlan {
+        blocks: vec![
+            noop(0, 0, 0),
+            noop(1, 0, 0),
+            hinge(v(2, 0, 0), v(0, 1, 0), v(1, 0, 0)),
+            motor(3, 0, 0),
+            noop(4, 0, 0),
+        ],
+    }
+}
+
+/// A core, a hinge about +y and its motor: the arm swings in the ground plane, so gravity
+/// puts no load on the hinge.
+fn free_arm() -> BodyPlan {
+    BodyPlan {
+        blocks: vec![
+            noop(-1, 0, 0),
+            hinge(v(0, 0, 0), v(0, 1, 0), v(1, 0, 0)),
+            motor(1, 0, 0),
+        ],
+    }
+}
+
+#[test]
+fn a_line_with_one_hinge_is_two_bodies_and_one_joint() {
+    let mut app = app_with(vec![line_with_one_hinge()]);
+    app.update();
+    assert_eq!(count::<Segment>(&mut app), 2);
+    assert_eq!(count::<ImpulseJoint>(&mut app), 1);
+    assert_eq!(
+        count::<RapierImpulseJointHandle>(&mut app),
+        1,
+        "the joint reached Rapier"
+    );
+    let arena = app.world().resource::<Arena>();
+    let a = &arena.robots[0].assembly;
+    assert!(a.locked_hinges.is_empty());
+    assert_eq!(a.segments[0].parts.len(), 3, "two noops and the base half");
+    assert_eq!(
+        a.segments[1].parts.len(),
+        3,
+        "the moving half, the motor and a noop"
+    );
+}
+
+#[test]
+fn a_ring_closing_around_a_hinge_locks_it_into_one_body() {
+    // H's moving half touches M, M touches N(1,0,1), which touches the core N(0,0,1), which
+    // touches H's side: the loop welds both halves into one body.
+    let ring = BodyPlan {
+        blocks: vec![
+            noop(0, 0, 1),
+            hinge(v(0, 0, 0), v(0, 1, 0), v(1, 0, 0)),
+            motor(1, 0, 0),
+            noop(1, 0, 1),
+        ],
+    };
+    let mut app = app_with(vec![ring]);
+    app.update();
+    assert_eq!(count::<Segment>(&mut app), 1);
+    assert_eq!(count::<ImpulseJoint>(&mut app), 0);
+    let arena = app.world().resource::<Arena>();
+    assert_eq!(arena.robots[0].assembly.locked_hinges, vec![0]);
+    let m = &app.world().resource::<Measurements>().robots[0];
+    assert_eq!(
+        m.max_abs_angle,
+        vec![None],
+        "a locked hinge has no angle to report"
+    );
+}
+
+#[test]
+fn a_hinge_touching_two_motors_gets_twice_the_torque() {
+    let two_motors = BodyPlan {
+        blocks: vec![
+            noop(-1, 0, 0),
+            hinge(v(0, 0, 0), v(0, 1, 0), v(1, 0, 0)),
+            motor(1, 0, 0),
+            motor(0, 0, 1),
+        ],
+    };
+    let mut app = app_with(vec![two_motors, free_arm()]);
+    app.update();
+    let world = app.world_mut();
+    let mut limits: Vec<(usize, f32, f32)> = world
+        .query::<(&Hinge, &ImpulseJoint)>()
+        .iter(world)
+        .map(|(h, j)| {
+            let motor = j.data.as_ref().motor(JointAxis::AngX).unwrap();
+            (h.slot, h.max_torque_nm, motor.max_force)
+        })
+        .collect();
+    limits.sort_by_key(|l| l.0);
+    assert_eq!(
+        limits,
+        vec![
+            (0, 2.0 * MOTOR_TORQUE_NM, 2.0 * MOTOR_TORQUE_NM),
+            (1, MOTOR_TORQUE_NM, MOTOR_TORQUE_NM)
+        ]
+    );
+}
+
+#[test]
+fn a_free_hinge_holds_straight_then_swings_to_both_limits() {
+    let mut app = app_with(vec![free_arm()]);
+    let mut settle_max = 0.0f32;
+    while app.world().resource::<SimClock>().steps() < SETTLED {
+        app.update();
+        settle_max = settle_max.max(angle_of(&mut app, 0, 0).abs());
+    }
+    assert!(
+        settle_max < 0.05,
+        "held at 0 while settling, swung {settle_max} rad"
+    );
+    let mut low = 0.0f32;
+    while app.world().resource::<SimClock>().steps() < SETTLED + 180 {
+        app.update();
+        low = low.min(angle_of(&mut app, 0, 0));
+    }
+    assert!(low <= -0.8 * FRAC_PI_3, "first half-cycle reached {low} rad");
+    let mut high = 0.0f32;
+    while app.world().resource::<SimClock>().steps() < SETTLED + 360 {
+        app.update();
+        high = high.max(angle_of(&mut app, 0, 0));
+    }
+    assert!(high >= 0.8 * FRAC_PI_3, "second half-cycle reached {high} rad");
+}
+
+#[test]
+fn every_third_hinge_moves_opposite_to_the_others() {
+    // Three hinges about +y in a line: hinge 2 is inverted.
+    let y = v(0, 1, 0);
+    let x = v(1, 0, 0);
+    let three = BodyPlan {
+        blocks: vec![
+            noop(0, 0, 0),
+            hinge(v(1, 0, 0), y, x),
+            motor(2, 0, 0),
+            hinge(v(3, 0, 0), y, x),
+            motor(4, 0, 0),
+            hinge(v(5, 0, 0), y, x),
+            motor(6, 0, 0),
+        ],
+    };
+    let mut app = app_with(vec![three]);
+    run_steps(&mut app, SETTLED + 170);
+    let (a0, a1, a2) = (
+        angle_of(&mut app, 0, 0),
+        angle_of(&mut app, 0, 1),
+        angle_of(&mut app, 0, 2),
+    );
+    assert!(
+        a0 < -0.5 && a1 < -0.5,
+        "normal hinges go negative first: {a0}, {a1}"
+    );
+    assert!(a2 > 0.5, "the inverted hinge goes positive: {a2}");
+}
+
+#[test]
+fn generation_zero_stays_within_limits_above_ground_and_apart() {
+    let mut app = generation_zero(1);
+    let mut lowest = f32::INFINITY;
+    let mut closest = f32::INFINITY;
+    let mut settling_swing = 0.0f32;
+    let mut widest_gap = 0.0f32;
+    while app.world().resource::<SimClock>().steps() < RUN {
+        app.update();
+        if app.world().resource::<SimClock>().steps() <= SETTLED {
+            for (_, a) in actuated_angles(&mut app) {
+                settling_swing = settling_swing.max(a.abs());
+            }
+        }
+        widest_gap = widest_gap.max(joint_gaps(&mut app));
+        let boxes = robot_boxes(&mut app);
+        for (lo, _) in &boxes {
+            lowest = lowest.min(lo.y);
+        }
+        for i in 0..boxes.len() {
+            for j in i + 1..boxes.len() {
+                closest = closest.min(box_gap(boxes[i], boxes[j]));
+            }
+        }
+    }
+    eprintln!("settling swing {settling_swing} rad, widest joint gap {widest_gap} m");
+    assert!(
+        settling_swing < 0.1,
+        "an actuated hinge swung {settling_swing} rad while held at 0"
+    );
+    assert!(
+        widest_gap < 0.01,
+        "a joint came {widest_gap} m apart at its anchor"
+    );
+    assert!(lowest > -0.01, "a block sank {lowest} m into the ground");
+    assert!(closest > 0.10, "two robots came within {closest} m");
+    let m = app.world().resource::<Measurements>();
+    assert_eq!(m.robots.len(), 9);
+    for (slot, r) in m.robots.iter().enumerate() {
+        assert!(!r.unstable(), "robot {} was flagged unstable", slot + 1);
+        for a in r.max_abs_angle.iter().flatten() {
+            assert!(
+                *a <= FRAC_PI_3 + 0.05,
+                "robot {} swung a hinge to {a} rad",
+                slot + 1
+            );
+        }
+    }
+    let moved = m
+        .robots
+        .iter()
+        .filter(|r| r.max_abs_angle.iter().flatten().any(|a| *a > 0.3))
+        .count();
+    assert!(moved >= 5, "only {moved} robots bent a hinge past 0.3 rad");
+}
+
+fn actuated_angles(app: &mut App) -> Vec<((usize, usize), f32)> {
+    let world = app.world_mut();
+    let actuated: Vec<(usize, usize)> = world
+        .query::<&Hinge>()
+        .iter(world)
+        .filter(|h| h.actuated)
+        .map(|h| (h.slot, h.hinge))
+        .collect();
+    angles(app)
+        .into_iter()
+        .filter(|(k, _)| actuated.contains(k))
+        .collect()
+}
+
+/// The widest distance between where the two bodies of any joint put its anchor.
+fn joint_gaps(app: &mut App) -> f32 {
+    let world = app.world();
+    let mut widest = 0.0f32;
+    for robot in &world.resource::<Arena>().robots {
+        let a = &robot.assembly;
+        for j in &a.joints {
+            let at = |segment: usize| {
+                let pose = world.get::<Transform>(robot.segments[segment]).unwrap();
+                pose.transform_point(j.anchor - a.segments[segment].origin())
+            };
+            widest = widest.max(at(j.base).distance(at(j.moving)));
+        }
+    }
+    widest
+}
+
+/// World-space bounding box of every part of each robot, from the bodies' poses.
+fn robot_boxes(app: &mut App) -> Vec<(Vec3, Vec3)> {
+    let world = app.world();
+    let arena = world.resource::<Arena>();
+    arena
+        .robots
+        .iter()
+        .map(|robot| {
+            let mut lo = Vec3::INFINITY;
+            let mut hi = Vec3::NEG_INFINITY;
+            for (segment, &e) in robot.assembly.segments.iter().zip(&robot.segments) {
+                let pose = world.get::<Transform>(e).unwrap();
+                for p in &segment.parts {
+                    for corner in 0..8 {
+                        let sign = Vec3::new(
+                            if corner & 1 == 0 { -1.0 } else { 1.0 },
+                            if corner & 2 == 0 { -1.0 } else { 1.0 },
+                            if corner & 4 == 0 { -1.0 } else { 1.0 },
+                        );
+                        let c = pose.transform_point(p.centre - segment.origin() + sign * p.half_extents);
+                        lo = lo.min(c);
+                        hi = hi.max(c);
+                    }
+                }
+            }
+            (lo, hi)
+        })
+        .collect()
+}
+
+fn box_gap(a: (Vec3, Vec3), b: (Vec3, Vec3)) -> f32 {
+    let gap = (b.0 - a.1).max(a.0 - b.1).max(Vec3::ZERO);
+    gap.length()
+}
+
+#[test]
+fn two_runs_from_one_seed_end_bit_identical() {
+    let cores = |seed| {
+        let mut app = generation_zero(seed);
+        run_steps(&mut app, RUN);
+        app.world()
+            .resource::<Measurements>()
+            .robots
+            .iter()
+            .map(|r| r.core.to_array().map(f32::to_bits))
+            .collect::<Vec<_>>()
+    };
+    let first = cores(1);
+    assert_eq!(first, cores(1));
+    assert_ne!(first, cores(2), "a different seed grows different robots");
+}
+
+#[test]
+fn twenty_generations_leak_no_entities() {
+    let mut app = generation_zero(1);
+    run_steps(&mut app, 2);
+    let mut extra = Vec::new();
+    for _ in 0..20 {
+        app.world_mut().resource_mut::<Population>().evolve(0).unwrap();
+        app.update();
+        app.update();
+        let arena = app.world().resource::<Arena>();
+        let robot_entities: usize = arena
+            .robots
+            .iter()
+            .map(|r| 1 + r.segments.len() + r.joints.len() + r.assembly.parts().count())
+            .sum();
+        extra.push(app.world().entities().count_spawned() as usize - robot_entities);
+    }
+    assert_eq!(app.world().resource::<Population>().generation(), 20);
+    assert!(
+        extra.windows(2).all(|w| w[0] == w[1]),
+        "entities besides the robots: {extra:?}"
+    );
+}
+
+#[test]
+fn a_robot_given_a_non_finite_velocity_is_frozen_and_flagged() {
+    let mut app = app_with(vec![line_with_one_hinge(), free_arm()]);
+    run_steps(&mut app, 30);
+    let body = app.world().resource::<Arena>().robots[0].segments[1];
+    app.world_mut().get_mut::<Velocity>(body).unwrap().linear = Vec3::NAN;
+    run_steps(&mut app, 60);
+    let m = app.world().resource::<Measurements>();
+    assert!(m.robots[0].unstable());
+    assert!(!m.robots[1].unstable(), "the other robot runs on");
+    assert!(m.robots[0].core.is_finite());
+    let t = app.world().get::<Transform>(body).unwrap();
+    assert!(
+        t.translation.is_finite(),
+        "the frozen body was put back where it was"
+    );
+}
+
+#[test]
+fn a_solver_blow_up_is_caught_after_the_step() {
+    let mut app = app_with(vec![free_arm(), line_with_one_hinge()]);
+    run_steps(&mut app, 30);
+    let body = app.world().resource::<Arena>().robots[0].segments[0];
+    // Applied inside Rapier's step, so only the check after the step can see it.
+    app.world_mut().entity_mut(body).insert(ExternalImpulse {
+        impulse: Vec3::splat(1e9),
+        torque_impulse: Vec3::ZERO,
+    });
+    run_steps(&mut app, 60);
+    let m = app.world().resource::<Measurements>();
+    assert!(m.robots[0].unstable());
+    assert!(!m.robots[1].unstable());
+    let clock = app.world().resource::<SimClock>().seconds();
+    assert!(clock >= 1.0, "the run went on");
+}
