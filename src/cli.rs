@@ -1,15 +1,18 @@
 //! The command line: parses with clap and dispatches to the model and storage. Every failure
 //! becomes one line on stderr and a non-zero exit; nothing here panics on user input.
 
+use crate::headless;
 use crate::model::growth::{DEFAULT_MAX_STEM_CELLS, DEFAULT_MAX_STEPS};
 use crate::model::viability::{self, Individual};
 use crate::model::{DevParams, Genome, MutationRate, Viability, develop, mutate, seeded_rng};
+use crate::sim::population::Settings;
 use crate::storage::{self, DevelopmentReport, Format, Provenance, SavedGenome};
 use clap::{Args, Parser, Subcommand};
 use serde::Serialize;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::SystemTime;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -71,6 +74,37 @@ pub enum Command {
         /// Also save the nine genomes into this folder (created if missing).
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        dev: DevArgs,
+    },
+    /// Run generations without a window: simulate, pick a parent by rule, evolve, repeat.
+    Headless {
+        /// Seed of generation 0 (later generations derive theirs from it).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long, default_value_t = 1)]
+        generations: u32,
+        /// Simulated seconds per generation (5 s settling, then the 6 s cycle).
+        #[arg(long, default_value_t = 11.0, allow_negative_numbers = true)]
+        seconds: f64,
+        /// Parent of the next generation: a robot 1..=9, farthest or random.
+        #[arg(long, default_value = "farthest")]
+        pick: headless::Pick,
+        /// Print the results as JSON instead of tables.
+        #[arg(long)]
+        json: bool,
+        /// Folder for the picked genomes (default saved_genomes/headless-<UTC timestamp>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Probability that each gene is hit when mutating.
+        #[arg(long, default_value_t = crate::model::mutation::DEFAULT_RATE)]
+        rate: f64,
+        /// Redraw robots with fewer blocks than this (0: no minimum).
+        #[arg(long, default_value_t = Viability::default().min_blocks)]
+        min_blocks: usize,
+        /// Redraw robots with fewer actuated hinges than this (0: no minimum).
+        #[arg(long, default_value_t = Viability::default().min_hinges)]
+        min_hinges: usize,
         #[command(flatten)]
         dev: DevArgs,
     },
@@ -242,6 +276,50 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), Failure> {
                 out.write_all(storage::to_text(&report, Format::Json).as_bytes())?;
             } else {
                 write_population(out, &report)?;
+            }
+            Ok(())
+        }
+        Command::Headless {
+            seed,
+            generations,
+            seconds,
+            pick,
+            json,
+            out: dir,
+            rate,
+            min_blocks,
+            min_hinges,
+            dev,
+        } => {
+            let settings = Settings {
+                rate: MutationRate::new(rate).map_err(|e| e.to_string())?,
+                params: dev.params(DevParams::default())?,
+                viability: Viability {
+                    min_blocks,
+                    min_hinges,
+                },
+                seed,
+            };
+            let out_dir = dir.unwrap_or_else(|| {
+                Path::new(storage::SAVED_GENOMES_DIR)
+                    .join(format!("headless-{}", storage::utc_timestamp(SystemTime::now())))
+            });
+            let options = headless::Options {
+                settings,
+                generations,
+                seconds,
+                pick,
+                out: out_dir,
+                progress: true,
+            };
+            let report = headless::run(&options)?;
+            for g in &report.generations {
+                let _ = writeln!(io::stderr(), "saved {}", g.saved.display());
+            }
+            if json {
+                out.write_all(storage::to_text(&report, Format::Json).as_bytes())?;
+            } else {
+                headless::write_tables(out, &report)?;
             }
             Ok(())
         }

@@ -4,6 +4,7 @@
 //! files; `cli` is the command line the binary runs.
 
 pub mod cli;
+pub mod headless;
 pub mod model;
 pub mod sim;
 pub mod storage;

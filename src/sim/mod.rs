@@ -42,6 +42,11 @@ pub fn headless_app(population: population::Population) -> App {
         .add_plugins(plugin);
     app.finish();
     app.cleanup();
+    // A fixed step of nine small robots is one core's work (Rapier runs single-threaded); the
+    // multi-threaded executor's hand-offs between tiny systems cost more than they save.
+    for (_, schedule) in app.world_mut().resource_mut::<Schedules>().iter_mut() {
+        schedule.set_executor(bevy::ecs::schedule::SingleThreadedExecutor::new());
+    }
     app
 }
 

@@ -4,6 +4,7 @@
 
 use crate::model::viability::{self, GENERATION_SIZE, Individual};
 use crate::model::{DevParams, Genome, MutationRate, Viability, mutate, slot_rng};
+use crate::storage::{Provenance, SavedGenome};
 use bevy::prelude::*;
 use serde::Serialize;
 
@@ -98,6 +99,29 @@ impl Population {
 
     pub fn current(&self) -> &GenerationRecord {
         self.lineage.last().expect("a population always has a generation")
+    }
+
+    /// Robot `slot` as a genome file: its genome, the parameters it grew with, and where it
+    /// came from.
+    pub fn saved_genome(&self, slot: usize) -> Option<SavedGenome> {
+        let robot = self.robots.get(slot)?;
+        let record = self.current();
+        let provenance = Provenance {
+            seed: Some(record.seed),
+            generation: Some(self.generation),
+            slot: Some(slot as u32),
+            parent: record
+                .parent
+                .map(|p| format!("generation {} robot {}", p.generation, p.slot + 1)),
+            mutation_rate: (self.generation > 0).then(|| record.settings.rate.get()),
+            draws: Some(robot.draws),
+            ..Provenance::new()
+        };
+        Some(SavedGenome::new(
+            robot.genome.clone(),
+            record.settings.params,
+            provenance,
+        ))
     }
 
     /// Bumped by every change that needs the robots respawned.

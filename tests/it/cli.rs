@@ -281,3 +281,85 @@ fn nan_checkpoint(ron: &str) -> String {
     let value_end = value_start + ron[value_start..].find(',').unwrap();
     format!("{}NaN{}", &ron[..value_start], &ron[value_end..])
 }
+
+#[test]
+fn headless_prints_the_same_tables_twice_and_saves_each_pick() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let args = |out: &'static str| {
+        [
+            "headless",
+            "--seed",
+            "1",
+            "--generations",
+            "2",
+            "--seconds",
+            "6",
+            "--pick",
+            "farthest",
+            "--out",
+            out,
+        ]
+    };
+    let first = ok(&watchmaker(&args("a"), dir.path()));
+    let second = ok(&watchmaker(&args("b"), dir.path()));
+    assert_eq!(first, second);
+    assert_eq!(first.matches("\ngeneration ").count(), 2, "{first}");
+    assert!(first.contains("picked robot"));
+    for run in ["a", "b"] {
+        let files: Vec<_> = fs::read_dir(dir.path().join(run))
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(files.len(), 2, "{files:?}");
+    }
+    // A saved pick loads back and grows.
+    let saved = fs::read_dir(dir.path().join("a"))
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    ok(&watchmaker(&["develop", saved.to_str().unwrap()], dir.path()));
+}
+
+#[test]
+fn headless_json_reads_back_and_names_the_pick() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let out = ok(&watchmaker(
+        &[
+            "headless",
+            "--seed",
+            "3",
+            "--seconds",
+            "1",
+            "--pick",
+            "4",
+            "--json",
+            "--out",
+            "o",
+        ],
+        dir.path(),
+    ));
+    let doc: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let g = &doc["generations"][0];
+    assert_eq!(g["picked"], 4);
+    assert_eq!(g["robots"].as_array().unwrap().len(), 9);
+    assert!(g["robots"][0]["displacement_m"].is_number());
+    assert!(dir.path().join("o/gen0-robot4.ron").is_file());
+}
+
+#[test]
+fn headless_refuses_bad_arguments_in_one_line() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    for (args, says) in [
+        (vec!["--generations", "0"], "--generations 0 is outside"),
+        (vec!["--seconds", "-1"], "--seconds -1 is outside"),
+        (vec!["--pick", "10"], "not a robot 1..=9"),
+        (vec!["--rate", "2"], "rate"),
+    ] {
+        let out = watchmaker(&[&["headless"][..], &args].concat(), dir.path());
+        assert!(!out.status.success(), "{args:?} was accepted");
+        assert!(stderr(&out).contains(says), "{args:?}: {}", stderr(&out));
+        assert!(!stderr(&out).contains("panicked"));
+    }
+}

@@ -1,0 +1,208 @@
+//! The simulation's cost: generation 0 of seed 1 for 11 simulated seconds (660 steps at
+//! 60 Hz), once through the headless Bevy app and once as the same nine robots in bare
+//! rapier3d (its own PhysicsPipeline, no Bevy), plus the Bevy app with no robots at all, so
+//! the difference can be split into physics, bevy_rapier's syncing and the schedule.
+//!
+//! `cargo bench --bench sim`; real-time factor = 11 s / the measured time.
+
+use bevy_rapier3d::rapier::prelude::*;
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use watchmaker::sim::assembly::Assembly;
+use watchmaker::sim::oscillator::target_angle;
+use watchmaker::sim::physics::*;
+use watchmaker::sim::population::{Population, Settings};
+use watchmaker::sim::world::pad_layout;
+use watchmaker::sim::{headless_app, run_steps};
+
+const STEPS: u64 = 660;
+
+fn generation_zero() -> Population {
+    Population::random(Settings {
+        seed: 1,
+        ..Settings::default()
+    })
+}
+
+/// The nine robots as plain Rapier sets, built from the same assemblies and constants.
+struct Bare {
+    pipeline: PhysicsPipeline,
+    params: IntegrationParameters,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    joints: ImpulseJointSet,
+    multibody: MultibodyJointSet,
+    ccd: CCDSolver,
+    /// Actuated joints and their hinge numbers.
+    driven: Vec<(ImpulseJointHandle, usize)>,
+}
+
+impl Bare {
+    fn new(population: &Population) -> Bare {
+        let mut bodies = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+        let mut joints = ImpulseJointSet::new();
+        let mut driven = Vec::new();
+        let ground = ColliderBuilder::cuboid(GROUND_HALF_SIDE_M, 0.5, GROUND_HALF_SIDE_M)
+            .translation(Vector::new(0.0, -0.5, 0.0))
+            .friction(FRICTION)
+            .collision_groups(InteractionGroups::new(
+                Group::GROUP_32,
+                Group::ALL,
+                InteractionTestMode::And,
+            ));
+        colliders.insert(ground);
+        let assemblies: Vec<Assembly> = population
+            .robots()
+            .iter()
+            .map(|r| Assembly::of(&r.body_plan))
+            .collect();
+        let (_, pads) = pad_layout(&assemblies.iter().map(Assembly::reach).collect::<Vec<_>>());
+        for (slot, (a, pad)) in assemblies.iter().zip(pads).enumerate() {
+            let origin =
+                pad - a.footprint_centre() + bevy::math::Vec3::Y * (DROP_HEIGHT_M - a.lowest_point());
+            let own = Group::from_bits_truncate(1 << slot);
+            let groups = InteractionGroups::new(own, Group::GROUP_32 | own, InteractionTestMode::And);
+            let handles: Vec<RigidBodyHandle> = a
+                .segments
+                .iter()
+                .map(|s| {
+                    let o = origin + s.origin();
+                    let body = bodies.insert(
+                        RigidBodyBuilder::dynamic()
+                            .translation(Vector::new(o.x, o.y, o.z))
+                            .can_sleep(false),
+                    );
+                    for p in &s.parts {
+                        let (c, h) = (p.centre - s.origin(), p.half_extents);
+                        let collider = ColliderBuilder::cuboid(h.x, h.y, h.z)
+                            .translation(Vector::new(c.x, c.y, c.z))
+                            .mass(p.mass_kg)
+                            .friction(FRICTION)
+                            .collision_groups(groups);
+                        colliders.insert_with_parent(collider, body, &mut bodies);
+                    }
+                    body
+                })
+                .collect();
+            for j in &a.joints {
+                let (b, m) = (&a.segments[j.base], &a.segments[j.moving]);
+                let v = |v: bevy::math::Vec3| Vector::new(v.x, v.y, v.z);
+                let mut joint = RevoluteJointBuilder::new(v(j.axis))
+                    .local_anchor1(v(j.anchor - b.origin()))
+                    .local_anchor2(v(j.anchor - m.origin()))
+                    .limits([-HINGE_LIMIT_RAD, HINGE_LIMIT_RAD])
+                    .motor_model(MotorModel::ForceBased)
+                    .contacts_enabled(false);
+                joint = if j.actuated() {
+                    joint
+                        .motor_position(0.0, MOTOR_STIFFNESS_NM_PER_RAD, MOTOR_DAMPING_NMS_PER_RAD)
+                        .motor_max_force(j.max_torque_nm())
+                } else {
+                    joint.motor_velocity(0.0, FREE_HINGE_DAMPING_NMS_PER_RAD)
+                };
+                let handle = joints.insert(handles[j.base], handles[j.moving], joint, true);
+                if j.actuated() {
+                    driven.push((handle, j.hinge));
+                }
+            }
+        }
+        Bare {
+            pipeline: PhysicsPipeline::new(),
+            params: IntegrationParameters {
+                dt: STEP_S as f32,
+                num_solver_iterations: SOLVER_ITERATIONS,
+                num_internal_pgs_iterations: INTERNAL_PGS_ITERATIONS,
+                ..IntegrationParameters::default()
+            },
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies,
+            colliders,
+            joints,
+            multibody: MultibodyJointSet::new(),
+            ccd: CCDSolver::new(),
+            driven,
+        }
+    }
+
+    fn run(&mut self, steps: u64) {
+        let gravity = Vector::new(0.0, -GRAVITY_M_S2, 0.0);
+        for step in 0..steps {
+            let t = step as f64 * STEP_S;
+            for &(handle, hinge) in &self.driven {
+                let target = target_angle(t, hinge);
+                let joint = self.joints.get_mut(handle, false).unwrap();
+                if joint.data.motor(JointAxis::AngX).map(|m| m.target_pos) != Some(target) {
+                    joint.data.set_motor_position(
+                        JointAxis::AngX,
+                        target,
+                        MOTOR_STIFFNESS_NM_PER_RAD,
+                        MOTOR_DAMPING_NMS_PER_RAD,
+                    );
+                }
+            }
+            self.pipeline.step(
+                gravity,
+                &self.params,
+                &mut self.islands,
+                &mut self.broad_phase,
+                &mut self.narrow_phase,
+                &mut self.bodies,
+                &mut self.colliders,
+                &mut self.joints,
+                &mut self.multibody,
+                &mut self.ccd,
+                &(),
+                &(),
+            );
+        }
+    }
+}
+
+fn simulation(c: &mut Criterion) {
+    let population = generation_zero();
+    let mut group = c.benchmark_group("gen0 seed1, 11 s");
+    group.sample_size(10);
+    group.bench_function("bevy headless", |b| {
+        b.iter_batched(
+            || {
+                let p = Population::from_individuals(population.settings, population.robots().to_vec());
+                headless_app(p)
+            },
+            |mut app| {
+                run_steps(&mut app, STEPS);
+                black_box(app)
+            },
+            BatchSize::PerIteration,
+        )
+    });
+    group.bench_function("bare rapier3d", |b| {
+        b.iter_batched(
+            || Bare::new(&population),
+            |mut bare| {
+                bare.run(STEPS);
+                black_box(bare)
+            },
+            BatchSize::PerIteration,
+        )
+    });
+    group.bench_function("bevy headless, no robots", |b| {
+        b.iter_batched(
+            || headless_app(Population::from_individuals(population.settings, Vec::new())),
+            |mut app| {
+                run_steps(&mut app, STEPS);
+                black_box(app)
+            },
+            BatchSize::PerIteration,
+        )
+    });
+    group.finish();
+}
+
+criterion_group!(benches, simulation);
+criterion_main!(benches);
