@@ -442,3 +442,35 @@ fn a_solver_blow_up_is_caught_after_the_step() {
     let clock = app.world().resource::<SimClock>().seconds();
     assert!(clock >= 1.0, "the run went on");
 }
+
+#[test]
+fn the_clock_pauses_speeds_up_and_restarts_with_the_robots() {
+    let mut app = app_with(vec![free_arm()]);
+    run_steps(&mut app, 10);
+    let steps = |app: &App| app.world().resource::<SimClock>().steps();
+    app.world_mut().resource_mut::<SimClock>().set_paused(true);
+    app.update(); // the pause reaches virtual time before this frame's fixed loop runs
+    let paused_at = steps(&app);
+    for _ in 0..5 {
+        app.update();
+    }
+    assert_eq!(steps(&app), paused_at, "no physics while paused");
+
+    let mut clock = app.world_mut().resource_mut::<SimClock>();
+    clock.set_paused(false);
+    clock.set_speed(100.0);
+    assert_eq!(clock.speed(), 8.0, "speed is clamped to x8");
+    clock.set_speed(4.0);
+    app.update();
+    let before = steps(&app);
+    app.update();
+    assert_eq!(steps(&app) - before, 4, "x4 runs four fixed steps per frame here");
+
+    let core = |app: &App| app.world().resource::<Measurements>().robots[0].core;
+    let dropped_at = app.world().resource::<Arena>().robots[0].origin;
+    assert_ne!(core(&app), dropped_at);
+    app.world_mut().resource_mut::<Population>().restart();
+    app.update();
+    assert!(steps(&app) <= 4, "the clock restarted with the drop");
+    assert_eq!(count::<Segment>(&mut app), 2, "the old bodies are gone");
+}
