@@ -8,11 +8,10 @@
 use bevy_rapier3d::rapier::prelude::*;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use watchmaker::sim::assembly::Assembly;
 use watchmaker::sim::oscillator::target_angle;
 use watchmaker::sim::physics::*;
 use watchmaker::sim::population::{Population, Settings};
-use watchmaker::sim::world::pad_layout;
+use watchmaker::sim::world::Layout;
 use watchmaker::sim::{headless_app, run_steps};
 
 const STEPS: u64 = 660;
@@ -55,22 +54,15 @@ impl Bare {
                 InteractionTestMode::And,
             ));
         colliders.insert(ground);
-        let assemblies: Vec<Assembly> = population
-            .robots()
-            .iter()
-            .map(|r| Assembly::of(&r.body_plan))
-            .collect();
-        let (_, pads) = pad_layout(&assemblies.iter().map(Assembly::reach).collect::<Vec<_>>());
-        for (slot, (a, pad)) in assemblies.iter().zip(pads).enumerate() {
-            let origin =
-                pad - a.footprint_centre() + bevy::math::Vec3::Y * (DROP_HEIGHT_M - a.lowest_point());
+        let layout = Layout::of(population.robots().iter().map(|r| &r.body_plan));
+        for (slot, (a, origin)) in layout.robots.iter().enumerate() {
             let own = Group::from_bits_truncate(1 << slot);
             let groups = InteractionGroups::new(own, Group::GROUP_32 | own, InteractionTestMode::And);
             let handles: Vec<RigidBodyHandle> = a
                 .segments
                 .iter()
                 .map(|s| {
-                    let o = origin + s.origin();
+                    let o = *origin + s.origin();
                     let body = bodies.insert(
                         RigidBodyBuilder::dynamic()
                             .translation(Vector::new(o.x, o.y, o.z))

@@ -21,13 +21,13 @@ pub const GRAVITY_M_S2: f32 = 9.81;
 /// Hinge travel either side of straight.
 pub const HINGE_LIMIT_RAD: f32 = FRAC_PI_3;
 /// Servo gain of an actuated hinge. With Rapier's force-based motor model the servo torque is
-/// `stiffness x error + damping x velocity error`, clamped to the hinge's maximum torque; at
-/// 10 N m/rad one motor (0.4 N m) saturates beyond 0.04 rad (2.3 deg) of error, so over a swing
-/// the hinge pushes with exactly its maximum torque until it is within 2 deg of the target.
+/// `stiffness x error - damping x angular velocity`, clamped to the hinge's maximum torque:
+/// a hinge at rest pushes with its full torque beyond 0.04 rad (2.3 deg) of error.
 pub const MOTOR_STIFFNESS_NM_PER_RAD: f32 = 10.0;
-/// With the stiffness, a 50 ms time constant near the target: the servo brakes before a stop
-/// instead of slamming into it at the ~50 rad/s that 0.4 N m gives a 5 cm arm. Rapier's
-/// limits only act once crossed, so a slam overshot them by up to 1 rad (measured).
+/// With the stiffness, the servo aims at a speed of 20 rad/s per radian of error (a 50 ms time
+/// constant), so it brakes before a stop instead of slamming into it at the ~50 rad/s that
+/// 0.4 N m gives a 5 cm arm. Rapier's limits only act once crossed: at 0.05 N m s/rad hinges of
+/// generation 0 overshot them by up to 1 rad (measured).
 pub const MOTOR_DAMPING_NMS_PER_RAD: f32 = 0.5;
 /// Viscous damping of a hinge no motor touches: it swings freely, losing a little energy.
 pub const FREE_HINGE_DAMPING_NMS_PER_RAD: f32 = 0.002;

@@ -11,7 +11,7 @@ use super::physics::{
     MOTOR_DAMPING_NMS_PER_RAD, MOTOR_STIFFNESS_NM_PER_RAD,
 };
 use super::population::Population;
-use crate::model::BlockKind;
+use crate::model::{BlockKind, BodyPlan};
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 
@@ -87,18 +87,43 @@ pub(super) fn plugin(app: &mut App) {
         .add_systems(PreUpdate, respawn_on_new_epoch.in_set(SimSet::Spawn));
 }
 
-/// The pad grid for robots with these reaches: spacing = two of the largest reach plus the
-/// clearance, so no rigid motion of one robot about its pad can bring it near another's.
-pub fn pad_layout(reaches: &[f32]) -> (f32, Vec<Vec3>) {
-    let reach = reaches.iter().copied().fold(0.0, f32::max);
-    let spacing = 2.0 * reach + CLEARANCE_M;
-    let pads = (0..reaches.len())
-        .map(|k| {
-            let (row, col) = ((k / 3) as f32, (k % 3) as f32);
-            Vec3::new((col - 1.0) * spacing, 0.0, (row - 1.0) * spacing)
-        })
-        .collect();
-    (spacing, pads)
+/// Where a generation goes: the pads and, per robot, its segments and its drop origin.
+#[derive(Debug)]
+pub struct Layout {
+    pub spacing: f32,
+    pub pads: Vec<Vec3>,
+    /// Each robot's assembly and the world position of its block 0 at the drop.
+    pub robots: Vec<(Assembly, Vec3)>,
+}
+
+impl Layout {
+    /// Pads 3 x 3 with spacing = two of the largest reach plus the clearance, so no rigid
+    /// motion of one robot about its pad can bring it near another's; each robot's footprint
+    /// centred on its pad, its lowest point `DROP_HEIGHT_M` above the ground.
+    pub fn of<'a>(plans: impl IntoIterator<Item = &'a BodyPlan>) -> Layout {
+        let assemblies: Vec<Assembly> = plans.into_iter().map(Assembly::of).collect();
+        let reach = assemblies.iter().map(Assembly::reach).fold(0.0, f32::max);
+        let spacing = 2.0 * reach + CLEARANCE_M;
+        let pads: Vec<Vec3> = (0..assemblies.len())
+            .map(|k| {
+                let (row, col) = ((k / 3) as f32, (k % 3) as f32);
+                Vec3::new((col - 1.0) * spacing, 0.0, (row - 1.0) * spacing)
+            })
+            .collect();
+        let robots = assemblies
+            .into_iter()
+            .zip(&pads)
+            .map(|(a, &pad)| {
+                let origin = pad - a.footprint_centre() + Vec3::Y * (DROP_HEIGHT_M - a.lowest_point());
+                (a, origin)
+            })
+            .collect();
+        Layout {
+            spacing,
+            pads,
+            robots,
+        }
+    }
 }
 
 fn respawn_on_new_epoch(
@@ -116,25 +141,16 @@ fn respawn_on_new_epoch(
             commands.entity(e).despawn();
         }
     }
-    let assemblies: Vec<Assembly> = population
-        .robots()
-        .iter()
-        .map(|r| Assembly::of(&r.body_plan))
-        .collect();
-    let (spacing, pads) = pad_layout(&assemblies.iter().map(Assembly::reach).collect::<Vec<_>>());
-    let robots = assemblies
+    let layout = Layout::of(population.robots().iter().map(|r| &r.body_plan));
+    let robots = layout
+        .robots
         .into_iter()
-        .zip(&pads)
         .enumerate()
-        .map(|(slot, (assembly, &pad))| {
-            let origin =
-                pad - assembly.footprint_centre() + Vec3::Y * (DROP_HEIGHT_M - assembly.lowest_point());
-            spawn_robot(&mut commands, slot, assembly, origin)
-        })
+        .map(|(slot, (assembly, origin))| spawn_robot(&mut commands, slot, assembly, origin))
         .collect();
     *arena = Arena {
-        spacing,
-        pads,
+        spacing: layout.spacing,
+        pads: layout.pads,
         robots,
         epoch: Some(population.epoch()),
     };
