@@ -183,9 +183,7 @@ impl Assembly {
 
     /// The lowest point of any part, relative to the robot's origin (metres).
     pub fn lowest_point(&self) -> f32 {
-        self.parts()
-            .map(|p| p.centre.y - p.half_extents.y)
-            .fold(f32::INFINITY, f32::min)
+        self.bounds().0.y
     }
 
     /// Horizontal centre of the parts' bounding box, relative to the robot's origin.
@@ -201,14 +199,22 @@ impl Assembly {
         (hi - lo).length() / 2.0
     }
 
+    /// The parts' bounding box; a point at the origin for an empty body plan.
     fn bounds(&self) -> (Vec3, Vec3) {
-        self.parts()
-            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
-                (
-                    lo.min(p.centre - p.half_extents),
-                    hi.max(p.centre + p.half_extents),
-                )
-            })
+        let mut parts = self.parts();
+        let Some(first) = parts.next() else {
+            return (Vec3::ZERO, Vec3::ZERO);
+        };
+        let start = (
+            first.centre - first.half_extents,
+            first.centre + first.half_extents,
+        );
+        parts.fold(start, |(lo, hi), p| {
+            (
+                lo.min(p.centre - p.half_extents),
+                hi.max(p.centre + p.half_extents),
+            )
+        })
     }
 }
 

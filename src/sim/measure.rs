@@ -54,7 +54,8 @@ fn initial_measure(robot: &SpawnedRobot) -> RobotMeasure {
     for &h in &robot.assembly.locked_hinges {
         max_abs_angle[h] = None;
     }
-    let com = robot.assembly.parts().map(|p| p.centre * p.mass_kg).sum::<Vec3>() / robot.assembly.mass_kg();
+    let com = robot.assembly.parts().map(|p| p.centre * p.mass_kg).sum::<Vec3>()
+        / robot.assembly.mass_kg().max(f32::MIN_POSITIVE);
     RobotMeasure {
         core: robot.origin,
         centre_of_mass: robot.origin + com,
@@ -139,14 +140,17 @@ fn measure(
         else {
             continue; // frozen, or not yet in the world
         };
+        let Some(core) = poses.first() else {
+            continue; // an empty body plan
+        };
         let mut weighted = Vec3::ZERO;
         for (segment, pose) in robot.assembly.segments.iter().zip(&poses) {
             for p in &segment.parts {
                 weighted += pose.transform_point(p.centre - segment.origin()) * p.mass_kg;
             }
         }
-        m.core = poses[0].translation;
-        m.centre_of_mass = weighted / robot.assembly.mass_kg();
+        m.core = core.translation;
+        m.centre_of_mass = weighted / robot.assembly.mass_kg().max(f32::MIN_POSITIVE);
         if t >= SETTLE_S {
             let start = *m.start.get_or_insert(m.centre_of_mass);
             m.displacement_m = (m.centre_of_mass - start).with_y(0.0).length();

@@ -390,9 +390,18 @@ fn twenty_generations_leak_no_entities() {
     let mut extra = Vec::new();
     for _ in 0..20 {
         app.world_mut().resource_mut::<Population>().evolve(0).unwrap();
+        // One frame: the new robots take their first physics step in it, and Rapier must
+        // hold only them by then (the old bodies would collide with them otherwise).
         app.update();
-        app.update();
+        let (bodies, joints) = rapier_counts(&mut app);
         let arena = app.world().resource::<Arena>();
+        let segments: usize = arena.robots.iter().map(|r| r.segments.len()).sum();
+        let hinges: usize = arena.robots.iter().map(|r| r.joints.len()).sum();
+        assert_eq!(
+            (bodies, joints),
+            (segments + 1, hinges),
+            "Rapier bodies and joints vs the arena's"
+        );
         let robot_entities: usize = arena
             .robots
             .iter()
@@ -405,6 +414,16 @@ fn twenty_generations_leak_no_entities() {
         extra.windows(2).all(|w| w[0] == w[1]),
         "entities besides the robots: {extra:?}"
     );
+}
+
+/// Rigid bodies (the ground included) and impulse joints inside Rapier itself.
+fn rapier_counts(app: &mut App) -> (usize, usize) {
+    let world = app.world_mut();
+    let (bodies, joints) = world
+        .query::<(&RapierRigidBodySet, &RapierContextJoints)>()
+        .single(world)
+        .unwrap();
+    (bodies.bodies.len(), joints.impulse_joints.len())
 }
 
 #[test]
@@ -473,4 +492,25 @@ fn the_clock_pauses_speeds_up_and_restarts_with_the_robots() {
     app.update();
     assert!(steps(&app) <= 4, "the clock restarted with the drop");
     assert_eq!(count::<Segment>(&mut app), 2, "the old bodies are gone");
+}
+
+#[test]
+fn a_single_block_and_an_empty_body_plan_run_without_a_panic() {
+    let mut app = app_with(vec![
+        BodyPlan {
+            blocks: vec![noop(0, 0, 0)],
+        },
+        BodyPlan { blocks: vec![] },
+    ]);
+    run_steps(&mut app, 60);
+    let m = app.world().resource::<Measurements>();
+    for r in &m.robots {
+        assert!(!r.unstable() && r.core.is_finite(), "{r:?}");
+    }
+    // The lone block lands: its centre ends half a block above the ground.
+    assert!(
+        (m.robots[0].core.y - 0.025).abs() < 0.002,
+        "{}",
+        m.robots[0].core.y
+    );
 }
