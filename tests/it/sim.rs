@@ -514,3 +514,27 @@ fn a_single_block_and_an_empty_body_plan_run_without_a_panic() {
         m.robots[0].core.y
     );
 }
+
+#[test]
+fn the_population_records_its_lineage() {
+    let mut p = Population::random(Settings::default());
+    let parent = p.robots()[4].genome.clone();
+    p.evolve(4).unwrap();
+    assert_eq!(p.generation(), 1);
+    assert!(p.robots().iter().all(|r| r.genome != parent), "nine mutants, no clone");
+    let record = p.current();
+    assert_eq!(record.parent.map(|r| (r.generation, r.slot)), Some((0, 4)));
+    assert_ne!(record.seed, p.lineage()[0].seed);
+    assert!(p.evolve(9).is_err(), "there is no robot 10");
+
+    let saved = p.saved_genome(2).unwrap();
+    assert_eq!(saved.provenance.generation, Some(1));
+    assert_eq!(saved.provenance.parent.as_deref(), Some("generation 0 robot 5"));
+
+    let epoch = p.epoch();
+    p.adopt(parent.clone());
+    assert_eq!(p.robots()[0].genome, parent, "slot 1 is the adopted genome unchanged");
+    assert!(p.robots()[1..].iter().all(|r| r.genome != parent));
+    assert_eq!((p.generation(), p.lineage().len()), (2, 3));
+    assert!(p.epoch() > epoch);
+}
