@@ -74,7 +74,7 @@ pub(super) fn plugin(app: &mut App) {
     app.init_resource::<Measurements>()
         // Before the step, so a bad velocity set from outside never reaches the solver; after
         // it, so a blow-up inside the solver is caught at once.
-        .add_systems(FixedUpdate, freeze_unstable.in_set(SimSet::Control))
+        .add_systems(FixedUpdate, freeze_unstable.in_set(SimSet::Guard))
         .add_systems(
             FixedUpdate,
             (freeze_unstable, measure).chain().in_set(SimSet::Measure),

@@ -10,11 +10,13 @@ pub mod world;
 
 use bevy::prelude::*;
 
-/// Ordering across the sim's files. `Spawn` runs in `PreUpdate`; in `FixedUpdate`, `Control`
-/// comes before Rapier's step and `Tick` then `Measure` after its writeback.
+/// Ordering across the sim's files. `Spawn` runs in `PreUpdate`; in `FixedUpdate`, `Guard`
+/// then `Control` come before Rapier's step and `Tick` then `Measure` after its writeback.
+/// Every set is ordered, so a run is the same on the single- and multi-threaded executors.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SimSet {
     Spawn,
+    Guard,
     Control,
     Tick,
     Measure,

@@ -74,7 +74,9 @@ pub(super) fn plugin(app: &mut App) {
         .configure_sets(
             FixedUpdate,
             (
-                SimSet::Control.before(PhysicsSet::SyncBackend),
+                (SimSet::Guard, SimSet::Control)
+                    .chain()
+                    .before(PhysicsSet::SyncBackend),
                 (SimSet::Tick, SimSet::Measure)
                     .chain()
                     .after(PhysicsSet::Writeback),

@@ -346,6 +346,28 @@ fn headless_json_reads_back_and_names_the_pick() {
     assert_eq!(g["robots"].as_array().unwrap().len(), 9);
     assert!(g["robots"][0]["displacement_m"].is_number());
     assert!(dir.path().join("o/gen0-robot4.ron").is_file());
+
+    let random = |out: &str| {
+        let text = ok(&watchmaker(
+            &[
+                "headless",
+                "--seed",
+                "3",
+                "--seconds",
+                "0.5",
+                "--pick",
+                "random",
+                "--json",
+                "--out",
+                out,
+            ],
+            dir.path(),
+        ));
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()["generations"][0]["picked"].clone()
+    };
+    let picked = random("r1");
+    assert!((1..=9).contains(&picked.as_u64().unwrap()));
+    assert_eq!(picked, random("r2"), "a random pick is drawn from the seed");
 }
 
 #[test]

@@ -381,6 +381,24 @@ fn two_runs_from_one_seed_end_bit_identical() {
     let first = cores(1);
     assert_eq!(first, cores(1));
     assert_ne!(first, cores(2), "a different seed grows different robots");
+
+    // The window runs the same plugins on Bevy's multi-threaded executor: same result.
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, bevy::transform::TransformPlugin))
+        .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
+        .insert_resource(Population::random(Settings::default()))
+        .add_plugins(watchmaker::sim::plugin);
+    app.finish();
+    app.cleanup();
+    run_steps(&mut app, RUN);
+    let threaded: Vec<_> = app
+        .world()
+        .resource::<Measurements>()
+        .robots
+        .iter()
+        .map(|r| r.core.to_array().map(f32::to_bits))
+        .collect();
+    assert_eq!(first, threaded);
 }
 
 #[test]
@@ -521,7 +539,10 @@ fn the_population_records_its_lineage() {
     let parent = p.robots()[4].genome.clone();
     p.evolve(4).unwrap();
     assert_eq!(p.generation(), 1);
-    assert!(p.robots().iter().all(|r| r.genome != parent), "nine mutants, no clone");
+    assert!(
+        p.robots().iter().all(|r| r.genome != parent),
+        "nine mutants, no clone"
+    );
     let record = p.current();
     assert_eq!(record.parent.map(|r| (r.generation, r.slot)), Some((0, 4)));
     assert_ne!(record.seed, p.lineage()[0].seed);
@@ -533,7 +554,11 @@ fn the_population_records_its_lineage() {
 
     let epoch = p.epoch();
     p.adopt(parent.clone());
-    assert_eq!(p.robots()[0].genome, parent, "slot 1 is the adopted genome unchanged");
+    assert_eq!(
+        p.robots()[0].genome,
+        parent,
+        "slot 1 is the adopted genome unchanged"
+    );
     assert!(p.robots()[1..].iter().all(|r| r.genome != parent));
     assert_eq!((p.generation(), p.lineage().len()), (2, 3));
     assert!(p.epoch() > epoch);
