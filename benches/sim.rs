@@ -125,7 +125,7 @@ impl Bare {
     fn run(&mut self, steps: u64) {
         let gravity = Vector::new(0.0, -GRAVITY_M_S2, 0.0);
         for step in 0..steps {
-            let t = step as f64 * STEP_S;
+            let t = step as f64 / PHYSICS_HZ;
             for &(handle, hinge) in &self.driven {
                 let target = target_angle(t, hinge);
                 let joint = self.joints.get_mut(handle, false).unwrap();

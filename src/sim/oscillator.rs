@@ -2,7 +2,7 @@
 //! 0, then a 6 s square wave between -pi/3 and +pi/3, every third hinge inverted.
 
 use super::SimSet;
-use super::physics::{HINGE_LIMIT_RAD, MOTOR_DAMPING_NMS_PER_RAD, MOTOR_STIFFNESS_NM_PER_RAD, STEP_S};
+use super::physics::{HINGE_LIMIT_RAD, MOTOR_DAMPING_NMS_PER_RAD, MOTOR_STIFFNESS_NM_PER_RAD, PHYSICS_HZ};
 use super::world::{Frozen, Hinge};
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
@@ -48,7 +48,7 @@ impl SimClock {
     }
 
     pub fn seconds(&self) -> f64 {
-        self.steps as f64 * STEP_S
+        self.steps as f64 / PHYSICS_HZ
     }
 
     pub fn phase(&self) -> Phase {
@@ -148,5 +148,41 @@ fn drive_hinges(clock: Res<SimClock>, mut hinges: Query<(&Hinge, &mut ImpulseJoi
                 MOTOR_DAMPING_NMS_PER_RAD,
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_square_wave_of_spec_6() {
+        let l = HINGE_LIMIT_RAD;
+        for (t, normal) in [
+            (0.0, 0.0),
+            (4.99, 0.0),
+            (5.0, -l),
+            (7.99, -l),
+            (8.0, l),
+            (10.99, l),
+            (11.0, -l),
+            (14.0, l),
+        ] {
+            assert_eq!(target_angle(t, 0), normal, "t = {t}");
+            assert_eq!(target_angle(t, 2), -normal, "hinge 2 is inverted at t = {t}");
+            assert_eq!(target_angle(t, 4), normal);
+            assert_eq!(target_angle(t, 5), -normal, "hinge 5 is inverted");
+        }
+        let mut clock = SimClock::default();
+        clock.steps = 300;
+        assert_eq!(
+            clock.phase(),
+            Phase::Oscillating { first_half: true },
+            "5 s is 300 steps exactly"
+        );
+        clock.steps = 479;
+        assert_eq!(clock.phase(), Phase::Oscillating { first_half: true });
+        clock.steps = 480;
+        assert_eq!(clock.phase(), Phase::Oscillating { first_half: false });
     }
 }
