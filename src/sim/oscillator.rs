@@ -173,16 +173,20 @@ mod tests {
             assert_eq!(target_angle(t, 4), normal);
             assert_eq!(target_angle(t, 5), -normal, "hinge 5 is inverted");
         }
-        let mut clock = SimClock::default();
-        clock.steps = 300;
+        let at = |steps| {
+            SimClock {
+                steps,
+                ..SimClock::default()
+            }
+            .phase()
+        };
+        assert_eq!(at(299), Phase::Settling);
         assert_eq!(
-            clock.phase(),
+            at(300),
             Phase::Oscillating { first_half: true },
             "5 s is 300 steps exactly"
         );
-        clock.steps = 479;
-        assert_eq!(clock.phase(), Phase::Oscillating { first_half: true });
-        clock.steps = 480;
-        assert_eq!(clock.phase(), Phase::Oscillating { first_half: false });
+        assert_eq!(at(479), Phase::Oscillating { first_half: true });
+        assert_eq!(at(480), Phase::Oscillating { first_half: false });
     }
 }
