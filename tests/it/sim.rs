@@ -563,3 +563,69 @@ fn the_population_records_its_lineage() {
     assert_eq!((p.generation(), p.lineage().len()), (2, 3));
     assert!(p.epoch() > epoch);
 }
+
+/// A heavy 5 x 5 plate, a tall pillar, and on top a hinge about +z holding an arm of a motor and
+/// `arm` noops straight out along +x; `extra_motor` puts a second motor on the hinge's side.
+fn gantry(arm: i32, extra_motor: bool) -> BodyPlan {
+    let mut blocks = vec![noop(0, 0, 0)];
+    for x in -2..=2 {
+        for z in -2..=2 {
+            if (x, z) != (0, 0) {
+                blocks.push(noop(x, 0, z));
+            }
+        }
+    }
+    // High enough that the arm can drop to its stop without touching the ground.
+    const TOP: i32 = 9;
+    blocks.extend((1..TOP).map(|y| noop(0, y, 0)));
+    blocks.push(hinge(v(0, TOP, 0), v(0, 0, 1), v(1, 0, 0)));
+    blocks.push(motor(1, TOP, 0));
+    blocks.extend((2..2 + arm).map(|x| noop(x, TOP, 0)));
+    if extra_motor {
+        blocks.push(motor(0, TOP, 1));
+    }
+    BodyPlan { blocks }
+}
+
+#[test]
+fn a_hinge_holds_up_to_its_motors_torque_and_no_more() {
+    use watchmaker::sim::physics::{
+        GRAVITY_M_S2, HINGE_MASS_KG, MOTOR_MASS_KG, MOTOR_STIFFNESS_NM_PER_RAD, NOOP_MASS_KG,
+    };
+    // Gravity torque about the hinge of an arm held straight out: half the hinge at 1.25 cm,
+    // the motor at 5 cm, then noops at 10, 15, ... cm.
+    let load = |arm: i32| {
+        let noops: f32 = (2..2 + arm).map(|k| k as f32 * 0.05).sum();
+        GRAVITY_M_S2 * (HINGE_MASS_KG / 2.0 * 0.0125 + MOTOR_MASS_KG * 0.05 + NOOP_MASS_KG * noops)
+    };
+    let (light, heavy) = (load(4), load(6));
+    assert!(light < MOTOR_TORQUE_NM && MOTOR_TORQUE_NM < heavy && heavy < 2.0 * MOTOR_TORQUE_NM);
+
+    let mut app = app_with(vec![gantry(4, false), gantry(6, false), gantry(6, true)]);
+    let mut heavy_sag = f32::INFINITY;
+    while app.world().resource::<SimClock>().steps() < 270 {
+        app.update(); // up to 4.5 s: still settling, every target is 0
+        if app.world().resource::<SimClock>().steps() > 150 {
+            heavy_sag = heavy_sag.min(angle_of(&mut app, 1, 0).abs());
+        }
+    }
+    // A servo holding a load sags by load / stiffness; one that cannot hold it falls until
+    // gravity's torque drops to its maximum (cos 0.8 rad = 0.4 / 0.57) and swings about there.
+    let mut held = |slot, load: f32| {
+        let sag = angle_of(&mut app, slot, 0).abs();
+        let expected = load / MOTOR_STIFFNESS_NM_PER_RAD;
+        assert!(
+            (sag - expected).abs() < 0.005,
+            "robot {}: sags {sag} rad, expected {expected}",
+            slot + 1
+        );
+    };
+    held(0, light);
+    held(2, heavy);
+    assert!(
+        heavy_sag > 0.4,
+        "one motor (0.4 N m) held {heavy} N m within {heavy_sag} rad"
+    );
+    let m = app.world().resource::<Measurements>();
+    assert!(m.robots.iter().all(|r| !r.unstable()));
+}
