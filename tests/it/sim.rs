@@ -629,3 +629,31 @@ fn a_hinge_holds_up_to_its_motors_torque_and_no_more() {
     let m = app.world().resource::<Measurements>();
     assert!(m.robots.iter().all(|r| !r.unstable()));
 }
+
+#[test]
+fn displacement_counts_from_the_end_of_settling() {
+    let mut app = app_with(vec![free_arm(), line_with_one_hinge()]);
+    run_steps(&mut app, SETTLED - 1);
+    let m = app.world().resource::<Measurements>();
+    assert!(
+        m.robots
+            .iter()
+            .all(|r| r.start.is_none() && r.displacement_m == 0.0)
+    );
+    run_steps(&mut app, SETTLED);
+    let m = app.world().resource::<Measurements>();
+    for r in &m.robots {
+        assert_eq!(
+            r.start,
+            Some(r.centre_of_mass),
+            "the start is where the robot is at 5 s"
+        );
+    }
+    run_steps(&mut app, SETTLED + 120);
+    let m = app.world().resource::<Measurements>();
+    for r in &m.robots {
+        let start = r.start.unwrap();
+        let travelled = (r.centre_of_mass - start).with_y(0.0).length();
+        assert_eq!(r.displacement_m, travelled);
+    }
+}
