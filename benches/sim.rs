@@ -62,16 +62,15 @@ impl Bare {
                 .segments
                 .iter()
                 .map(|s| {
-                    let o = *origin + s.origin();
                     let body = bodies.insert(
                         RigidBodyBuilder::dynamic()
-                            .translation(Vector::new(o.x, o.y, o.z))
+                            .translation(*origin + s.origin())
                             .can_sleep(false),
                     );
                     for p in &s.parts {
                         let (c, h) = (p.centre - s.origin(), p.half_extents);
                         let collider = ColliderBuilder::cuboid(h.x, h.y, h.z)
-                            .translation(Vector::new(c.x, c.y, c.z))
+                            .translation(c)
                             .mass(p.mass_kg)
                             .friction(FRICTION)
                             .collision_groups(groups);
@@ -81,21 +80,7 @@ impl Bare {
                 })
                 .collect();
             for j in &a.joints {
-                let (b, m) = (&a.segments[j.base], &a.segments[j.moving]);
-                let v = |v: bevy::math::Vec3| Vector::new(v.x, v.y, v.z);
-                let mut joint = RevoluteJointBuilder::new(v(j.axis))
-                    .local_anchor1(v(j.anchor - b.origin()))
-                    .local_anchor2(v(j.anchor - m.origin()))
-                    .limits([-HINGE_LIMIT_RAD, HINGE_LIMIT_RAD])
-                    .motor_model(MotorModel::ForceBased)
-                    .contacts_enabled(false);
-                joint = if j.actuated() {
-                    joint
-                        .motor_position(0.0, MOTOR_STIFFNESS_NM_PER_RAD, MOTOR_DAMPING_NMS_PER_RAD)
-                        .motor_max_force(j.max_torque_nm())
-                } else {
-                    joint.motor_velocity(0.0, FREE_HINGE_DAMPING_NMS_PER_RAD)
-                };
+                let joint = hinge_joint(a, j);
                 let handle = joints.insert(handles[j.base], handles[j.moving], joint, true);
                 if j.actuated() {
                     driven.push((handle, j.hinge));
@@ -104,12 +89,7 @@ impl Bare {
         }
         Bare {
             pipeline: PhysicsPipeline::new(),
-            params: IntegrationParameters {
-                dt: STEP_S as f32,
-                num_solver_iterations: SOLVER_ITERATIONS,
-                num_internal_pgs_iterations: INTERNAL_PGS_ITERATIONS,
-                ..IntegrationParameters::default()
-            },
+            params: integration_parameters(),
             islands: IslandManager::new(),
             broad_phase: BroadPhaseBvh::new(),
             narrow_phase: NarrowPhase::new(),
@@ -127,16 +107,10 @@ impl Bare {
         for step in 0..steps {
             let t = step as f64 / PHYSICS_HZ;
             for &(handle, hinge) in &self.driven {
-                let target = target_angle(t, hinge);
-                let joint = self.joints.get_mut(handle, false).unwrap();
-                if joint.data.motor(JointAxis::AngX).map(|m| m.target_pos) != Some(target) {
-                    joint.data.set_motor_position(
-                        JointAxis::AngX,
-                        target,
-                        MOTOR_STIFFNESS_NM_PER_RAD,
-                        MOTOR_DAMPING_NMS_PER_RAD,
-                    );
-                }
+                drive(
+                    &mut self.joints.get_mut(handle, false).unwrap().data,
+                    target_angle(t, hinge),
+                );
             }
             self.pipeline.step(
                 gravity,

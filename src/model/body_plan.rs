@@ -94,7 +94,8 @@ impl BodyPlan {
         hi - lo + Voxel::repeat(1)
     }
 
-    fn index(&self) -> HashMap<Voxel, usize> {
+    /// Block index by voxel.
+    pub fn index(&self) -> HashMap<Voxel, usize> {
         self.blocks.iter().enumerate().map(|(i, b)| (b.pos, i)).collect()
     }
 

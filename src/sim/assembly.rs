@@ -38,7 +38,6 @@ impl Segment {
 pub struct Joint {
     /// Hinge number in birth order (SPEC 6), counted over all hinges, locked ones included.
     pub hinge: usize,
-    pub block: usize,
     /// Segment of the base half (the joint's first body) and of the moving half.
     pub base: usize,
     pub moving: usize,
@@ -59,11 +58,6 @@ impl Joint {
     pub fn max_torque_nm(&self) -> f32 {
         self.motors as f32 * MOTOR_TORQUE_NM
     }
-
-    /// Every third hinge (index mod 3 == 2) gets the opposite target (SPEC 6).
-    pub fn inverted(&self) -> bool {
-        self.hinge % 3 == 2
-    }
 }
 
 /// A body plan cut into rigid segments and the joints between them.
@@ -79,7 +73,7 @@ pub struct Assembly {
 impl Assembly {
     pub fn of(plan: &BodyPlan) -> Assembly {
         let blocks = &plan.blocks;
-        let index: HashMap<Voxel, usize> = blocks.iter().enumerate().map(|(i, b)| (b.pos, i)).collect();
+        let index = plan.index();
         // Part 2i is block i (or its base half); part 2i+1 is a hinge's moving half.
         let mut sets = UnionFind::new(2 * blocks.len());
         let face_part = |i: usize, dir: Voxel| -> usize {
@@ -157,7 +151,6 @@ impl Assembly {
             };
             joints.push(Joint {
                 hinge,
-                block: i,
                 base,
                 moving,
                 anchor: centre_of(i),

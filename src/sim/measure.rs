@@ -4,7 +4,7 @@
 
 use super::SimSet;
 use super::oscillator::{SETTLE_S, SimClock};
-use super::world::{Arena, Frozen, Hinge, SpawnedRobot};
+use super::world::{Arena, Frozen, SpawnedRobot};
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 
@@ -54,20 +54,30 @@ fn initial_measure(robot: &SpawnedRobot) -> RobotMeasure {
     for &h in &robot.assembly.locked_hinges {
         max_abs_angle[h] = None;
     }
-    let com = robot.assembly.parts().map(|p| p.centre * p.mass_kg).sum::<Vec3>()
-        / robot.assembly.mass_kg().max(f32::MIN_POSITIVE);
+    let dropped: Vec<Transform> = robot
+        .assembly
+        .segments
+        .iter()
+        .map(|s| Transform::from_translation(robot.origin + s.origin()))
+        .collect();
     RobotMeasure {
         core: robot.origin,
-        centre_of_mass: robot.origin + com,
+        centre_of_mass: centre_of_mass(robot, &dropped),
         max_abs_angle,
-        last_good: robot
-            .assembly
-            .segments
-            .iter()
-            .map(|s| Transform::from_translation(robot.origin + s.origin()))
-            .collect(),
+        last_good: dropped,
         ..default()
     }
+}
+
+/// The robot's centre of mass with its segments at `poses`.
+fn centre_of_mass(robot: &SpawnedRobot, poses: &[Transform]) -> Vec3 {
+    let mut weighted = Vec3::ZERO;
+    for (segment, pose) in robot.assembly.segments.iter().zip(poses) {
+        for p in &segment.parts {
+            weighted += pose.transform_point(p.centre - segment.origin()) * p.mass_kg;
+        }
+    }
+    weighted / robot.assembly.mass_kg().max(f32::MIN_POSITIVE)
 }
 
 pub(super) fn plugin(app: &mut App) {
@@ -128,7 +138,6 @@ fn measure(
     clock: Res<SimClock>,
     mut measurements: ResMut<Measurements>,
     bodies: Query<&Transform, Without<Frozen>>,
-    hinges: Query<&Hinge, Without<Frozen>>,
 ) {
     let t = clock.seconds();
     for (robot, m) in arena.robots.iter().zip(&mut measurements.robots) {
@@ -143,25 +152,15 @@ fn measure(
         let Some(core) = poses.first() else {
             continue; // an empty body plan
         };
-        let mut weighted = Vec3::ZERO;
-        for (segment, pose) in robot.assembly.segments.iter().zip(&poses) {
-            for p in &segment.parts {
-                weighted += pose.transform_point(p.centre - segment.origin()) * p.mass_kg;
-            }
-        }
         m.core = core.translation;
-        m.centre_of_mass = weighted / robot.assembly.mass_kg().max(f32::MIN_POSITIVE);
+        m.centre_of_mass = centre_of_mass(robot, &poses);
         if t >= SETTLE_S {
             let start = *m.start.get_or_insert(m.centre_of_mass);
             m.displacement_m = (m.centre_of_mass - start).with_y(0.0).length();
         }
-        for &j in &robot.joints {
-            let Ok(h) = hinges.get(j) else { continue };
-            let (Ok(base), Ok(moving)) = (bodies.get(h.base), bodies.get(h.moving)) else {
-                continue;
-            };
-            let angle = hinge_angle(base.rotation, moving.rotation, h.axis).abs();
-            if let Some(Some(max)) = m.max_abs_angle.get_mut(h.hinge) {
+        for j in &robot.assembly.joints {
+            let angle = hinge_angle(poses[j.base].rotation, poses[j.moving].rotation, j.axis).abs();
+            if let Some(Some(max)) = m.max_abs_angle.get_mut(j.hinge) {
                 *max = max.max(angle);
             }
         }

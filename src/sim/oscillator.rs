@@ -2,7 +2,7 @@
 //! 0, then a 6 s square wave between -pi/3 and +pi/3, every third hinge inverted.
 
 use super::SimSet;
-use super::physics::{HINGE_LIMIT_RAD, MOTOR_DAMPING_NMS_PER_RAD, MOTOR_STIFFNESS_NM_PER_RAD, PHYSICS_HZ};
+use super::physics::{HINGE_LIMIT_RAD, PHYSICS_HZ, drive};
 use super::world::{Frozen, Hinge};
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
@@ -130,23 +130,18 @@ fn tick(mut clock: ResMut<SimClock>) {
     clock.steps += 1;
 }
 
-/// Sets each actuated hinge's servo target for the coming step; writes only on a change so
-/// Rapier's joint is not rebuilt every step.
+/// Sets each actuated hinge's servo target for the coming step; a joint is marked changed
+/// only when its target moves, so Rapier's copy is not rebuilt every step.
 fn drive_hinges(clock: Res<SimClock>, mut hinges: Query<(&Hinge, &mut ImpulseJoint), Without<Frozen>>) {
     let t = clock.seconds();
     for (hinge, mut joint) in &mut hinges {
-        if !hinge.actuated {
-            continue;
-        }
-        let target = target_angle(t, hinge.hinge);
-        let current = joint.data.as_ref().motor(JointAxis::AngX).map(|m| m.target_pos);
-        if current != Some(target) {
-            joint.data.as_mut().set_motor_position(
-                JointAxis::AngX,
-                target,
-                MOTOR_STIFFNESS_NM_PER_RAD,
-                MOTOR_DAMPING_NMS_PER_RAD,
-            );
+        if hinge.actuated
+            && drive(
+                &mut joint.bypass_change_detection().data.as_mut().raw,
+                target_angle(t, hinge.hinge),
+            )
+        {
+            joint.set_changed();
         }
     }
 }

@@ -2,9 +2,12 @@
 //! fixed 60 Hz inside `FixedUpdate`, and the ground everyone stands on.
 
 use super::SimSet;
+use super::assembly::{Assembly, Joint};
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
-use bevy_rapier3d::rapier::dynamics::IntegrationParameters;
+use bevy_rapier3d::rapier::dynamics::{
+    GenericJoint as RapierJoint, IntegrationParameters, RevoluteJointBuilder as RapierRevolute,
+};
 use std::f32::consts::FRAC_PI_3;
 
 /// Physics steps per simulated second.
@@ -47,13 +50,57 @@ pub const GROUND_GROUP: Group = Group::GROUP_32;
 #[derive(Component, Debug)]
 pub struct Ground;
 
-pub(super) fn plugin(app: &mut App) {
-    let integration_parameters = IntegrationParameters {
+/// Rapier's step settings; the bare-Rapier benchmark uses them too.
+pub fn integration_parameters() -> IntegrationParameters {
+    IntegrationParameters {
         dt: STEP_S as f32,
         num_solver_iterations: SOLVER_ITERATIONS,
         num_internal_pgs_iterations: INTERNAL_PGS_ITERATIONS,
         ..default()
+    }
+}
+
+/// The revolute joint of one hinge, in Rapier's own terms so the bare-Rapier benchmark builds
+/// the very same joint: anchor at the hinge block's centre, limits +-pi/3, contacts off (the
+/// two halves share the block and overlap as it bends), and a force-based motor, whose
+/// stiffness and damping are N m/rad and N m s/rad as written and whose torque is clamped to
+/// max_force, so a hinge applies at most its motors' torque. An unactuated hinge gets a pure
+/// velocity damper.
+pub fn hinge_joint(assembly: &Assembly, j: &Joint) -> RapierJoint {
+    let (base, moving) = (&assembly.segments[j.base], &assembly.segments[j.moving]);
+    let revolute = RapierRevolute::new(j.axis)
+        .local_anchor1(j.anchor - base.origin())
+        .local_anchor2(j.anchor - moving.origin())
+        .limits([-HINGE_LIMIT_RAD, HINGE_LIMIT_RAD])
+        .motor_model(MotorModel::ForceBased)
+        .contacts_enabled(false);
+    let revolute = if j.actuated() {
+        revolute
+            .motor_position(0.0, MOTOR_STIFFNESS_NM_PER_RAD, MOTOR_DAMPING_NMS_PER_RAD)
+            .motor_max_force(j.max_torque_nm())
+    } else {
+        revolute.motor_velocity(0.0, FREE_HINGE_DAMPING_NMS_PER_RAD)
     };
+    revolute.build().into()
+}
+
+/// Points an actuated hinge's servo at `target` (radians); false when it already was, so the
+/// caller can leave the joint unchanged and Rapier's copy is not rebuilt.
+pub fn drive(joint: &mut RapierJoint, target: f32) -> bool {
+    if joint.motor(JointAxis::AngX).map(|m| m.target_pos) == Some(target) {
+        return false;
+    }
+    joint.set_motor_position(
+        JointAxis::AngX,
+        target,
+        MOTOR_STIFFNESS_NM_PER_RAD,
+        MOTOR_DAMPING_NMS_PER_RAD,
+    );
+    true
+}
+
+pub(super) fn plugin(app: &mut App) {
+    let integration_parameters = integration_parameters();
     let rapier_configuration = RapierConfiguration {
         gravity: Vec3::NEG_Y * GRAVITY_M_S2,
         ..RapierConfiguration::new(1.0)

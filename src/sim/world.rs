@@ -6,10 +6,7 @@ use super::SimSet;
 use super::assembly::Assembly;
 use super::measure::Measurements;
 use super::oscillator::SimClock;
-use super::physics::{
-    DROP_HEIGHT_M, FREE_HINGE_DAMPING_NMS_PER_RAD, FRICTION, GROUND_GROUP, HINGE_LIMIT_RAD,
-    MOTOR_DAMPING_NMS_PER_RAD, MOTOR_STIFFNESS_NM_PER_RAD,
-};
+use super::physics::{DROP_HEIGHT_M, FRICTION, GROUND_GROUP, hinge_joint};
 use super::population::Population;
 use crate::model::{BlockKind, BodyPlan};
 use bevy::prelude::*;
@@ -212,24 +209,9 @@ pub fn spawn_robot(commands: &mut Commands, slot: usize, assembly: Assembly, ori
         .joints
         .iter()
         .map(|j| {
-            let (base, moving) = (&assembly.segments[j.base], &assembly.segments[j.moving]);
-            let mut revolute = RevoluteJointBuilder::new(j.axis)
-                .local_anchor1(j.anchor - base.origin())
-                .local_anchor2(j.anchor - moving.origin())
-                .limits([-HINGE_LIMIT_RAD, HINGE_LIMIT_RAD])
-                // Force-based: stiffness and damping are N m/rad and N m s/rad as written, and
-                // the torque is clamped to max_force, so a hinge applies at most its motors' torque.
-                .motor_model(MotorModel::ForceBased);
-            revolute = if j.actuated() {
-                revolute
-                    .motor_position(0.0, MOTOR_STIFFNESS_NM_PER_RAD, MOTOR_DAMPING_NMS_PER_RAD)
-                    .motor_max_force(j.max_torque_nm())
-            } else {
-                revolute.motor_velocity(0.0, FREE_HINGE_DAMPING_NMS_PER_RAD)
-            };
-            let mut revolute = revolute.build();
-            // The two halves share the hinge block and always overlap as it bends.
-            revolute.set_contacts_enabled(false);
+            let revolute = TypedJoint::GenericJoint(GenericJoint {
+                raw: hinge_joint(&assembly, j),
+            });
             let hinge = Hinge {
                 slot,
                 hinge: j.hinge,
