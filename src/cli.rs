@@ -5,8 +5,9 @@ use crate::headless;
 use crate::model::growth::{DEFAULT_MAX_STEM_CELLS, DEFAULT_MAX_STEPS};
 use crate::model::viability::{self, Individual};
 use crate::model::{DevParams, Genome, MutationRate, Viability, develop, mutate, seeded_rng};
-use crate::sim::population::Settings;
+use crate::sim::population::{Population, Settings};
 use crate::storage::{self, DevelopmentReport, Format, Provenance, SavedGenome};
+use crate::view::GuiOptions;
 use clap::{Args, Parser, Subcommand};
 use serde::Serialize;
 use std::io::{self, Write};
@@ -77,6 +78,8 @@ pub enum Command {
         #[command(flatten)]
         dev: DevArgs,
     },
+    /// Open the window (also what `watchmaker` alone does).
+    Gui(GuiArgs),
     /// Run generations without a window: simulate, pick a parent by rule, evolve, repeat.
     Headless {
         /// Seed of generation 0 (later generations derive theirs from it).
@@ -108,6 +111,99 @@ pub enum Command {
         #[command(flatten)]
         dev: DevArgs,
     },
+}
+
+#[derive(Args, Debug)]
+pub struct GuiArgs {
+    /// Seed of generation 0.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Save the window as this PNG after --after-frames frames, then exit.
+    #[arg(long)]
+    screenshot: Option<PathBuf>,
+    /// Frames to render before the screenshot; each frame is one 1/60 s physics step then.
+    #[arg(long, requires = "screenshot", default_value_t = 400)]
+    after_frames: u32,
+    /// Select robot K (1..=9) and follow it with the camera.
+    #[arg(long)]
+    select: Option<usize>,
+    /// Open the growth replay of the selected robot at step S.
+    #[arg(long, requires = "select")]
+    replay_step: Option<usize>,
+    /// Folder for Save, Load and Export.
+    #[arg(long, default_value = storage::SAVED_GENOMES_DIR)]
+    saved_genomes: PathBuf,
+}
+
+impl GuiArgs {
+    /// Checks everything that can be checked before a window opens.
+    pub fn options(self) -> Result<GuiOptions, String> {
+        let population = Population::random(Settings {
+            seed: self.seed,
+            ..Settings::default()
+        });
+        let select = match self.select {
+            None => None,
+            Some(k) if (1..=population.robots().len()).contains(&k) => Some(k - 1),
+            Some(k) => {
+                return Err(format!(
+                    "--select {k}: robots are 1..={}",
+                    population.robots().len()
+                ));
+            }
+        };
+        if let (Some(slot), Some(step)) = (select, self.replay_step) {
+            let last = population.robots()[slot].growth.steps.len();
+            if step > last {
+                return Err(format!(
+                    "--replay-step {step}: robot {} of seed {} grew in {last} steps, so steps are 0..={last}",
+                    slot + 1,
+                    self.seed
+                ));
+            }
+        }
+        let screenshot = match self.screenshot {
+            None => None,
+            Some(path) => {
+                if !path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
+                    return Err(format!(
+                        "--screenshot {}: the file must end in .png",
+                        path.display()
+                    ));
+                }
+                let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
+                if let Some(dir) = parent
+                    && !dir.is_dir()
+                {
+                    return Err(format!(
+                        "--screenshot {}: no folder {}",
+                        path.display(),
+                        dir.display()
+                    ));
+                }
+                if self.after_frames == 0 {
+                    return Err("--after-frames 0: at least one frame must be rendered".into());
+                }
+                Some(crate::view::screenshot::Request {
+                    path,
+                    after_frames: self.after_frames,
+                })
+            }
+        };
+        if self.saved_genomes.exists() && !self.saved_genomes.is_dir() {
+            return Err(format!(
+                "--saved-genomes {}: not a folder",
+                self.saved_genomes.display()
+            ));
+        }
+        Ok(GuiOptions {
+            population,
+            saved_genomes: self.saved_genomes,
+            screenshot,
+            select,
+            replay_step: self.replay_step,
+        })
+    }
 }
 
 #[derive(Args, Debug)]
@@ -190,17 +286,19 @@ impl From<io::Error> for Failure {
 }
 
 pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), Failure> {
-    let Some(command) = cli.command else {
-        writeln!(
-            out,
-            "Watchmaker {}: the window is not built yet; these commands are:\n",
-            env!("CARGO_PKG_VERSION")
-        )?;
-        let mut cmd = <Cli as clap::CommandFactory>::command();
-        write!(out, "{}", cmd.render_help())?;
-        return Ok(());
+    // No subcommand is `watchmaker gui` with its defaults.
+    let command = match cli.command {
+        Some(command) => command,
+        None => Cli::parse_from(["watchmaker", "gui"])
+            .command
+            .ok_or_else(|| "the gui command has no defaults".to_string())?,
     };
     match command {
+        Command::Gui(args) => {
+            out.flush()?;
+            crate::view::run(args.options()?)?;
+            Ok(())
+        }
         Command::RandomGenome { seed, output, dev } => {
             let params = dev.params(DevParams::default())?;
             let genome = Genome::random(&mut seeded_rng(seed));

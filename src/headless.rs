@@ -8,13 +8,12 @@ use crate::sim::physics::PHYSICS_HZ;
 use crate::sim::population::{Population, Settings};
 use crate::sim::world::Arena;
 use crate::sim::{headless_app, oscillator::SimClock};
-use crate::storage::{self, Format};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::RngExt;
 use serde::Serialize;
 use std::fmt;
 use std::io::{self, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::str::FromStr;
 
 /// How the parent of the next generation is chosen.
@@ -155,7 +154,7 @@ pub fn run(options: &Options) -> Result<Report, String> {
             world.resource::<Measurements>(),
         );
         let picked = pick(options.pick, &robots, population.current().seed);
-        let saved = save_pick(&options.out, population, picked)?;
+        let saved = crate::saved_genomes::save_robot(&options.out, population, picked)?;
         generations.push(GenerationReport {
             generation: population.generation(),
             seed: population.current().seed,
@@ -239,14 +238,6 @@ pub fn pick(rule: Pick, robots: &[RobotReport], seed: u64) -> usize {
         // Stream 9 of the generation's seed: slots 0..9 use streams 0..9 for their draws.
         Pick::Random => slot_rng(seed, GENERATION_SIZE).random_range(0..robots.len().max(1)),
     }
-}
-
-fn save_pick(dir: &Path, population: &Population, slot: usize) -> Result<PathBuf, String> {
-    let saved = population
-        .saved_genome(slot)
-        .ok_or_else(|| format!("robot {} does not exist", slot + 1))?;
-    let path = dir.join(format!("gen{}-robot{}.ron", population.generation(), slot + 1));
-    storage::save_new(&path, &saved, Format::Ron).map_err(|e| e.to_string())
 }
 
 /// The per-generation tables; the same rows `--json` prints. Saved paths are left out, so

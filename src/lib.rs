@@ -1,10 +1,13 @@
 //! Watchmaker: breed modular robots grown by a gene regulatory network.
 //!
-//! `model` is the paper's developmental model in plain Rust; `storage` reads and writes genome
-//! files; `cli` is the command line the binary runs.
+//! `model` is the paper's developmental model in plain Rust; `sim` the Bevy plugins shared by
+//! the window and the headless mode; `view` the window on top of them; `storage` reads and
+//! writes genome files and `saved_genomes` the folder of them; `cli` is what the binary runs.
 
 pub mod cli;
 pub mod headless;
 pub mod model;
+pub mod saved_genomes;
 pub mod sim;
 pub mod storage;
+pub mod view;

@@ -43,6 +43,9 @@ pub struct GenerationRecord {
     pub seed: u64,
     /// None for a random generation (or a hand-made one).
     pub parent: Option<RobotRef>,
+    /// Where an adopted generation's parent came from (a loaded file's name).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
     pub settings: Settings,
 }
 
@@ -77,6 +80,7 @@ impl Population {
                 generation: 0,
                 seed: settings.seed,
                 parent: None,
+                source: None,
                 settings,
             }],
             robots,
@@ -112,7 +116,8 @@ impl Population {
             slot: Some(slot as u32),
             parent: record
                 .parent
-                .map(|p| format!("generation {} robot {}", p.generation, p.slot + 1)),
+                .map(|p| format!("generation {} robot {}", p.generation, p.slot + 1))
+                .or_else(|| record.source.clone()),
             mutation_rate: (self.generation > 0).then(|| record.settings.rate.get()),
             draws: Some(robot.draws),
             ..Provenance::new()
@@ -139,6 +144,7 @@ impl Population {
             generation: 0,
             seed,
             parent: None,
+            source: None,
             settings: s,
         }];
         self.epoch += 1;
@@ -151,13 +157,13 @@ impl Population {
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;
         self.robots = viability::offspring(&parent.genome, s.rate, seed, s.params, s.viability);
-        self.push_generation(seed, Some(slot));
+        self.push_generation(seed, Some(slot), None);
         Ok(())
     }
 
-    /// A new generation around a genome from outside (a loaded file): slot 0 is `genome`
-    /// unchanged, slots 1..9 are viable mutants of it.
-    pub fn adopt(&mut self, genome: Genome) {
+    /// A new generation around a genome from outside (a loaded file, named by `source`):
+    /// slot 0 is `genome` unchanged, slots 1..9 are viable mutants of it.
+    pub fn adopt(&mut self, genome: Genome, source: impl Into<String>) {
         let generation = self.generation + 1;
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;
@@ -167,7 +173,7 @@ impl Population {
             viability::draw_until_viable(|| mutate(&genome, s.rate, &mut rng), s.params, s.viability)
         }));
         self.robots = robots;
-        self.push_generation(seed, None);
+        self.push_generation(seed, None, Some(source.into()));
     }
 
     /// Drops the same robots again from the start.
@@ -175,7 +181,7 @@ impl Population {
         self.epoch += 1;
     }
 
-    fn push_generation(&mut self, seed: u64, parent_slot: Option<usize>) {
+    fn push_generation(&mut self, seed: u64, parent_slot: Option<usize>, source: Option<String>) {
         let parent = parent_slot.map(|slot| RobotRef {
             generation: self.generation,
             slot,
@@ -185,6 +191,7 @@ impl Population {
             generation: self.generation,
             seed,
             parent,
+            source,
             settings: self.settings,
         });
         self.epoch += 1;

@@ -553,7 +553,7 @@ fn the_population_records_its_lineage() {
     assert_eq!(saved.provenance.parent.as_deref(), Some("generation 0 robot 5"));
 
     let epoch = p.epoch();
-    p.adopt(parent.clone());
+    p.adopt(parent.clone(), "parent.ron");
     assert_eq!(
         p.robots()[0].genome,
         parent,
@@ -561,6 +561,11 @@ fn the_population_records_its_lineage() {
     );
     assert!(p.robots()[1..].iter().all(|r| r.genome != parent));
     assert_eq!((p.generation(), p.lineage().len()), (2, 3));
+    assert_eq!(p.current().source.as_deref(), Some("parent.ron"));
+    assert_eq!(
+        p.saved_genome(3).unwrap().provenance.parent.as_deref(),
+        Some("parent.ron")
+    );
     assert!(p.epoch() > epoch);
 }
 

@@ -1,0 +1,258 @@
+//! The camera: bevy_panorbit_camera's orbit (left drag), pan (right drag) and zoom (wheel),
+//! Home for the overview of all nine, keys 1-9 or a double-click to fly to a robot and follow
+//! it. A second camera draws only egui; the 3D one renders into the space the panels leave.
+
+use super::Mode;
+use super::actions::UiAction;
+use crate::sim::measure::Measurements;
+use crate::sim::world::Arena;
+use bevy::camera::Viewport;
+use bevy::camera::visibility::RenderLayers;
+use bevy::prelude::*;
+use bevy::window::PrimaryWindow;
+use bevy_egui::{EguiGlobalSettings, PrimaryEguiContext};
+use bevy_panorbit_camera::{PanOrbitCamera, PanOrbitCameraSystemSet};
+
+/// Looking down at this angle from the horizon, radians.
+const OVERVIEW_PITCH_RAD: f32 = 0.95;
+/// The follow view's distance: this many of the robot's reach, and never nearer than
+/// `FOLLOW_MIN_RADIUS_M`.
+const FOLLOW_REACH_FACTOR: f32 = 5.0;
+const FOLLOW_MIN_RADIUS_M: f32 = 0.6;
+const FOLLOW_PITCH_RAD: f32 = 0.55;
+
+/// The robot the camera follows, if any.
+#[derive(Resource, Debug, Default)]
+pub struct Follow(pub Option<usize>);
+
+/// The panels' sizes in logical pixels, written by the panel each frame; the 3D view gets
+/// the rest of the window.
+#[derive(Resource, Debug, Default, Clone, Copy)]
+pub struct PanelArea {
+    pub right: f32,
+    pub bottom: f32,
+}
+
+pub(super) fn plugin(app: &mut App) {
+    app.init_resource::<Follow>()
+        .init_resource::<PanelArea>()
+        .add_systems(Startup, spawn_cameras)
+        .add_systems(
+            Update,
+            (
+                gate_input,
+                follow_actions,
+                // The replay aims the camera itself.
+                overview_on_new_generation.run_if(in_state(Mode::Live)),
+                follow.run_if(in_state(Mode::Live)),
+                viewport,
+            )
+                .chain()
+                .before(PanOrbitCameraSystemSet),
+        );
+}
+
+fn spawn_cameras(mut commands: Commands, mut egui: ResMut<EguiGlobalSettings>) {
+    egui.auto_create_primary_context = false;
+    commands.spawn((
+        Name::new("Scene camera"),
+        Camera3d::default(),
+        PanOrbitCamera {
+            button_orbit: MouseButton::Left,
+            button_pan: MouseButton::Right,
+            pitch_lower_limit: Some(0.02),
+            zoom_lower_limit: 0.1,
+            ..default()
+        },
+        Transform::from_xyz(0.0, 4.0, 6.0).looking_at(Vec3::ZERO, Vec3::Y),
+    ));
+    commands.spawn((
+        Name::new("Panel camera"),
+        PrimaryEguiContext,
+        Camera2d,
+        // It draws egui only, on top of the scene.
+        RenderLayers::none(),
+        Camera {
+            order: 1,
+            clear_color: ClearColorConfig::None,
+            ..default()
+        },
+    ));
+}
+
+/// A drag that starts on the panel must not turn the scene.
+fn gate_input(wants: Option<Res<bevy_egui::input::EguiWantsInput>>, mut cameras: Query<&mut PanOrbitCamera>) {
+    let Some(wants) = wants else { return };
+    let enabled = !(wants.wants_any_pointer_input());
+    for mut camera in &mut cameras {
+        if camera.enabled != enabled {
+            camera.enabled = enabled;
+        }
+    }
+}
+
+/// Where the camera should fly: a focus, and the distance and angles when they change.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Aim {
+    pub focus: Vec3,
+    pub radius: Option<f32>,
+    pub yaw: Option<f32>,
+    pub pitch: Option<f32>,
+}
+
+impl Aim {
+    /// Sets the camera's targets; before its first frame the orbit camera would replace
+    /// targets with its current pose, so then the pose is set too.
+    pub fn apply(self, camera: &mut PanOrbitCamera) {
+        let fresh = !camera.initialized;
+        camera.target_focus = self.focus;
+        if fresh {
+            camera.focus = self.focus;
+        }
+        if let Some(r) = self.radius {
+            camera.target_radius = r;
+            if fresh {
+                camera.radius = Some(r);
+            }
+        }
+        if let Some(y) = self.yaw {
+            camera.target_yaw = y;
+            if fresh {
+                camera.yaw = Some(y);
+            }
+        }
+        if let Some(p) = self.pitch {
+            camera.target_pitch = p;
+            if fresh {
+                camera.pitch = Some(p);
+            }
+        }
+    }
+
+    /// The camera as it is heading now.
+    pub fn of(camera: &PanOrbitCamera) -> Aim {
+        Aim {
+            focus: camera.target_focus,
+            radius: Some(camera.target_radius),
+            yaw: Some(camera.target_yaw),
+            pitch: Some(camera.target_pitch),
+        }
+    }
+}
+
+fn overview(camera: &mut PanOrbitCamera, arena: &Arena) {
+    Aim {
+        focus: Vec3::ZERO,
+        // All three rows and columns of pads in view, with some ground around them.
+        radius: Some(3.3 * arena.spacing.max(0.5)),
+        yaw: Some(0.0),
+        pitch: Some(OVERVIEW_PITCH_RAD),
+    }
+    .apply(camera);
+}
+
+fn follow_actions(
+    mut actions: MessageReader<UiAction>,
+    mut follow: ResMut<Follow>,
+    mut cameras: Query<&mut PanOrbitCamera>,
+    arena: Res<Arena>,
+) {
+    for action in actions.read() {
+        match action {
+            UiAction::Overview => {
+                follow.0 = None;
+                for mut camera in &mut cameras {
+                    overview(&mut camera, &arena);
+                }
+            }
+            UiAction::Focus(slot) if *slot < arena.robots.len() => {
+                follow.0 = Some(*slot);
+                let radius =
+                    (FOLLOW_REACH_FACTOR * arena.robots[*slot].assembly.reach()).max(FOLLOW_MIN_RADIUS_M);
+                let focus = arena.robots[*slot].origin;
+                for mut camera in &mut cameras {
+                    Aim {
+                        focus,
+                        radius: Some(radius),
+                        yaw: None,
+                        pitch: Some(FOLLOW_PITCH_RAD),
+                    }
+                    .apply(&mut camera);
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+/// A new generation has new spacing: back to the overview, following nobody.
+fn overview_on_new_generation(
+    arena: Res<Arena>,
+    mut follow: ResMut<Follow>,
+    mut cameras: Query<&mut PanOrbitCamera>,
+) {
+    if !arena.is_changed() {
+        return;
+    }
+    let kept = follow.0.filter(|&slot| slot < arena.robots.len());
+    if kept.is_none() {
+        follow.0 = None;
+        for mut camera in &mut cameras {
+            overview(&mut camera, &arena);
+        }
+    }
+}
+
+fn follow(
+    mut follow: ResMut<Follow>,
+    measurements: Res<Measurements>,
+    buttons: Res<ButtonInput<MouseButton>>,
+    wants: Option<Res<bevy_egui::input::EguiWantsInput>>,
+    mut cameras: Query<&mut PanOrbitCamera>,
+) {
+    let Some(slot) = follow.0 else { return };
+    // Panning means the person wants to look elsewhere.
+    let on_panel = wants.is_some_and(|w| w.wants_any_pointer_input());
+    if buttons.just_pressed(MouseButton::Right) && !on_panel {
+        follow.0 = None;
+        return;
+    }
+    let Some(m) = measurements.robots.get(slot) else {
+        return;
+    };
+    for mut camera in &mut cameras {
+        Aim {
+            focus: m.centre_of_mass,
+            radius: None,
+            yaw: None,
+            pitch: None,
+        }
+        .apply(&mut camera);
+    }
+}
+
+fn viewport(
+    area: Res<PanelArea>,
+    window: Single<&Window, With<PrimaryWindow>>,
+    mut cameras: Query<&mut Camera, With<PanOrbitCamera>>,
+) {
+    let scale = window.scale_factor();
+    let full = UVec2::new(window.physical_width(), window.physical_height());
+    let cut = (Vec2::new(area.right, area.bottom) * scale)
+        .as_uvec2()
+        .min(full.saturating_sub(UVec2::ONE));
+    let size = (full - cut).max(UVec2::ONE);
+    for mut camera in &mut cameras {
+        let current = camera
+            .viewport
+            .as_ref()
+            .map(|v| (v.physical_position, v.physical_size));
+        if current != Some((UVec2::ZERO, size)) {
+            camera.viewport = Some(Viewport {
+                physical_position: UVec2::ZERO,
+                physical_size: size,
+                ..default()
+            });
+        }
+    }
+}
