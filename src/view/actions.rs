@@ -150,6 +150,9 @@ fn apply(
         let live = *mode.get() == Mode::Live;
         match action {
             UiAction::Select(slot) | UiAction::Focus(slot) if *slot < population.robots().len() => {
+                if selection.selected != Some(*slot) {
+                    info!("selected robot {}", slot + 1);
+                }
                 selection.selected = Some(*slot);
             }
             UiAction::Select(_) | UiAction::Focus(_) | UiAction::Overview => {}

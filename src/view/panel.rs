@@ -73,14 +73,14 @@ fn ui(
         .exact_size(PANEL_WIDTH)
         .resizable(false)
         .show(&mut root, |ui| {
+            // The last message sits at the panel's foot, so it never moves a button.
+            egui::Panel::bottom("status").show(ui, |ui| status_line(ui, &view.status));
             egui::ScrollArea::vertical().show(ui, |ui| {
-                header(ui, &view, &population, &mut actions);
-                status_line(ui, &view.status);
+                header(ui, &view, &population, &choice, &mut actions);
                 ui.separator();
                 robot_cards(ui, &view, &population, &mut choice, &mut actions);
                 ui.separator();
-                files(ui, &view, &choice, &mut actions);
-                ui.separator();
+                load_list(ui, &view, &mut actions);
                 settings_ui(ui, &mut settings, &mut next_seed.0);
             });
         })
@@ -117,7 +117,13 @@ fn ui(
     Ok(())
 }
 
-fn header(ui: &mut egui::Ui, view: &View, population: &Population, actions: &mut MessageWriter<UiAction>) {
+fn header(
+    ui: &mut egui::Ui,
+    view: &View,
+    population: &Population,
+    choice: &ExportChoice,
+    actions: &mut MessageWriter<UiAction>,
+) {
     ui.heading(format!("Generation {}", population.generation()));
     ui.label(RichText::new(lineage(population)).small());
     ui.add_space(4.0);
@@ -183,10 +189,23 @@ fn header(ui: &mut egui::Ui, view: &View, population: &Population, actions: &mut
                 actions.write(UiAction::Overview);
             }
         });
+        ui.horizontal(|ui| {
+            if ui
+                .add_enabled(chosen.is_some(), egui::Button::new("Save selected (S)"))
+                .clicked()
+            {
+                actions.write(UiAction::Save);
+            }
+            let ticked = choice.chosen.iter().filter(|&&c| c).count();
+            let export = egui::Button::new(format!("Export chosen ({ticked})"));
+            if ui.add_enabled(ticked > 0, export).clicked() {
+                actions.write(UiAction::Export);
+            }
+        });
     });
 }
 
-/// "gen 0 (seed 1) → robot 6 → gen 1 → loaded a.ron → gen 2".
+/// "gen 0 (seed 1) > robot 6 > gen 1 > loaded a.ron > gen 2" (egui's fonts have no arrow).
 fn lineage(population: &Population) -> String {
     let mut text = String::new();
     for record in population.lineage() {
@@ -195,11 +214,11 @@ fn lineage(population: &Population) -> String {
             continue;
         }
         match (&record.parent, &record.source) {
-            (Some(p), _) => text += &format!(" → robot {}", p.slot + 1),
-            (None, Some(source)) => text += &format!(" → loaded {source}"),
+            (Some(p), _) => text += &format!(" > robot {}", p.slot + 1),
+            (None, Some(source)) => text += &format!(" > loaded {source}"),
             (None, None) => {}
         }
-        text += &format!(" → gen {}", record.generation);
+        text += &format!(" > gen {}", record.generation);
     }
     text
 }
@@ -269,25 +288,9 @@ fn robot_cards(
     }
 }
 
-fn files(ui: &mut egui::Ui, view: &View, choice: &ExportChoice, actions: &mut MessageWriter<UiAction>) {
+fn load_list(ui: &mut egui::Ui, view: &View, actions: &mut MessageWriter<UiAction>) {
     let dir = view.dir.0.display().to_string();
     let live = *view.mode.get() == Mode::Live;
-    ui.horizontal(|ui| {
-        let chosen = view.selection.selected.is_some();
-        if ui
-            .add_enabled(chosen, egui::Button::new("Save selected (S)"))
-            .clicked()
-        {
-            actions.write(UiAction::Save);
-        }
-        let ticked = choice.chosen.iter().filter(|&&c| c).count();
-        if ui
-            .add_enabled(ticked > 0, egui::Button::new(format!("Export chosen ({ticked})")))
-            .clicked()
-        {
-            actions.write(UiAction::Export);
-        }
-    });
     egui::CollapsingHeader::new(format!("Load from {dir}/ ({} files)", view.list.files.len()))
         .id_salt("load")
         .show(ui, |ui| {
@@ -359,9 +362,9 @@ fn settings_ui(ui: &mut egui::Ui, settings: &mut Settings, next_seed: &mut u64) 
 
 fn status_line(ui: &mut egui::Ui, status: &Status) {
     if status.text.is_empty() {
+        ui.label(RichText::new("Click a robot you like, then Evolve.").small());
         return;
     }
-    ui.separator();
     let text = RichText::new(&status.text).small();
     if status.error {
         ui.colored_label(ERROR_COLOUR, text);
@@ -383,7 +386,7 @@ fn replay_panel(
         if ui.button("⏮").on_hover_text("first step (Home)").clicked() {
             replay.set_step(0);
         }
-        if ui.button("◀").on_hover_text("step back (←)").clicked() {
+        if ui.button("◀").on_hover_text("step back (Left arrow)").clicked() {
             replay.playing = false;
             let step = replay.step.saturating_sub(1);
             replay.set_step(step);
@@ -392,7 +395,11 @@ fn replay_panel(
         if ui.button(play).on_hover_text("Space").clicked() {
             toggle_play(replay);
         }
-        if ui.button("▶").on_hover_text("step forward (→)").clicked() {
+        if ui
+            .button("▶")
+            .on_hover_text("step forward (Right arrow)")
+            .clicked()
+        {
             replay.playing = false;
             let step = replay.step + 1;
             replay.set_step(step);

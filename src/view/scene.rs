@@ -9,6 +9,7 @@ use crate::sim::population::Population;
 use crate::sim::world::{Arena, BlockPart, Segment};
 use bevy::light::CascadeShadowConfigBuilder;
 use bevy::prelude::*;
+use bevy_rapier3d::geometry::Collider;
 
 /// Mesh cubes are drawn this much smaller than their colliders so neighbouring blocks read
 /// as separate blocks.
@@ -43,8 +44,9 @@ pub struct Pad {
     pub slot: usize,
 }
 
+/// The ground and the pads, respawned together when the arena changes.
 #[derive(Component)]
-struct Ground;
+struct Floor;
 
 /// How a robot is drawn: plain, under the pointer, or chosen.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -118,7 +120,7 @@ impl FromWorld for Palette {
         let pads = [
             material(Color::srgb(0.62, 0.64, 0.66), None),
             material(Color::srgb(0.62, 0.72, 0.82), None),
-            material(SELECTED_COLOUR, None),
+            material(Color::srgb(0.95, 0.84, 0.52), None),
         ];
         let ground = material(Color::srgb(0.47, 0.49, 0.50), None);
         Palette {
@@ -178,21 +180,18 @@ fn show_segment(add: On<Add, Segment>, mut commands: Commands) {
 /// hinge axis through the hinge block's centre.
 fn dress_block(
     add: On<Add, BlockPart>,
-    parts: Query<(&BlockPart, &Transform, &ChildOf)>,
+    parts: Query<(&BlockPart, &Transform, &ChildOf, &Collider)>,
     segments: Query<&Segment>,
-    colliders: Query<&bevy_rapier3d::geometry::Collider>,
     arena: Res<Arena>,
     population: Res<Population>,
     palette: Res<Palette>,
     mut commands: Commands,
 ) {
-    let Ok((part, transform, child_of)) = parts.get(add.entity) else {
+    let Ok((part, transform, child_of, collider)) = parts.get(add.entity) else {
         return;
     };
-    let size = colliders
-        .get(add.entity)
-        .ok()
-        .and_then(|c| c.as_cuboid())
+    let size = collider
+        .as_cuboid()
         .map_or(Vec3::splat(BLOCK_EDGE_M as f32), |c| 2.0 * c.half_extents());
     let slot = part.slot;
     let mut entity = commands.entity(add.entity);
@@ -240,7 +239,7 @@ fn dress_block(
 fn pads_and_ground(
     arena: Res<Arena>,
     palette: Res<Palette>,
-    old: Query<Entity, Or<(With<Pad>, With<Ground>)>>,
+    old: Query<Entity, With<Floor>>,
     mut commands: Commands,
 ) {
     if !arena.is_changed() || arena.pads.is_empty() {
@@ -251,7 +250,7 @@ fn pads_and_ground(
     }
     let side = 3.0 * arena.spacing + 2.0;
     commands.spawn((
-        Ground,
+        Floor,
         Mesh3d(palette.cube.clone()),
         MeshMaterial3d(palette.ground.clone()),
         Transform::from_xyz(0.0, -0.01, 0.0).with_scale(Vec3::new(side, 0.02, side)),
@@ -260,6 +259,7 @@ fn pads_and_ground(
     let pad = PAD_FRACTION * arena.spacing;
     for (slot, centre) in arena.pads.iter().enumerate() {
         commands.spawn((
+            Floor,
             Pad { slot },
             Mesh3d(palette.cube.clone()),
             MeshMaterial3d(palette.pads[0].clone()),

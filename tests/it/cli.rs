@@ -385,3 +385,34 @@ fn headless_refuses_bad_arguments_in_one_line() {
         assert!(!stderr(&out).contains("panicked"));
     }
 }
+
+#[test]
+fn gui_refuses_bad_arguments_before_opening_a_window() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    for (args, code, says) in [
+        (vec!["--select", "10"], 1, "--select 10: robots are 1..=9"),
+        (vec!["--select", "0"], 1, "--select 0: robots are 1..=9"),
+        (vec!["--select", "1", "--replay-step", "999"], 1, "grew in"),
+        (
+            vec!["--screenshot", "no/such/folder/a.png"],
+            1,
+            "no folder no/such/folder",
+        ),
+        (vec!["--screenshot", "a.jpg"], 1, "must end in .png"),
+        (
+            vec!["--screenshot", "a.png", "--after-frames", "0"],
+            1,
+            "--after-frames 0",
+        ),
+        (vec!["--replay-step", "3"], 2, "--select"),
+        (vec!["--after-frames", "3"], 2, "--screenshot"),
+    ] {
+        let out = watchmaker(&[&["gui"][..], &args].concat(), dir.path());
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains(says), "{args:?}: {}", stderr(&out));
+        assert!(!stderr(&out).contains("panicked"));
+    }
+    fs::write(dir.path().join("file"), "").unwrap();
+    let out = watchmaker(&["gui", "--saved-genomes", "file"], dir.path());
+    assert!(stderr(&out).contains("not a folder"), "{}", stderr(&out));
+}

@@ -1,6 +1,8 @@
 //! One integration-test binary (it links once): the CLI as a user runs it, and files on disk.
 
 mod cli;
+mod files;
+mod gui;
 mod sim;
 mod storage;
 

@@ -1,0 +1,146 @@
+//! The `saved_genomes/` folder as the window's Save, Load and Export buttons use it.
+
+use crate::Scratch;
+use std::fs;
+use std::time::{Duration, SystemTime};
+use watchmaker::model::DevParams;
+use watchmaker::saved_genomes::{self, Listing};
+use watchmaker::sim::population::{Population, Settings};
+use watchmaker::storage::{self, DevelopmentReport, Format};
+
+fn population() -> Population {
+    Population::random(Settings::default())
+}
+
+#[test]
+fn save_never_overwrites_and_lists_what_it_wrote() {
+    let dir = Scratch::new("files-save");
+    let folder = dir.path().join("saved_genomes");
+    let p = population();
+    let first = saved_genomes::save_robot(&folder, &p, 2).unwrap();
+    let second = saved_genomes::save_robot(&folder, &p, 2).unwrap();
+    assert_eq!(first.file_name().unwrap(), "gen0-robot3.ron");
+    assert_ne!(first, second, "a second save gets a new name");
+    assert_eq!(fs::read(&first).unwrap(), fs::read(&second).unwrap());
+    let listed = saved_genomes::list(&folder).unwrap();
+    assert_eq!(listed.len(), 2);
+    let saved = listed[0].genome.as_ref().unwrap();
+    assert_eq!(saved.genome, p.robots()[2].genome);
+    assert_eq!(listed[0].summary(), "generation 0, parent none (random)");
+    assert!(
+        saved_genomes::save_robot(&folder, &p, 9).is_err(),
+        "there is no robot 10"
+    );
+}
+
+#[test]
+fn a_missing_folder_lists_as_empty() {
+    let dir = Scratch::new("files-missing");
+    assert!(
+        saved_genomes::list(&dir.path().join("nothing-here"))
+            .unwrap()
+            .is_empty()
+    );
+}
+
+#[test]
+fn corrupt_files_are_listed_with_their_problem_and_load_changes_nothing() {
+    let dir = Scratch::new("files-corrupt");
+    let folder = dir.path();
+    let mut p = population();
+    let good = saved_genomes::save_robot(folder, &p, 0).unwrap();
+    let text = fs::read_to_string(&good).unwrap();
+    fs::write(folder.join("truncated.ron"), &text[..text.len() / 2]).unwrap();
+    fs::write(folder.join("binary.json"), [0u8, 0xff, 0xfe, 7]).unwrap();
+    fs::write(folder.join("notes.txt"), "not a genome, not listed").unwrap();
+    let listed: Vec<Listing> = saved_genomes::list(folder).unwrap();
+    let names: Vec<String> = listed.iter().map(Listing::name).collect();
+    assert_eq!(names, ["binary.json", "gen0-robot1.ron", "truncated.ron"]);
+    assert!(
+        listed[0].summary().starts_with("unreadable: "),
+        "{}",
+        listed[0].summary()
+    );
+    assert!(listed[2].summary().contains("line"), "{}", listed[2].summary());
+
+    let (generation, epoch) = (p.generation(), p.epoch());
+    for bad in ["truncated.ron", "binary.json", "gone.ron"] {
+        let e = saved_genomes::load(&mut p, &folder.join(bad)).unwrap_err();
+        assert!(e.contains(bad), "{e}");
+    }
+    assert_eq!(
+        (p.generation(), p.epoch()),
+        (generation, epoch),
+        "a failed load changes nothing"
+    );
+    assert_eq!(fs::read_to_string(&good).unwrap(), text, "nothing is lost");
+}
+
+#[test]
+fn load_makes_the_file_the_parent_of_a_new_generation_grown_with_its_parameters() {
+    let dir = Scratch::new("files-load");
+    let mut p = population();
+    let saved = p.saved_genome(4).unwrap();
+    let mut small = saved.clone();
+    (small.max_steps, small.max_stem_cells) = (12, 6);
+    let path = dir.path().join("small.ron");
+    storage::save_new(&path, &small, Format::Ron).unwrap();
+
+    saved_genomes::load(&mut p, &path).unwrap();
+    assert_eq!(p.generation(), 1);
+    assert_eq!(
+        p.robots()[0].genome,
+        saved.genome,
+        "robot 1 is the file's genome unchanged"
+    );
+    assert!(
+        p.robots()[1..].iter().all(|r| r.genome != saved.genome),
+        "eight mutants"
+    );
+    assert_eq!(p.settings.params, DevParams::new(12, 6).unwrap());
+    assert!(p.robots().iter().all(|r| r.growth.params == p.settings.params));
+    assert_eq!(p.current().source.as_deref(), Some("small.ron"));
+}
+
+#[test]
+fn export_writes_ron_json_and_the_body_plan_of_each_chosen_robot() {
+    let dir = Scratch::new("files-export");
+    let p = population();
+    let t = SystemTime::UNIX_EPOCH + Duration::from_secs(1_765_000_000);
+    let export = saved_genomes::export(dir.path(), &p, &[0, 6], t).unwrap();
+    assert_eq!(export.folder, dir.path().join("export-20251206-054640"));
+    let names: Vec<_> = export
+        .files
+        .iter()
+        .map(|f| f.file_name().unwrap().to_owned())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "robot1.ron",
+            "robot1.json",
+            "robot1-body.json",
+            "robot7.ron",
+            "robot7.json",
+            "robot7-body.json"
+        ]
+    );
+    for (slot, files) in [(0, &export.files[..3]), (6, &export.files[3..])] {
+        let ron = storage::load(&files[0]).unwrap();
+        let json = storage::load(&files[1]).unwrap();
+        assert_eq!(ron, json);
+        assert_eq!(ron, p.saved_genome(slot).unwrap());
+        let body: DevelopmentReport = serde_json::from_str(&fs::read_to_string(&files[2]).unwrap()).unwrap();
+        assert_eq!(body.blocks, p.robots()[slot].body_plan.blocks);
+        assert_eq!(body.steps, p.robots()[slot].growth.steps);
+    }
+    let again = saved_genomes::export(dir.path(), &p, &[1], t).unwrap();
+    assert_ne!(
+        again.folder, export.folder,
+        "a second export in the same second gets its own folder"
+    );
+    assert!(
+        saved_genomes::export(dir.path(), &p, &[], t).is_err(),
+        "nothing ticked"
+    );
+}

@@ -1,0 +1,283 @@
+//! The window, for real: under Xvfb with Mesa's software Vulkan, `gui --screenshot` must write
+//! a PNG of the window's size that shows the scene and the panel, and a click on a robot
+//! followed by E must make generation 1 of its mutants. These need `xvfb-run`, `Xvfb` and
+//! `xdotool` (`.ci/run` installs them and sets WATCHMAKER_GUI_TESTS=require); without them
+//! the tests say so and pass, unless that variable asks for them.
+
+use crate::Scratch;
+use bevy::asset::RenderAssetUsages;
+use bevy::image::{CompressedImageFormats, Image, ImageSampler, ImageType};
+use std::collections::HashSet;
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+use watchmaker::view::WINDOW_SIZE;
+
+fn have(tool: &str) -> bool {
+    Command::new("sh")
+        .args(["-c", &format!("command -v {tool}")])
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// The window tests take turns: llvmpipe on two cores renders one window at a few frames
+/// per second, and three at once would starve each other.
+static ONE_WINDOW_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// True when the display tools are here; false (after saying why) when they may be missing.
+fn display_available() -> bool {
+    let missing: Vec<&str> = ["xvfb-run", "Xvfb", "xdotool"]
+        .into_iter()
+        .filter(|t| !have(t))
+        .collect();
+    if missing.is_empty() {
+        return true;
+    }
+    assert!(
+        std::env::var("WATCHMAKER_GUI_TESTS").as_deref() != Ok("require"),
+        "WATCHMAKER_GUI_TESTS=require but {missing:?} are not installed"
+    );
+    eprintln!(
+        "skipped: {missing:?} not installed (apt-get install xvfb mesa-vulkan-drivers libvulkan1 xdotool)"
+    );
+    false
+}
+
+/// RGB pixels of a PNG the app wrote.
+fn pixels(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let image = Image::from_buffer(
+        &bytes,
+        ImageType::Extension("png"),
+        CompressedImageFormats::NONE,
+        true,
+        ImageSampler::Default,
+        RenderAssetUsages::default(),
+    )
+    .expect("a PNG");
+    let data = image.data.clone().expect("pixels");
+    let rgb = data.chunks_exact(4).map(|p| [p[0], p[1], p[2]]).collect();
+    (image.width(), image.height(), rgb)
+}
+
+fn screenshot(dir: &Path, name: &str, extra: &[&str]) -> (u32, u32, Vec<[u8; 3]>) {
+    let path = dir.join(name);
+    let size = format!("-screen 0 {}x{}x24", WINDOW_SIZE.0, WINDOW_SIZE.1);
+    let out = Command::new("xvfb-run")
+        .args([
+            "-a",
+            "-s",
+            &size,
+            env!("CARGO_BIN_EXE_watchmaker"),
+            "gui",
+            "--screenshot",
+        ])
+        .arg(&path)
+        .args(extra)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "gui --screenshot failed: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    pixels(&path)
+}
+
+/// Pixels in the 3D view (left of the panel) that satisfy `test`.
+fn count_in_scene(width: u32, rgb: &[[u8; 3]], test: impl Fn([i32; 3]) -> bool) -> usize {
+    let scene_width = width as usize * 2 / 3;
+    rgb.chunks(width as usize)
+        .flat_map(|row| &row[..scene_width])
+        .filter(|p| test(p.map(i32::from)))
+        .count()
+}
+
+#[test]
+fn the_overview_screenshot_shows_the_scene_and_the_panel() {
+    if !display_available() {
+        return;
+    }
+    let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = Scratch::new("gui-overview");
+    let (w, h, rgb) = screenshot(dir.path(), "overview.png", &["--after-frames", "30"]);
+    assert_eq!((w, h), WINDOW_SIZE, "the window's size");
+    let colours: HashSet<[u8; 3]> = rgb.iter().copied().collect();
+    assert!(colours.len() > 500, "only {} colours: blank?", colours.len());
+    // The panel on the right is dark; the scene is light ground and sky.
+    let panel_dark = rgb
+        .chunks(w as usize)
+        .flat_map(|row| &row[w as usize - 100..])
+        .filter(|p| p.iter().all(|&c| c < 60))
+        .count();
+    assert!(
+        panel_dark > (100 * h as usize) / 2,
+        "no dark panel on the right: {panel_dark}"
+    );
+    // Hinges are orange, motors blue: the robots are there.
+    let orange = count_in_scene(w, &rgb, |[r, g, b]| r > 150 && r - b > 90 && g > 60 && g < r - 30);
+    let blue = count_in_scene(w, &rgb, |[r, g, b]| b > 120 && b - r > 60 && b - g > 20);
+    assert!(
+        orange > 50 && blue > 50,
+        "hinge pixels {orange}, motor pixels {blue}"
+    );
+}
+
+#[test]
+fn the_replay_screenshot_shows_the_organism_and_the_table() {
+    if !display_available() {
+        return;
+    }
+    let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = Scratch::new("gui-replay");
+    let args = ["--after-frames", "40", "--select", "6", "--replay-step", "6"];
+    let (w, h, rgb) = screenshot(dir.path(), "replay.png", &args);
+    assert_eq!((w, h), WINDOW_SIZE);
+    // Robot 6 has ten stem cells at step 6: green cubes fill the view.
+    let green = count_in_scene(w, &rgb, |[r, g, b]| g > 120 && g - r > 50 && g - b > 50);
+    assert!(green > 2_000, "stem-cell pixels: {green}");
+    // The replay panel along the bottom is dark, with the current row highlighted in blue.
+    let bottom: Vec<[u8; 3]> = rgb[(h as usize - 150) * w as usize..].to_vec();
+    let dark = bottom.iter().filter(|p| p.iter().all(|&c| c < 60)).count();
+    assert!(dark > bottom.len() / 2, "no replay panel at the bottom");
+}
+
+/// The app under its own Xvfb display, its log read line by line.
+struct Window {
+    xvfb: Child,
+    app: Child,
+    display: String,
+    log: mpsc::Receiver<String>,
+    seen: Vec<String>,
+}
+
+impl Window {
+    fn open(dir: &Path) -> Window {
+        let display = format!(":{}", 90 + std::process::id() % 400);
+        let size = format!("{}x{}x24", WINDOW_SIZE.0, WINDOW_SIZE.1);
+        let xvfb = Command::new("Xvfb")
+            .args([display.as_str(), "-screen", "0", &size])
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_secs(2));
+        let mut app = Command::new(env!("CARGO_BIN_EXE_watchmaker"))
+            .args(["gui", "--seed", "1"])
+            .env("DISPLAY", &display)
+            .env("NO_COLOR", "1")
+            .current_dir(dir)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let (send, log) = mpsc::channel();
+        let stderr = app.stderr.take().unwrap();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+                let _ = send.send(line);
+            }
+        });
+        Window {
+            xvfb,
+            app,
+            display,
+            log,
+            seen: Vec::new(),
+        }
+    }
+
+    fn xdotool(&self, args: &[&str]) -> String {
+        let out = Command::new("xdotool")
+            .args(args)
+            .env("DISPLAY", &self.display)
+            .output()
+            .unwrap();
+        String::from_utf8_lossy(&out.stdout).trim().to_string()
+    }
+
+    /// Waits up to `timeout` for a log line containing `text`.
+    fn wait_for(&mut self, text: &str, timeout: Duration) -> bool {
+        let end = Instant::now() + timeout;
+        loop {
+            if self.seen.iter().any(|l| l.contains(text)) {
+                return true;
+            }
+            let left = end.saturating_duration_since(Instant::now());
+            match self.log.recv_timeout(left) {
+                Ok(line) => self.seen.push(line),
+                Err(_) => return false,
+            }
+        }
+    }
+}
+
+impl Drop for Window {
+    fn drop(&mut self) {
+        let _ = self.app.kill();
+        let _ = self.app.wait();
+        let _ = self.xvfb.kill();
+        let _ = self.xvfb.wait();
+    }
+}
+
+#[test]
+fn clicking_a_robot_selects_it_and_e_breeds_its_mutants() {
+    if !display_available() {
+        return;
+    }
+    let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = Scratch::new("gui-click");
+    let mut window = Window::open(dir.path());
+    assert!(
+        window.wait_for("Creating new window", Duration::from_secs(60)),
+        "no window: {:?}",
+        window.seen
+    );
+    let id = window.xdotool(&["search", "--sync", "--name", "Watchmaker"]);
+    let id = id.lines().next().unwrap_or_default().to_string();
+    // F12 until a screenshot is saved: then frames are rendering and keys arrive.
+    let mut rendering = false;
+    for _ in 0..20 {
+        window.xdotool(&["windowfocus", &id]);
+        window.xdotool(&["key", "F12"]);
+        if window.wait_for("Screenshot saved", Duration::from_secs(5)) {
+            rendering = true;
+            break;
+        }
+    }
+    assert!(rendering, "the window never rendered: {:?}", window.seen);
+    // Let the robots land.
+    std::thread::sleep(Duration::from_secs(5));
+    // Robot 5 stands on the middle pad, at the middle of the 3D view; seed 1's robot 5 is a
+    // chain along x, so some point on this line is one of its blocks.
+    let mut selected = false;
+    for x in (380..=540).step_by(12) {
+        window.xdotool(&["mousemove", "--window", &id, &x.to_string(), "356"]);
+        std::thread::sleep(Duration::from_millis(800));
+        window.xdotool(&["click", "1"]);
+        if window.wait_for("selected robot 5", Duration::from_secs(3)) {
+            selected = true;
+            break;
+        }
+    }
+    assert!(selected, "no click selected robot 5: {:?}", window.seen);
+    assert!(
+        !window
+            .seen
+            .iter()
+            .any(|l| l.contains("selected robot") && !l.contains("robot 5"))
+    );
+    window.xdotool(&["windowfocus", &id]);
+    window.xdotool(&["key", "e"]);
+    assert!(
+        window.wait_for("generation 1: nine mutants of robot 5", Duration::from_secs(30)),
+        "E did nothing: {:?}",
+        window.seen
+    );
+    std::thread::sleep(Duration::from_secs(3));
+    assert_eq!(
+        window.xdotool(&["getwindowname", &id]),
+        "Watchmaker - generation 1 (seed 1)"
+    );
+}
