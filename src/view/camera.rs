@@ -62,6 +62,8 @@ fn spawn_cameras(mut commands: Commands, mut egui: ResMut<EguiGlobalSettings>) {
             button_pan: MouseButton::Right,
             pitch_lower_limit: Some(0.02),
             zoom_lower_limit: 0.1,
+            // Smooth by wall time: the sim's virtual clock stops when paused and in replay.
+            use_real_time: true,
             ..default()
         },
         Transform::from_xyz(0.0, 4.0, 6.0).looking_at(Vec3::ZERO, Vec3::Y),

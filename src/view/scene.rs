@@ -105,7 +105,7 @@ impl FromWorld for Palette {
             materials.add(StandardMaterial {
                 base_color: colour,
                 perceptual_roughness: 0.6,
-                emissive: glow.map_or(LinearRgba::BLACK, |g| g.to_linear() * 0.35),
+                emissive: glow.map_or(LinearRgba::BLACK, |g| g.to_linear() * 0.2),
                 ..default()
             })
         };
