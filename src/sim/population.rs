@@ -110,15 +110,18 @@ impl Population {
     pub fn saved_genome(&self, slot: usize) -> Option<SavedGenome> {
         let robot = self.robots.get(slot)?;
         let record = self.current();
+        // Slot 0 of an adopted generation is the loaded genome itself, not a mutant of it.
+        let unchanged = record.source.is_some() && slot == 0;
         let provenance = Provenance {
             seed: Some(record.seed),
             generation: Some(self.generation),
             slot: Some(slot as u32),
-            parent: record
-                .parent
-                .map(|p| format!("generation {} robot {}", p.generation, p.slot + 1))
-                .or_else(|| record.source.clone()),
-            mutation_rate: (self.generation > 0).then(|| record.settings.rate.get()),
+            parent: match (&record.parent, &record.source) {
+                (Some(p), _) => Some(format!("generation {} robot {}", p.generation, p.slot + 1)),
+                (None, Some(source)) if unchanged => Some(format!("{source} (unchanged)")),
+                (None, source) => source.clone(),
+            },
+            mutation_rate: (self.generation > 0 && !unchanged).then(|| record.settings.rate.get()),
             draws: Some(robot.draws),
             ..Provenance::new()
         };

@@ -5,6 +5,7 @@
 use super::Mode;
 use super::actions::UiAction;
 use crate::sim::measure::Measurements;
+use crate::sim::population::Population;
 use crate::sim::world::Arena;
 use bevy::camera::Viewport;
 use bevy::camera::visibility::RenderLayers;
@@ -187,21 +188,29 @@ fn follow_actions(
     }
 }
 
-/// A new generation has new spacing: back to the overview, following nobody.
+/// A new generation has new spacing and new robots: back to the overview, following nobody.
+/// A restart (the same robots dropped again) leaves the camera where the person put it; so
+/// does the very first generation when the command line asked to follow a robot.
 fn overview_on_new_generation(
     arena: Res<Arena>,
+    population: Res<Population>,
+    mut seen: Local<Option<(u32, u64)>>,
     mut follow: ResMut<Follow>,
     mut cameras: Query<&mut PanOrbitCamera>,
 ) {
     if !arena.is_changed() {
         return;
     }
-    let kept = follow.0.filter(|&slot| slot < arena.robots.len());
-    if kept.is_none() {
-        follow.0 = None;
-        for mut camera in &mut cameras {
-            overview(&mut camera, &arena);
-        }
+    let now = (population.generation(), population.lineage()[0].seed);
+    let first = seen.is_none();
+    if *seen == Some(now) || first && follow.0.is_some() {
+        *seen = Some(now);
+        return;
+    }
+    *seen = Some(now);
+    follow.0 = None;
+    for mut camera in &mut cameras {
+        overview(&mut camera, &arena);
     }
 }
 

@@ -93,6 +93,12 @@ pub fn app(options: GuiOptions) -> App {
 
 /// Opens the window and runs until it is closed (or the screenshot is taken).
 pub fn run(options: GuiOptions) -> Result<(), String> {
+    // winit panics without a display; say what to do instead. This build speaks X11 only
+    // (Wayland desktops provide it through XWayland, which sets DISPLAY).
+    #[cfg(all(unix, not(target_os = "macos")))]
+    if std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
+        return Err("no X display (DISPLAY is not set): run it on a desktop, under `xvfb-run`, or use `watchmaker headless`".into());
+    }
     let request = options.screenshot.clone();
     match app(options).run() {
         AppExit::Success => {}

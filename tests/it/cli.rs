@@ -415,4 +415,17 @@ fn gui_refuses_bad_arguments_before_opening_a_window() {
     fs::write(dir.path().join("file"), "").unwrap();
     let out = watchmaker(&["gui", "--saved-genomes", "file"], dir.path());
     assert!(stderr(&out).contains("not a folder"), "{}", stderr(&out));
+    // Without a display the window cannot open: one line, not winit's panic.
+    for args in [&["gui"][..], &[]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_watchmaker"))
+            .args(args)
+            .current_dir(dir.path())
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+        assert!(stderr(&out).contains("no X display"), "{}", stderr(&out));
+        assert!(!stderr(&out).contains("panicked"));
+    }
 }
