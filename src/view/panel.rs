@@ -27,6 +27,7 @@ const REPLAY_PANEL_HEIGHT: f32 = 250.0;
 /// Every column of the action table is this wide: "SyD10" fits in monospace.
 const TABLE_COLUMN_PX: f32 = 46.0;
 const SPEEDS: [f32; 6] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0];
+const _: () = assert!(SPEEDS[0] >= MIN_SPEED && SPEEDS[5] <= MAX_SPEED);
 const ERROR_COLOUR: Color32 = Color32::from_rgb(220, 60, 50);
 const SELECTED_MARK: Color32 = Color32::from_rgb(240, 190, 40);
 
@@ -156,7 +157,6 @@ fn header(
         ui.horizontal(|ui| {
             ui.label("speed");
             for s in SPEEDS {
-                debug_assert!((MIN_SPEED..=MAX_SPEED).contains(&s));
                 let label = if s < 1.0 {
                     format!("×{s}")
                 } else {
