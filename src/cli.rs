@@ -3,8 +3,9 @@
 
 use crate::headless;
 use crate::model::growth::{DEFAULT_MAX_STEM_CELLS, DEFAULT_MAX_STEPS};
-use crate::model::viability::{self, Individual};
+use crate::model::viability::Individual;
 use crate::model::{DevParams, Genome, MutationRate, Viability, develop, mutate, seeded_rng};
+use crate::saved_genomes;
 use crate::sim::population::{Population, Settings};
 use crate::storage::{self, DevelopmentReport, Format, Provenance, SavedGenome};
 use crate::view::GuiOptions;
@@ -365,11 +366,19 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), Failure> {
                 min_blocks,
                 min_hinges,
             };
-            let robots = viability::random_generation(seed, params, viability);
+            let population = Population::random(Settings {
+                seed,
+                params,
+                viability,
+                ..Settings::default()
+            });
             if let Some(dir) = &dir {
-                save_generation(dir, seed, params, &robots)?;
+                for slot in 0..population.robots().len() {
+                    let written = saved_genomes::save_robot(dir, &population, slot)?;
+                    report_written(&dir.join(saved_genomes::robot_file_name(0, slot)), &written);
+                }
             }
-            let report = PopulationReport::new(seed, params, viability, &robots);
+            let report = PopulationReport::new(seed, params, viability, population.robots());
             if json {
                 out.write_all(storage::to_text(&report, Format::Json).as_bytes())?;
             } else {
@@ -581,24 +590,6 @@ fn write_population(out: &mut impl Write, report: &PopulationReport) -> io::Resu
             r.draws,
             if r.viable { "yes" } else { "no" }
         )?;
-    }
-    Ok(())
-}
-
-fn save_generation(dir: &Path, seed: u64, params: DevParams, robots: &[Individual]) -> Result<(), Failure> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?;
-    for (slot, r) in robots.iter().enumerate() {
-        let provenance = Provenance {
-            seed: Some(seed),
-            generation: Some(0),
-            slot: Some(slot as u32),
-            draws: Some(r.draws),
-            ..Provenance::new()
-        };
-        let saved = SavedGenome::new(r.genome.clone(), params, provenance);
-        let path = dir.join(format!("gen0-robot{}.ron", slot + 1));
-        let written = storage::save_new(&path, &saved, Format::Ron)?;
-        report_written(&path, &written);
     }
     Ok(())
 }

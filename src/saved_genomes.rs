@@ -9,14 +9,19 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
 
-/// Saves robot `slot` of the current generation as `gen<g>-robot<k>.ron` (or a free variant of
-/// that name) in `dir`, creating the folder when needed.
+/// The name `save_robot` asks for: `gen<g>-robot<k>.ron`, k counted from 1.
+pub fn robot_file_name(generation: u32, slot: usize) -> String {
+    format!("gen{generation}-robot{}.ron", slot + 1)
+}
+
+/// Saves robot `slot` of the current generation as [`robot_file_name`] (or a free variant of
+/// that name) in `dir`, creating the folder when needed; returns the path written.
 pub fn save_robot(dir: &Path, population: &Population, slot: usize) -> Result<PathBuf, String> {
     let saved = population
         .saved_genome(slot)
         .ok_or_else(|| format!("robot {} does not exist", slot + 1))?;
     create_dir(dir)?;
-    let path = dir.join(format!("gen{}-robot{}.ron", population.generation(), slot + 1));
+    let path = dir.join(robot_file_name(population.generation(), slot));
     storage::save_new(&path, &saved, Format::Ron).map_err(|e| e.to_string())
 }
 

@@ -96,7 +96,7 @@ impl Assembly {
         }
 
         let edge = BLOCK_EDGE_M as f32;
-        let centre_of = |i: usize| to_vec3(blocks[i].pos - blocks[0].pos) * edge;
+        let centre_of = |i: usize| grid_offset_m(blocks[i].pos - blocks[0].pos);
         let mut parts: Vec<(usize, Part)> = Vec::new();
         for (i, b) in blocks.iter().enumerate() {
             let centre = centre_of(i);
@@ -223,8 +223,14 @@ impl Part {
     }
 }
 
-fn to_vec3(v: Voxel) -> Vec3 {
+/// A grid vector as a Bevy vector (the same axes, y up).
+pub fn to_vec3(v: Voxel) -> Vec3 {
     Vec3::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+/// How far apart, in metres, the centres of two blocks `v` voxels apart are.
+pub fn grid_offset_m(v: Voxel) -> Vec3 {
+    to_vec3(v) * BLOCK_EDGE_M as f32
 }
 
 struct UnionFind(Vec<usize>);

@@ -57,6 +57,8 @@ pub struct Population {
     lineage: Vec<GenerationRecord>,
     pub settings: Settings,
     epoch: u64,
+    /// The epoch at which the current generation was made; a restart leaves it.
+    generation_epoch: u64,
 }
 
 impl Population {
@@ -86,6 +88,7 @@ impl Population {
             robots,
             settings,
             epoch: 0,
+            generation_epoch: 0,
         }
     }
 
@@ -137,6 +140,11 @@ impl Population {
         self.epoch
     }
 
+    /// Changes with every new generation (random, evolved or adopted), not with a restart.
+    pub fn generation_epoch(&self) -> u64 {
+        self.generation_epoch
+    }
+
     /// A fresh lineage: generation 0 of nine random genomes from `seed`.
     pub fn new_random(&mut self, seed: u64) {
         self.settings.seed = seed;
@@ -151,6 +159,7 @@ impl Population {
             settings: s,
         }];
         self.epoch += 1;
+        self.generation_epoch = self.epoch;
     }
 
     /// The next generation: nine viable mutants of robot `slot` (0-based).
@@ -198,6 +207,7 @@ impl Population {
             settings: self.settings,
         });
         self.epoch += 1;
+        self.generation_epoch = self.epoch;
     }
 }
 

@@ -58,14 +58,19 @@ impl Status {
 #[derive(Resource, Debug, Default)]
 pub struct ExportChoice {
     pub chosen: [bool; GENERATION_SIZE],
-    generation: Option<(u32, u64)>,
+    /// The `Population::generation_epoch` these ticks belong to.
+    generation: Option<u64>,
 }
 
-/// The files in `saved_genomes/` as last read (the Load list).
+/// The files in `saved_genomes/` as last read (the Load list). The folder is read when the
+/// list is first opened and again after a save or an export, not at start-up: every file is
+/// parsed, and a folder can hold many.
 #[derive(Resource, Debug, Default)]
 pub struct SavedList {
     pub files: Vec<Listing>,
     pub error: Option<String>,
+    /// False until read, and again once a save or an export changed the folder.
+    pub current: bool,
 }
 
 /// The seed that New random generation (R) uses next; it moves on by one each time, so R
@@ -80,9 +85,6 @@ pub(super) fn plugin(app: &mut App) {
         .init_resource::<ExportChoice>()
         .init_resource::<SavedList>()
         .insert_resource(NextSeed(next))
-        .add_systems(Startup, |mut actions: MessageWriter<UiAction>| {
-            actions.write(UiAction::RefreshList);
-        })
         .add_systems(
             Update,
             (
@@ -188,7 +190,7 @@ fn apply(
                 Some(slot) => match saved_genomes::save_robot(dir, &population, slot) {
                     Ok(path) => {
                         status.ok(format!("saved robot {} as {}", slot + 1, path.display()));
-                        refresh(&mut list, dir);
+                        list.current = false;
                     }
                     Err(e) => status.fail(format!("Save failed: {e}")),
                 },
@@ -216,7 +218,7 @@ fn apply(
                             export.files.len(),
                             export.folder.display()
                         ));
-                        refresh(&mut list, dir);
+                        list.current = false;
                     }
                     Err(e) => status.fail(format!("Export failed: {e}")),
                 }
@@ -234,17 +236,19 @@ fn apply(
 }
 
 fn refresh(list: &mut SavedList, dir: &std::path::Path) {
-    match saved_genomes::list(dir) {
-        Ok(files) => *list = SavedList { files, error: None },
-        Err(e) => {
-            list.files.clear();
-            list.error = Some(e);
-        }
-    }
+    let (files, error) = match saved_genomes::list(dir) {
+        Ok(files) => (files, None),
+        Err(e) => (Vec::new(), Some(e)),
+    };
+    *list = SavedList {
+        files,
+        error,
+        current: true,
+    };
 }
 
 fn clear_export_choice(population: Res<Population>, mut choice: ResMut<ExportChoice>) {
-    let now = Some((population.generation(), population.lineage()[0].seed));
+    let now = Some(population.generation_epoch());
     if choice.generation != now {
         *choice = ExportChoice {
             generation: now,

@@ -194,20 +194,18 @@ fn follow_actions(
 fn overview_on_new_generation(
     arena: Res<Arena>,
     population: Res<Population>,
-    mut seen: Local<Option<(u32, u64)>>,
+    mut seen: Local<Option<u64>>,
     mut follow: ResMut<Follow>,
     mut cameras: Query<&mut PanOrbitCamera>,
 ) {
     if !arena.is_changed() {
         return;
     }
-    let now = (population.generation(), population.lineage()[0].seed);
-    let first = seen.is_none();
-    if *seen == Some(now) || first && follow.0.is_some() {
-        *seen = Some(now);
+    let now = population.generation_epoch();
+    let previous = seen.replace(now);
+    if previous == Some(now) || previous.is_none() && follow.0.is_some() {
         return;
     }
-    *seen = Some(now);
     follow.0 = None;
     for mut camera in &mut cameras {
         overview(&mut camera, &arena);

@@ -291,10 +291,17 @@ fn robot_cards(
 fn load_list(ui: &mut egui::Ui, view: &View, actions: &mut MessageWriter<UiAction>) {
     let dir = view.dir.0.display().to_string();
     let live = *view.mode.get() == Mode::Live;
-    egui::CollapsingHeader::new(format!("Load from {dir}/ ({} files)", view.list.files.len()))
+    let count = if view.list.current {
+        format!(" ({} files)", view.list.files.len())
+    } else {
+        String::new()
+    };
+    egui::CollapsingHeader::new(format!("Load from {dir}/{count}"))
         .id_salt("load")
         .show(ui, |ui| {
-            if ui.small_button("Refresh").clicked() {
+            // Opening the list reads the folder if it is not current.
+            let clicked = ui.small_button("Refresh").clicked();
+            if clicked || !view.list.current {
                 actions.write(UiAction::RefreshList);
             }
             if let Some(e) = &view.list.error {

@@ -9,8 +9,9 @@ use super::camera::Aim;
 use super::scene::Palette;
 use super::{Mode, Selection};
 use crate::model::body_plan::BLOCK_EDGE_M;
-use crate::model::growth::{ActionTable, CellKind, Organism, Voxel};
+use crate::model::growth::{ActionTable, Cell, CellKind, Organism, Voxel};
 use crate::model::{BlockKind, Growth};
+use crate::sim::assembly::{grid_offset_m, to_vec3};
 use crate::sim::oscillator::SimClock;
 use crate::sim::population::Population;
 use crate::sim::world::{Arena, Segment};
@@ -23,6 +24,7 @@ const PLAN_FORWARD_COLOUR: Color = Color::srgb(0.85, 0.10, 0.75);
 const PLAN_UP_COLOUR: Color = Color::srgb(0.05, 0.65, 0.85);
 const REPLAY_YAW_RAD: f32 = 0.6;
 const REPLAY_PITCH_RAD: f32 = 0.5;
+const EDGE_M: f32 = BLOCK_EDGE_M as f32;
 /// Default playback speed, development steps per second.
 pub const DEFAULT_STEPS_PER_S: f32 = 2.0;
 
@@ -37,10 +39,10 @@ pub struct Replay {
     pub playing: bool,
     pub steps_per_s: f32,
     since_step_s: f32,
-    organism: Organism,
     /// World position of the zygote's cell.
     origin: Vec3,
-    shown: Option<usize>,
+    /// The step whose cells are in the scene, and its organism.
+    shown: Option<(usize, Organism)>,
 }
 
 impl Replay {
@@ -55,15 +57,20 @@ impl Replay {
 
     /// Where the stem cells are, for their labels: world position and "s<id>".
     pub fn stem_labels(&self) -> Vec<(Vec3, String)> {
-        self.organism
-            .living_stems()
-            .into_iter()
-            .map(|(stem, cell)| (self.world(cell.pos) + Vec3::Y * 0.6 * edge(), format!("s{stem}")))
+        self.living_stems()
+            .map(|(stem, cell)| (self.world(cell.pos) + Vec3::Y * 0.6 * EDGE_M, format!("s{stem}")))
             .collect()
     }
 
+    /// The stem cells of the organism on show.
+    fn living_stems(&self) -> impl Iterator<Item = (u32, Cell)> {
+        self.shown
+            .iter()
+            .flat_map(|(_, organism)| organism.living_stems())
+    }
+
     fn world(&self, v: Voxel) -> Vec3 {
-        self.origin + grid(v) * edge()
+        self.origin + grid_offset_m(v)
     }
 }
 
@@ -117,14 +124,6 @@ pub(super) fn plugin(app: &mut App) {
         );
 }
 
-fn edge() -> f32 {
-    BLOCK_EDGE_M as f32
-}
-
-fn grid(v: Voxel) -> Vec3 {
-    Vec3::new(v.x as f32, v.y as f32, v.z as f32)
-}
-
 #[allow(clippy::too_many_arguments)]
 fn enter(
     mut commands: Commands,
@@ -150,9 +149,9 @@ fn enter(
     let step = chosen.map_or(0, |s| s.min(last));
     // Stand the grown organism on its pad; every earlier step fits inside its box.
     let (lo, hi) = robot.body_plan.bounding_box();
-    let centre = (grid(lo) + grid(hi)) / 2.0 * edge();
+    let centre = grid_offset_m(lo).midpoint(grid_offset_m(hi));
     let pad = arena.pads.get(slot).copied().unwrap_or_default();
-    let origin = Vec3::new(pad.x - centre.x, (0.5 - lo.y as f32) * edge(), pad.z - centre.z);
+    let origin = Vec3::new(pad.x - centre.x, (0.5 - lo.y as f32) * EDGE_M, pad.z - centre.z);
     commands.insert_resource(LiveView {
         paused: clock.paused(),
         camera: cameras.iter().next().map(Aim::of),
@@ -174,7 +173,6 @@ fn enter(
     commands.insert_resource(Replay {
         slot,
         table: growth.action_table(),
-        organism: growth.organism_at(step).expect("a robot's own log replays"),
         growth,
         step,
         // Opened at a chosen step it waits there; opened from the panel it plays.
@@ -270,7 +268,11 @@ fn rebuild(
     stem: Res<StemMaterial>,
     mut cameras: Query<&mut PanOrbitCamera>,
 ) {
-    if replay.shown == Some(replay.step) {
+    if replay
+        .shown
+        .as_ref()
+        .is_some_and(|(step, _)| *step == replay.step)
+    {
         return;
     }
     let Ok(organism) = replay.growth.organism_at(replay.step) else {
@@ -279,7 +281,7 @@ fn rebuild(
     for e in &old {
         commands.entity(e).despawn();
     }
-    let size = Vec3::splat(0.92 * edge());
+    let size = Vec3::splat(0.92 * EDGE_M);
     for cell in organism.cells() {
         let material = match cell.kind {
             CellKind::Stem { .. } => stem.0.clone(),
@@ -301,7 +303,7 @@ fn rebuild(
                 Mesh3d(palette.rod.clone()),
                 MeshMaterial3d(palette.axis.clone()),
                 Transform {
-                    rotation: Quat::from_rotation_arc(Vec3::Y, grid(hinge_axis).normalize()),
+                    rotation: Quat::from_rotation_arc(Vec3::Y, to_vec3(hinge_axis).normalize()),
                     scale: Vec3::new(0.2, 1.2, 0.2),
                     ..default()
                 },
@@ -310,9 +312,10 @@ fn rebuild(
         }
     }
     // Frame the organism as it is now: the camera zooms out as it grows.
-    let (lo, hi) = organism.body_plan().bounding_box();
+    let plan = organism.body_plan();
+    let (lo, hi) = plan.bounding_box();
     let centre = replay.world(lo).midpoint(replay.world(hi));
-    let extent = (grid(hi) - grid(lo) + Vec3::ONE) * edge();
+    let extent = grid_offset_m(plan.extent());
     for mut camera in &mut cameras {
         Aim {
             focus: centre,
@@ -322,28 +325,19 @@ fn rebuild(
         }
         .apply(&mut camera);
     }
-    replay.organism = organism;
-    replay.shown = Some(replay.step);
+    replay.shown = Some((replay.step, organism));
 }
 
 /// Each stem cell's division plan: d as an arrow out of its face, u as a short tick.
 fn division_plans(replay: Res<Replay>, mut gizmos: Gizmos) {
-    for (_, cell) in replay.organism.living_stems() {
+    for (_, cell) in replay.living_stems() {
         let CellKind::Stem { plan, .. } = cell.kind else {
             continue;
         };
         let centre = replay.world(cell.pos);
-        let d = grid(plan.forward);
-        let u = grid(plan.up);
-        gizmos.arrow(
-            centre + d * 0.5 * edge(),
-            centre + d * 1.4 * edge(),
-            PLAN_FORWARD_COLOUR,
-        );
-        gizmos.line(
-            centre + u * 0.5 * edge(),
-            centre + u * 0.9 * edge(),
-            PLAN_UP_COLOUR,
-        );
+        let d = to_vec3(plan.forward) * EDGE_M;
+        let u = to_vec3(plan.up) * EDGE_M;
+        gizmos.arrow(centre + d * 0.5, centre + d * 1.4, PLAN_FORWARD_COLOUR);
+        gizmos.line(centre + u * 0.5, centre + u * 0.9, PLAN_UP_COLOUR);
     }
 }

@@ -5,6 +5,7 @@
 use super::Selection;
 use crate::model::BlockKind;
 use crate::model::body_plan::BLOCK_EDGE_M;
+use crate::sim::assembly::{grid_offset_m, to_vec3};
 use crate::sim::population::Population;
 use crate::sim::world::{Arena, BlockPart, Segment};
 use bevy::light::CascadeShadowConfigBuilder;
@@ -218,10 +219,8 @@ fn dress_block(
     let Some(axis) = block.axis else {
         return;
     };
-    let edge = BLOCK_EDGE_M as f32;
-    let grid = |v: crate::model::growth::Voxel| Vec3::new(v.x as f32, v.y as f32, v.z as f32);
     // Both in the robot's frame: the hinge block's centre, and this half's centre.
-    let block_centre = grid(block.pos - blocks[0].pos) * edge;
+    let block_centre = grid_offset_m(block.pos - blocks[0].pos);
     let part_centre = robot.assembly.segments[segment.index].origin() + transform.translation;
     entity.with_child((
         RobotMesh { slot },
@@ -229,8 +228,8 @@ fn dress_block(
         MeshMaterial3d(palette.axis.clone()),
         Transform {
             translation: block_centre - part_centre,
-            rotation: Quat::from_rotation_arc(Vec3::Y, grid(axis).normalize()),
-            scale: Vec3::new(0.18 * edge, 1.12 * edge, 0.18 * edge),
+            rotation: Quat::from_rotation_arc(Vec3::Y, to_vec3(axis).normalize()),
+            scale: Vec3::new(0.18, 1.12, 0.18) * BLOCK_EDGE_M as f32,
         },
     ));
 }
@@ -248,7 +247,7 @@ fn pads_and_ground(
     for e in &old {
         commands.entity(e).despawn();
     }
-    let side = 3.0 * arena.spacing + 2.0;
+    let side = floor_side_m(arena.spacing);
     commands.spawn((
         Floor,
         Mesh3d(palette.cube.clone()),
@@ -269,9 +268,14 @@ fn pads_and_ground(
     }
 }
 
+/// The ground's side: the three rows of pads and a metre of margin all round.
+fn floor_side_m(spacing: f32) -> f32 {
+    3.0 * spacing + 2.0
+}
+
 /// Grid lines on the ground, faint, every `GRID_CELL_M`.
 fn grid(arena: Res<Arena>, mut gizmos: Gizmos) {
-    let cells = ((3.0 * arena.spacing + 2.0) / GRID_CELL_M).ceil() as u32;
+    let cells = (floor_side_m(arena.spacing) / GRID_CELL_M).ceil() as u32;
     gizmos.grid(
         Isometry3d::new(
             Vec3::Y * 0.0005,
@@ -283,12 +287,18 @@ fn grid(arena: Res<Arena>, mut gizmos: Gizmos) {
     );
 }
 
+/// Re-tints only when the selection or the hover moved, or new meshes (blocks, pads)
+/// appeared.
 fn highlight(
     selection: Res<Selection>,
     palette: Res<Palette>,
+    fresh: Query<(), Added<Mesh3d>>,
     mut blocks: Query<(&RobotMesh, &BlockMesh, &mut MeshMaterial3d<StandardMaterial>), Without<Pad>>,
     mut pads: Query<(&Pad, &mut MeshMaterial3d<StandardMaterial>), Without<BlockMesh>>,
 ) {
+    if !selection.is_changed() && fresh.is_empty() {
+        return;
+    }
     let look_index = |slot| Look::of(slot, &selection) as usize;
     for (robot, block, mut material) in &mut blocks {
         let want = &palette.blocks[kind_index(block.kind)][look_index(robot.slot)];
