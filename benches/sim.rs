@@ -8,10 +8,10 @@
 use bevy_rapier3d::rapier::prelude::*;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use watchmaker::sim::arena::Layout;
 use watchmaker::sim::oscillator::target_angle;
 use watchmaker::sim::physics::*;
 use watchmaker::sim::population::{Population, Settings};
-use watchmaker::sim::world::Layout;
 use watchmaker::sim::{headless_app, run_steps};
 
 const STEPS: u64 = 660;

@@ -1,14 +1,15 @@
-//! The command line: parses with clap and dispatches to the model and storage. Every failure
-//! becomes one line on stderr and a non-zero exit; nothing here panics on user input.
+//! The command line: parses with clap and dispatches, one function per subcommand. Every
+//! failure becomes one line on stderr and a non-zero exit; nothing here panics on user input.
 
-use crate::headless;
-use crate::model::growth::{DEFAULT_MAX_STEM_CELLS, DEFAULT_MAX_STEPS};
-use crate::model::viability::Individual;
+use crate::headless::{self, HeadlessError};
+use crate::model::growth::{DEFAULT_MAX_STEM_CELLS, DEFAULT_MAX_STEPS, ParamsError};
+use crate::model::mutation::{DEFAULT_RATE, RateError};
 use crate::model::{DevParams, Genome, MutationRate, Viability, develop, mutate, seeded_rng};
-use crate::saved_genomes;
+use crate::report::{self, RobotRow};
+use crate::saved_genomes::{self, SavedGenomesError};
 use crate::sim::population::{Population, Settings};
-use crate::storage::{self, DevelopmentReport, Format, Provenance, SavedGenome};
-use crate::view::GuiOptions;
+use crate::storage::{self, DevelopmentReport, FileError, Format, Provenance, SavedGenome};
+use crate::view::{GuiError, GuiRequest};
 use clap::{Args, Parser, Subcommand};
 use serde::Serialize;
 use std::io::{self, Write};
@@ -52,66 +53,62 @@ pub enum Command {
         file: PathBuf,
         #[arg(long)]
         seed: u64,
-        /// Probability that each gene is hit.
-        #[arg(long, default_value_t = crate::model::mutation::DEFAULT_RATE)]
-        rate: f64,
+        #[command(flatten)]
+        rate: RateArgs,
         #[command(flatten)]
         output: OutputArgs,
     },
     /// Convert a genome file between RON and JSON, by the extensions of IN and OUT.
     Convert { input: PathBuf, output: PathBuf },
     /// The nine robots of generation 0, with the viability filter.
-    Population {
-        #[arg(long)]
-        seed: u64,
-        /// Print the generation as JSON.
-        #[arg(long)]
-        json: bool,
-        /// Redraw robots with fewer blocks than this (0: no minimum).
-        #[arg(long, default_value_t = Viability::default().min_blocks)]
-        min_blocks: usize,
-        /// Redraw robots with fewer actuated hinges than this (0: no minimum).
-        #[arg(long, default_value_t = Viability::default().min_hinges)]
-        min_hinges: usize,
-        /// Also save the nine genomes into this folder (created if missing).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        #[command(flatten)]
-        dev: DevArgs,
-    },
+    Population(PopulationArgs),
     /// Open the window (also what `watchmaker` alone does).
     Gui(GuiArgs),
     /// Run generations without a window: simulate, pick a parent by rule, evolve, repeat.
-    Headless {
-        /// Seed of generation 0 (later generations derive theirs from it).
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        #[arg(long, default_value_t = 1)]
-        generations: u32,
-        /// Simulated seconds per generation (5 s settling, then the 6 s cycle).
-        #[arg(long, default_value_t = 11.0, allow_negative_numbers = true)]
-        seconds: f64,
-        /// Parent of the next generation: a robot 1..=9, farthest or random.
-        #[arg(long, default_value = "farthest")]
-        pick: headless::Pick,
-        /// Print the results as JSON instead of tables.
-        #[arg(long)]
-        json: bool,
-        /// Folder for the picked genomes (default saved_genomes/headless-<UTC timestamp>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Probability that each gene is hit when mutating.
-        #[arg(long, default_value_t = crate::model::mutation::DEFAULT_RATE)]
-        rate: f64,
-        /// Redraw robots with fewer blocks than this (0: no minimum).
-        #[arg(long, default_value_t = Viability::default().min_blocks)]
-        min_blocks: usize,
-        /// Redraw robots with fewer actuated hinges than this (0: no minimum).
-        #[arg(long, default_value_t = Viability::default().min_hinges)]
-        min_hinges: usize,
-        #[command(flatten)]
-        dev: DevArgs,
-    },
+    Headless(HeadlessArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct PopulationArgs {
+    #[arg(long)]
+    seed: u64,
+    /// Print the generation as JSON.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    viability: ViabilityArgs,
+    /// Also save the nine genomes into this folder (created if missing).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    dev: DevArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct HeadlessArgs {
+    /// Seed of generation 0 (later generations derive theirs from it).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[arg(long, default_value_t = 1)]
+    generations: u32,
+    /// Simulated seconds per generation (5 s settling, then the 6 s cycle).
+    #[arg(long, default_value_t = 11.0, allow_negative_numbers = true)]
+    seconds: f64,
+    /// Parent of the next generation: a robot 1..=9, farthest or random.
+    #[arg(long, default_value = "farthest")]
+    pick: headless::Pick,
+    /// Print the results as JSON instead of tables.
+    #[arg(long)]
+    json: bool,
+    /// Folder for the picked genomes (default saved_genomes/headless-<UTC timestamp>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    rate: RateArgs,
+    #[command(flatten)]
+    viability: ViabilityArgs,
+    #[command(flatten)]
+    dev: DevArgs,
 }
 
 #[derive(Args, Debug)]
@@ -136,77 +133,6 @@ pub struct GuiArgs {
     saved_genomes: PathBuf,
 }
 
-impl GuiArgs {
-    /// Checks everything that can be checked before a window opens.
-    pub fn options(self) -> Result<GuiOptions, String> {
-        let population = Population::random(Settings {
-            seed: self.seed,
-            ..Settings::default()
-        });
-        let select = match self.select {
-            None => None,
-            Some(k) if (1..=population.robots().len()).contains(&k) => Some(k - 1),
-            Some(k) => {
-                return Err(format!(
-                    "--select {k}: robots are 1..={}",
-                    population.robots().len()
-                ));
-            }
-        };
-        if let (Some(slot), Some(step)) = (select, self.replay_step) {
-            let last = population.robots()[slot].growth.steps.len();
-            if step > last {
-                return Err(format!(
-                    "--replay-step {step}: robot {} of seed {} grew in {last} steps, so steps are 0..={last}",
-                    slot + 1,
-                    self.seed
-                ));
-            }
-        }
-        let screenshot = match self.screenshot {
-            None => None,
-            Some(path) => {
-                if !path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
-                    return Err(format!(
-                        "--screenshot {}: the file must end in .png",
-                        path.display()
-                    ));
-                }
-                let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
-                if let Some(dir) = parent
-                    && !dir.is_dir()
-                {
-                    return Err(format!(
-                        "--screenshot {}: no folder {}",
-                        path.display(),
-                        dir.display()
-                    ));
-                }
-                if self.after_frames == 0 {
-                    return Err("--after-frames 0: at least one frame must be rendered".into());
-                }
-                Some(crate::view::screenshot::Request {
-                    path,
-                    after_frames: self.after_frames,
-                })
-            }
-        };
-        if self.saved_genomes.exists() && !self.saved_genomes.is_dir() {
-            return Err(format!(
-                "--saved-genomes {}: not a folder",
-                self.saved_genomes.display()
-            ));
-        }
-        Ok(GuiOptions {
-            population,
-            saved_genomes: self.saved_genomes,
-            screenshot,
-            select,
-            replay_step: self.replay_step,
-        })
-    }
-}
-
 #[derive(Args, Debug)]
 pub struct OutputArgs {
     /// Write to this file instead of stdout; an existing file is never replaced (a free
@@ -228,14 +154,68 @@ pub struct DevArgs {
     stems: Option<usize>,
 }
 
+#[derive(Args, Debug)]
+pub struct RateArgs {
+    /// Probability that each gene is hit when mutating.
+    #[arg(long, default_value_t = DEFAULT_RATE)]
+    rate: f64,
+}
+
+#[derive(Args, Debug)]
+pub struct ViabilityArgs {
+    /// Redraw robots with fewer blocks than this (0: no minimum).
+    #[arg(long, default_value_t = Viability::default().min_blocks)]
+    min_blocks: usize,
+    /// Redraw robots with fewer actuated hinges than this (0: no minimum).
+    #[arg(long, default_value_t = Viability::default().min_hinges)]
+    min_hinges: usize,
+}
+
 impl DevArgs {
-    fn params(&self, base: DevParams) -> Result<DevParams, String> {
+    fn params(&self, base: DevParams) -> Result<DevParams, ParamsError> {
         DevParams::new(
             self.steps.unwrap_or(base.max_steps),
             self.stems.unwrap_or(base.max_stem_cells),
         )
-        .map_err(|e| e.to_string())
     }
+}
+
+impl RateArgs {
+    fn rate(&self) -> Result<MutationRate, RateError> {
+        MutationRate::new(self.rate)
+    }
+}
+
+impl ViabilityArgs {
+    fn viability(&self) -> Viability {
+        Viability {
+            min_blocks: self.min_blocks,
+            min_hinges: self.min_hinges,
+        }
+    }
+}
+
+/// Everything a command can fail with; each prints as one line.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    #[error(transparent)]
+    File(#[from] FileError),
+    #[error(transparent)]
+    SavedGenomes(#[from] SavedGenomesError),
+    #[error(transparent)]
+    Headless(#[from] HeadlessError),
+    #[error(transparent)]
+    Gui(#[from] GuiError),
+    #[error(transparent)]
+    Params(#[from] ParamsError),
+    #[error(transparent)]
+    Rate(#[from] RateError),
+    #[error("--json conflicts with an output file ending in .ron")]
+    JsonToRon,
+    #[error("{0}: the output needs a .ron or .json extension")]
+    NoFormat(String),
+    #[error("writing output: {0}")]
+    Io(#[from] io::Error),
 }
 
 /// Runs the command line; the binary's `main` is just this.
@@ -245,7 +225,7 @@ pub fn main() -> ExitCode {
     match run(cli, &mut out) {
         Ok(()) => ExitCode::SUCCESS,
         // `watchmaker develop g.ron | head` closes the pipe early: not an error.
-        Err(Failure::Io(e)) if e.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(CliError::Io(e)) if e.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
             let _ = writeln!(io::stderr(), "watchmaker: error: {e}");
             ExitCode::FAILURE
@@ -253,195 +233,187 @@ pub fn main() -> ExitCode {
     }
 }
 
-#[derive(Debug)]
-pub enum Failure {
-    Message(String),
-    Io(io::Error),
-}
-
-impl std::fmt::Display for Failure {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Failure::Message(m) => f.write_str(m),
-            Failure::Io(e) => write!(f, "writing output: {e}"),
-        }
-    }
-}
-
-impl From<String> for Failure {
-    fn from(m: String) -> Self {
-        Failure::Message(m)
-    }
-}
-
-impl From<storage::FileError> for Failure {
-    fn from(e: storage::FileError) -> Self {
-        Failure::Message(e.to_string())
-    }
-}
-
-impl From<io::Error> for Failure {
-    fn from(e: io::Error) -> Self {
-        Failure::Io(e)
-    }
-}
-
-pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), Failure> {
+pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
     // No subcommand is `watchmaker gui` with its defaults.
-    let command = match cli.command {
-        Some(command) => command,
-        None => Cli::parse_from(["watchmaker", "gui"])
-            .command
-            .ok_or_else(|| "the gui command has no defaults".to_string())?,
-    };
+    let command = cli
+        .command
+        .unwrap_or_else(|| match Cli::parse_from(["watchmaker", "gui"]).command {
+            Some(gui) => gui,
+            None => unreachable!("`gui` parses as the gui command"),
+        });
     match command {
-        Command::Gui(args) => {
-            out.flush()?;
-            crate::view::run(args.options()?)?;
-            Ok(())
-        }
-        Command::RandomGenome { seed, output, dev } => {
-            let params = dev.params(DevParams::default())?;
-            let genome = Genome::random(&mut seeded_rng(seed));
-            let provenance = Provenance {
-                seed: Some(seed),
-                ..Provenance::new()
-            };
-            emit(out, &SavedGenome::new(genome, params, provenance), &output)
-        }
-        Command::Develop { file, json, dev } => {
-            let saved = storage::load(&file)?;
-            let params = dev.params(saved.params())?;
-            let (growth, organism) = develop(&saved.genome, params);
-            let plan = organism.body_plan();
-            if json {
-                out.write_all(
-                    storage::to_text(&DevelopmentReport::new(&growth, &plan), Format::Json).as_bytes(),
-                )?;
-            } else {
-                write_summary(out, &file, &saved.genome, &growth, &plan)?;
-            }
-            Ok(())
-        }
+        Command::Gui(args) => gui(args, out),
+        Command::RandomGenome { seed, output, dev } => random_genome(seed, &output, &dev, out),
+        Command::Develop { file, json, dev } => develop_file(&file, json, &dev, out),
         Command::Mutate {
             file,
             seed,
             rate,
             output,
-        } => {
-            let rate = MutationRate::new(rate).map_err(|e| e.to_string())?;
-            let parent = storage::load(&file)?;
-            let child = mutate(&parent.genome, rate, &mut seeded_rng(seed));
-            let provenance = Provenance {
-                seed: Some(seed),
-                generation: Some(parent.provenance.generation.unwrap_or(0) + 1),
-                parent: Some(file.display().to_string()),
-                mutation_rate: Some(rate.get()),
-                ..Provenance::new()
-            };
-            emit(
-                out,
-                &SavedGenome::new(child, parent.params(), provenance),
-                &output,
-            )
-        }
-        Command::Convert { input, output } => {
-            let format = Format::from_path(&output)
-                .ok_or_else(|| format!("{}: the output needs a .ron or .json extension", output.display()))?;
-            let saved = storage::load(&input)?;
-            let written = storage::save_new(&output, &saved, format)?;
-            report_written(&output, &written);
-            Ok(())
-        }
-        Command::Population {
-            seed,
-            json,
-            min_blocks,
-            min_hinges,
-            out: dir,
-            dev,
-        } => {
-            let params = dev.params(DevParams::default())?;
-            let viability = Viability {
-                min_blocks,
-                min_hinges,
-            };
-            let population = Population::random(Settings {
-                seed,
-                params,
-                viability,
-                ..Settings::default()
-            });
-            if let Some(dir) = &dir {
-                for slot in 0..population.robots().len() {
-                    let written = saved_genomes::save_robot(dir, &population, slot)?;
-                    report_written(&dir.join(saved_genomes::robot_file_name(0, slot)), &written);
-                }
-            }
-            let report = PopulationReport::new(seed, params, viability, population.robots());
-            if json {
-                out.write_all(storage::to_text(&report, Format::Json).as_bytes())?;
-            } else {
-                write_population(out, &report)?;
-            }
-            Ok(())
-        }
-        Command::Headless {
-            seed,
-            generations,
-            seconds,
-            pick,
-            json,
-            out: dir,
-            rate,
-            min_blocks,
-            min_hinges,
-            dev,
-        } => {
-            let settings = Settings {
-                rate: MutationRate::new(rate).map_err(|e| e.to_string())?,
-                params: dev.params(DevParams::default())?,
-                viability: Viability {
-                    min_blocks,
-                    min_hinges,
-                },
-                seed,
-            };
-            let out_dir = dir.unwrap_or_else(|| {
-                Path::new(storage::SAVED_GENOMES_DIR)
-                    .join(format!("headless-{}", storage::utc_timestamp(SystemTime::now())))
-            });
-            let options = headless::Options {
-                settings,
-                generations,
-                seconds,
-                pick,
-                out: out_dir,
-                progress: true,
-            };
-            let report = headless::run(&options)?;
-            for g in &report.generations {
-                let _ = writeln!(io::stderr(), "saved {}", g.saved.display());
-            }
-            if json {
-                out.write_all(storage::to_text(&report, Format::Json).as_bytes())?;
-            } else {
-                headless::write_tables(out, &report)?;
-            }
-            Ok(())
-        }
+        } => mutate_file(&file, seed, &rate, &output, out),
+        Command::Convert { input, output } => convert(&input, &output),
+        Command::Population(args) => population(&args, out),
+        Command::Headless(args) => headless(args, out),
     }
 }
 
+fn gui(args: GuiArgs, out: &mut impl Write) -> Result<(), CliError> {
+    out.flush()?;
+    let request = GuiRequest {
+        seed: args.seed,
+        select: args.select,
+        replay_step: args.replay_step,
+        screenshot: args.screenshot,
+        after_frames: args.after_frames,
+        saved_genomes: args.saved_genomes,
+    };
+    Ok(crate::view::run(request.check()?)?)
+}
+
+fn random_genome(
+    seed: u64,
+    output: &OutputArgs,
+    dev: &DevArgs,
+    out: &mut impl Write,
+) -> Result<(), CliError> {
+    let params = dev.params(DevParams::default())?;
+    let genome = Genome::random(&mut seeded_rng(seed));
+    let provenance = Provenance {
+        seed: Some(seed),
+        ..Provenance::new()
+    };
+    emit(out, &SavedGenome::new(genome, params, provenance), output)
+}
+
+fn develop_file(file: &Path, json: bool, dev: &DevArgs, out: &mut impl Write) -> Result<(), CliError> {
+    let saved = storage::load(file)?;
+    let params = dev.params(saved.params())?;
+    let (growth, organism) = develop(&saved.genome, params);
+    let plan = organism.body_plan();
+    if json {
+        let report = DevelopmentReport::new(&growth, &plan);
+        out.write_all(storage::to_text(&report, Format::Json).as_bytes())?;
+    } else {
+        write_summary(out, file, &saved.genome, &growth, &plan)?;
+    }
+    Ok(())
+}
+
+fn mutate_file(
+    file: &Path,
+    seed: u64,
+    rate: &RateArgs,
+    output: &OutputArgs,
+    out: &mut impl Write,
+) -> Result<(), CliError> {
+    let rate = rate.rate()?;
+    let parent = storage::load(file)?;
+    let child = mutate(&parent.genome, rate, &mut seeded_rng(seed));
+    let provenance = Provenance {
+        seed: Some(seed),
+        generation: Some(parent.provenance.generation.unwrap_or(0) + 1),
+        parent: Some(file.display().to_string()),
+        mutation_rate: Some(rate.get()),
+        ..Provenance::new()
+    };
+    emit(out, &SavedGenome::new(child, parent.params(), provenance), output)
+}
+
+fn convert(input: &Path, output: &Path) -> Result<(), CliError> {
+    let format = Format::from_path(output).ok_or_else(|| CliError::NoFormat(output.display().to_string()))?;
+    let saved = storage::load(input)?;
+    let written = storage::save_new(output, &saved, format)?;
+    report_written(output, &written);
+    Ok(())
+}
+
+/// The `population --json` document.
+#[derive(Serialize)]
+struct PopulationReport {
+    seed: u64,
+    generation: u32,
+    max_steps: usize,
+    max_stem_cells: usize,
+    viability: Viability,
+    robots: Vec<RobotRow>,
+}
+
+fn population(args: &PopulationArgs, out: &mut impl Write) -> Result<(), CliError> {
+    let params = args.dev.params(DevParams::default())?;
+    let viability = args.viability.viability();
+    let population = Population::random(Settings {
+        seed: args.seed,
+        params,
+        viability,
+        ..Settings::default()
+    });
+    if let Some(dir) = &args.out {
+        for slot in 0..population.robots().len() {
+            let written = saved_genomes::save_robot(dir, &population, slot)?;
+            report_written(&dir.join(saved_genomes::robot_file_name(0, slot)), &written);
+        }
+    }
+    let report = PopulationReport {
+        seed: args.seed,
+        generation: 0,
+        max_steps: params.max_steps,
+        max_stem_cells: params.max_stem_cells,
+        viability,
+        robots: population
+            .robots()
+            .iter()
+            .enumerate()
+            .map(|(slot, r)| RobotRow::of(slot, r))
+            .collect(),
+    };
+    if args.json {
+        out.write_all(storage::to_text(&report, Format::Json).as_bytes())?;
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "generation 0, seed {}: {} steps, {} stem cells; redraw below {} blocks or {} actuated hinges",
+        report.seed, report.max_steps, report.max_stem_cells, viability.min_blocks, viability.min_hinges
+    )?;
+    Ok(report::write_bodies(out, &report.robots)?)
+}
+
+fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError> {
+    let settings = Settings {
+        rate: args.rate.rate()?,
+        params: args.dev.params(DevParams::default())?,
+        viability: args.viability.viability(),
+        seed: args.seed,
+    };
+    let out_dir = args.out.unwrap_or_else(|| {
+        Path::new(storage::SAVED_GENOMES_DIR)
+            .join(format!("headless-{}", storage::utc_timestamp(SystemTime::now())))
+    });
+    let options = headless::Options {
+        settings,
+        generations: args.generations,
+        seconds: args.seconds,
+        pick: args.pick,
+        out: out_dir,
+        progress: true,
+    };
+    let report = headless::run(&options)?;
+    for g in &report.generations {
+        let _ = writeln!(io::stderr(), "saved {}", g.saved.display());
+    }
+    if args.json {
+        out.write_all(storage::to_text(&report, Format::Json).as_bytes())?;
+    } else {
+        headless::write_tables(out, &report)?;
+    }
+    Ok(())
+}
+
 /// Writes a genome document to `-o FILE` or stdout.
-fn emit(out: &mut impl Write, saved: &SavedGenome, args: &OutputArgs) -> Result<(), Failure> {
+fn emit(out: &mut impl Write, saved: &SavedGenome, args: &OutputArgs) -> Result<(), CliError> {
     let by_extension = args.out.as_deref().and_then(Format::from_path);
     let format = match (args.json, by_extension) {
-        (true, Some(Format::Ron)) => {
-            return Err("--json conflicts with an output file ending in .ron"
-                .to_string()
-                .into());
-        }
+        (true, Some(Format::Ron)) => return Err(CliError::JsonToRon),
         (true, _) => Format::Json,
         (false, Some(f)) => f,
         (false, None) => Format::Ron,
@@ -516,82 +488,6 @@ fn write_summary(
         "\nactions per step and stem cell (Figure 6: SyDn = symmetric division creating stem n, AsD, Diff, Turn R/L/T/B, SpD):"
     )?;
     write!(out, "{table}")
-}
-
-#[derive(Serialize)]
-struct PopulationReport {
-    seed: u64,
-    generation: u32,
-    max_steps: usize,
-    max_stem_cells: usize,
-    viability: Viability,
-    robots: Vec<RobotSummary>,
-}
-
-#[derive(Serialize)]
-struct RobotSummary {
-    /// 1..=9, as the window numbers the pads.
-    robot: usize,
-    counts: crate::model::BlockCounts,
-    actuated_hinges: usize,
-    extent: [i32; 3],
-    draws: u32,
-    viable: bool,
-}
-
-impl PopulationReport {
-    fn new(seed: u64, params: DevParams, viability: Viability, robots: &[Individual]) -> Self {
-        PopulationReport {
-            seed,
-            generation: 0,
-            max_steps: params.max_steps,
-            max_stem_cells: params.max_stem_cells,
-            viability,
-            robots: robots
-                .iter()
-                .enumerate()
-                .map(|(i, r)| RobotSummary {
-                    robot: i + 1,
-                    counts: r.body_plan.counts(),
-                    actuated_hinges: r.body_plan.actuated_hinges(),
-                    extent: r.body_plan.extent().into(),
-                    draws: r.draws,
-                    viable: r.viable,
-                })
-                .collect(),
-        }
-    }
-}
-
-/// The text form of the same rows `--json` prints.
-fn write_population(out: &mut impl Write, report: &PopulationReport) -> io::Result<()> {
-    let v = report.viability;
-    writeln!(
-        out,
-        "generation 0, seed {}: {} steps, {} stem cells; redraw below {} blocks or {} actuated hinges",
-        report.seed, report.max_steps, report.max_stem_cells, v.min_blocks, v.min_hinges
-    )?;
-    writeln!(
-        out,
-        "robot  blocks  noop  hinge  motor  actuated  size      draws  viable"
-    )?;
-    for r in &report.robots {
-        let (c, [x, y, z]) = (r.counts, r.extent);
-        writeln!(
-            out,
-            "{:>5}  {:>6}  {:>4}  {:>5}  {:>5}  {:>8}  {:<8}  {:>5}  {}",
-            r.robot,
-            c.total(),
-            c.noop,
-            c.hinge,
-            c.motor,
-            r.actuated_hinges,
-            format!("{x}x{y}x{z}"),
-            r.draws,
-            if r.viable { "yes" } else { "no" }
-        )?;
-    }
-    Ok(())
 }
 
 /// Defaults shown in `--help` come from the model; these keep the doc strings honest.

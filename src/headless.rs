@@ -1,13 +1,15 @@
 //! The headless mode: the same sim plugins on `MinimalPlugins`, run generation after
 //! generation with a robot picked by rule instead of by eye, as fast as the CPU allows.
 
+use crate::model::slot_rng;
 use crate::model::viability::GENERATION_SIZE;
-use crate::model::{BlockCounts, slot_rng};
-use crate::sim::measure::Measurements;
+use crate::report::{self, RobotRow, RunRow};
+use crate::saved_genomes::{self, SavedGenomesError};
+use crate::sim::measure::measured_robots;
 use crate::sim::physics::PHYSICS_HZ;
-use crate::sim::population::{Population, Settings};
-use crate::sim::world::Arena;
+use crate::sim::population::{Breed, Population, Settings};
 use crate::sim::{headless_app, oscillator::SimClock};
+use bevy::prelude::*;
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::RngExt;
 use serde::Serialize;
@@ -27,16 +29,20 @@ pub enum Pick {
     Random,
 }
 
-impl FromStr for Pick {
-    type Err = String;
+#[derive(Debug, thiserror::Error, PartialEq, Eq)]
+#[error("'{0}' is not a robot 1..=9, 'farthest' or 'random'")]
+pub struct PickError(String);
 
-    fn from_str(s: &str) -> Result<Self, String> {
+impl FromStr for Pick {
+    type Err = PickError;
+
+    fn from_str(s: &str) -> Result<Self, PickError> {
         match s {
             "farthest" => Ok(Pick::Farthest),
             "random" => Ok(Pick::Random),
             _ => match s.parse::<usize>() {
                 Ok(k @ 1..=GENERATION_SIZE) => Ok(Pick::Slot(k - 1)),
-                _ => Err(format!("'{s}' is not a robot 1..=9, 'farthest' or 'random'")),
+                _ => Err(PickError(s.to_string())),
             },
         }
     }
@@ -82,57 +88,37 @@ pub struct GenerationReport {
     pub seed: u64,
     /// The robot (1..=9) of the previous generation these are mutants of.
     pub parent: Option<usize>,
-    pub robots: Vec<RobotReport>,
+    pub robots: Vec<RobotRow>,
     /// 1..=9.
     pub picked: usize,
     /// The picked genome's file.
     pub saved: PathBuf,
 }
 
-#[derive(Debug, Serialize)]
-pub struct RobotReport {
-    /// 1..=9, as the window numbers the pads.
-    pub robot: usize,
-    pub counts: BlockCounts,
-    pub hinges: usize,
-    pub actuated_hinges: usize,
-    /// Hinge numbers (birth order) welded shut by a loop.
-    pub locked_hinges: Vec<usize>,
-    pub segments: usize,
-    /// Horizontal travel of the centre of mass since t = 5 s, metres.
-    pub displacement_m: f32,
-    /// Block 0's centre at the end of the run, metres.
-    pub core: [f32; 3],
-    pub centre_of_mass: [f32; 3],
-    /// Largest |angle| per hinge (radians), null for a locked hinge.
-    pub max_abs_angle_rad: Vec<Option<f32>>,
-    pub unstable: bool,
-    pub unstable_at_s: Option<f64>,
-    pub draws: u32,
-    pub viable: bool,
+#[derive(Debug, thiserror::Error)]
+pub enum HeadlessError {
+    #[error("--generations {0} is outside 1..={MAX_GENERATIONS}")]
+    Generations(u32),
+    #[error("--seconds {0} is outside (0, {MAX_SECONDS}]")]
+    Seconds(f64),
+    #[error(transparent)]
+    Save(#[from] SavedGenomesError),
 }
 
-pub fn validate(options: &Options) -> Result<(), String> {
+pub fn validate(options: &Options) -> Result<(), HeadlessError> {
     if !(1..=MAX_GENERATIONS).contains(&options.generations) {
-        return Err(format!(
-            "--generations {} is outside 1..={MAX_GENERATIONS}",
-            options.generations
-        ));
+        return Err(HeadlessError::Generations(options.generations));
     }
     if !(options.seconds > 0.0 && options.seconds <= MAX_SECONDS) {
-        return Err(format!(
-            "--seconds {} is outside (0, {MAX_SECONDS}]",
-            options.seconds
-        ));
+        return Err(HeadlessError::Seconds(options.seconds));
     }
     Ok(())
 }
 
 /// Runs every generation, saving each picked genome into `options.out`.
-pub fn run(options: &Options) -> Result<Report, String> {
+pub fn run(options: &Options) -> Result<Report, HeadlessError> {
     validate(options)?;
-    std::fs::create_dir_all(&options.out)
-        .map_err(|e| format!("{}: cannot create the folder: {e}", options.out.display()))?;
+    saved_genomes::create_dir(&options.out)?;
     let steps = (options.seconds * PHYSICS_HZ).round().max(1.0) as u64;
     let bar = progress_bar(options, steps);
     let mut app = headless_app(Population::random(options.settings));
@@ -146,30 +132,12 @@ pub fn run(options: &Options) -> Result<Report, String> {
                 bar.set_position(done);
             }
         }
-        let world = app.world();
-        let population = world.resource::<Population>();
-        let robots = robot_reports(
-            population,
-            world.resource::<Arena>(),
-            world.resource::<Measurements>(),
-        );
-        let picked = pick(options.pick, &robots, population.current().seed);
-        let saved = crate::saved_genomes::save_robot(&options.out, population, picked)?;
-        generations.push(GenerationReport {
-            generation: population.generation(),
-            seed: population.current().seed,
-            parent: population.current().parent.map(|p| p.slot + 1),
-            robots,
-            picked: picked + 1,
-            saved,
-        });
+        let report = generation_report(app.world_mut(), options)?;
         if g + 1 < options.generations {
             bar.set_message(format!("generation {}", g + 1));
-            app.world_mut()
-                .resource_mut::<Population>()
-                .evolve(picked)
-                .map_err(|e| e.to_string())?;
+            app.world_mut().write_message(Breed::Evolve(report.picked - 1));
         }
+        generations.push(report);
     }
     bar.finish_and_clear();
     Ok(Report {
@@ -178,6 +146,33 @@ pub fn run(options: &Options) -> Result<Report, String> {
         pick: options.pick.to_string(),
         settings: options.settings,
         generations,
+    })
+}
+
+/// The generation that has just run: its rows, the robot the rule picks, saved.
+fn generation_report(world: &mut World, options: &Options) -> Result<GenerationReport, HeadlessError> {
+    world.resource_scope(|world, population: Mut<Population>| report_on(world, &population, options))
+}
+
+fn report_on(
+    world: &mut World,
+    population: &Population,
+    options: &Options,
+) -> Result<GenerationReport, HeadlessError> {
+    let robots: Vec<RobotRow> = measured_robots(world)
+        .into_iter()
+        .map(|(robot, m)| RobotRow::of(robot.slot, &population.robots()[robot.slot]).with_run(robot, m))
+        .collect();
+    let runs: Vec<RunRow> = robots.iter().filter_map(|r| r.run.clone()).collect();
+    let picked = pick(options.pick, &runs, population.current().seed);
+    let saved = saved_genomes::save_robot(&options.out, population, picked)?;
+    Ok(GenerationReport {
+        generation: population.generation(),
+        seed: population.current().seed,
+        parent: population.current().parent.map(|p| p.slot + 1),
+        robots,
+        picked: picked + 1,
+        saved,
     })
 }
 
@@ -195,34 +190,8 @@ fn progress_bar(options: &Options, steps: u64) -> ProgressBar {
     bar
 }
 
-fn robot_reports(population: &Population, arena: &Arena, measurements: &Measurements) -> Vec<RobotReport> {
-    population
-        .robots()
-        .iter()
-        .zip(&arena.robots)
-        .zip(&measurements.robots)
-        .enumerate()
-        .map(|(slot, ((individual, spawned), m))| RobotReport {
-            robot: slot + 1,
-            counts: individual.body_plan.counts(),
-            hinges: individual.body_plan.hinges().len(),
-            actuated_hinges: individual.body_plan.actuated_hinges(),
-            locked_hinges: spawned.assembly.locked_hinges.clone(),
-            segments: spawned.assembly.segments.len(),
-            displacement_m: m.displacement_m,
-            core: m.core.to_array(),
-            centre_of_mass: m.centre_of_mass.to_array(),
-            max_abs_angle_rad: m.max_abs_angle.clone(),
-            unstable: m.unstable(),
-            unstable_at_s: m.unstable_at_s,
-            draws: individual.draws,
-            viable: individual.viable,
-        })
-        .collect()
-}
-
 /// The 0-based slot `rule` picks; `seed` is the generation's.
-pub fn pick(rule: Pick, robots: &[RobotReport], seed: u64) -> usize {
+pub fn pick(rule: Pick, robots: &[RunRow], seed: u64) -> usize {
     match rule {
         Pick::Slot(k) => k.min(robots.len().saturating_sub(1)),
         // Ties go to the lower robot number, so the pick is reproducible.
@@ -260,31 +229,7 @@ pub fn write_tables(out: &mut impl Write, report: &Report) -> io::Result<()> {
             None => "random".to_string(),
         };
         writeln!(out, "\ngeneration {} (seed {}, {origin})", g.generation, g.seed)?;
-        writeln!(
-            out,
-            "robot  blocks  noop  hinge  motor  hinges  actuated  locked  displacement  unstable"
-        )?;
-        for r in &g.robots {
-            let c = r.counts;
-            writeln!(
-                out,
-                "{:>4}{} {:>6}  {:>4}  {:>5}  {:>5}  {:>6}  {:>8}  {:>6}  {:>10.4} m  {}",
-                r.robot,
-                if r.robot == g.picked { '*' } else { ' ' },
-                c.total(),
-                c.noop,
-                c.hinge,
-                c.motor,
-                r.hinges,
-                r.actuated_hinges,
-                r.locked_hinges.len(),
-                r.displacement_m,
-                match r.unstable_at_s {
-                    Some(t) => format!("yes (at {t:.2} s)"),
-                    None => "no".to_string(),
-                }
-            )?;
-        }
+        report::write_runs(out, &g.robots, g.picked)?;
         writeln!(out, "picked robot {} ({})", g.picked, report.pick)?;
     }
     Ok(())

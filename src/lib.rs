@@ -2,11 +2,13 @@
 //!
 //! `model` is the paper's developmental model in plain Rust; `sim` the Bevy plugins shared by
 //! the window and the headless mode; `view` the window on top of them; `storage` reads and
-//! writes genome files and `saved_genomes` the folder of them; `cli` is what the binary runs.
+//! writes genome files and `saved_genomes` the folder of them; `report` prints robot tables;
+//! `cli` is what the binary runs.
 
 pub mod cli;
 pub mod headless;
 pub mod model;
+pub mod report;
 pub mod saved_genomes;
 pub mod sim;
 pub mod storage;

@@ -1,13 +1,55 @@
-//! The `saved_genomes/` folder as the window and the headless mode use it: save one robot,
-//! list what is there, load one back, export a chosen few with their body plans. Every write
-//! goes through `storage`, so nothing is ever overwritten.
+//! The `saved_genomes/` folder as the window and the headless mode use it: a robot of the
+//! population as a genome file, save one, list what is there, read one back as a request to
+//! adopt it, export a chosen few with their body plans. Every write goes through `storage`,
+//! so nothing is ever overwritten.
 
 use crate::model::develop;
-use crate::sim::population::Population;
-use crate::storage::{self, DevelopmentReport, FileError, Format, SavedGenome};
+use crate::sim::population::{Breed, Population};
+use crate::storage::{self, DevelopmentReport, FileError, Format, Provenance, SavedGenome};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
+
+#[derive(Debug, thiserror::Error)]
+pub enum SavedGenomesError {
+    #[error("robot {} does not exist", .0 + 1)]
+    NoSuchRobot(usize),
+    #[error("no robot is ticked for export")]
+    NothingChosen,
+    #[error("{path}: cannot create the folder: {source}")]
+    CreateFolder { path: String, source: std::io::Error },
+    #[error("{path}: cannot read the folder: {source}")]
+    ReadFolder { path: String, source: std::io::Error },
+    #[error(transparent)]
+    File(#[from] FileError),
+}
+
+/// Robot `slot` of the current generation as a genome file: its genome, the parameters it
+/// grew with, and where it came from.
+pub fn saved_genome(population: &Population, slot: usize) -> Option<SavedGenome> {
+    let robot = population.robots().get(slot)?;
+    let record = population.current();
+    // Slot 0 of an adopted generation is the loaded genome itself, not a mutant of it.
+    let unchanged = record.source.is_some() && slot == 0;
+    let provenance = Provenance {
+        seed: Some(record.seed),
+        generation: Some(population.generation()),
+        slot: Some(slot as u32),
+        parent: match (&record.parent, &record.source) {
+            (Some(p), _) => Some(format!("generation {} robot {}", p.generation, p.slot + 1)),
+            (None, Some(source)) if unchanged => Some(format!("{source} (unchanged)")),
+            (None, source) => source.clone(),
+        },
+        mutation_rate: (population.generation() > 0 && !unchanged).then(|| record.settings.rate.get()),
+        draws: Some(robot.draws),
+        ..Provenance::new()
+    };
+    Some(SavedGenome::new(
+        robot.genome.clone(),
+        record.settings.params,
+        provenance,
+    ))
+}
 
 /// The name `save_robot` asks for: `gen<g>-robot<k>.ron`, k counted from 1.
 pub fn robot_file_name(generation: u32, slot: usize) -> String {
@@ -16,27 +58,23 @@ pub fn robot_file_name(generation: u32, slot: usize) -> String {
 
 /// Saves robot `slot` of the current generation as [`robot_file_name`] (or a free variant of
 /// that name) in `dir`, creating the folder when needed; returns the path written.
-pub fn save_robot(dir: &Path, population: &Population, slot: usize) -> Result<PathBuf, String> {
-    let saved = population
-        .saved_genome(slot)
-        .ok_or_else(|| format!("robot {} does not exist", slot + 1))?;
+pub fn save_robot(dir: &Path, population: &Population, slot: usize) -> Result<PathBuf, SavedGenomesError> {
+    let saved = saved_genome(population, slot).ok_or(SavedGenomesError::NoSuchRobot(slot))?;
     create_dir(dir)?;
     let path = dir.join(robot_file_name(population.generation(), slot));
-    storage::save_new(&path, &saved, Format::Ron).map_err(|e| e.to_string())
+    Ok(storage::save_new(&path, &saved, Format::Ron)?)
 }
 
 /// One file of the folder, read or not.
 #[derive(Clone, Debug)]
 pub struct Listing {
     pub path: PathBuf,
-    pub genome: Result<SavedGenome, String>,
+    pub genome: Result<SavedGenome, storage::FileProblem>,
 }
 
 impl Listing {
     pub fn name(&self) -> String {
-        self.path
-            .file_name()
-            .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
+        file_name(&self.path)
     }
 
     /// "generation 3, parent generation 2 robot 5": what the load list shows.
@@ -55,13 +93,25 @@ impl Listing {
     }
 }
 
+fn file_name(path: &Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
 /// The genome files (`.ron`, `.json`) directly in `dir`, by name, each parsed and validated.
 /// A missing folder is an empty list: nothing has been saved yet.
-pub fn list(dir: &Path) -> Result<Vec<Listing>, String> {
+pub fn list(dir: &Path) -> Result<Vec<Listing>, SavedGenomesError> {
     let entries = match fs::read_dir(dir) {
         Ok(entries) => entries,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
-        Err(e) => return Err(format!("{}: cannot read the folder: {e}", dir.display())),
+        Err(source) => {
+            return Err(SavedGenomesError::ReadFolder {
+                path: dir.display().to_string(),
+                source,
+            });
+        }
     };
     let mut paths: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -71,32 +121,22 @@ pub fn list(dir: &Path) -> Result<Vec<Listing>, String> {
     Ok(paths
         .into_iter()
         .map(|path| Listing {
-            genome: storage::load(&path).map_err(|e| e.message),
+            genome: storage::load(&path).map_err(|e| e.problem),
             path,
         })
         .collect())
 }
 
-/// Makes `saved` the parent of a new generation: it grows with the parameters it was saved
-/// with, slot 1 is it unchanged and eight are its mutants.
-pub fn adopt(population: &mut Population, saved: SavedGenome, source: &Path) -> Result<(), String> {
-    let params = saved.params();
-    params
-        .validate()
-        .map_err(|e| format!("{}: {e}", source.display()))?;
-    population.settings.params = params;
-    let name = source.file_name().map_or_else(
-        || source.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
-    population.adopt(saved.genome, name);
-    Ok(())
-}
-
-/// Reads a genome file and adopts it; on any error the population is left as it was.
-pub fn load(population: &mut Population, path: &Path) -> Result<(), String> {
-    let saved = storage::load(path).map_err(|e: FileError| e.to_string())?;
-    adopt(population, saved, path)
+/// Reads a genome file as a request to make it the parent of a new generation: it grows
+/// with the parameters it was saved with, robot 1 is it unchanged and eight are its mutants.
+/// Reading changes nothing; the population changes when the request is carried out.
+pub fn adoption(path: &Path) -> Result<Breed, SavedGenomesError> {
+    let saved = storage::load(path)?;
+    Ok(Breed::Adopt {
+        params: saved.params(),
+        genome: saved.genome,
+        source: file_name(path),
+    })
 }
 
 /// What an export wrote: its folder and the files in it.
@@ -106,37 +146,35 @@ pub struct Export {
     pub files: Vec<PathBuf>,
 }
 
-/// Writes robots `slots` of the current generation into a new `dir/export-<UTC timestamp>/`:
-/// per robot `robot<k>.ron`, `robot<k>.json` (the same genome document) and
-/// `robot<k>-body.json` (its body plan and growth log, as `develop --json` prints them).
+/// Writes robots `slots` of the current generation into a new `dir/export-<UTC timestamp>/`
+/// (`-1`, `-2`, ... when taken): per robot `robot<k>.ron`, `robot<k>.json` (the same genome
+/// document) and `robot<k>-body.json` (its body plan and growth log, as `develop --json`
+/// prints them).
 pub fn export(
     dir: &Path,
     population: &Population,
     slots: &[usize],
     now: SystemTime,
-) -> Result<Export, String> {
+) -> Result<Export, SavedGenomesError> {
     if slots.is_empty() {
-        return Err("no robot is ticked for export".into());
+        return Err(SavedGenomesError::NothingChosen);
     }
     let robots: Vec<(usize, SavedGenome)> = slots
         .iter()
         .map(|&slot| {
-            population
-                .saved_genome(slot)
+            saved_genome(population, slot)
                 .map(|saved| (slot, saved))
-                .ok_or_else(|| format!("robot {} does not exist", slot + 1))
+                .ok_or(SavedGenomesError::NoSuchRobot(slot))
         })
         .collect::<Result<_, _>>()?;
     create_dir(dir)?;
-    let folder = new_folder(&dir.join(format!("export-{}", storage::utc_timestamp(now))))?;
+    let folder = storage::create_new_dir(&dir.join(format!("export-{}", storage::utc_timestamp(now))))?;
     let mut files = Vec::new();
     for (slot, saved) in robots {
         let k = slot + 1;
         let (growth, organism) = develop(&saved.genome, saved.params());
         let body = DevelopmentReport::new(&growth, &organism.body_plan());
-        let write = |name: String, text: String| {
-            storage::write_new(&folder.join(name), text.as_bytes()).map_err(|e| e.to_string())
-        };
+        let write = |name: String, text: String| storage::write_new(&folder.join(name), text.as_bytes());
         files.push(write(
             format!("robot{k}.ron"),
             storage::to_text(&saved, Format::Ron),
@@ -153,23 +191,10 @@ pub fn export(
     Ok(Export { folder, files })
 }
 
-fn create_dir(dir: &Path) -> Result<(), String> {
-    fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))
-}
-
-/// Creates `path`, or `path-2`, `path-3`, ... when it exists (two exports in one second).
-fn new_folder(path: &Path) -> Result<PathBuf, String> {
-    for n in 1..1000 {
-        let candidate = if n == 1 {
-            path.to_path_buf()
-        } else {
-            PathBuf::from(format!("{}-{n}", path.display()))
-        };
-        match fs::create_dir(&candidate) {
-            Ok(()) => return Ok(candidate),
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(format!("{}: cannot create the folder: {e}", candidate.display())),
-        }
-    }
-    Err(format!("{}: no free folder name left", path.display()))
+/// Creates `dir` and its parents when missing.
+pub fn create_dir(dir: &Path) -> Result<(), SavedGenomesError> {
+    fs::create_dir_all(dir).map_err(|source| SavedGenomesError::CreateFolder {
+        path: dir.display().to_string(),
+        source,
+    })
 }

@@ -3,11 +3,10 @@
 //! while it is deserialised); every write goes to a temporary file first and is then linked
 //! into place under a name that does not exist yet, so nothing is overwritten or half-written.
 
-use crate::model::growth::{DevParams, GrowthStep};
+use crate::model::growth::{DevParams, GrowthStep, ParamsError};
 use crate::model::{Block, BlockCounts, BodyPlan, Genome, Growth};
 use serde::de::{DeserializeOwned, IgnoredAny};
 use serde::{Deserialize, Deserializer, Serialize};
-use std::fmt;
 use std::fs;
 use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
@@ -139,37 +138,72 @@ impl DevelopmentReport {
 }
 
 /// A file that could not be read or written, with a message a user can act on.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{path}: {problem}")]
 pub struct FileError {
     /// The file as the user named it (`-` for standard input).
     pub path: String,
-    pub message: String,
+    pub problem: FileProblem,
 }
 
-impl fmt::Display for FileError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.path, self.message)
-    }
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FileProblem {
+    #[error("no such file or folder")]
+    NotFound,
+    #[error("permission denied")]
+    PermissionDenied,
+    #[error("not UTF-8 text")]
+    NotText,
+    #[error("{0}")]
+    Io(String),
+    #[error("is a folder, not a genome file")]
+    IsFolder,
+    #[error("larger than {} MiB; not a genome file", MAX_FILE_BYTES >> 20)]
+    TooLarge,
+    #[error("folder {0} does not exist")]
+    NoFolder(String),
+    #[error("needs a file name")]
+    NoFileName,
+    #[error("no free file name left")]
+    NoFreeName,
+    #[error(transparent)]
+    Parse(#[from] ParseError),
 }
 
-impl std::error::Error for FileError {}
+/// Why a document's text is not what it should be; one line, naming the place.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ParseError {
+    #[error("the file is empty")]
+    Empty,
+    #[error(
+        "format_version {0} is newer than this Watchmaker reads ({FORMAT_VERSION}); update Watchmaker to open it"
+    )]
+    Newer(u64),
+    #[error("format_version 0 is not a Watchmaker format")]
+    VersionZero,
+    /// A syntax or value error, located by line and column (RON) or field path (JSON).
+    #[error("{0}")]
+    Invalid(String),
+    #[error(transparent)]
+    Params(#[from] ParamsError),
+}
 
 impl FileError {
-    fn new(path: impl AsRef<Path>, message: impl Into<String>) -> Self {
+    pub fn new(path: impl AsRef<Path>, problem: impl Into<FileProblem>) -> Self {
         FileError {
             path: path.as_ref().display().to_string(),
-            message: message.into(),
+            problem: problem.into(),
         }
     }
 
-    fn io(path: impl AsRef<Path>, e: &io::Error) -> Self {
-        let message = match e.kind() {
-            io::ErrorKind::NotFound => "no such file or folder".to_string(),
-            io::ErrorKind::PermissionDenied => "permission denied".to_string(),
-            io::ErrorKind::InvalidData => "not UTF-8 text".to_string(),
-            _ => e.to_string(),
+    pub fn io(path: impl AsRef<Path>, e: &io::Error) -> Self {
+        let problem = match e.kind() {
+            io::ErrorKind::NotFound => FileProblem::NotFound,
+            io::ErrorKind::PermissionDenied => FileProblem::PermissionDenied,
+            io::ErrorKind::InvalidData => FileProblem::NotText,
+            _ => FileProblem::Io(e.to_string()),
         };
-        FileError::new(path, message)
+        FileError::new(path, problem)
     }
 }
 
@@ -192,7 +226,11 @@ fn present<'de, D: Deserializer<'de>>(d: D) -> Result<bool, D::Error> {
 }
 
 /// Parses a document in `format`; the message says where and what went wrong.
-pub fn parse<T: DeserializeOwned>(text: &str, format: Format) -> Result<T, String> {
+pub fn parse<T: DeserializeOwned>(text: &str, format: Format) -> Result<T, ParseError> {
+    parse_located(text, format).map_err(ParseError::Invalid)
+}
+
+fn parse_located<T: DeserializeOwned>(text: &str, format: Format) -> Result<T, String> {
     match format {
         Format::Json => {
             let mut de = serde_json::Deserializer::from_str(text);
@@ -243,9 +281,9 @@ fn ron_message(text: &str, e: &ron::error::SpannedError, path: Option<&serde_pat
 
 /// Reads a genome document: a saved file, or a bare genome (which gets the default
 /// development parameters and an empty provenance).
-pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, String> {
+pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, ParseError> {
     if text.trim().is_empty() {
-        return Err("the file is empty".into());
+        return Err(ParseError::Empty);
     }
     // A file from a newer version may have other fields: say so before reading them.
     let peek: Option<Peek> = parse(text, format).ok();
@@ -255,9 +293,7 @@ pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, String> {
     }) = peek
         && v > u64::from(FORMAT_VERSION)
     {
-        return Err(format!(
-            "format_version {v} is newer than this Watchmaker reads ({FORMAT_VERSION}); update Watchmaker to open it"
-        ));
+        return Err(ParseError::Newer(v));
     }
     let bare = matches!(
         peek,
@@ -273,9 +309,10 @@ pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, String> {
         parse::<SavedGenome>(text, format)?
     };
     if saved.format_version == 0 {
-        return Err("format_version 0 is not a Watchmaker format".into());
+        return Err(ParseError::VersionZero);
     }
-    saved.params().validate().map_err(|e| e.to_string())?;
+    // The one place development parameters from outside are checked.
+    saved.params().validate()?;
     Ok(saved)
 }
 
@@ -287,16 +324,13 @@ pub fn read_text(path: &Path) -> Result<String, FileError> {
         limited(&mut io::stdin().lock(), &mut text)
     } else {
         if path.is_dir() {
-            return Err(FileError::new(path, "is a folder, not a genome file"));
+            return Err(FileError::new(path, FileProblem::IsFolder));
         }
         fs::File::open(path).and_then(|mut f| limited(&mut f, &mut text))
     };
     result.map_err(|e| FileError::io(path, &e))?;
     if text.len() as u64 > MAX_FILE_BYTES {
-        return Err(FileError::new(
-            path,
-            format!("larger than {} MiB; not a genome file", MAX_FILE_BYTES >> 20),
-        ));
+        return Err(FileError::new(path, FileProblem::TooLarge));
     }
     Ok(text)
 }
@@ -305,7 +339,7 @@ pub fn read_text(path: &Path) -> Result<String, FileError> {
 pub fn load(path: &Path) -> Result<SavedGenome, FileError> {
     let text = read_text(path)?;
     let format = Format::from_path(path).unwrap_or_else(|| Format::sniff(&text));
-    parse_genome(&text, format).map_err(|m| FileError::new(path, m))
+    parse_genome(&text, format).map_err(|e| FileError::new(path, e))
 }
 
 /// Serialises any document: pretty RON, or pretty JSON; both end with a newline.
@@ -331,13 +365,13 @@ pub fn write_new(path: &Path, contents: &[u8]) -> Result<PathBuf, FileError> {
     if !dir.is_dir() {
         return Err(FileError::new(
             path,
-            format!("folder {} does not exist", dir.display()),
+            FileProblem::NoFolder(dir.display().to_string()),
         ));
     }
     let name = path
         .file_name()
         .and_then(|n| n.to_str())
-        .ok_or_else(|| FileError::new(path, "needs a file name"))?;
+        .ok_or_else(|| FileError::new(path, FileProblem::NoFileName))?;
     static COUNTER: AtomicU32 = AtomicU32::new(0);
     let tmp = dir.join(format!(
         ".{name}.tmp-{}-{}",
@@ -358,18 +392,8 @@ pub fn write_new(path: &Path, contents: &[u8]) -> Result<PathBuf, FileError> {
 }
 
 fn link_to_free_name(tmp: &Path, path: &Path) -> Result<PathBuf, FileError> {
-    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("genome");
-    let ext = path.extension().and_then(|s| s.to_str());
     for n in 0..MAX_NAME_TRIES {
-        let candidate = if n == 0 {
-            path.to_path_buf()
-        } else {
-            let file = match ext {
-                Some(ext) => format!("{stem}-{n}.{ext}"),
-                None => format!("{stem}-{n}"),
-            };
-            path.with_file_name(file)
-        };
+        let candidate = numbered(path, n);
         match fs::hard_link(tmp, &candidate) {
             Ok(()) => return Ok(candidate),
             Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
@@ -382,7 +406,34 @@ fn link_to_free_name(tmp: &Path, path: &Path) -> Result<PathBuf, FileError> {
             Err(e) => return Err(FileError::io(&candidate, &e)),
         }
     }
-    Err(FileError::new(path, "no free file name left"))
+    Err(FileError::new(path, FileProblem::NoFreeName))
+}
+
+/// Creates the folder `path`, or `path-1`, `path-2`, ... when it exists, and returns it.
+pub fn create_new_dir(path: &Path) -> Result<PathBuf, FileError> {
+    for n in 0..MAX_NAME_TRIES {
+        let candidate = numbered(path, n);
+        match fs::create_dir(&candidate) {
+            Ok(()) => return Ok(candidate),
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(FileError::io(&candidate, &e)),
+        }
+    }
+    Err(FileError::new(path, FileProblem::NoFreeName))
+}
+
+/// The `n`th alternative to a taken name: `path` itself for 0, then `stem-n.ext` (files and
+/// folders alike).
+fn numbered(path: &Path, n: u32) -> PathBuf {
+    if n == 0 {
+        return path.to_path_buf();
+    }
+    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("genome");
+    let name = match path.extension().and_then(|s| s.to_str()) {
+        Some(ext) => format!("{stem}-{n}.{ext}"),
+        None => format!("{stem}-{n}"),
+    };
+    path.with_file_name(name)
 }
 
 /// Saves a genome document under `path` (or a free variant of it) in `format`.
@@ -557,7 +608,7 @@ mod tests {
             ("[1, 2]".into(), Format::Json, "expected"),
         ];
         for (text, format, expected) in cases {
-            let err = parse_genome(&text, format).unwrap_err();
+            let err = parse_genome(&text, format).unwrap_err().to_string();
             assert!(err.contains(expected), "expected {expected:?} in {err:?}");
             assert!(!err.contains('\n'), "one line: {err:?}");
         }

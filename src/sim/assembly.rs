@@ -1,6 +1,6 @@
 //! From a body plan to rigid segments and hinges (SPEC 5), as plain data: which blocks and
 //! half-blocks move together, where each revolute joint sits and what torque it may apply.
-//! The Bevy spawning in `world.rs` and the bare-Rapier benchmark both build from this.
+//! The Bevy spawning in `arena.rs` and the bare-Rapier benchmark both build from this.
 
 use super::physics::{HINGE_MASS_KG, MOTOR_MASS_KG, MOTOR_TORQUE_NM, NOOP_MASS_KG};
 use crate::model::body_plan::{BLOCK_EDGE_M, FACES};
@@ -22,11 +22,11 @@ pub struct Part {
 
 /// Blocks joined rigidly: one dynamic rigid body.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Segment {
+pub struct SegmentPlan {
     pub parts: Vec<Part>,
 }
 
-impl Segment {
+impl SegmentPlan {
     /// The body's origin: its first part's centre, so segment 0's origin is the core block.
     pub fn origin(&self) -> Vec3 {
         self.parts[0].centre
@@ -64,7 +64,7 @@ impl Joint {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Assembly {
     /// Segment 0 holds block 0, the core.
-    pub segments: Vec<Segment>,
+    pub segments: Vec<SegmentPlan>,
     pub joints: Vec<Joint>,
     /// Hinge numbers whose two halves ended up in one segment (a closed loop).
     pub locked_hinges: Vec<usize>,
@@ -127,12 +127,12 @@ impl Assembly {
 
         // Segments numbered in order of their first part, so the core's is segment 0.
         let mut segment_of_root: HashMap<usize, usize> = HashMap::new();
-        let mut segments: Vec<Segment> = Vec::new();
+        let mut segments: Vec<SegmentPlan> = Vec::new();
         let mut segment_of_part = vec![usize::MAX; 2 * blocks.len()];
         for (id, part) in parts {
             let root = sets.find(id);
             let s = *segment_of_root.entry(root).or_insert_with(|| {
-                segments.push(Segment { parts: Vec::new() });
+                segments.push(SegmentPlan { parts: Vec::new() });
                 segments.len() - 1
             });
             segments[s].parts.push(part);

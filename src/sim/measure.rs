@@ -1,19 +1,17 @@
-//! What each robot does during a run: its core block and centre of mass, how far it has
-//! travelled on the ground since the oscillation began, how far each hinge has swung, and
-//! whether the solver blew it up (then it is frozen and flagged, and the run goes on).
+//! What each robot does during a run, kept on the robot entity as its [`RobotMeasure`]: its
+//! core block and centre of mass, how far it has travelled on the ground since the
+//! oscillation began, how far each hinge has swung, and whether the solver blew it up (then
+//! it is frozen and flagged, and the run goes on).
 
 use super::SimSet;
+use super::arena::{Frozen, Hinge, Robot, RobotParts, Segment};
 use super::oscillator::{SETTLE_S, SimClock};
-use super::world::{Arena, Frozen, SpawnedRobot};
+use super::physics::{ABSURD_DISTANCE_M, ABSURD_SPEED_M_S, ABSURD_SPIN_RAD_S};
+use super::population::GenerationStarted;
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 
-/// Beyond these a body is taken to have left the physics behind.
-pub const ABSURD_DISTANCE_M: f32 = 1_000.0;
-pub const ABSURD_SPEED_M_S: f32 = 100.0;
-pub const ABSURD_SPIN_RAD_S: f32 = 1_000.0;
-
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Component, Clone, Debug, Default, PartialEq)]
 pub struct RobotMeasure {
     /// World centre of block 0, the zygote's block.
     pub core: Vec3,
@@ -34,43 +32,39 @@ impl RobotMeasure {
     pub fn unstable(&self) -> bool {
         self.unstable_at_s.is_some()
     }
-}
 
-/// Per robot, in slot order; reset whenever a generation is spawned.
-#[derive(Resource, Debug, Default)]
-pub struct Measurements {
-    pub robots: Vec<RobotMeasure>,
-}
-
-impl Measurements {
-    pub(super) fn reset(&mut self, arena: &Arena) {
-        self.robots = arena.robots.iter().map(initial_measure).collect();
+    /// Where a robot starts: at its drop, nothing moved yet.
+    fn at_drop(robot: &Robot) -> RobotMeasure {
+        let a = &robot.assembly;
+        let mut max_abs_angle = vec![Some(0.0); a.joints.len() + a.locked_hinges.len()];
+        for &h in &a.locked_hinges {
+            max_abs_angle[h] = None;
+        }
+        let dropped: Vec<Transform> = a
+            .segments
+            .iter()
+            .map(|s| Transform::from_translation(robot.origin + s.origin()))
+            .collect();
+        RobotMeasure {
+            core: robot.origin,
+            centre_of_mass: centre_of_mass(robot, &dropped),
+            max_abs_angle,
+            last_good: dropped,
+            ..default()
+        }
     }
 }
 
-fn initial_measure(robot: &SpawnedRobot) -> RobotMeasure {
-    let hinges = robot.assembly.joints.len() + robot.assembly.locked_hinges.len();
-    let mut max_abs_angle = vec![Some(0.0); hinges];
-    for &h in &robot.assembly.locked_hinges {
-        max_abs_angle[h] = None;
-    }
-    let dropped: Vec<Transform> = robot
-        .assembly
-        .segments
-        .iter()
-        .map(|s| Transform::from_translation(robot.origin + s.origin()))
-        .collect();
-    RobotMeasure {
-        core: robot.origin,
-        centre_of_mass: centre_of_mass(robot, &dropped),
-        max_abs_angle,
-        last_good: dropped,
-        ..default()
-    }
+/// The robots of the current generation with their measures, in slot order.
+pub fn measured_robots(world: &mut World) -> Vec<(&Robot, &RobotMeasure)> {
+    let mut query = world.query::<(&Robot, &RobotMeasure)>();
+    let mut robots: Vec<_> = query.iter(world).collect();
+    robots.sort_by_key(|(r, _)| r.slot);
+    robots
 }
 
 /// The robot's centre of mass with its segments at `poses`.
-fn centre_of_mass(robot: &SpawnedRobot, poses: &[Transform]) -> Vec3 {
+fn centre_of_mass(robot: &Robot, poses: &[Transform]) -> Vec3 {
     let mut weighted = Vec3::ZERO;
     for (segment, pose) in robot.assembly.segments.iter().zip(poses) {
         for p in &segment.parts {
@@ -81,7 +75,7 @@ fn centre_of_mass(robot: &SpawnedRobot, poses: &[Transform]) -> Vec3 {
 }
 
 pub(super) fn plugin(app: &mut App) {
-    app.init_resource::<Measurements>()
+    app.add_systems(PreUpdate, reset.in_set(SimSet::Reset))
         // Before the step, so a bad velocity set from outside never reaches the solver; after
         // it, so a blow-up inside the solver is caught at once.
         .add_systems(FixedUpdate, freeze_unstable.in_set(SimSet::Guard))
@@ -89,6 +83,21 @@ pub(super) fn plugin(app: &mut App) {
             FixedUpdate,
             (freeze_unstable, measure).chain().in_set(SimSet::Measure),
         );
+}
+
+/// Every robot of a new drop starts its measures afresh; it runs after the arena's spawn,
+/// whose robots it needs.
+fn reset(
+    mut started: MessageReader<GenerationStarted>,
+    robots: Query<(Entity, &Robot)>,
+    mut commands: Commands,
+) {
+    if started.read().count() == 0 {
+        return;
+    }
+    for (entity, robot) in &robots {
+        commands.entity(entity).insert(RobotMeasure::at_drop(robot));
+    }
 }
 
 fn healthy(t: &Transform, v: &Velocity) -> bool {
@@ -103,60 +112,49 @@ fn healthy(t: &Transform, v: &Velocity) -> bool {
 
 fn freeze_unstable(
     mut commands: Commands,
-    arena: Res<Arena>,
     clock: Res<SimClock>,
-    mut measurements: ResMut<Measurements>,
-    mut bodies: Query<(&mut Transform, &mut Velocity), Without<Frozen>>,
+    mut robots: Query<(&RobotParts, &mut RobotMeasure)>,
+    mut segments: Query<(&Segment, &mut Transform, &mut Velocity, &Children), Without<Frozen>>,
+    hinges: Query<(), With<Hinge>>,
 ) {
-    for (robot, m) in arena.robots.iter().zip(&mut measurements.robots) {
-        if m.unstable() {
-            continue;
-        }
-        let sick = robot
-            .segments
+    for (parts, mut m) in &mut robots {
+        let sick = parts
             .iter()
-            .any(|&e| bodies.get(e).is_ok_and(|(t, v)| !healthy(t, v)));
-        if !sick {
+            .any(|e| segments.get(e).is_ok_and(|(_, t, v, _)| !healthy(t, v)));
+        if m.unstable() || !sick {
             continue;
         }
         m.unstable_at_s = Some(clock.seconds());
-        for (&e, good) in robot.segments.iter().zip(&m.last_good) {
-            if let Ok((mut t, mut v)) = bodies.get_mut(e) {
-                *t = *good;
-                *v = Velocity::zero();
-            }
+        for e in parts.iter() {
+            let Ok((segment, mut t, mut v, children)) = segments.get_mut(e) else {
+                continue;
+            };
+            *t = m.last_good[segment.index];
+            *v = Velocity::zero();
             commands.entity(e).insert((RigidBody::Fixed, Frozen));
-        }
-        for &j in &robot.joints {
-            commands.entity(j).insert(Frozen);
+            for child in children.iter().filter(|&c| hinges.contains(c)) {
+                commands.entity(child).insert(Frozen);
+            }
         }
     }
 }
 
 fn measure(
-    arena: Res<Arena>,
     clock: Res<SimClock>,
-    mut measurements: ResMut<Measurements>,
-    bodies: Query<&Transform, Without<Frozen>>,
+    mut robots: Query<(&Robot, &RobotParts, &mut RobotMeasure)>,
+    segments: Query<(&Segment, &Transform), Without<Frozen>>,
 ) {
     let t = clock.seconds();
-    for (robot, m) in arena.robots.iter().zip(&mut measurements.robots) {
-        let Ok(poses) = robot
-            .segments
-            .iter()
-            .map(|&e| bodies.get(e).copied())
-            .collect::<Result<Vec<_>, _>>()
-        else {
+    for (robot, parts, mut m) in &mut robots {
+        let Some(poses) = poses(robot, parts, &segments) else {
             continue; // frozen, or not yet in the world
         };
-        let Some(core) = poses.first() else {
-            continue; // an empty body plan
-        };
-        m.core = core.translation;
-        m.centre_of_mass = centre_of_mass(robot, &poses);
+        let com = centre_of_mass(robot, &poses);
+        m.core = poses[0].translation;
+        m.centre_of_mass = com;
         if t >= SETTLE_S {
-            let start = *m.start.get_or_insert(m.centre_of_mass);
-            m.displacement_m = (m.centre_of_mass - start).with_y(0.0).length();
+            let start = *m.start.get_or_insert(com);
+            m.displacement_m = (com - start).with_y(0.0).length();
         }
         for j in &robot.assembly.joints {
             let angle = hinge_angle(poses[j.base].rotation, poses[j.moving].rotation, j.axis).abs();
@@ -166,6 +164,20 @@ fn measure(
         }
         m.last_good = poses;
     }
+}
+
+/// The segments' poses by segment index; None while any is frozen or missing.
+fn poses(
+    robot: &Robot,
+    parts: &RobotParts,
+    segments: &Query<(&Segment, &Transform), Without<Frozen>>,
+) -> Option<Vec<Transform>> {
+    let mut poses = vec![None; robot.assembly.segments.len()];
+    for e in parts.iter() {
+        let (segment, t) = segments.get(e).ok()?;
+        *poses.get_mut(segment.index)? = Some(*t);
+    }
+    poses.into_iter().collect()
 }
 
 /// Rotation of the moving segment relative to the base one about the hinge axis (given in the

@@ -1,21 +1,27 @@
 //! The simulation layer: Bevy plugins that need no window. The window and the headless mode
-//! add exactly these; nothing here knows about meshes, cameras or the panel.
+//! add exactly these; nothing here knows about meshes, cameras, the panel or the file format.
 
+pub mod arena;
 pub mod assembly;
 pub mod measure;
 pub mod oscillator;
 pub mod physics;
 pub mod population;
-pub mod world;
 
 use bevy::prelude::*;
 
-/// Ordering across the sim's files. `Spawn` runs in `PreUpdate`; in `FixedUpdate`, `Guard`
-/// then `Control` come before Rapier's step and `Tick` then `Measure` after its writeback.
-/// Every set is ordered, so a run is the same on the single- and multi-threaded executors.
+/// Ordering across the sim's files. In `PreUpdate`, `Breed` (the population carries out
+/// [`population::Breed`] requests and announces [`population::GenerationStarted`]), then
+/// `Spawn` (the arena drops the new robots), then `Reset` (clock and measurements start
+/// over), so whatever reacts to a new generation later in the frame sees its robots. In
+/// `FixedUpdate`, `Guard` then `Control` come before Rapier's step and `Tick` then `Measure`
+/// after its writeback. Every set is ordered, so a run is the same on the single- and
+/// multi-threaded executors.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SimSet {
+    Breed,
     Spawn,
+    Reset,
     Guard,
     Control,
     Tick,
@@ -25,13 +31,14 @@ pub enum SimSet {
 /// Everything the window and the headless mode share. Needs `Time` and transforms from the
 /// host app (`MinimalPlugins` + `TransformPlugin`, or `DefaultPlugins`).
 pub fn plugin(app: &mut App) {
-    app.add_plugins((
-        population::plugin,
-        physics::plugin,
-        oscillator::plugin,
-        world::plugin,
-        measure::plugin,
-    ));
+    app.configure_sets(PreUpdate, (SimSet::Breed, SimSet::Spawn, SimSet::Reset).chain())
+        .add_plugins((
+            population::plugin,
+            physics::plugin,
+            oscillator::plugin,
+            arena::plugin,
+            measure::plugin,
+        ));
 }
 
 /// A headless app: the sim plugins on `MinimalPlugins`, one fixed 60 Hz physics step per

@@ -2,8 +2,9 @@
 //! 0, then a 6 s square wave between -pi/3 and +pi/3, every third hinge inverted.
 
 use super::SimSet;
+use super::arena::{Frozen, Hinge};
 use super::physics::{HINGE_LIMIT_RAD, PHYSICS_HZ, drive};
-use super::world::{Frozen, Hinge};
+use super::population::GenerationStarted;
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 
@@ -105,6 +106,7 @@ pub fn target_angle(t: f64, hinge: usize) -> f32 {
 pub(super) fn plugin(app: &mut App) {
     app.init_resource::<SimClock>()
         .add_systems(PreUpdate, follow_clock_settings)
+        .add_systems(PreUpdate, restart_with_the_drop.in_set(SimSet::Reset))
         .add_systems(FixedUpdate, drive_hinges.in_set(SimSet::Control))
         .add_systems(FixedUpdate, tick.in_set(SimSet::Tick));
 }
@@ -123,6 +125,13 @@ fn follow_clock_settings(clock: Res<SimClock>, mut time: ResMut<Time<Virtual>>) 
     }
     if clock.speed != time.relative_speed() {
         time.set_relative_speed(clock.speed);
+    }
+}
+
+/// Every drop, a new generation or a restart, starts the clock at 0.
+fn restart_with_the_drop(mut started: MessageReader<GenerationStarted>, mut clock: ResMut<SimClock>) {
+    if started.read().count() > 0 {
+        clock.restart();
     }
 }
 

@@ -28,21 +28,25 @@ pub const HINGE_LIMIT_RAD: f32 = FRAC_PI_3;
 /// a hinge at rest pushes with its full torque beyond 0.04 rad (2.3 deg) of error.
 pub const MOTOR_STIFFNESS_NM_PER_RAD: f32 = 10.0;
 /// With the stiffness, the servo aims at a speed of 20 rad/s per radian of error (a 50 ms time
-/// constant), so it brakes before a stop instead of slamming into it at the ~50 rad/s that
-/// 0.4 N m gives a 5 cm arm. Rapier's limits only act once crossed: at 0.05 N m s/rad hinges of
-/// generation 0 overshot them by up to 1 rad (measured).
+/// constant), so it brakes before a stop instead of slamming into it: Rapier's limits only act
+/// once crossed (README, "Simulation decisions").
 pub const MOTOR_DAMPING_NMS_PER_RAD: f32 = 0.5;
 /// Viscous damping of a hinge no motor touches: it swings freely, losing a little energy.
 pub const FREE_HINGE_DAMPING_NMS_PER_RAD: f32 = 0.002;
 /// Gap between a robot's lowest point and the ground when it is dropped.
 pub const DROP_HEIGHT_M: f32 = 0.01;
-/// Solver passes per step, and Gauss-Seidel sweeps inside each. Rapier's defaults (4 and 1)
-/// let the hinges of the long chains of generation 0 (20 hinges) pass their limits by up to
-/// 0.6 rad; 8 x 8 keeps every hinge of that run within 0.02 rad of them (tests/it/sim.rs).
+/// Solver passes per step, and Gauss-Seidel sweeps inside each: enough to keep long hinge
+/// chains within their limits (README, "Simulation decisions"; tests/it/sim.rs checks it).
 pub const SOLVER_ITERATIONS: usize = 8;
 pub const INTERNAL_PGS_ITERATIONS: usize = 8;
 /// Half the side of the square ground slab.
 pub const GROUND_HALF_SIDE_M: f32 = 100.0;
+/// Free ground between the reach spheres of two neighbouring robots: room to crawl and fall.
+pub const CLEARANCE_M: f32 = 1.0;
+/// Beyond these a body is taken to have left the physics behind, and its robot is frozen.
+pub const ABSURD_DISTANCE_M: f32 = 1_000.0;
+pub const ABSURD_SPEED_M_S: f32 = 100.0;
+pub const ABSURD_SPIN_RAD_S: f32 = 1_000.0;
 /// Collision group of the ground; robot `k` uses group bit `k`, so robots only meet the ground.
 pub const GROUND_GROUP: Group = Group::GROUP_32;
 

@@ -1,10 +1,11 @@
 //! The population (SPEC 7) as a resource: the nine robots of the current generation, the
-//! settings that made them and the lineage so far. Changing it bumps an epoch; `world.rs`
-//! sees that and respawns the robots.
+//! settings that made them and the lineage so far. It changes only through [`Breed`]
+//! messages, and each change is announced as a [`GenerationStarted`] message, which the
+//! arena, the clock, the measurements and the window read in that order.
 
+use super::SimSet;
 use crate::model::viability::{self, GENERATION_SIZE, Individual};
 use crate::model::{DevParams, Genome, MutationRate, Viability, mutate, slot_rng};
-use crate::storage::{Provenance, SavedGenome};
 use bevy::prelude::*;
 use serde::Serialize;
 
@@ -49,6 +50,8 @@ pub struct GenerationRecord {
     pub settings: Settings,
 }
 
+/// The data of the current generation. Its methods change only the data: in an app, send a
+/// [`Breed`] instead, so that the change is announced and the arena respawns.
 #[derive(Resource, Debug)]
 pub struct Population {
     generation: u32,
@@ -56,9 +59,6 @@ pub struct Population {
     /// One record per generation so far, the current one last.
     lineage: Vec<GenerationRecord>,
     pub settings: Settings,
-    epoch: u64,
-    /// The epoch at which the current generation was made; a restart leaves it.
-    generation_epoch: u64,
 }
 
 impl Population {
@@ -87,8 +87,6 @@ impl Population {
             }],
             robots,
             settings,
-            epoch: 0,
-            generation_epoch: 0,
         }
     }
 
@@ -108,43 +106,6 @@ impl Population {
         self.lineage.last().expect("a population always has a generation")
     }
 
-    /// Robot `slot` as a genome file: its genome, the parameters it grew with, and where it
-    /// came from.
-    pub fn saved_genome(&self, slot: usize) -> Option<SavedGenome> {
-        let robot = self.robots.get(slot)?;
-        let record = self.current();
-        // Slot 0 of an adopted generation is the loaded genome itself, not a mutant of it.
-        let unchanged = record.source.is_some() && slot == 0;
-        let provenance = Provenance {
-            seed: Some(record.seed),
-            generation: Some(self.generation),
-            slot: Some(slot as u32),
-            parent: match (&record.parent, &record.source) {
-                (Some(p), _) => Some(format!("generation {} robot {}", p.generation, p.slot + 1)),
-                (None, Some(source)) if unchanged => Some(format!("{source} (unchanged)")),
-                (None, source) => source.clone(),
-            },
-            mutation_rate: (self.generation > 0 && !unchanged).then(|| record.settings.rate.get()),
-            draws: Some(robot.draws),
-            ..Provenance::new()
-        };
-        Some(SavedGenome::new(
-            robot.genome.clone(),
-            record.settings.params,
-            provenance,
-        ))
-    }
-
-    /// Bumped by every change that needs the robots respawned.
-    pub fn epoch(&self) -> u64 {
-        self.epoch
-    }
-
-    /// Changes with every new generation (random, evolved or adopted), not with a restart.
-    pub fn generation_epoch(&self) -> u64 {
-        self.generation_epoch
-    }
-
     /// A fresh lineage: generation 0 of nine random genomes from `seed`.
     pub fn new_random(&mut self, seed: u64) {
         self.settings.seed = seed;
@@ -158,8 +119,6 @@ impl Population {
             source: None,
             settings: s,
         }];
-        self.epoch += 1;
-        self.generation_epoch = self.epoch;
     }
 
     /// The next generation: nine viable mutants of robot `slot` (0-based).
@@ -173,9 +132,11 @@ impl Population {
         Ok(())
     }
 
-    /// A new generation around a genome from outside (a loaded file, named by `source`):
-    /// slot 0 is `genome` unchanged, slots 1..9 are viable mutants of it.
-    pub fn adopt(&mut self, genome: Genome, source: impl Into<String>) {
+    /// A new generation around a genome from outside (a loaded file, named by `source`),
+    /// grown with the parameters it came with: slot 0 is `genome` unchanged, slots 1..9 are
+    /// viable mutants of it.
+    pub fn adopt(&mut self, genome: Genome, params: DevParams, source: impl Into<String>) {
+        self.settings.params = params;
         let generation = self.generation + 1;
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;
@@ -186,11 +147,6 @@ impl Population {
         }));
         self.robots = robots;
         self.push_generation(seed, None, Some(source.into()));
-    }
-
-    /// Drops the same robots again from the start.
-    pub fn restart(&mut self) {
-        self.epoch += 1;
     }
 
     fn push_generation(&mut self, seed: u64, parent_slot: Option<usize>, source: Option<String>) {
@@ -206,8 +162,6 @@ impl Population {
             source,
             settings: self.settings,
         });
-        self.epoch += 1;
-        self.generation_epoch = self.epoch;
     }
 }
 
@@ -226,9 +180,108 @@ pub fn generation_seed(seed: u64, generation: u32) -> u64 {
     z ^ (z >> 31)
 }
 
+/// A request to change the population. In an app, this is the only way to: calling the
+/// population's methods directly would leave the old robots standing.
+#[derive(Message, Clone, Debug, PartialEq)]
+pub enum Breed {
+    /// Generation 0 of a fresh lineage from this seed.
+    NewRandom(u64),
+    /// Nine viable mutants of robot `slot` (0-based).
+    Evolve(usize),
+    /// A genome from outside (a loaded file, named by `source`) and eight of its mutants.
+    Adopt {
+        genome: Genome,
+        params: DevParams,
+        source: String,
+    },
+    /// Drop the same robots again.
+    Restart,
+}
+
+/// A generation has been made (or dropped again): the robots in the arena are about to be
+/// these. Sent once for the generation the app starts with, then once per carried-out
+/// [`Breed`].
+#[derive(Message, Clone, Debug, PartialEq)]
+pub struct GenerationStarted {
+    pub generation: u32,
+    pub cause: Cause,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Cause {
+    /// The generation the app was started with.
+    First,
+    Random {
+        seed: u64,
+    },
+    /// Mutants of robot `parent` (0-based) of the previous generation.
+    Evolved {
+        parent: usize,
+    },
+    Adopted {
+        source: String,
+    },
+    /// The same robots, dropped again.
+    Restart,
+}
+
+impl GenerationStarted {
+    /// False for a restart: the robots are the ones already there.
+    pub fn is_new(&self) -> bool {
+        self.cause != Cause::Restart
+    }
+}
+
 pub(super) fn plugin(app: &mut App) {
     // The app supplies its own Population; this default is generation 0 of seed 1.
     if !app.world().contains_resource::<Population>() {
         app.insert_resource(Population::random(Settings::default()));
+    }
+    app.add_message::<Breed>()
+        .add_message::<GenerationStarted>()
+        .add_systems(Startup, announce_first)
+        .add_systems(PreUpdate, breed.in_set(SimSet::Breed));
+}
+
+fn announce_first(population: Res<Population>, mut started: MessageWriter<GenerationStarted>) {
+    started.write(GenerationStarted {
+        generation: population.generation(),
+        cause: Cause::First,
+    });
+}
+
+/// Carries out every request of the frame, in order, announcing each result.
+fn breed(
+    mut requests: MessageReader<Breed>,
+    mut population: ResMut<Population>,
+    mut started: MessageWriter<GenerationStarted>,
+) {
+    for request in requests.read() {
+        let cause = match request.clone() {
+            Breed::NewRandom(seed) => {
+                population.new_random(seed);
+                Cause::Random { seed }
+            }
+            Breed::Evolve(slot) => match population.evolve(slot) {
+                Ok(()) => Cause::Evolved { parent: slot },
+                Err(e) => {
+                    warn!("Evolve: {e}");
+                    continue;
+                }
+            },
+            Breed::Adopt {
+                genome,
+                params,
+                source,
+            } => {
+                population.adopt(genome, params, source.clone());
+                Cause::Adopted { source }
+            }
+            Breed::Restart => Cause::Restart,
+        };
+        started.write(GenerationStarted {
+            generation: population.generation(),
+            cause,
+        });
     }
 }

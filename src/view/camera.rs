@@ -1,12 +1,13 @@
-//! The camera: bevy_panorbit_camera's orbit (left drag), pan (right drag) and zoom (wheel),
-//! Home for the overview of all nine, keys 1-9 or a double-click to fly to a robot and follow
-//! it. A second camera draws only egui; the 3D one renders into the space the panels leave.
+//! Looking at the robots: bevy_panorbit_camera's orbit (left drag), pan (right drag) and zoom
+//! (wheel); [`ViewAction`]s choose a robot, fly to it and follow it, or show all nine, and a
+//! new generation brings the overview back. A second camera draws only egui; the 3D one
+//! renders into the space the panels leave.
 
-use super::Mode;
-use super::actions::UiAction;
-use crate::sim::measure::Measurements;
-use crate::sim::population::Population;
-use crate::sim::world::Arena;
+use super::actions::{UiAction, ViewAction};
+use super::{Mode, Selection};
+use crate::sim::arena::{Arena, Robot};
+use crate::sim::measure::RobotMeasure;
+use crate::sim::population::{Cause, GenerationStarted};
 use bevy::camera::Viewport;
 use bevy::camera::visibility::RenderLayers;
 use bevy::prelude::*;
@@ -34,7 +35,7 @@ pub struct PanelArea {
     pub bottom: f32,
 }
 
-pub(super) fn plugin(app: &mut App) {
+pub fn plugin(app: &mut App) {
     app.init_resource::<Follow>()
         .init_resource::<PanelArea>()
         .add_systems(Startup, spawn_cameras)
@@ -42,10 +43,10 @@ pub(super) fn plugin(app: &mut App) {
             Update,
             (
                 gate_input,
-                follow_actions,
                 // The replay aims the camera itself.
-                overview_on_new_generation.run_if(in_state(Mode::Live)),
-                follow.run_if(in_state(Mode::Live)),
+                (look, overview_on_new_generation, follow)
+                    .chain()
+                    .run_if(in_state(Mode::Live)),
                 viewport,
             )
                 .chain()
@@ -154,57 +155,70 @@ fn overview(camera: &mut PanOrbitCamera, arena: &Arena) {
     .apply(camera);
 }
 
-fn follow_actions(
+fn look(
     mut actions: MessageReader<UiAction>,
+    mut selection: ResMut<Selection>,
     mut follow: ResMut<Follow>,
     mut cameras: Query<&mut PanOrbitCamera>,
+    robots: Query<&Robot>,
     arena: Res<Arena>,
 ) {
     for action in actions.read() {
-        match action {
-            UiAction::Overview => {
+        let UiAction::View(action) = action else {
+            continue;
+        };
+        match *action {
+            ViewAction::Select(slot) | ViewAction::Focus(slot) => {
+                let Some(robot) = robots.iter().find(|r| r.slot == slot) else {
+                    continue;
+                };
+                if selection.selected != Some(slot) {
+                    info!("selected robot {}", slot + 1);
+                }
+                selection.selected = Some(slot);
+                if *action == ViewAction::Focus(slot) {
+                    follow.0 = Some(slot);
+                    for mut camera in &mut cameras {
+                        focus_on(&mut camera, robot);
+                    }
+                }
+            }
+            ViewAction::Overview => {
                 follow.0 = None;
                 for mut camera in &mut cameras {
                     overview(&mut camera, &arena);
                 }
             }
-            UiAction::Focus(slot) if *slot < arena.robots.len() => {
-                follow.0 = Some(*slot);
-                let radius =
-                    (FOLLOW_REACH_FACTOR * arena.robots[*slot].assembly.reach()).max(FOLLOW_MIN_RADIUS_M);
-                let focus = arena.robots[*slot].origin;
-                for mut camera in &mut cameras {
-                    Aim {
-                        focus,
-                        radius: Some(radius),
-                        yaw: None,
-                        pitch: Some(FOLLOW_PITCH_RAD),
-                    }
-                    .apply(&mut camera);
-                }
-            }
-            _ => {}
         }
     }
+}
+
+fn focus_on(camera: &mut PanOrbitCamera, robot: &Robot) {
+    Aim {
+        focus: robot.origin,
+        radius: Some((FOLLOW_REACH_FACTOR * robot.assembly.reach()).max(FOLLOW_MIN_RADIUS_M)),
+        yaw: None,
+        pitch: Some(FOLLOW_PITCH_RAD),
+    }
+    .apply(camera);
 }
 
 /// A new generation has new spacing and new robots: back to the overview, following nobody.
 /// A restart (the same robots dropped again) leaves the camera where the person put it; so
 /// does the very first generation when the command line asked to follow a robot.
 fn overview_on_new_generation(
+    mut started: MessageReader<GenerationStarted>,
     arena: Res<Arena>,
-    population: Res<Population>,
-    mut seen: Local<Option<u64>>,
     mut follow: ResMut<Follow>,
     mut cameras: Query<&mut PanOrbitCamera>,
 ) {
-    if !arena.is_changed() {
+    let Some(last) = started.read().last() else {
         return;
-    }
-    let now = population.generation_epoch();
-    let previous = seen.replace(now);
-    if previous == Some(now) || previous.is_none() && follow.0.is_some() {
-        return;
+    };
+    match last.cause {
+        Cause::Restart => return,
+        Cause::First if follow.0.is_some() => return,
+        _ => {}
     }
     follow.0 = None;
     for mut camera in &mut cameras {
@@ -214,7 +228,7 @@ fn overview_on_new_generation(
 
 fn follow(
     mut follow: ResMut<Follow>,
-    measurements: Res<Measurements>,
+    robots: Query<(&Robot, &RobotMeasure)>,
     buttons: Res<ButtonInput<MouseButton>>,
     wants: Option<Res<bevy_egui::input::EguiWantsInput>>,
     mut cameras: Query<&mut PanOrbitCamera>,
@@ -226,7 +240,7 @@ fn follow(
         follow.0 = None;
         return;
     }
-    let Some(m) = measurements.robots.get(slot) else {
+    let Some((_, m)) = robots.iter().find(|(r, _)| r.slot == slot) else {
         return;
     };
     for mut camera in &mut cameras {

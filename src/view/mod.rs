@@ -1,37 +1,31 @@
-//! The window (DESIGN "view"): meshes, camera, picking, the egui panel and the growth replay,
-//! added on top of the unchanged sim plugins. Buttons, keys and clicks all become
-//! [`actions::UiAction`] messages, which one system applies to the sim's resources.
+//! The window (DESIGN "view"): meshes, camera, picking, the egui panels and the growth
+//! replay, added on top of the unchanged sim plugins. Buttons, keys and clicks all become
+//! [`actions::UiAction`] messages; each group of them has one handler, in its own file.
 
 pub mod actions;
+pub mod breeding;
 pub mod camera;
-pub mod panel;
+pub mod clock;
+pub mod files;
+pub mod keys;
+pub mod labels;
+pub mod options;
 pub mod picking;
 pub mod replay;
+pub mod replay_panel;
+pub mod replay_scene;
 pub mod scene;
 pub mod screenshot;
+pub mod side_panel;
 
-use crate::sim::population::Population;
+pub use options::{GuiError, GuiOptions, GuiRequest};
+
 use bevy::prelude::*;
 use bevy::window::WindowResolution;
 use std::path::PathBuf;
 
 /// The window's size in logical pixels; screenshots have this size at scale factor 1.
 pub const WINDOW_SIZE: (u32, u32) = (1280, 720);
-
-/// What `watchmaker gui` was asked for on the command line.
-#[derive(Debug)]
-pub struct GuiOptions {
-    /// Generation 0.
-    pub population: Population,
-    /// Where Save, Load and Export work.
-    pub saved_genomes: PathBuf,
-    /// Render `after_frames` frames, save the window as a PNG and exit.
-    pub screenshot: Option<screenshot::Request>,
-    /// Robot (0-based) selected, and followed by the camera, from the start.
-    pub select: Option<usize>,
-    /// Open the growth replay of the selected robot at this step.
-    pub replay_step: Option<usize>,
-}
 
 /// Live: the nine robots move. Replay: the selected robot's growth, step by step; the live
 /// simulation is paused and hidden meanwhile and resumes untouched.
@@ -53,6 +47,26 @@ pub struct Selection {
 #[derive(Resource, Debug, Clone)]
 pub struct SavedGenomesDir(pub PathBuf);
 
+/// What the window's commands need beyond the sim, without drawing anything: the mode, the
+/// selection and the handler of every [`actions::UiAction`]. The window adds it; tests add
+/// it to a headless app (with `StatesPlugin`) to drive the handlers.
+pub fn controls(app: &mut App, saved_genomes: PathBuf, select: Option<usize>) {
+    app.insert_resource(SavedGenomesDir(saved_genomes))
+        .insert_resource(Selection {
+            selected: select,
+            hovered: None,
+        })
+        .init_state::<Mode>()
+        .add_plugins((
+            actions::plugin,
+            breeding::plugin,
+            clock::plugin,
+            files::plugin,
+            camera::plugin,
+            replay::plugin,
+        ));
+}
+
 /// The window app: Bevy's default plugins, egui, mesh picking, the orbit camera, the sim
 /// plugins and the view's own.
 pub fn app(options: GuiOptions) -> App {
@@ -72,40 +86,36 @@ pub fn app(options: GuiOptions) -> App {
         bevy_panorbit_camera::PanOrbitCameraPlugin,
     ))
     .insert_resource(options.population)
-    .insert_resource(SavedGenomesDir(options.saved_genomes.clone()))
-    .insert_resource(Selection {
-        selected: options.select,
-        hovered: None,
-    })
-    .add_plugins(crate::sim::plugin)
-    .init_state::<Mode>()
-    .add_plugins((
-        actions::plugin,
+    .add_plugins(crate::sim::plugin);
+    controls(&mut app, options.saved_genomes, options.select);
+    app.add_plugins((
+        keys::plugin,
         scene::plugin,
-        camera::plugin,
         picking::plugin,
-        panel::plugin,
-        replay::plugin,
+        side_panel::plugin,
+        replay_panel::plugin,
+        replay_scene::plugin,
+        labels::plugin,
     ));
     screenshot::add(&mut app, options.select, options.replay_step, options.screenshot);
     app
 }
 
 /// Opens the window and runs until it is closed (or the screenshot is taken).
-pub fn run(options: GuiOptions) -> Result<(), String> {
+pub fn run(options: GuiOptions) -> Result<(), GuiError> {
     // winit panics without a display; say what to do instead. This build speaks X11 only
     // (Wayland desktops provide it through XWayland, which sets DISPLAY).
     #[cfg(all(unix, not(target_os = "macos")))]
     if std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
-        return Err("no X display (DISPLAY is not set): run it on a desktop, under `xvfb-run`, or use `watchmaker headless`".into());
+        return Err(GuiError::NoDisplay);
     }
     let request = options.screenshot.clone();
     match app(options).run() {
         AppExit::Success => {}
-        AppExit::Error(code) => return Err(format!("the window app stopped with error {code}")),
+        AppExit::Error(code) => return Err(GuiError::Stopped(code.get())),
     }
     match request {
-        Some(r) if !r.path.is_file() => Err(format!("{}: the screenshot was not written", r.path.display())),
+        Some(r) if !r.path.is_file() => Err(GuiError::NoScreenshot(r.path.display().to_string())),
         _ => Ok(()),
     }
 }

@@ -3,7 +3,7 @@
 //! so a click on the panel never reaches a robot behind it. A drag (orbiting the camera) that
 //! happens to end on the robot it started on is not a click.
 
-use super::actions::UiAction;
+use super::actions::{UiAction, ViewAction};
 use super::scene::RobotMesh;
 use super::{Mode, Selection};
 use bevy::picking::pointer::PointerButton;
@@ -45,11 +45,11 @@ fn click(
     if ev.event.button != PointerButton::Primary || dragged || *mode.get() != Mode::Live {
         return;
     }
-    actions.write(if ev.event.count >= 2 {
-        UiAction::Focus(robot.slot)
+    actions.write(UiAction::View(if ev.event.count >= 2 {
+        ViewAction::Focus(robot.slot)
     } else {
-        UiAction::Select(robot.slot)
-    });
+        ViewAction::Select(robot.slot)
+    }));
 }
 
 fn over(ev: On<Pointer<Over>>, meshes: Query<&RobotMesh>, mut selection: ResMut<Selection>) {

@@ -1,32 +1,28 @@
 //! Growth replay (`Mode::Replay`): the selected robot's organism at step k, rebuilt from its
-//! growth log, standing on its pad; stem cells are green with their division plan drawn
-//! (the arrow is d, the short tick u), differentiated cells take their block colours. The
-//! live robots are hidden and their clock paused meanwhile; leaving puts both back as they
-//! were. The panel draws the controls and the paper's Figure-6 table from [`Replay`].
+//! growth log and stood on its pad. This file owns the mode: entering it (the live robots
+//! hidden, their clock paused), its controls and playback, and leaving it with both put back
+//! as they were. What it looks like is in replay_scene.rs and replay_panel.rs.
 
-use super::actions::UiAction;
+use super::actions::{ReplayControl, Status, UiAction};
 use super::camera::Aim;
-use super::scene::Palette;
 use super::{Mode, Selection};
 use crate::model::body_plan::BLOCK_EDGE_M;
-use crate::model::growth::{ActionTable, Cell, CellKind, Organism, Voxel};
-use crate::model::{BlockKind, Growth};
-use crate::sim::assembly::{grid_offset_m, to_vec3};
+use crate::model::growth::{ActionTable, Cell, Organism, Voxel};
+use crate::model::{BodyPlan, Growth};
+use crate::sim::arena::{Arena, Segment};
+use crate::sim::assembly::grid_offset_m;
 use crate::sim::oscillator::SimClock;
 use crate::sim::population::Population;
-use crate::sim::world::{Arena, Segment};
+use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
-use bevy_egui::input::egui_wants_any_keyboard_input;
 use bevy_panorbit_camera::PanOrbitCamera;
 
-pub const STEM_COLOUR: Color = Color::srgb(0.30, 0.85, 0.42);
-const PLAN_FORWARD_COLOUR: Color = Color::srgb(0.85, 0.10, 0.75);
-const PLAN_UP_COLOUR: Color = Color::srgb(0.05, 0.65, 0.85);
 const REPLAY_YAW_RAD: f32 = 0.6;
 const REPLAY_PITCH_RAD: f32 = 0.5;
 const EDGE_M: f32 = BLOCK_EDGE_M as f32;
 /// Default playback speed, development steps per second.
 pub const DEFAULT_STEPS_PER_S: f32 = 2.0;
+pub const STEPS_PER_S_RANGE: (f32, f32) = (0.25, 20.0);
 
 /// The replay of robot `slot`'s growth.
 #[derive(Resource, Debug)]
@@ -42,10 +38,31 @@ pub struct Replay {
     /// World position of the zygote's cell.
     origin: Vec3,
     /// The step whose cells are in the scene, and its organism.
-    shown: Option<(usize, Organism)>,
+    pub(super) shown: Option<(usize, Organism)>,
 }
 
 impl Replay {
+    /// The replay of robot `slot`'s growth, its grown organism (`plan`) standing on `pad`.
+    pub fn new(slot: usize, growth: Growth, plan: &BodyPlan, pad: Vec3, step: Option<usize>) -> Replay {
+        let (lo, hi) = plan.bounding_box();
+        // Stand the grown organism on its pad; every earlier step fits inside its box.
+        let centre = grid_offset_m(lo).midpoint(grid_offset_m(hi));
+        let origin = Vec3::new(pad.x - centre.x, (0.5 - lo.y as f32) * EDGE_M, pad.z - centre.z);
+        let last = growth.steps.len();
+        Replay {
+            slot,
+            table: growth.action_table(),
+            growth,
+            step: step.map_or(0, |s| s.min(last)),
+            // Opened at a chosen step it waits there; opened from the panel it plays.
+            playing: step.is_none(),
+            steps_per_s: DEFAULT_STEPS_PER_S,
+            since_step_s: 0.0,
+            origin,
+            shown: None,
+        }
+    }
+
     /// The last step: the grown organism.
     pub fn last_step(&self) -> usize {
         self.growth.steps.len()
@@ -53,6 +70,14 @@ impl Replay {
 
     pub fn set_step(&mut self, step: usize) {
         self.step = step.min(self.last_step());
+    }
+
+    /// The organism at the step to show, when that is not the one on show.
+    pub(super) fn organism_to_show(&self) -> Option<Organism> {
+        if self.shown.as_ref().is_some_and(|(step, _)| *step == self.step) {
+            return None;
+        }
+        self.growth.organism_at(self.step).ok()
     }
 
     /// Where the stem cells are, for their labels: world position and "s<id>".
@@ -63,14 +88,46 @@ impl Replay {
     }
 
     /// The stem cells of the organism on show.
-    fn living_stems(&self) -> impl Iterator<Item = (u32, Cell)> {
+    pub(super) fn living_stems(&self) -> impl Iterator<Item = (u32, Cell)> {
         self.shown
             .iter()
             .flat_map(|(_, organism)| organism.living_stems())
     }
 
-    fn world(&self, v: Voxel) -> Vec3 {
+    pub(super) fn world(&self, v: Voxel) -> Vec3 {
         self.origin + grid_offset_m(v)
+    }
+
+    fn control(&mut self, control: ReplayControl) {
+        let step = self.step;
+        match control {
+            ReplayControl::First => self.set_step(0),
+            ReplayControl::Last => self.set_step(self.last_step()),
+            ReplayControl::Back => self.seek(step.saturating_sub(1)),
+            ReplayControl::Forward => self.seek(step + 1),
+            ReplayControl::Seek(to) => self.seek(to),
+            ReplayControl::TogglePlay => self.toggle_play(),
+            ReplayControl::SetRate(rate) if rate.is_finite() => {
+                self.steps_per_s = rate.clamp(STEPS_PER_S_RANGE.0, STEPS_PER_S_RANGE.1);
+            }
+            // Leaving is the mode's business (`control` below).
+            ReplayControl::SetRate(_) | ReplayControl::Leave => {}
+        }
+    }
+
+    /// A step chosen by hand stops the playback there.
+    fn seek(&mut self, step: usize) {
+        self.playing = false;
+        self.set_step(step);
+    }
+
+    /// Play, or pause; playing from the last step starts again from the zygote.
+    fn toggle_play(&mut self) {
+        self.playing = !self.playing;
+        if self.playing && self.step == self.last_step() {
+            self.step = 0;
+        }
+        self.since_step_s = 0.0;
     }
 }
 
@@ -85,55 +142,80 @@ struct LiveView {
     camera: Option<Aim>,
 }
 
-#[derive(Component)]
-struct ReplayCell;
-
-#[derive(Resource)]
-struct StemMaterial(Handle<StandardMaterial>);
-
-impl FromWorld for StemMaterial {
-    fn from_world(world: &mut World) -> Self {
-        StemMaterial(
-            world
-                .resource_mut::<Assets<StandardMaterial>>()
-                .add(StandardMaterial {
-                    base_color: STEM_COLOUR,
-                    emissive: STEM_COLOUR.to_linear() * 0.3,
-                    perceptual_roughness: 0.5,
-                    ..default()
-                }),
-        )
-    }
-}
-
 pub(super) fn plugin(app: &mut App) {
     app.init_resource::<ReplayStart>()
-        .init_resource::<StemMaterial>()
         .add_systems(OnEnter(Mode::Replay), enter)
         .add_systems(OnExit(Mode::Replay), leave)
+        .add_systems(Update, open.run_if(in_state(Mode::Live)))
         .add_systems(
             Update,
-            (
-                keyboard.run_if(not(egui_wants_any_keyboard_input)),
-                play,
-                rebuild,
-                division_plans,
-            )
+            (control, play)
                 .chain()
                 .run_if(in_state(Mode::Replay).and_then(resource_exists::<Replay>)),
         );
 }
 
-#[allow(clippy::too_many_arguments)]
+fn open(
+    mut actions: MessageReader<UiAction>,
+    selection: Res<Selection>,
+    mut status: ResMut<Status>,
+    mut next: ResMut<NextState<Mode>>,
+) {
+    for action in actions.read() {
+        let UiAction::EnterReplay = action else {
+            continue;
+        };
+        match selection.selected {
+            None => status.fail("Replay: select a robot first"),
+            Some(_) => next.set(Mode::Replay),
+        }
+    }
+}
+
+fn control(
+    mut actions: MessageReader<UiAction>,
+    mut replay: ResMut<Replay>,
+    mut next: ResMut<NextState<Mode>>,
+) {
+    for action in actions.read() {
+        let UiAction::Replay(control) = action else {
+            continue;
+        };
+        match control {
+            ReplayControl::Leave => next.set(Mode::Live),
+            _ => replay.control(*control),
+        }
+    }
+}
+
+/// The live scene as the replay takes it over and gives it back.
+#[derive(SystemParam)]
+struct LiveScene<'w, 's> {
+    clock: ResMut<'w, SimClock>,
+    segments: Query<'w, 's, &'static mut Visibility, With<Segment>>,
+    cameras: Query<'w, 's, &'static mut PanOrbitCamera>,
+}
+
+impl LiveScene<'_, '_> {
+    fn show_robots(&mut self, shown: bool) {
+        let visibility = if shown {
+            Visibility::Inherited
+        } else {
+            Visibility::Hidden
+        };
+        for mut v in &mut self.segments {
+            *v = visibility;
+        }
+    }
+}
+
 fn enter(
     mut commands: Commands,
     selection: Res<Selection>,
     population: Res<Population>,
     arena: Res<Arena>,
     mut start: ResMut<ReplayStart>,
-    mut clock: ResMut<SimClock>,
-    mut segments: Query<&mut Visibility, With<Segment>>,
-    mut cameras: Query<&mut PanOrbitCamera>,
+    mut live: LiveScene,
     mut next: ResMut<NextState<Mode>>,
 ) {
     let Some((slot, robot)) = selection
@@ -143,25 +225,15 @@ fn enter(
         next.set(Mode::Live);
         return;
     };
-    let growth = robot.growth.clone();
-    let last = growth.steps.len();
-    let chosen = start.0.take();
-    let step = chosen.map_or(0, |s| s.min(last));
-    // Stand the grown organism on its pad; every earlier step fits inside its box.
-    let (lo, hi) = robot.body_plan.bounding_box();
-    let centre = grid_offset_m(lo).midpoint(grid_offset_m(hi));
     let pad = arena.pads.get(slot).copied().unwrap_or_default();
-    let origin = Vec3::new(pad.x - centre.x, (0.5 - lo.y as f32) * EDGE_M, pad.z - centre.z);
     commands.insert_resource(LiveView {
-        paused: clock.paused(),
-        camera: cameras.iter().next().map(Aim::of),
+        paused: live.clock.paused(),
+        camera: live.cameras.iter().next().map(Aim::of),
     });
-    clock.set_paused(true);
-    for mut visibility in &mut segments {
-        *visibility = Visibility::Hidden;
-    }
-    for mut camera in &mut cameras {
-        // A three-quarter view; `rebuild` then keeps the growing organism framed.
+    live.clock.set_paused(true);
+    live.show_robots(false);
+    for mut camera in &mut live.cameras {
+        // A three-quarter view; the scene then keeps the growing organism framed.
         Aim {
             focus: pad,
             radius: None,
@@ -170,77 +242,21 @@ fn enter(
         }
         .apply(&mut camera);
     }
-    commands.insert_resource(Replay {
-        slot,
-        table: growth.action_table(),
-        growth,
-        step,
-        // Opened at a chosen step it waits there; opened from the panel it plays.
-        playing: chosen.is_none(),
-        steps_per_s: DEFAULT_STEPS_PER_S,
-        since_step_s: 0.0,
-        origin,
-        shown: None,
-    });
+    let replay = Replay::new(slot, robot.growth.clone(), &robot.body_plan, pad, start.0.take());
+    commands.insert_resource(replay);
 }
 
-fn leave(
-    mut commands: Commands,
-    live: Option<Res<LiveView>>,
-    mut clock: ResMut<SimClock>,
-    mut segments: Query<&mut Visibility, With<Segment>>,
-    mut cameras: Query<&mut PanOrbitCamera>,
-) {
+fn leave(mut commands: Commands, view: Option<Res<LiveView>>, mut live: LiveScene) {
     commands.remove_resource::<Replay>();
-    for mut visibility in &mut segments {
-        *visibility = Visibility::Inherited;
-    }
-    let Some(live) = live else { return };
-    clock.set_paused(live.paused);
-    if let Some(aim) = live.camera {
-        for mut camera in &mut cameras {
+    live.show_robots(true);
+    let Some(view) = view else { return };
+    live.clock.set_paused(view.paused);
+    if let Some(aim) = view.camera {
+        for mut camera in &mut live.cameras {
             aim.apply(&mut camera);
         }
     }
     commands.remove_resource::<LiveView>();
-}
-
-fn keyboard(
-    keys: Res<ButtonInput<KeyCode>>,
-    mut replay: ResMut<Replay>,
-    mut actions: MessageWriter<UiAction>,
-) {
-    let step = replay.step;
-    if keys.just_pressed(KeyCode::ArrowRight) {
-        replay.playing = false;
-        replay.set_step(step + 1);
-    }
-    if keys.just_pressed(KeyCode::ArrowLeft) {
-        replay.playing = false;
-        replay.set_step(step.saturating_sub(1));
-    }
-    if keys.just_pressed(KeyCode::Home) {
-        replay.set_step(0);
-    }
-    if keys.just_pressed(KeyCode::End) {
-        let last = replay.last_step();
-        replay.set_step(last);
-    }
-    if keys.just_pressed(KeyCode::Space) {
-        toggle_play(&mut replay);
-    }
-    if keys.just_pressed(KeyCode::Escape) || keys.just_pressed(KeyCode::KeyG) {
-        actions.write(UiAction::LeaveReplay);
-    }
-}
-
-/// Play, or pause; playing from the last step starts again from the zygote.
-pub fn toggle_play(replay: &mut Replay) {
-    replay.playing = !replay.playing;
-    if replay.playing && replay.step == replay.last_step() {
-        replay.step = 0;
-    }
-    replay.since_step_s = 0.0;
 }
 
 fn play(time: Res<Time<Real>>, mut replay: ResMut<Replay>) {
@@ -256,88 +272,5 @@ fn play(time: Res<Time<Real>>, mut replay: ResMut<Replay>) {
         if replay.step == replay.last_step() {
             replay.playing = false;
         }
-    }
-}
-
-/// Respawns the cells whenever the step changes.
-fn rebuild(
-    mut commands: Commands,
-    mut replay: ResMut<Replay>,
-    old: Query<Entity, With<ReplayCell>>,
-    palette: Res<Palette>,
-    stem: Res<StemMaterial>,
-    mut cameras: Query<&mut PanOrbitCamera>,
-) {
-    if replay
-        .shown
-        .as_ref()
-        .is_some_and(|(step, _)| *step == replay.step)
-    {
-        return;
-    }
-    let Ok(organism) = replay.growth.organism_at(replay.step) else {
-        return;
-    };
-    for e in &old {
-        commands.entity(e).despawn();
-    }
-    let size = Vec3::splat(0.92 * EDGE_M);
-    for cell in organism.cells() {
-        let material = match cell.kind {
-            CellKind::Stem { .. } => stem.0.clone(),
-            CellKind::B => palette.block(BlockKind::Noop),
-            CellKind::H { .. } => palette.block(BlockKind::Hinge),
-            CellKind::M => palette.block(BlockKind::Motor),
-        };
-        let mut entity = commands.spawn((
-            ReplayCell,
-            DespawnOnExit(Mode::Replay),
-            Mesh3d(palette.cube.clone()),
-            MeshMaterial3d(material),
-            Transform::from_translation(replay.world(cell.pos)).with_scale(size),
-            Pickable::IGNORE,
-        ));
-        if let CellKind::H { hinge_axis, .. } = cell.kind {
-            // In the cube's scaled frame: a rod along the axis, a little longer than the cube.
-            entity.with_child((
-                Mesh3d(palette.rod.clone()),
-                MeshMaterial3d(palette.axis.clone()),
-                Transform {
-                    rotation: Quat::from_rotation_arc(Vec3::Y, to_vec3(hinge_axis).normalize()),
-                    scale: Vec3::new(0.2, 1.2, 0.2),
-                    ..default()
-                },
-                Pickable::IGNORE,
-            ));
-        }
-    }
-    // Frame the organism as it is now: the camera zooms out as it grows.
-    let plan = organism.body_plan();
-    let (lo, hi) = plan.bounding_box();
-    let centre = replay.world(lo).midpoint(replay.world(hi));
-    let extent = grid_offset_m(plan.extent());
-    for mut camera in &mut cameras {
-        Aim {
-            focus: centre,
-            radius: Some((2.2 * extent.max_element()).max(0.35)),
-            yaw: None,
-            pitch: None,
-        }
-        .apply(&mut camera);
-    }
-    replay.shown = Some((replay.step, organism));
-}
-
-/// Each stem cell's division plan: d as an arrow out of its face, u as a short tick.
-fn division_plans(replay: Res<Replay>, mut gizmos: Gizmos) {
-    for (_, cell) in replay.living_stems() {
-        let CellKind::Stem { plan, .. } = cell.kind else {
-            continue;
-        };
-        let centre = replay.world(cell.pos);
-        let d = to_vec3(plan.forward) * EDGE_M;
-        let u = to_vec3(plan.up) * EDGE_M;
-        gizmos.arrow(centre + d * 0.5, centre + d * 1.4, PLAN_FORWARD_COLOUR);
-        gizmos.line(centre + u * 0.5, centre + u * 0.9, PLAN_UP_COLOUR);
     }
 }

@@ -5,9 +5,9 @@
 use super::Selection;
 use crate::model::BlockKind;
 use crate::model::body_plan::BLOCK_EDGE_M;
+use crate::sim::arena::{Arena, BlockPart, PartOf, Robot, Segment};
 use crate::sim::assembly::{grid_offset_m, to_vec3};
 use crate::sim::population::Population;
-use crate::sim::world::{Arena, BlockPart, Segment};
 use bevy::light::CascadeShadowConfigBuilder;
 use bevy::prelude::*;
 use bevy_rapier3d::geometry::Collider;
@@ -182,8 +182,8 @@ fn show_segment(add: On<Add, Segment>, mut commands: Commands) {
 fn dress_block(
     add: On<Add, BlockPart>,
     parts: Query<(&BlockPart, &Transform, &ChildOf, &Collider)>,
-    segments: Query<&Segment>,
-    arena: Res<Arena>,
+    segments: Query<(&Segment, &PartOf)>,
+    robots: Query<&Robot>,
     population: Res<Population>,
     palette: Res<Palette>,
     mut commands: Commands,
@@ -191,10 +191,16 @@ fn dress_block(
     let Ok((part, transform, child_of, collider)) = parts.get(add.entity) else {
         return;
     };
+    let Ok((segment, part_of)) = segments.get(child_of.parent()) else {
+        return;
+    };
+    let Ok(robot) = robots.get(part_of.0) else {
+        return;
+    };
     let size = collider
         .as_cuboid()
         .map_or(Vec3::splat(BLOCK_EDGE_M as f32), |c| 2.0 * c.half_extents());
-    let slot = part.slot;
+    let slot = robot.slot;
     let mut entity = commands.entity(add.entity);
     entity.insert(Visibility::default());
     entity.with_child((
@@ -204,14 +210,11 @@ fn dress_block(
         MeshMaterial3d(palette.block(part.kind)),
         Transform::from_scale(size * BLOCK_GAP),
     ));
-    if part.kind != BlockKind::Hinge {
-        return;
-    }
-    let (Some(robot), Some(individual), Ok(segment)) = (
-        arena.robots.get(slot),
-        population.robots().get(slot),
-        segments.get(child_of.parent()),
-    ) else {
+    let Some(individual) = population
+        .robots()
+        .get(slot)
+        .filter(|_| part.kind == BlockKind::Hinge)
+    else {
         return;
     };
     let blocks = &individual.body_plan.blocks;

@@ -6,7 +6,7 @@
 //! `screenshots/` at any time.
 
 use super::Mode;
-use super::actions::UiAction;
+use super::actions::{UiAction, ViewAction};
 use super::replay::ReplayStart;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured, save_to_disk};
@@ -39,7 +39,7 @@ pub(super) fn add(
         }
         (Some(slot), None) => {
             app.add_systems(Startup, move |mut actions: MessageWriter<UiAction>| {
-                actions.write(UiAction::Focus(slot));
+                actions.write(UiAction::View(ViewAction::Focus(slot)));
             });
         }
         _ => {}

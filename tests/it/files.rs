@@ -4,7 +4,8 @@ use crate::Scratch;
 use std::fs;
 use std::time::{Duration, SystemTime};
 use watchmaker::model::DevParams;
-use watchmaker::saved_genomes::{self, Listing};
+use watchmaker::saved_genomes::{self, Listing, saved_genome};
+use watchmaker::sim::headless_app;
 use watchmaker::sim::population::{Population, Settings};
 use watchmaker::storage::{self, DevelopmentReport, Format};
 
@@ -47,7 +48,7 @@ fn a_missing_folder_lists_as_empty() {
 fn corrupt_files_are_listed_with_their_problem_and_load_changes_nothing() {
     let dir = Scratch::new("files-corrupt");
     let folder = dir.path();
-    let mut p = population();
+    let p = population();
     let good = saved_genomes::save_robot(folder, &p, 0).unwrap();
     let text = fs::read_to_string(&good).unwrap();
     fs::write(folder.join("truncated.ron"), &text[..text.len() / 2]).unwrap();
@@ -63,30 +64,31 @@ fn corrupt_files_are_listed_with_their_problem_and_load_changes_nothing() {
     );
     assert!(listed[2].summary().contains("line"), "{}", listed[2].summary());
 
-    let (generation, epoch) = (p.generation(), p.epoch());
     for bad in ["truncated.ron", "binary.json", "gone.ron"] {
-        let e = saved_genomes::load(&mut p, &folder.join(bad)).unwrap_err();
+        let e = saved_genomes::adoption(&folder.join(bad))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains(bad), "{e}");
+        assert_eq!(e.lines().count(), 1, "{e}");
     }
-    assert_eq!(
-        (p.generation(), p.epoch()),
-        (generation, epoch),
-        "a failed load changes nothing"
-    );
     assert_eq!(fs::read_to_string(&good).unwrap(), text, "nothing is lost");
 }
 
 #[test]
 fn load_makes_the_file_the_parent_of_a_new_generation_grown_with_its_parameters() {
     let dir = Scratch::new("files-load");
-    let mut p = population();
-    let saved = p.saved_genome(4).unwrap();
+    let saved = saved_genome(&population(), 4).unwrap();
     let mut small = saved.clone();
     (small.max_steps, small.max_stem_cells) = (12, 6);
     let path = dir.path().join("small.ron");
     storage::save_new(&path, &small, Format::Ron).unwrap();
 
-    saved_genomes::load(&mut p, &path).unwrap();
+    let mut app = headless_app(population());
+    app.update();
+    app.world_mut()
+        .write_message(saved_genomes::adoption(&path).unwrap());
+    app.update();
+    let p = app.world().resource::<Population>();
     assert_eq!(p.generation(), 1);
     assert_eq!(
         p.robots()[0].genome,
@@ -129,15 +131,16 @@ fn export_writes_ron_json_and_the_body_plan_of_each_chosen_robot() {
         let ron = storage::load(&files[0]).unwrap();
         let json = storage::load(&files[1]).unwrap();
         assert_eq!(ron, json);
-        assert_eq!(ron, p.saved_genome(slot).unwrap());
+        assert_eq!(ron, saved_genome(&p, slot).unwrap());
         let body: DevelopmentReport = serde_json::from_str(&fs::read_to_string(&files[2]).unwrap()).unwrap();
         assert_eq!(body.blocks, p.robots()[slot].body_plan.blocks);
         assert_eq!(body.steps, p.robots()[slot].growth.steps);
     }
     let again = saved_genomes::export(dir.path(), &p, &[1], t).unwrap();
-    assert_ne!(
-        again.folder, export.folder,
-        "a second export in the same second gets its own folder"
+    assert_eq!(
+        again.folder,
+        dir.path().join("export-20251206-054640-1"),
+        "a second export in the same second gets its own folder, numbered like files"
     );
     assert!(
         saved_genomes::export(dir.path(), &p, &[], t).is_err(),

@@ -5,6 +5,7 @@ mod files;
 mod gui;
 mod sim;
 mod storage;
+mod view;
 
 use std::fs;
 use std::path::{Path, PathBuf};

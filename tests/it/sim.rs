@@ -5,11 +5,13 @@ use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 use std::f32::consts::FRAC_PI_3;
 use watchmaker::model::{Block, BlockKind, BodyPlan, DevParams, Genome, Individual, Voxel, seeded_rng};
-use watchmaker::sim::measure::{Measurements, hinge_angle};
+use watchmaker::saved_genomes::saved_genome;
+use watchmaker::sim::arena::{Hinge, PartOf, Robot, Segment};
+use watchmaker::sim::assembly::Assembly;
+use watchmaker::sim::measure::{RobotMeasure, hinge_angle, measured_robots};
 use watchmaker::sim::oscillator::SimClock;
 use watchmaker::sim::physics::MOTOR_TORQUE_NM;
-use watchmaker::sim::population::{Population, Settings};
-use watchmaker::sim::world::{Arena, Hinge, Segment};
+use watchmaker::sim::population::{Breed, Population, Settings};
 use watchmaker::sim::{headless_app, run_steps};
 
 const SETTLED: u64 = 300; // 5 s
@@ -63,13 +65,63 @@ fn count<C: Component>(app: &mut App) -> usize {
     app.world_mut().query::<&C>().iter(app.world()).count()
 }
 
+/// Each robot's measures, in slot order.
+fn measures(app: &mut App) -> Vec<RobotMeasure> {
+    measured_robots(app.world_mut())
+        .into_iter()
+        .map(|(_, m)| m.clone())
+        .collect()
+}
+
+/// One spawned robot as the tests look at it.
+struct Spawned {
+    assembly: Assembly,
+    origin: Vec3,
+    /// Rigid bodies by segment index.
+    segments: Vec<Entity>,
+}
+
+/// Every spawned robot, in slot order.
+fn spawned(app: &mut App) -> Vec<Spawned> {
+    let world = app.world_mut();
+    let mut robots: Vec<(usize, Entity, Spawned)> = world
+        .query::<(Entity, &Robot)>()
+        .iter(world)
+        .map(|(e, r)| {
+            let s = Spawned {
+                assembly: r.assembly.clone(),
+                origin: r.origin,
+                segments: vec![Entity::PLACEHOLDER; r.assembly.segments.len()],
+            };
+            (r.slot, e, s)
+        })
+        .collect();
+    robots.sort_by_key(|r| r.0);
+    let parts: Vec<(Entity, usize, Entity)> = world
+        .query::<(Entity, &Segment, &PartOf)>()
+        .iter(world)
+        .map(|(e, s, p)| (e, s.index, p.0))
+        .collect();
+    for (e, index, robot) in parts {
+        let r = robots.iter_mut().find(|r| r.1 == robot).unwrap();
+        r.2.segments[index] = e;
+    }
+    robots.into_iter().map(|r| r.2).collect()
+}
+
+/// The slot of the robot a segment belongs to.
+fn slot_of(world: &World, segment: Entity) -> usize {
+    let robot = world.get::<PartOf>(segment).unwrap().0;
+    world.get::<Robot>(robot).unwrap().slot
+}
+
 /// Every hinge's current angle, by (slot, hinge number).
 fn angles(app: &mut App) -> Vec<((usize, usize), f32)> {
     let world = app.world_mut();
     let hinges: Vec<(usize, usize, Entity, Entity, Vec3)> = world
         .query::<&Hinge>()
         .iter(world)
-        .map(|h| (h.slot, h.hinge, h.base, h.moving, h.axis))
+        .map(|h| (slot_of(world, h.moving), h.hinge, h.base, h.moving, h.axis))
         .collect();
     hinges
         .into_iter()
@@ -120,8 +172,7 @@ fn a_line_with_one_hinge_is_two_bodies_and_one_joint() {
         1,
         "the joint reached Rapier"
     );
-    let arena = app.world().resource::<Arena>();
-    let a = &arena.robots[0].assembly;
+    let a = &spawned(&mut app)[0].assembly;
     assert!(a.locked_hinges.is_empty());
     assert_eq!(a.segments[0].parts.len(), 3, "two noops and the base half");
     assert_eq!(
@@ -147,9 +198,8 @@ fn a_ring_closing_around_a_hinge_locks_it_into_one_body() {
     app.update();
     assert_eq!(count::<Segment>(&mut app), 1);
     assert_eq!(count::<ImpulseJoint>(&mut app), 0);
-    let arena = app.world().resource::<Arena>();
-    assert_eq!(arena.robots[0].assembly.locked_hinges, vec![0]);
-    let m = &app.world().resource::<Measurements>().robots[0];
+    assert_eq!(spawned(&mut app)[0].assembly.locked_hinges, vec![0]);
+    let m = &measures(&mut app)[0];
     assert_eq!(
         m.max_abs_angle,
         vec![None],
@@ -170,22 +220,16 @@ fn a_hinge_touching_two_motors_gets_twice_the_torque() {
     let mut app = app_with(vec![two_motors, free_arm()]);
     app.update();
     let world = app.world_mut();
-    let mut limits: Vec<(usize, f32, f32)> = world
+    let mut limits: Vec<(usize, f32)> = world
         .query::<(&Hinge, &ImpulseJoint)>()
         .iter(world)
         .map(|(h, j)| {
             let motor = j.data.as_ref().motor(JointAxis::AngX).unwrap();
-            (h.slot, h.max_torque_nm, motor.max_force)
+            (slot_of(world, h.moving), motor.max_force)
         })
         .collect();
     limits.sort_by_key(|l| l.0);
-    assert_eq!(
-        limits,
-        vec![
-            (0, 2.0 * MOTOR_TORQUE_NM, 2.0 * MOTOR_TORQUE_NM),
-            (1, MOTOR_TORQUE_NM, MOTOR_TORQUE_NM)
-        ]
-    );
+    assert_eq!(limits, vec![(0, 2.0 * MOTOR_TORQUE_NM), (1, MOTOR_TORQUE_NM)]);
 }
 
 #[test]
@@ -280,9 +324,9 @@ fn generation_zero_stays_within_limits_above_ground_and_apart() {
     );
     assert!(lowest > -0.01, "a block sank {lowest} m into the ground");
     assert!(closest > 0.10, "two robots came within {closest} m");
-    let m = app.world().resource::<Measurements>();
-    assert_eq!(m.robots.len(), 9);
-    for (slot, r) in m.robots.iter().enumerate() {
+    let m = measures(&mut app);
+    assert_eq!(m.len(), 9);
+    for (slot, r) in m.iter().enumerate() {
         assert!(!r.unstable(), "robot {} was flagged unstable", slot + 1);
         for a in r.max_abs_angle.iter().flatten() {
             assert!(
@@ -293,7 +337,6 @@ fn generation_zero_stays_within_limits_above_ground_and_apart() {
         }
     }
     let moved = m
-        .robots
         .iter()
         .filter(|r| r.max_abs_angle.iter().flatten().any(|a| *a > 0.3))
         .count();
@@ -306,7 +349,7 @@ fn actuated_angles(app: &mut App) -> Vec<((usize, usize), f32)> {
         .query::<&Hinge>()
         .iter(world)
         .filter(|h| h.actuated)
-        .map(|h| (h.slot, h.hinge))
+        .map(|h| (slot_of(world, h.moving), h.hinge))
         .collect();
     angles(app)
         .into_iter()
@@ -316,9 +359,10 @@ fn actuated_angles(app: &mut App) -> Vec<((usize, usize), f32)> {
 
 /// The widest distance between where the two bodies of any joint put its anchor.
 fn joint_gaps(app: &mut App) -> f32 {
+    let robots = spawned(app);
     let world = app.world();
     let mut widest = 0.0f32;
-    for robot in &world.resource::<Arena>().robots {
+    for robot in &robots {
         let a = &robot.assembly;
         for j in &a.joints {
             let at = |segment: usize| {
@@ -333,10 +377,9 @@ fn joint_gaps(app: &mut App) -> f32 {
 
 /// World-space bounding box of every part of each robot, from the bodies' poses.
 fn robot_boxes(app: &mut App) -> Vec<(Vec3, Vec3)> {
+    let robots = spawned(app);
     let world = app.world();
-    let arena = world.resource::<Arena>();
-    arena
-        .robots
+    robots
         .iter()
         .map(|robot| {
             let mut lo = Vec3::INFINITY;
@@ -371,9 +414,7 @@ fn two_runs_from_one_seed_end_bit_identical() {
     let cores = |seed| {
         let mut app = generation_zero(seed);
         run_steps(&mut app, RUN);
-        app.world()
-            .resource::<Measurements>()
-            .robots
+        measures(&mut app)
             .iter()
             .map(|r| r.core.to_array().map(f32::to_bits))
             .collect::<Vec<_>>()
@@ -391,10 +432,7 @@ fn two_runs_from_one_seed_end_bit_identical() {
     app.finish();
     app.cleanup();
     run_steps(&mut app, RUN);
-    let threaded: Vec<_> = app
-        .world()
-        .resource::<Measurements>()
-        .robots
+    let threaded: Vec<_> = measures(&mut app)
         .iter()
         .map(|r| r.core.to_array().map(f32::to_bits))
         .collect();
@@ -407,23 +445,22 @@ fn twenty_generations_leak_no_entities() {
     run_steps(&mut app, 2);
     let mut extra = Vec::new();
     for _ in 0..20 {
-        app.world_mut().resource_mut::<Population>().evolve(0).unwrap();
+        app.world_mut().write_message(Breed::Evolve(0));
         // One frame: the new robots take their first physics step in it, and Rapier must
         // hold only them by then (the old bodies would collide with them otherwise).
         app.update();
         let (bodies, joints) = rapier_counts(&mut app);
-        let arena = app.world().resource::<Arena>();
-        let segments: usize = arena.robots.iter().map(|r| r.segments.len()).sum();
-        let hinges: usize = arena.robots.iter().map(|r| r.joints.len()).sum();
+        let robots = spawned(&mut app);
+        let segments: usize = robots.iter().map(|r| r.segments.len()).sum();
+        let hinges: usize = robots.iter().map(|r| r.assembly.joints.len()).sum();
         assert_eq!(
             (bodies, joints),
             (segments + 1, hinges),
             "Rapier bodies and joints vs the arena's"
         );
-        let robot_entities: usize = arena
-            .robots
+        let robot_entities: usize = robots
             .iter()
-            .map(|r| 1 + r.segments.len() + r.joints.len() + r.assembly.parts().count())
+            .map(|r| 1 + r.segments.len() + r.assembly.joints.len() + r.assembly.parts().count())
             .sum();
         extra.push(app.world().entities().count_spawned() as usize - robot_entities);
     }
@@ -448,13 +485,13 @@ fn rapier_counts(app: &mut App) -> (usize, usize) {
 fn a_robot_given_a_non_finite_velocity_is_frozen_and_flagged() {
     let mut app = app_with(vec![line_with_one_hinge(), free_arm()]);
     run_steps(&mut app, 30);
-    let body = app.world().resource::<Arena>().robots[0].segments[1];
+    let body = spawned(&mut app)[0].segments[1];
     app.world_mut().get_mut::<Velocity>(body).unwrap().linear = Vec3::NAN;
     run_steps(&mut app, 60);
-    let m = app.world().resource::<Measurements>();
-    assert!(m.robots[0].unstable());
-    assert!(!m.robots[1].unstable(), "the other robot runs on");
-    assert!(m.robots[0].core.is_finite());
+    let m = measures(&mut app);
+    assert!(m[0].unstable());
+    assert!(!m[1].unstable(), "the other robot runs on");
+    assert!(m[0].core.is_finite());
     let t = app.world().get::<Transform>(body).unwrap();
     assert!(
         t.translation.is_finite(),
@@ -466,16 +503,16 @@ fn a_robot_given_a_non_finite_velocity_is_frozen_and_flagged() {
 fn a_solver_blow_up_is_caught_after_the_step() {
     let mut app = app_with(vec![free_arm(), line_with_one_hinge()]);
     run_steps(&mut app, 30);
-    let body = app.world().resource::<Arena>().robots[0].segments[0];
+    let body = spawned(&mut app)[0].segments[0];
     // Applied inside Rapier's step, so only the check after the step can see it.
     app.world_mut().entity_mut(body).insert(ExternalImpulse {
         impulse: Vec3::splat(1e9),
         torque_impulse: Vec3::ZERO,
     });
     run_steps(&mut app, 60);
-    let m = app.world().resource::<Measurements>();
-    assert!(m.robots[0].unstable());
-    assert!(!m.robots[1].unstable());
+    let m = measures(&mut app);
+    assert!(m[0].unstable());
+    assert!(!m[1].unstable());
     let clock = app.world().resource::<SimClock>().seconds();
     assert!(clock >= 1.0, "the run went on");
 }
@@ -503,10 +540,9 @@ fn the_clock_pauses_speeds_up_and_restarts_with_the_robots() {
     app.update();
     assert_eq!(steps(&app) - before, 4, "x4 runs four fixed steps per frame here");
 
-    let core = |app: &App| app.world().resource::<Measurements>().robots[0].core;
-    let dropped_at = app.world().resource::<Arena>().robots[0].origin;
-    assert_ne!(core(&app), dropped_at);
-    app.world_mut().resource_mut::<Population>().restart();
+    let dropped_at = spawned(&mut app)[0].origin;
+    assert_ne!(measures(&mut app)[0].core, dropped_at);
+    app.world_mut().write_message(Breed::Restart);
     app.update();
     assert!(steps(&app) <= 4, "the clock restarted with the drop");
     assert_eq!(count::<Segment>(&mut app), 2, "the old bodies are gone");
@@ -521,16 +557,13 @@ fn a_single_block_and_an_empty_body_plan_run_without_a_panic() {
         BodyPlan { blocks: vec![] },
     ]);
     run_steps(&mut app, 60);
-    let m = app.world().resource::<Measurements>();
-    for r in &m.robots {
+    let m = measures(&mut app);
+    assert_eq!(m.len(), 2, "the empty robot is measured too");
+    for r in &m {
         assert!(!r.unstable() && r.core.is_finite(), "{r:?}");
     }
     // The lone block lands: its centre ends half a block above the ground.
-    assert!(
-        (m.robots[0].core.y - 0.025).abs() < 0.002,
-        "{}",
-        m.robots[0].core.y
-    );
+    assert!((m[0].core.y - 0.025).abs() < 0.002, "{}", m[0].core.y);
 }
 
 #[test]
@@ -548,12 +581,11 @@ fn the_population_records_its_lineage() {
     assert_ne!(record.seed, p.lineage()[0].seed);
     assert!(p.evolve(9).is_err(), "there is no robot 10");
 
-    let saved = p.saved_genome(2).unwrap();
+    let saved = saved_genome(&p, 2).unwrap();
     assert_eq!(saved.provenance.generation, Some(1));
     assert_eq!(saved.provenance.parent.as_deref(), Some("generation 0 robot 5"));
 
-    let epoch = p.epoch();
-    p.adopt(parent.clone(), "parent.ron");
+    p.adopt(parent.clone(), DevParams::default(), "parent.ron");
     assert_eq!(
         p.robots()[0].genome,
         parent,
@@ -563,10 +595,9 @@ fn the_population_records_its_lineage() {
     assert_eq!((p.generation(), p.lineage().len()), (2, 3));
     assert_eq!(p.current().source.as_deref(), Some("parent.ron"));
     assert_eq!(
-        p.saved_genome(3).unwrap().provenance.parent.as_deref(),
+        saved_genome(&p, 3).unwrap().provenance.parent.as_deref(),
         Some("parent.ron")
     );
-    assert!(p.epoch() > epoch);
 }
 
 /// A heavy 5 x 5 plate, a tall pillar, and on top a hinge about +z holding an arm of a motor and
@@ -631,23 +662,17 @@ fn a_hinge_holds_up_to_its_motors_torque_and_no_more() {
         heavy_sag > 0.4,
         "one motor (0.4 N m) held {heavy} N m within {heavy_sag} rad"
     );
-    let m = app.world().resource::<Measurements>();
-    assert!(m.robots.iter().all(|r| !r.unstable()));
+    assert!(measures(&mut app).iter().all(|r| !r.unstable()));
 }
 
 #[test]
 fn displacement_counts_from_the_end_of_settling() {
     let mut app = app_with(vec![free_arm(), line_with_one_hinge()]);
     run_steps(&mut app, SETTLED - 1);
-    let m = app.world().resource::<Measurements>();
-    assert!(
-        m.robots
-            .iter()
-            .all(|r| r.start.is_none() && r.displacement_m == 0.0)
-    );
+    let m = measures(&mut app);
+    assert!(m.iter().all(|r| r.start.is_none() && r.displacement_m == 0.0));
     run_steps(&mut app, SETTLED);
-    let m = app.world().resource::<Measurements>();
-    for r in &m.robots {
+    for r in &measures(&mut app) {
         assert_eq!(
             r.start,
             Some(r.centre_of_mass),
@@ -655,8 +680,7 @@ fn displacement_counts_from_the_end_of_settling() {
         );
     }
     run_steps(&mut app, SETTLED + 120);
-    let m = app.world().resource::<Measurements>();
-    for r in &m.robots {
+    for r in &measures(&mut app) {
         let start = r.start.unwrap();
         let travelled = (r.centre_of_mass - start).with_y(0.0).length();
         assert_eq!(r.displacement_m, travelled);

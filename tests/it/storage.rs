@@ -23,7 +23,10 @@ fn write_new_never_overwrites_and_leaves_no_temporary_files() {
         .collect();
     assert_eq!(names.len(), 3, "{names:?}");
     let missing = write_new(&dir.path().join("nope/g.ron"), b"x").unwrap_err();
-    assert!(missing.message.contains("does not exist"), "{missing}");
+    assert!(
+        missing.problem.to_string().contains("does not exist"),
+        "{missing}"
+    );
 }
 
 #[test]
@@ -31,15 +34,28 @@ fn an_oversized_or_missing_file_is_refused_before_parsing() {
     let dir = Scratch::new("load");
     let big = dir.path().join("big.ron");
     fs::write(&big, vec![b' '; (MAX_FILE_BYTES + 10) as usize]).unwrap();
-    assert!(load(&big).unwrap_err().message.contains("larger than"));
+    assert!(
+        load(&big)
+            .unwrap_err()
+            .problem
+            .to_string()
+            .contains("larger than")
+    );
     assert!(
         load(&dir.path().join("none.ron"))
             .unwrap_err()
-            .message
+            .problem
+            .to_string()
             .contains("no such file")
     );
-    assert!(load(dir.path()).unwrap_err().message.contains("folder"));
+    assert!(
+        load(dir.path())
+            .unwrap_err()
+            .problem
+            .to_string()
+            .contains("folder")
+    );
     let binary = dir.path().join("bin.ron");
     fs::write(&binary, [0xff, 0xfe, 0x00]).unwrap();
-    assert!(load(&binary).unwrap_err().message.contains("UTF-8"));
+    assert!(load(&binary).unwrap_err().problem.to_string().contains("UTF-8"));
 }

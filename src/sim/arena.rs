@@ -1,37 +1,47 @@
 //! The arena (SPEC 5): nine robots on a 3 x 3 grid of pads, spaced by their reach so they can
-//! never touch, each dropped with its lowest point 1 cm above the ground. Whenever the
-//! population's epoch changes, the old robots are despawned and the new ones spawned.
+//! never touch, each dropped with its lowest point 1 cm above the ground. A robot is an
+//! entity holding its assembly; its rigid segments are [`PartOf`] it (and go with it), its
+//! block colliders and hinge joints are children of those segments. On every
+//! [`GenerationStarted`] the old robots are despawned and the population's spawned.
 
 use super::SimSet;
 use super::assembly::Assembly;
-use super::measure::Measurements;
-use super::oscillator::SimClock;
-use super::physics::{DROP_HEIGHT_M, FRICTION, GROUND_GROUP, hinge_joint};
-use super::population::Population;
+use super::physics::{CLEARANCE_M, DROP_HEIGHT_M, FRICTION, GROUND_GROUP, hinge_joint};
+use super::population::{GenerationStarted, Population};
 use crate::model::{BlockKind, BodyPlan};
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 
-/// Free ground between the reach spheres of two neighbouring robots: room to crawl and fall.
-pub const CLEARANCE_M: f32 = 1.0;
-
-/// The robot entity of slot `slot`: it holds no physics; its segments point back at it.
+/// Robot `slot` (0-based, the pad it stands on) of the current generation.
 #[derive(Component, Debug)]
 pub struct Robot {
     pub slot: usize,
+    pub assembly: Assembly,
+    /// World position of block 0's centre at the drop.
+    pub origin: Vec3,
 }
 
-/// A rigid body: segment `index` of robot `slot`'s [`Assembly`].
+/// A rigid segment belongs to its robot; despawning the robot despawns its segments (and
+/// with them their colliders and joints).
+#[derive(Component, Debug)]
+#[relationship(relationship_target = RobotParts)]
+pub struct PartOf(pub Entity);
+
+/// The robot's segments, in the order of its assembly's segments.
+#[derive(Component, Debug)]
+#[relationship_target(relationship = PartOf, linked_spawn)]
+pub struct RobotParts(Vec<Entity>);
+
+/// A rigid body: segment `index` of its robot's [`Assembly`].
 #[derive(Component, Debug)]
 pub struct Segment {
-    pub slot: usize,
     pub index: usize,
 }
 
-/// A collider child of a segment: one block, or one half of a hinge block.
+/// A collider child of a segment: block `block` of the body plan, or one half of it for a
+/// hinge.
 #[derive(Component, Debug)]
 pub struct BlockPart {
-    pub slot: usize,
     pub block: usize,
     pub kind: BlockKind,
 }
@@ -39,7 +49,6 @@ pub struct BlockPart {
 /// A revolute joint entity (a child of the moving segment, holding the `ImpulseJoint`).
 #[derive(Component, Debug)]
 pub struct Hinge {
-    pub slot: usize,
     /// Hinge number in birth order.
     pub hinge: usize,
     pub base: Entity,
@@ -47,25 +56,11 @@ pub struct Hinge {
     /// The hinge axis in the base segment's frame (segments spawn unrotated).
     pub axis: Vec3,
     pub actuated: bool,
-    pub max_torque_nm: f32,
 }
 
 /// Marks every entity of a robot that the solver blew up: it no longer moves or is driven.
 #[derive(Component, Debug)]
 pub struct Frozen;
-
-/// One spawned robot: what it is made of, where it was dropped, and its entities.
-#[derive(Debug)]
-pub struct SpawnedRobot {
-    pub assembly: Assembly,
-    /// World position of block 0's centre at the drop.
-    pub origin: Vec3,
-    pub robot: Entity,
-    /// Rigid bodies, indexed like `assembly.segments`.
-    pub segments: Vec<Entity>,
-    /// Joint entities, indexed like `assembly.joints`.
-    pub joints: Vec<Entity>,
-}
 
 /// Where the current generation stands.
 #[derive(Resource, Debug, Default)]
@@ -74,14 +69,11 @@ pub struct Arena {
     pub spacing: f32,
     /// Pad centres on the ground, slot order (row-major, slot 0 at -x, -z).
     pub pads: Vec<Vec3>,
-    pub robots: Vec<SpawnedRobot>,
-    /// The population epoch these robots were spawned for.
-    epoch: Option<u64>,
 }
 
 pub(super) fn plugin(app: &mut App) {
     app.init_resource::<Arena>()
-        .add_systems(PreUpdate, respawn_on_new_epoch.in_set(SimSet::Spawn));
+        .add_systems(PreUpdate, respawn.in_set(SimSet::Spawn));
 }
 
 /// Where a generation goes: the pads and, per robot, its segments and its drop origin.
@@ -123,49 +115,47 @@ impl Layout {
     }
 }
 
-fn respawn_on_new_epoch(
+fn respawn(
+    mut started: MessageReader<GenerationStarted>,
     mut commands: Commands,
     population: Res<Population>,
     mut arena: ResMut<Arena>,
-    mut clock: ResMut<SimClock>,
-    mut measurements: ResMut<Measurements>,
+    old: Query<Entity, With<Robot>>,
 ) {
-    if arena.epoch == Some(population.epoch()) {
+    // Several requests in one frame: only the last generation is dropped.
+    if started.read().count() == 0 {
         return;
     }
-    for old in arena.robots.drain(..) {
-        for e in old.segments.into_iter().chain([old.robot]) {
-            commands.entity(e).despawn();
-        }
+    for robot in &old {
+        commands.entity(robot).despawn();
     }
     let layout = Layout::of(population.robots().iter().map(|r| &r.body_plan));
-    let robots = layout
-        .robots
-        .into_iter()
-        .enumerate()
-        .map(|(slot, (assembly, origin))| spawn_robot(&mut commands, slot, assembly, origin))
-        .collect();
+    for (slot, (assembly, origin)) in layout.robots.into_iter().enumerate() {
+        spawn_robot(&mut commands, slot, &assembly, origin);
+    }
     *arena = Arena {
         spacing: layout.spacing,
         pads: layout.pads,
-        robots,
-        epoch: Some(population.epoch()),
     };
-    clock.restart();
-    measurements.reset(&arena);
 }
 
-/// Spawns one robot's segments, colliders and joints, with its lowest point where `origin`
+/// Spawns one robot with its segments, colliders and joints, its lowest point where `origin`
 /// puts it; the segments are top-level bodies, unrotated.
-pub fn spawn_robot(commands: &mut Commands, slot: usize, assembly: Assembly, origin: Vec3) -> SpawnedRobot {
+pub fn spawn_robot(commands: &mut Commands, slot: usize, assembly: &Assembly, origin: Vec3) -> Entity {
+    // The robot first: observers of its parts (the window's meshes) look it up.
     let robot = commands
-        .spawn((Name::new(format!("Robot {}", slot + 1)), Robot { slot }))
+        .spawn((
+            Name::new(format!("Robot {}", slot + 1)),
+            Robot {
+                slot,
+                assembly: assembly.clone(),
+                origin,
+            },
+        ))
         .id();
     // Robots meet the ground and themselves, never each other.
-    let groups = CollisionGroups::new(
-        Group::from_bits_truncate(1 << slot),
-        GROUND_GROUP | Group::from_bits_truncate(1 << slot),
-    );
+    let own = Group::from_bits_truncate(1 << slot);
+    let groups = CollisionGroups::new(own, GROUND_GROUP | own);
     let segments: Vec<Entity> = assembly
         .segments
         .iter()
@@ -175,7 +165,8 @@ pub fn spawn_robot(commands: &mut Commands, slot: usize, assembly: Assembly, ori
             commands
                 .spawn((
                     Name::new(format!("Robot {} segment {index}", slot + 1)),
-                    Segment { slot, index },
+                    Segment { index },
+                    PartOf(robot),
                     RigidBody::Dynamic,
                     Sleeping::disabled(),
                     Velocity::zero(),
@@ -186,7 +177,6 @@ pub fn spawn_robot(commands: &mut Commands, slot: usize, assembly: Assembly, ori
                         let h = part.half_extents;
                         parent.spawn((
                             BlockPart {
-                                slot,
                                 block: part.block,
                                 kind: part.kind,
                             },
@@ -201,42 +191,31 @@ pub fn spawn_robot(commands: &mut Commands, slot: usize, assembly: Assembly, ori
                 .id()
         })
         .collect();
-    // Impulse joints, not multibody ones: a body plan can close loops through hinges (two
-    // hinges between the same two segments, or a ring of three), which a multibody tree cannot
-    // hold; with SOLVER_ITERATIONS passes the impulse joints of a 20-hinge chain stay together
-    // (tests/it/sim.rs measures the anchor gap).
-    let joints = assembly
-        .joints
-        .iter()
-        .map(|j| {
-            let revolute = TypedJoint::GenericJoint(GenericJoint {
-                raw: hinge_joint(&assembly, j),
-            });
-            let hinge = Hinge {
-                slot,
+    spawn_joints(commands, slot, assembly, &segments);
+    robot
+}
+
+/// Impulse joints, not multibody ones: a body plan can close loops through hinges (two
+/// hinges between the same two segments, or a ring of three), which a multibody tree cannot
+/// hold; with `SOLVER_ITERATIONS` passes the impulse joints of a 20-hinge chain stay
+/// together (tests/it/sim.rs measures the anchor gap).
+fn spawn_joints(commands: &mut Commands, slot: usize, assembly: &Assembly, segments: &[Entity]) {
+    for j in &assembly.joints {
+        let revolute = TypedJoint::GenericJoint(GenericJoint {
+            raw: hinge_joint(assembly, j),
+        });
+        commands.spawn((
+            Name::new(format!("Robot {} hinge {}", slot + 1, j.hinge)),
+            Hinge {
                 hinge: j.hinge,
                 base: segments[j.base],
                 moving: segments[j.moving],
                 axis: j.axis,
                 actuated: j.actuated(),
-                max_torque_nm: j.max_torque_nm(),
-            };
-            commands
-                .spawn((
-                    Name::new(format!("Robot {} hinge {}", slot + 1, j.hinge)),
-                    hinge,
-                    ImpulseJoint::new(segments[j.base], revolute),
-                    Transform::default(),
-                    ChildOf(segments[j.moving]),
-                ))
-                .id()
-        })
-        .collect();
-    SpawnedRobot {
-        assembly,
-        origin,
-        robot,
-        segments,
-        joints,
+            },
+            ImpulseJoint::new(segments[j.base], revolute),
+            Transform::default(),
+            ChildOf(segments[j.moving]),
+        ));
     }
 }

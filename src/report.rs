@@ -1,0 +1,131 @@
+//! The robot tables that `population` and `headless` print: one row type for a robot (its
+//! body, and what it did when a run measured it), as text or as JSON.
+
+use crate::model::{BlockCounts, Individual};
+use crate::sim::arena::Robot;
+use crate::sim::measure::RobotMeasure;
+use serde::Serialize;
+use std::io::{self, Write};
+
+#[derive(Clone, Debug, Serialize)]
+pub struct RobotRow {
+    /// 1..=9, as the window numbers the pads.
+    pub robot: usize,
+    pub counts: BlockCounts,
+    pub actuated_hinges: usize,
+    /// Bounding box in blocks, x y z.
+    pub extent: [i32; 3],
+    pub draws: u32,
+    pub viable: bool,
+    /// Present when the robot was simulated.
+    #[serde(flatten)]
+    pub run: Option<RunRow>,
+}
+
+/// What a robot did in the arena.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunRow {
+    pub hinges: usize,
+    /// Hinge numbers (birth order) welded shut by a loop.
+    pub locked_hinges: Vec<usize>,
+    pub segments: usize,
+    /// Horizontal travel of the centre of mass since t = 5 s, metres.
+    pub displacement_m: f32,
+    /// Block 0's centre at the end of the run, metres.
+    pub core: [f32; 3],
+    pub centre_of_mass: [f32; 3],
+    /// Largest |angle| per hinge (radians), null for a locked hinge.
+    pub max_abs_angle_rad: Vec<Option<f32>>,
+    pub unstable: bool,
+    pub unstable_at_s: Option<f64>,
+}
+
+impl RobotRow {
+    /// Robot `slot` (0-based) as grown.
+    pub fn of(slot: usize, individual: &Individual) -> RobotRow {
+        RobotRow {
+            robot: slot + 1,
+            counts: individual.body_plan.counts(),
+            actuated_hinges: individual.body_plan.actuated_hinges(),
+            extent: individual.body_plan.extent().into(),
+            draws: individual.draws,
+            viable: individual.viable,
+            run: None,
+        }
+    }
+
+    /// With what it did in the arena.
+    pub fn with_run(self, robot: &Robot, m: &RobotMeasure) -> RobotRow {
+        let a = &robot.assembly;
+        RobotRow {
+            run: Some(RunRow {
+                hinges: self.counts.hinge,
+                locked_hinges: a.locked_hinges.clone(),
+                segments: a.segments.len(),
+                displacement_m: m.displacement_m,
+                core: m.core.to_array(),
+                centre_of_mass: m.centre_of_mass.to_array(),
+                max_abs_angle_rad: m.max_abs_angle.clone(),
+                unstable: m.unstable(),
+                unstable_at_s: m.unstable_at_s,
+            }),
+            ..self
+        }
+    }
+}
+
+/// The grown robots, one line each.
+pub fn write_bodies(out: &mut impl Write, rows: &[RobotRow]) -> io::Result<()> {
+    writeln!(
+        out,
+        "robot  blocks  noop  hinge  motor  actuated  size      draws  viable"
+    )?;
+    for r in rows {
+        let (c, [x, y, z]) = (r.counts, r.extent);
+        writeln!(
+            out,
+            "{:>5}  {:>6}  {:>4}  {:>5}  {:>5}  {:>8}  {:<8}  {:>5}  {}",
+            r.robot,
+            c.total(),
+            c.noop,
+            c.hinge,
+            c.motor,
+            r.actuated_hinges,
+            format!("{x}x{y}x{z}"),
+            r.draws,
+            if r.viable { "yes" } else { "no" }
+        )?;
+    }
+    Ok(())
+}
+
+/// The simulated robots, one line each, `picked` (1..=9) starred; rows without a run are
+/// left out.
+pub fn write_runs(out: &mut impl Write, rows: &[RobotRow], picked: usize) -> io::Result<()> {
+    writeln!(
+        out,
+        "robot  blocks  noop  hinge  motor  hinges  actuated  locked  displacement  unstable"
+    )?;
+    for (r, run) in rows.iter().filter_map(|r| Some((r, r.run.as_ref()?))) {
+        let c = r.counts;
+        writeln!(
+            out,
+            "{:>4}{} {:>6}  {:>4}  {:>5}  {:>5}  {:>6}  {:>8}  {:>6}  {:>10.4} m  {}",
+            r.robot,
+            if r.robot == picked { '*' } else { ' ' },
+            c.total(),
+            c.noop,
+            c.hinge,
+            c.motor,
+            run.hinges,
+            r.actuated_hinges,
+            run.locked_hinges.len(),
+            run.displacement_m,
+            match run.unstable_at_s {
+                Some(t) => format!("yes (at {t:.2} s)"),
+                None => "no".to_string(),
+            }
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,90 @@
+//! Making generations from the window: Evolve, New random, Restart, Load and the settings
+//! for the next generation become [`Breed`] requests to the sim; each generation the sim
+//! then announces is reported in the status line.
+
+use super::actions::{BreedAction, Status, UiAction};
+use super::{Mode, Selection};
+use crate::saved_genomes;
+use crate::sim::population::{Breed, Cause, GenerationStarted, Population};
+use bevy::ecs::system::SystemParam;
+use bevy::prelude::*;
+
+/// The seed that New random generation (R) uses next; it moves on by one each time, so R
+/// always gives new robots and each lineage still records the seed it came from.
+#[derive(Resource, Debug)]
+pub struct NextSeed(pub u64);
+
+pub(super) fn plugin(app: &mut App) {
+    let next = app.world().resource::<Population>().settings.seed.wrapping_add(1);
+    app.insert_resource(NextSeed(next))
+        .add_systems(Update, (breed.run_if(in_state(Mode::Live)), announce).chain());
+}
+
+#[derive(SystemParam)]
+struct Breeding<'w> {
+    population: ResMut<'w, Population>,
+    selection: ResMut<'w, Selection>,
+    next_seed: ResMut<'w, NextSeed>,
+    status: ResMut<'w, Status>,
+    requests: MessageWriter<'w, Breed>,
+}
+
+fn breed(mut actions: MessageReader<UiAction>, mut b: Breeding) {
+    for action in actions.read() {
+        let UiAction::Breed(action) = action else {
+            continue;
+        };
+        match action {
+            BreedAction::Evolve => match b.selection.selected.take() {
+                None => b
+                    .status
+                    .fail("Evolve: click the robot you like first (or press 1-9)"),
+                Some(slot) => {
+                    b.requests.write(Breed::Evolve(slot));
+                }
+            },
+            BreedAction::NewRandom => {
+                let seed = b.next_seed.0;
+                b.next_seed.0 = seed.wrapping_add(1);
+                b.selection.selected = None;
+                b.requests.write(Breed::NewRandom(seed));
+            }
+            BreedAction::Restart => {
+                b.requests.write(Breed::Restart);
+            }
+            BreedAction::Load(path) => match saved_genomes::adoption(path) {
+                Ok(request) => {
+                    b.selection.selected = Some(0);
+                    b.requests.write(request);
+                }
+                Err(e) => b.status.fail(format!("Load failed: {e}")),
+            },
+            BreedAction::Configure { settings, next_seed } => {
+                b.population.settings = *settings;
+                b.next_seed.0 = *next_seed;
+            }
+        }
+    }
+}
+
+/// Says what each new generation is.
+fn announce(mut started: MessageReader<GenerationStarted>, mut status: ResMut<Status>) {
+    for g in started.read() {
+        let text = match &g.cause {
+            Cause::First | Cause::Restart => continue,
+            Cause::Random { seed } => format!("new random generation 0 from seed {seed}"),
+            Cause::Evolved { parent } => {
+                format!(
+                    "generation {}: nine mutants of robot {}",
+                    g.generation,
+                    parent + 1
+                )
+            }
+            Cause::Adopted { source } => format!(
+                "loaded {source}: generation {} is it (robot 1) and eight mutants",
+                g.generation
+            ),
+        };
+        status.ok(text);
+    }
+}

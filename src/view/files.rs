@@ -1,0 +1,116 @@
+//! Save, Export and the Load list: the files of `saved_genomes/` that leave the robots as
+//! they are, so they work in Live and in Replay alike. (Load makes a generation: breeding.rs.)
+
+use super::actions::{FileAction, Status, UiAction};
+use super::{SavedGenomesDir, Selection};
+use crate::model::viability::GENERATION_SIZE;
+use crate::saved_genomes::{self, Listing};
+use crate::sim::population::{GenerationStarted, Population};
+use bevy::ecs::system::SystemParam;
+use bevy::prelude::*;
+use std::time::SystemTime;
+
+/// The "export" checkbox of each robot card; cleared with every new generation.
+#[derive(Resource, Debug, Default, Clone, PartialEq)]
+pub struct ExportChoice {
+    pub chosen: [bool; GENERATION_SIZE],
+}
+
+/// The files in `saved_genomes/` as last read (the Load list). The folder is read when the
+/// list is first opened and again after a save or an export, not at start-up: every file is
+/// parsed, and a folder can hold many.
+#[derive(Resource, Debug, Default)]
+pub struct SavedList {
+    pub files: Vec<Listing>,
+    pub error: Option<String>,
+    /// False until read, and again once a save or an export changed the folder.
+    pub current: bool,
+}
+
+pub(super) fn plugin(app: &mut App) {
+    app.init_resource::<ExportChoice>()
+        .init_resource::<SavedList>()
+        .add_systems(Update, (files, clear_choice_on_new_generation).chain());
+}
+
+#[derive(SystemParam)]
+struct Folder<'w> {
+    dir: Res<'w, SavedGenomesDir>,
+    population: Res<'w, Population>,
+    selection: Res<'w, Selection>,
+    choice: ResMut<'w, ExportChoice>,
+    list: ResMut<'w, SavedList>,
+    status: ResMut<'w, Status>,
+}
+
+fn files(mut actions: MessageReader<UiAction>, mut f: Folder) {
+    for action in actions.read() {
+        let UiAction::File(action) = action else {
+            continue;
+        };
+        match *action {
+            FileAction::Save => save(&mut f),
+            FileAction::Export => export(&mut f),
+            FileAction::Choose { slot, chosen } => {
+                if let Some(tick) = f.choice.chosen.get_mut(slot) {
+                    *tick = chosen;
+                }
+            }
+            FileAction::RefreshList => refresh(&mut f),
+        }
+    }
+}
+
+fn save(f: &mut Folder) {
+    let Some(slot) = f.selection.selected else {
+        f.status.fail("Save: select a robot first");
+        return;
+    };
+    match saved_genomes::save_robot(&f.dir.0, &f.population, slot) {
+        Ok(path) => {
+            f.status
+                .ok(format!("saved robot {} as {}", slot + 1, path.display()));
+            f.list.current = false;
+        }
+        Err(e) => f.status.fail(format!("Save failed: {e}")),
+    }
+}
+
+fn export(f: &mut Folder) {
+    let slots: Vec<usize> = (0..f.population.robots().len())
+        .filter(|&k| f.choice.chosen[k])
+        .collect();
+    match saved_genomes::export(&f.dir.0, &f.population, &slots, SystemTime::now()) {
+        Ok(export) => {
+            f.status.ok(format!(
+                "exported {} robot(s), {} files, into {}",
+                slots.len(),
+                export.files.len(),
+                export.folder.display()
+            ));
+            f.list.current = false;
+        }
+        Err(e) => f.status.fail(format!("Export failed: {e}")),
+    }
+}
+
+fn refresh(f: &mut Folder) {
+    let (files, error) = match saved_genomes::list(&f.dir.0) {
+        Ok(files) => (files, None),
+        Err(e) => (Vec::new(), Some(e.to_string())),
+    };
+    *f.list = SavedList {
+        files,
+        error,
+        current: true,
+    };
+}
+
+fn clear_choice_on_new_generation(
+    mut started: MessageReader<GenerationStarted>,
+    mut choice: ResMut<ExportChoice>,
+) {
+    if started.read().any(GenerationStarted::is_new) {
+        *choice = ExportChoice::default();
+    }
+}

@@ -1,0 +1,69 @@
+//! The keyboard, as [`UiAction`]s: one table for the live arena and one for the replay.
+//! Keys are ignored while egui has the keyboard (a text field or a number being typed).
+
+use super::Mode;
+use super::actions::{BreedAction, ClockAction, FileAction, ReplayControl, UiAction, ViewAction};
+use bevy::prelude::*;
+use bevy_egui::input::egui_wants_any_keyboard_input;
+
+const DIGITS: [KeyCode; 9] = [
+    KeyCode::Digit1,
+    KeyCode::Digit2,
+    KeyCode::Digit3,
+    KeyCode::Digit4,
+    KeyCode::Digit5,
+    KeyCode::Digit6,
+    KeyCode::Digit7,
+    KeyCode::Digit8,
+    KeyCode::Digit9,
+];
+
+pub(super) fn plugin(app: &mut App) {
+    app.add_systems(
+        Update,
+        (
+            live.run_if(in_state(Mode::Live)),
+            replay.run_if(in_state(Mode::Replay)),
+        )
+            .run_if(not(egui_wants_any_keyboard_input)),
+    );
+}
+
+fn live(keys: Res<ButtonInput<KeyCode>>, mut actions: MessageWriter<UiAction>) {
+    for (slot, key) in DIGITS.iter().enumerate() {
+        if keys.just_pressed(*key) {
+            actions.write(UiAction::View(ViewAction::Focus(slot)));
+        }
+    }
+    let bindings = [
+        (KeyCode::Home, UiAction::View(ViewAction::Overview)),
+        (KeyCode::KeyE, UiAction::Breed(BreedAction::Evolve)),
+        (KeyCode::KeyR, UiAction::Breed(BreedAction::NewRandom)),
+        (KeyCode::Space, UiAction::Breed(BreedAction::Restart)),
+        (KeyCode::KeyP, UiAction::Clock(ClockAction::TogglePause)),
+        (KeyCode::KeyG, UiAction::EnterReplay),
+        (KeyCode::KeyS, UiAction::File(FileAction::Save)),
+    ];
+    for (key, action) in bindings {
+        if keys.just_pressed(key) {
+            actions.write(action);
+        }
+    }
+}
+
+fn replay(keys: Res<ButtonInput<KeyCode>>, mut actions: MessageWriter<UiAction>) {
+    let bindings = [
+        (KeyCode::ArrowRight, ReplayControl::Forward),
+        (KeyCode::ArrowLeft, ReplayControl::Back),
+        (KeyCode::Home, ReplayControl::First),
+        (KeyCode::End, ReplayControl::Last),
+        (KeyCode::Space, ReplayControl::TogglePlay),
+        (KeyCode::Escape, ReplayControl::Leave),
+        (KeyCode::KeyG, ReplayControl::Leave),
+    ];
+    for (key, control) in bindings {
+        if keys.just_pressed(key) {
+            actions.write(UiAction::Replay(control));
+        }
+    }
+}

@@ -1,0 +1,370 @@
+//! The window's command handlers and reactions, driven without a window: the sim plugins and
+//! `view::controls` on `MinimalPlugins`, fed `UiAction` messages as the keys, buttons and
+//! clicks send them.
+
+use crate::Scratch;
+use bevy::prelude::*;
+use bevy::state::app::StatesPlugin;
+use bevy_egui::EguiGlobalSettings;
+use bevy_panorbit_camera::PanOrbitCamera;
+use std::path::Path;
+use watchmaker::model::MutationRate;
+use watchmaker::saved_genomes;
+use watchmaker::sim::arena::{Arena, Layout, Robot};
+use watchmaker::sim::measure::measured_robots;
+use watchmaker::sim::oscillator::SimClock;
+use watchmaker::sim::population::{Population, Settings};
+use watchmaker::view::actions::{
+    BreedAction, ClockAction, FileAction, ReplayControl, Status, UiAction, ViewAction,
+};
+use watchmaker::view::breeding::NextSeed;
+use watchmaker::view::camera::Follow;
+use watchmaker::view::files::{ExportChoice, SavedList};
+use watchmaker::view::replay::Replay;
+use watchmaker::view::{Mode, Selection};
+
+/// Generation 0 of seed 1 with the window's handlers, after its first frame.
+fn controls_app(dir: &Path) -> App {
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, bevy::transform::TransformPlugin, StatesPlugin))
+        .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
+        .insert_resource(Population::random(Settings::default()))
+        .insert_resource(EguiGlobalSettings::default())
+        .init_resource::<ButtonInput<MouseButton>>()
+        .add_plugins(watchmaker::sim::plugin);
+    watchmaker::view::controls(&mut app, dir.to_path_buf(), None);
+    app.finish();
+    app.cleanup();
+    app.update();
+    app
+}
+
+fn send(app: &mut App, action: UiAction) {
+    app.world_mut().write_message(action);
+    // One frame for the handler, one for the sim to carry out what it asked.
+    app.update();
+    app.update();
+}
+
+fn camera_radius(app: &mut App) -> f32 {
+    let world = app.world_mut();
+    world
+        .query::<&PanOrbitCamera>()
+        .single(world)
+        .unwrap()
+        .target_radius
+}
+
+#[test]
+fn a_new_generation_reaches_the_respawn_before_the_camera_and_the_measurements_reset() {
+    let dir = Scratch::new("view-order");
+    let mut app = controls_app(dir.path());
+    watchmaker::sim::run_steps(&mut app, 30);
+    let old_spacing = app.world().resource::<Arena>().spacing;
+    // A parent whose mutants need other spacing, so a camera that ran before the respawn
+    // would frame the old arena.
+    let parent = (0..9)
+        .find(|&slot| {
+            let mut next = Population::random(Settings::default());
+            next.evolve(slot).unwrap();
+            Layout::of(next.robots().iter().map(|r| &r.body_plan)).spacing != old_spacing
+        })
+        .expect("some parent changes the spacing");
+    let old: Vec<Entity> = app
+        .world_mut()
+        .query_filtered::<Entity, With<Robot>>()
+        .iter(app.world())
+        .collect();
+    send(&mut app, UiAction::View(ViewAction::Focus(parent)));
+    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+
+    let new_spacing = app.world().resource::<Arena>().spacing;
+    assert_ne!(new_spacing, old_spacing);
+    assert!(
+        old.iter().all(|&e| app.world().get_entity(e).is_err()),
+        "the old robots are gone"
+    );
+    // The overview the camera took is the new arena's: it ran after the respawn.
+    assert_eq!(camera_radius(&mut app), 3.3 * new_spacing);
+    assert_eq!(app.world().resource::<Follow>().0, None);
+    // Every new robot has fresh measures for its own hinges: the reset ran after the respawn
+    // (run before it, it would have measured the old robots and left these without any).
+    let robots = measured_robots(app.world_mut());
+    assert_eq!(robots.len(), 9);
+    for (robot, m) in robots {
+        let hinges = robot.assembly.joints.len() + robot.assembly.locked_hinges.len();
+        assert_eq!(m.max_abs_angle.len(), hinges, "robot {}", robot.slot + 1);
+        assert_eq!(m.start, None);
+    }
+    assert!(
+        app.world().resource::<SimClock>().steps() <= 2,
+        "the clock restarted"
+    );
+}
+
+/// What the handlers can change, to see that an action did something.
+#[derive(Clone, Debug, PartialEq)]
+struct Seen {
+    generation: u32,
+    seed: u64,
+    steps: u64,
+    paused: bool,
+    speed: f32,
+    selected: Option<usize>,
+    follow: Option<usize>,
+    mode: Mode,
+    status: Status,
+    chosen: ExportChoice,
+    list_current: bool,
+    files: usize,
+    rate: f64,
+    next_seed: u64,
+    replay: Option<(usize, bool, f32)>,
+}
+
+fn seen(app: &App, dir: &Path) -> Seen {
+    let w = app.world();
+    let population = w.resource::<Population>();
+    let clock = w.resource::<SimClock>();
+    Seen {
+        generation: population.generation(),
+        seed: population.lineage()[0].seed,
+        steps: clock.steps(),
+        paused: clock.paused(),
+        speed: clock.speed(),
+        selected: w.resource::<Selection>().selected,
+        follow: w.resource::<Follow>().0,
+        mode: *w.resource::<State<Mode>>().get(),
+        status: w.resource::<Status>().clone(),
+        chosen: w.resource::<ExportChoice>().clone(),
+        list_current: w.resource::<SavedList>().current,
+        files: walk(dir),
+        rate: population.settings.rate.get(),
+        next_seed: w.resource::<NextSeed>().0,
+        replay: w
+            .get_resource::<Replay>()
+            .map(|r| (r.step, r.playing, r.steps_per_s)),
+    }
+}
+
+/// Files below `dir`, exports included.
+fn walk(dir: &Path) -> usize {
+    std::fs::read_dir(dir).map_or(0, |entries| {
+        entries
+            .filter_map(Result::ok)
+            .map(|e| if e.path().is_dir() { walk(&e.path()) } else { 1 })
+            .sum()
+    })
+}
+
+/// The name of each kind of action that can arrive in the live arena, and of the replay's
+/// own controls; `kind`'s match keeps the lists whole when a kind is added.
+const LIVE_KINDS: [&str; 15] = [
+    "Select",
+    "Focus",
+    "Overview",
+    "Evolve",
+    "NewRandom",
+    "Restart",
+    "Load",
+    "Configure",
+    "TogglePause",
+    "SetSpeed",
+    "Save",
+    "Export",
+    "Choose",
+    "RefreshList",
+    "EnterReplay",
+];
+const REPLAY_CONTROLS: [&str; 8] = [
+    "First",
+    "Back",
+    "Forward",
+    "Last",
+    "Seek",
+    "TogglePlay",
+    "SetRate",
+    "Leave",
+];
+
+fn kind(action: &UiAction) -> &'static str {
+    match action {
+        UiAction::View(ViewAction::Select(_)) => "Select",
+        UiAction::View(ViewAction::Focus(_)) => "Focus",
+        UiAction::View(ViewAction::Overview) => "Overview",
+        UiAction::Breed(BreedAction::Evolve) => "Evolve",
+        UiAction::Breed(BreedAction::NewRandom) => "NewRandom",
+        UiAction::Breed(BreedAction::Restart) => "Restart",
+        UiAction::Breed(BreedAction::Load(_)) => "Load",
+        UiAction::Breed(BreedAction::Configure { .. }) => "Configure",
+        UiAction::Clock(ClockAction::TogglePause) => "TogglePause",
+        UiAction::Clock(ClockAction::SetSpeed(_)) => "SetSpeed",
+        UiAction::File(FileAction::Save) => "Save",
+        UiAction::File(FileAction::Export) => "Export",
+        UiAction::File(FileAction::Choose { .. }) => "Choose",
+        UiAction::File(FileAction::RefreshList) => "RefreshList",
+        UiAction::EnterReplay => "EnterReplay",
+        UiAction::Replay(ReplayControl::First) => "First",
+        UiAction::Replay(ReplayControl::Back) => "Back",
+        UiAction::Replay(ReplayControl::Forward) => "Forward",
+        UiAction::Replay(ReplayControl::Last) => "Last",
+        UiAction::Replay(ReplayControl::Seek(_)) => "Seek",
+        UiAction::Replay(ReplayControl::TogglePlay) => "TogglePlay",
+        UiAction::Replay(ReplayControl::SetRate(_)) => "SetRate",
+        UiAction::Replay(ReplayControl::Leave) => "Leave",
+    }
+}
+
+type Check = fn(&Seen, &Seen) -> bool;
+
+/// One action of every kind that can arrive in the live arena (replay controls come only
+/// from the replay's panel and keys), and what handling it does.
+fn live_cases(genome: &Path) -> Vec<(UiAction, Check)> {
+    let settings = Settings {
+        rate: MutationRate::new(0.2).unwrap(),
+        ..Settings::default()
+    };
+    vec![
+        (UiAction::View(ViewAction::Select(3)), |_, a| {
+            a.selected == Some(3)
+        }),
+        (UiAction::View(ViewAction::Focus(4)), |_, a| {
+            a.follow == Some(4) && a.selected == Some(4)
+        }),
+        (UiAction::View(ViewAction::Overview), |_, a| a.follow.is_none()),
+        (UiAction::Breed(BreedAction::Evolve), |b, a| {
+            a.generation == b.generation + 1
+        }),
+        (UiAction::Breed(BreedAction::NewRandom), |b, a| {
+            a.seed == b.next_seed
+        }),
+        (UiAction::Breed(BreedAction::Restart), |b, a| a.steps < b.steps),
+        (
+            UiAction::Breed(BreedAction::Load(genome.to_path_buf())),
+            |b, a| a.generation == b.generation + 1 && a.status.text.starts_with("loaded "),
+        ),
+        (
+            UiAction::Breed(BreedAction::Configure {
+                settings,
+                next_seed: 77,
+            }),
+            |_, a| a.rate == 0.2 && a.next_seed == 77,
+        ),
+        (UiAction::Clock(ClockAction::TogglePause), |b, a| {
+            a.paused != b.paused
+        }),
+        (UiAction::Clock(ClockAction::SetSpeed(2.0)), |_, a| a.speed == 2.0),
+        (UiAction::File(FileAction::Save), |b, a| a.files == b.files + 1),
+        (UiAction::File(FileAction::Export), |_, a| {
+            a.status.text.starts_with("Export failed")
+        }),
+        (
+            UiAction::File(FileAction::Choose {
+                slot: 2,
+                chosen: true,
+            }),
+            |_, a| a.chosen.chosen[2],
+        ),
+        (UiAction::File(FileAction::RefreshList), |_, a| a.list_current),
+        (UiAction::EnterReplay, |_, a| a.mode == Mode::Replay),
+    ]
+}
+
+/// The replay's step, if one is open.
+fn step(a: &Seen) -> Option<usize> {
+    a.replay.map(|r| r.0)
+}
+
+/// Every kind of action in a replay: its own controls, the files, and a refusal for the rest.
+fn replay_cases(genome: &Path) -> Vec<(UiAction, Check)> {
+    let refused: Check = |_, a| a.status.error && a.status.text.contains("leave the replay");
+    let mut cases: Vec<(UiAction, Check)> = live_cases(genome)
+        .into_iter()
+        .map(|(action, check)| match action {
+            UiAction::File(_) => (action, check),
+            _ => (action, refused),
+        })
+        .collect();
+    cases.extend([
+        (
+            UiAction::Replay(ReplayControl::First),
+            (|_, a| step(a) == Some(0)) as Check,
+        ),
+        (UiAction::Replay(ReplayControl::Back), |_, a| step(a) == Some(1)),
+        (UiAction::Replay(ReplayControl::Forward), |_, a| {
+            step(a) == Some(3)
+        }),
+        (UiAction::Replay(ReplayControl::Last), |_, a| step(a) > Some(3)),
+        (UiAction::Replay(ReplayControl::Seek(1)), |_, a| {
+            step(a) == Some(1)
+        }),
+        (UiAction::Replay(ReplayControl::TogglePlay), |_, a| {
+            a.replay.is_some_and(|r| r.1)
+        }),
+        (UiAction::Replay(ReplayControl::SetRate(5.0)), |_, a| {
+            a.replay.is_some_and(|r| r.2 == 5.0)
+        }),
+        (UiAction::Replay(ReplayControl::Leave), |_, a| {
+            a.mode == Mode::Live && a.replay.is_none()
+        }),
+    ]);
+    cases
+}
+
+/// The live arena after 30 steps with robot 1 selected and followed.
+fn live(dir: &Path) -> App {
+    let mut app = controls_app(dir);
+    watchmaker::sim::run_steps(&mut app, 30);
+    send(&mut app, UiAction::View(ViewAction::Focus(0)));
+    app
+}
+
+/// Robot 1's growth replay, paused at step 2.
+fn in_replay(dir: &Path) -> App {
+    let mut app = live(dir);
+    send(&mut app, UiAction::EnterReplay);
+    send(&mut app, UiAction::Replay(ReplayControl::TogglePlay));
+    send(&mut app, UiAction::Replay(ReplayControl::Seek(2)));
+    assert_eq!(app.world().resource::<Replay>().step, 2);
+    app
+}
+
+#[test]
+fn every_ui_action_is_handled_in_each_mode_it_can_arrive_in() {
+    let dir = Scratch::new("view-actions");
+    let folder = dir.path().join("saved_genomes");
+    let genome = saved_genomes::save_robot(
+        &dir.path().join("genomes"),
+        &Population::random(Settings::default()),
+        4,
+    )
+    .unwrap();
+    let live_kinds: Vec<&str> = live_cases(&genome).iter().map(|(a, _)| kind(a)).collect();
+    let replay_kinds: Vec<&str> = replay_cases(&genome).iter().map(|(a, _)| kind(a)).collect();
+    assert_eq!(
+        live_kinds, LIVE_KINDS,
+        "every kind that can arrive live is tried live"
+    );
+    let every: Vec<&str> = LIVE_KINDS.iter().chain(&REPLAY_CONTROLS).copied().collect();
+    assert_eq!(replay_kinds, every, "every kind is tried in a replay");
+    for (mode, cases) in [
+        (Mode::Live, live_cases(&genome)),
+        (Mode::Replay, replay_cases(&genome)),
+    ] {
+        for (action, handled) in cases {
+            let _ = std::fs::remove_dir_all(&folder);
+            let mut app = match mode {
+                Mode::Live => live(&folder),
+                Mode::Replay => in_replay(&folder),
+            };
+            assert_eq!(*app.world().resource::<State<Mode>>().get(), mode);
+            let before = seen(&app, &folder);
+            send(&mut app, action.clone());
+            let after = seen(&app, &folder);
+            assert!(
+                handled(&before, &after),
+                "{mode:?}: {action:?} did not do its work: {before:#?} -> {after:#?}"
+            );
+        }
+    }
+}
