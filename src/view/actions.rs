@@ -23,6 +23,44 @@ pub enum UiAction {
     Replay(ReplayControl),
 }
 
+/// Each group's handler reads only its own group: `actions.read().filter_map(UiAction::breed)`.
+impl UiAction {
+    pub fn view(&self) -> Option<&ViewAction> {
+        match self {
+            UiAction::View(a) => Some(a),
+            _ => None,
+        }
+    }
+
+    pub fn breed(&self) -> Option<&BreedAction> {
+        match self {
+            UiAction::Breed(a) => Some(a),
+            _ => None,
+        }
+    }
+
+    pub fn clock(&self) -> Option<&ClockAction> {
+        match self {
+            UiAction::Clock(a) => Some(a),
+            _ => None,
+        }
+    }
+
+    pub fn file(&self) -> Option<&FileAction> {
+        match self {
+            UiAction::File(a) => Some(a),
+            _ => None,
+        }
+    }
+
+    pub fn replay(&self) -> Option<&ReplayControl> {
+        match self {
+            UiAction::Replay(a) => Some(a),
+            _ => None,
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ViewAction {
     /// Choose robot `slot` (a click, or its card).
@@ -99,10 +137,31 @@ impl Status {
     }
 }
 
+/// In `Update`, the keys ask before the handlers carry out, so a key acts in its own frame.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ActionSet {
+    Ask,
+    CarryOut,
+}
+
 pub(super) fn plugin(app: &mut App) {
     app.add_message::<UiAction>()
         .init_resource::<Status>()
-        .add_systems(Update, refuse_in_replay.run_if(in_state(Mode::Replay)));
+        .configure_sets(Update, (ActionSet::Ask, ActionSet::CarryOut).chain())
+        .add_systems(OnExit(Mode::Live), drop_pending)
+        .add_systems(OnExit(Mode::Replay), drop_pending)
+        .add_systems(
+            Update,
+            refuse_in_replay
+                .run_if(in_state(Mode::Replay))
+                .in_set(ActionSet::CarryOut),
+        );
+}
+
+/// What was asked in one mode is not carried out in the next: a handler gated off by its
+/// mode would otherwise read the last frames' actions when its mode comes back.
+fn drop_pending(mut actions: ResMut<Messages<UiAction>>) {
+    actions.clear();
 }
 
 /// Generations, the clock and the camera stay put while a replay is open.

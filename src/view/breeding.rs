@@ -2,7 +2,7 @@
 //! for the next generation become [`Breed`] requests to the sim; each generation the sim
 //! then announces is reported in the status line.
 
-use super::actions::{BreedAction, Status, UiAction};
+use super::actions::{ActionSet, BreedAction, Status, UiAction};
 use super::{Mode, Selection};
 use crate::saved_genomes;
 use crate::sim::population::{Breed, Cause, GenerationStarted, Population};
@@ -16,8 +16,12 @@ pub struct NextSeed(pub u64);
 
 pub(super) fn plugin(app: &mut App) {
     let next = app.world().resource::<Population>().settings.seed.wrapping_add(1);
-    app.insert_resource(NextSeed(next))
-        .add_systems(Update, (breed.run_if(in_state(Mode::Live)), announce).chain());
+    app.insert_resource(NextSeed(next)).add_systems(
+        Update,
+        (breed.run_if(in_state(Mode::Live)), announce)
+            .chain()
+            .in_set(ActionSet::CarryOut),
+    );
 }
 
 #[derive(SystemParam)]
@@ -30,10 +34,7 @@ struct Breeding<'w> {
 }
 
 fn breed(mut actions: MessageReader<UiAction>, mut b: Breeding) {
-    for action in actions.read() {
-        let UiAction::Breed(action) = action else {
-            continue;
-        };
+    for action in actions.read().filter_map(UiAction::breed) {
         match action {
             BreedAction::Evolve => match b.selection.selected.take() {
                 None => b

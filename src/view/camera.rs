@@ -3,7 +3,7 @@
 //! new generation brings the overview back. A second camera draws only egui; the 3D one
 //! renders into the space the panels leave.
 
-use super::actions::{UiAction, ViewAction};
+use super::actions::{ActionSet, UiAction, ViewAction};
 use super::{Mode, Selection};
 use crate::sim::arena::{Arena, Robot};
 use crate::sim::measure::RobotMeasure;
@@ -46,7 +46,8 @@ pub fn plugin(app: &mut App) {
                 // The replay aims the camera itself.
                 (look, overview_on_new_generation, follow)
                     .chain()
-                    .run_if(in_state(Mode::Live)),
+                    .run_if(in_state(Mode::Live))
+                    .in_set(ActionSet::CarryOut),
                 viewport,
             )
                 .chain()
@@ -163,10 +164,7 @@ fn look(
     robots: Query<&Robot>,
     arena: Res<Arena>,
 ) {
-    for action in actions.read() {
-        let UiAction::View(action) = action else {
-            continue;
-        };
+    for action in actions.read().filter_map(UiAction::view) {
         match *action {
             ViewAction::Select(slot) | ViewAction::Focus(slot) => {
                 let Some(robot) = robots.iter().find(|r| r.slot == slot) else {

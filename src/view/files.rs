@@ -1,7 +1,7 @@
 //! Save, Export and the Load list: the files of `saved_genomes/` that leave the robots as
 //! they are, so they work in Live and in Replay alike. (Load makes a generation: breeding.rs.)
 
-use super::actions::{FileAction, Status, UiAction};
+use super::actions::{ActionSet, FileAction, Status, UiAction};
 use super::{SavedGenomesDir, Selection};
 use crate::model::viability::GENERATION_SIZE;
 use crate::saved_genomes::{self, Listing};
@@ -30,7 +30,12 @@ pub struct SavedList {
 pub(super) fn plugin(app: &mut App) {
     app.init_resource::<ExportChoice>()
         .init_resource::<SavedList>()
-        .add_systems(Update, (files, clear_choice_on_new_generation).chain());
+        .add_systems(
+            Update,
+            (files, clear_choice_on_new_generation)
+                .chain()
+                .in_set(ActionSet::CarryOut),
+        );
 }
 
 #[derive(SystemParam)]
@@ -44,10 +49,7 @@ struct Folder<'w> {
 }
 
 fn files(mut actions: MessageReader<UiAction>, mut f: Folder) {
-    for action in actions.read() {
-        let UiAction::File(action) = action else {
-            continue;
-        };
+    for action in actions.read().filter_map(UiAction::file) {
         match *action {
             FileAction::Save => save(&mut f),
             FileAction::Export => export(&mut f),

@@ -2,7 +2,7 @@
 //! Keys are ignored while egui has the keyboard (a text field or a number being typed).
 
 use super::Mode;
-use super::actions::{BreedAction, ClockAction, FileAction, ReplayControl, UiAction, ViewAction};
+use super::actions::{ActionSet, BreedAction, ClockAction, FileAction, ReplayControl, UiAction, ViewAction};
 use bevy::prelude::*;
 use bevy_egui::input::egui_wants_any_keyboard_input;
 
@@ -25,7 +25,8 @@ pub(super) fn plugin(app: &mut App) {
             live.run_if(in_state(Mode::Live)),
             replay.run_if(in_state(Mode::Replay)),
         )
-            .run_if(not(egui_wants_any_keyboard_input)),
+            .run_if(not(egui_wants_any_keyboard_input))
+            .in_set(ActionSet::Ask),
     );
 }
 

@@ -3,7 +3,7 @@
 //! hidden, their clock paused), its controls and playback, and leaving it with both put back
 //! as they were. What it looks like is in replay_scene.rs and replay_panel.rs.
 
-use super::actions::{ReplayControl, Status, UiAction};
+use super::actions::{ActionSet, ReplayControl, Status, UiAction};
 use super::camera::Aim;
 use super::{Mode, Selection};
 use crate::model::body_plan::BLOCK_EDGE_M;
@@ -146,12 +146,16 @@ pub(super) fn plugin(app: &mut App) {
     app.init_resource::<ReplayStart>()
         .add_systems(OnEnter(Mode::Replay), enter)
         .add_systems(OnExit(Mode::Replay), leave)
-        .add_systems(Update, open.run_if(in_state(Mode::Live)))
+        .add_systems(
+            Update,
+            open.run_if(in_state(Mode::Live)).in_set(ActionSet::CarryOut),
+        )
         .add_systems(
             Update,
             (control, play)
                 .chain()
-                .run_if(in_state(Mode::Replay).and_then(resource_exists::<Replay>)),
+                .run_if(in_state(Mode::Replay).and_then(resource_exists::<Replay>))
+                .in_set(ActionSet::CarryOut),
         );
 }
 
@@ -177,10 +181,7 @@ fn control(
     mut replay: ResMut<Replay>,
     mut next: ResMut<NextState<Mode>>,
 ) {
-    for action in actions.read() {
-        let UiAction::Replay(control) = action else {
-            continue;
-        };
+    for control in actions.read().filter_map(UiAction::replay) {
         match control {
             ReplayControl::Leave => next.set(Mode::Live),
             _ => replay.control(*control),

@@ -3,6 +3,7 @@
 //! u; differentiated cells in their block colours), and the camera keeping it framed.
 
 use super::Mode;
+use super::actions::ActionSet;
 use super::camera::Aim;
 use super::replay::Replay;
 use super::scene::Palette;
@@ -44,7 +45,8 @@ pub(super) fn plugin(app: &mut App) {
         Update,
         (rebuild, division_plans)
             .chain()
-            .run_if(in_state(Mode::Replay).and_then(resource_exists::<Replay>)),
+            .run_if(in_state(Mode::Replay).and_then(resource_exists::<Replay>))
+            .after(ActionSet::CarryOut),
     );
 }
 

@@ -15,7 +15,7 @@ use watchmaker::sim::measure::measured_robots;
 use watchmaker::sim::oscillator::SimClock;
 use watchmaker::sim::population::{Population, Settings};
 use watchmaker::view::actions::{
-    BreedAction, ClockAction, FileAction, ReplayControl, Status, UiAction, ViewAction,
+    ActionSet, BreedAction, ClockAction, FileAction, ReplayControl, Status, UiAction, ViewAction,
 };
 use watchmaker::view::breeding::NextSeed;
 use watchmaker::view::camera::Follow;
@@ -33,14 +33,24 @@ fn controls_app(dir: &Path) -> App {
         .init_resource::<ButtonInput<MouseButton>>()
         .add_plugins(watchmaker::sim::plugin);
     watchmaker::view::controls(&mut app, dir.to_path_buf(), None);
+    app.init_resource::<Outbox>()
+        .add_systems(Update, ask.in_set(ActionSet::Ask));
     app.finish();
     app.cleanup();
     app.update();
     app
 }
 
+/// Actions to send in the next frame, as the keys send them: in `Update`, before the handlers.
+#[derive(Resource, Default)]
+struct Outbox(Vec<UiAction>);
+
+fn ask(mut outbox: ResMut<Outbox>, mut actions: MessageWriter<UiAction>) {
+    actions.write_batch(outbox.0.drain(..));
+}
+
 fn send(app: &mut App, action: UiAction) {
-    app.world_mut().write_message(action);
+    app.world_mut().resource_mut::<Outbox>().0.push(action);
     // One frame for the handler, one for the sim to carry out what it asked.
     app.update();
     app.update();
@@ -323,6 +333,8 @@ fn live(dir: &Path) -> App {
 fn in_replay(dir: &Path) -> App {
     let mut app = live(dir);
     send(&mut app, UiAction::EnterReplay);
+    // The EnterReplay that opened it is not read again, as a refusal, by the replay's handlers.
+    assert_eq!(*app.world().resource::<Status>(), Status::default());
     send(&mut app, UiAction::Replay(ReplayControl::TogglePlay));
     send(&mut app, UiAction::Replay(ReplayControl::Seek(2)));
     assert_eq!(app.world().resource::<Replay>().step, 2);
@@ -358,6 +370,8 @@ fn every_ui_action_is_handled_in_each_mode_it_can_arrive_in() {
                 Mode::Replay => in_replay(&folder),
             };
             assert_eq!(*app.world().resource::<State<Mode>>().get(), mode);
+            // A clean status line, so a refusal seen afterwards is this action's.
+            *app.world_mut().resource_mut::<Status>() = Status::default();
             let before = seen(&app, &folder);
             send(&mut app, action.clone());
             let after = seen(&app, &folder);
