@@ -2,6 +2,7 @@
 //! failure becomes one line on stderr and a non-zero exit; nothing here panics on user input.
 
 use crate::headless::{self, HeadlessError};
+use crate::model::diff::Difference;
 use crate::model::growth::{DEFAULT_MAX_STEM_CELLS, DEFAULT_MAX_STEPS, ParamsError};
 use crate::model::mutation::{DEFAULT_RATE, RateError};
 use crate::model::{DevParams, Genome, MutationRate, Viability, develop, mutate, seeded_rng};
@@ -60,6 +61,15 @@ pub enum Command {
     },
     /// Convert a genome file between RON and JSON, by the extensions of IN and OUT.
     Convert { input: PathBuf, output: PathBuf },
+    /// What changed from a parent genome to a child: proteins, beta and delta, hormone
+    /// checkpoints by surface, and the body plan (each grown with its own file's parameters).
+    Diff {
+        parent: PathBuf,
+        child: PathBuf,
+        /// Print the difference as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// The nine robots of generation 0, with the viability filter.
     Population(PopulationArgs),
     /// Open the window (also what `watchmaker` alone does).
@@ -252,6 +262,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
             output,
         } => mutate_file(&file, seed, &rate, &output, out),
         Command::Convert { input, output } => convert(&input, &output),
+        Command::Diff { parent, child, json } => diff(&parent, &child, json, out),
         Command::Population(args) => population(&args, out),
         Command::Headless(args) => headless(args, out),
     }
@@ -324,6 +335,21 @@ fn convert(input: &Path, output: &Path) -> Result<(), CliError> {
     let saved = storage::load(input)?;
     let written = storage::save_new(output, &saved, format)?;
     report_written(output, &written);
+    Ok(())
+}
+
+fn diff(parent: &Path, child: &Path, json: bool, out: &mut impl Write) -> Result<(), CliError> {
+    let (a, b) = (storage::load(parent)?, storage::load(child)?);
+    let plan = |s: &SavedGenome| develop(&s.genome, s.params()).1.body_plan();
+    let report = Difference::of(
+        (parent.display().to_string(), &a.genome, &plan(&a)),
+        (child.display().to_string(), &b.genome, &plan(&b)),
+    );
+    if json {
+        out.write_all(storage::to_text(&report, Format::Json).as_bytes())?;
+    } else {
+        report::write_difference(out, &report)?;
+    }
     Ok(())
 }
 

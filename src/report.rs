@@ -1,6 +1,8 @@
-//! The robot tables that `population` and `headless` print: one row type for a robot (its
-//! body, and what it did when a run measured it), as text or as JSON.
+//! What the command line prints about robots: the tables of `population` and `headless` (one
+//! row type for a robot: its body, and what it did when a run measured it) and `diff`'s
+//! difference between a parent and a child, as text or as JSON.
 
+use crate::model::diff::Difference;
 use crate::model::{BlockCounts, Individual};
 use crate::sim::arena::Robot;
 use crate::sim::measure::RobotMeasure;
@@ -128,4 +130,55 @@ pub fn write_runs(out: &mut impl Write, rows: &[RobotRow], picked: usize) -> io:
         )?;
     }
     Ok(())
+}
+
+/// `diff` as text: a summary line, then every change.
+pub fn write_difference(out: &mut impl Write, d: &Difference) -> io::Result<()> {
+    let (g, b) = (&d.genome, &d.body);
+    writeln!(out, "{} -> {}: {}", d.parent, d.child, d.summary())?;
+    for p in &g.added {
+        writeln!(out, "  + protein {}: {}", p.index, protein(&p.protein))?;
+    }
+    for p in &g.removed {
+        writeln!(out, "  - protein {}: {}", p.index, protein(&p.protein))?;
+    }
+    for c in &g.changed {
+        writeln!(
+            out,
+            "  ~ protein {} {}: {} -> {}",
+            c.index, c.attribute, c.old, c.new
+        )?;
+    }
+    for (name, value) in [("beta", g.beta), ("delta", g.delta)] {
+        if let Some((old, new)) = value {
+            writeln!(out, "  ~ {name}: {old} -> {new}")?;
+        }
+    }
+    let inputs: Vec<String> = g.input_surfaces_changed.iter().map(u8::to_string).collect();
+    writeln!(
+        out,
+        "  checkpoints: {} changed on {} surfaces; surfaces of the child's inputs among them: [{}]",
+        g.checkpoints_changed,
+        g.surfaces_changed.len(),
+        inputs.join(" ")
+    )?;
+    let kinds = |c: &BlockCounts| format!("{} noop, {} hinge, {} motor", c.noop, c.hinge, c.motor);
+    let size = |[x, y, z]: [i32; 3]| format!("{x}x{y}x{z}");
+    writeln!(
+        out,
+        "  body: {} -> {} blocks, size {} -> {}; gained {}; lost {}",
+        b.blocks_before,
+        b.blocks_after,
+        size(b.size_before),
+        size(b.size_after),
+        kinds(&b.gained),
+        kinds(&b.lost)
+    )
+}
+
+fn protein(p: &crate::model::Protein) -> String {
+    format!(
+        "{:?} id {} enhancer {} inhibitor {}",
+        p.kind, p.id, p.enhancer, p.inhibitor
+    )
 }

@@ -148,8 +148,9 @@ pub struct Export {
 
 /// Writes robots `slots` of the current generation into a new `dir/export-<UTC timestamp>/`
 /// (`-1`, `-2`, ... when taken): per robot `robot<k>.ron`, `robot<k>.json` (the same genome
-/// document) and `robot<k>-body.json` (its body plan and growth log, as `develop --json`
-/// prints them).
+/// document), `robot<k>-body.json` (its body plan and growth log, as `develop --json`
+/// prints them) and, for a mutant, `robot<k>-diff.json` (what changed from its parent, as
+/// `diff --json` prints it).
 pub fn export(
     dir: &Path,
     population: &Population,
@@ -187,6 +188,10 @@ pub fn export(
             format!("robot{k}-body.json"),
             storage::to_text(&body, Format::Json),
         )?);
+        if let Some(difference) = population.difference(slot) {
+            let text = storage::to_text(&difference, Format::Json);
+            files.push(write(format!("robot{k}-diff.json"), text)?);
+        }
     }
     Ok(Export { folder, files })
 }

@@ -2,6 +2,7 @@
 //! is deterministic given its inputs; randomness enters only through a seeded RNG argument.
 
 pub mod body_plan;
+pub mod diff;
 pub mod genome;
 pub mod grn;
 pub mod growth;

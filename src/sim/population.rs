@@ -4,6 +4,7 @@
 //! arena, the clock, the measurements and the window read in that order.
 
 use super::SimSet;
+use crate::model::diff::Difference;
 use crate::model::viability::{self, GENERATION_SIZE, Individual};
 use crate::model::{DevParams, Genome, MutationRate, Viability, mutate, slot_rng};
 use bevy::prelude::*;
@@ -58,6 +59,8 @@ pub struct Population {
     robots: Vec<Individual>,
     /// One record per generation so far, the current one last.
     lineage: Vec<GenerationRecord>,
+    /// The robot the current generation's mutants come from (none for a random one).
+    parent: Option<Individual>,
     pub settings: Settings,
 }
 
@@ -86,6 +89,7 @@ impl Population {
                 settings,
             }],
             robots,
+            parent: None,
             settings,
         }
     }
@@ -106,12 +110,33 @@ impl Population {
         self.lineage.last().expect("a population always has a generation")
     }
 
+    /// What changed from the parent to robot `slot`; None for a random generation and for
+    /// an adopted genome itself (slot 0 of a loaded generation).
+    pub fn difference(&self, slot: usize) -> Option<Difference> {
+        let (parent, child) = (self.parent.as_ref()?, self.robots.get(slot)?);
+        let record = self.current();
+        let parent_name = match (&record.parent, &record.source) {
+            (Some(p), _) => format!("generation {} robot {}", p.generation, p.slot + 1),
+            (None, Some(source)) if slot > 0 => source.clone(),
+            _ => return None,
+        };
+        Some(Difference::of(
+            (parent_name, &parent.genome, &parent.body_plan),
+            (
+                format!("generation {} robot {}", self.generation, slot + 1),
+                &child.genome,
+                &child.body_plan,
+            ),
+        ))
+    }
+
     /// A fresh lineage: generation 0 of nine random genomes from `seed`.
     pub fn new_random(&mut self, seed: u64) {
         self.settings.seed = seed;
         let s = self.settings;
         self.robots = viability::random_generation(seed, s.params, s.viability);
         self.generation = 0;
+        self.parent = None;
         self.lineage = vec![GenerationRecord {
             generation: 0,
             seed,
@@ -123,11 +148,16 @@ impl Population {
 
     /// The next generation: nine viable mutants of robot `slot` (0-based).
     pub fn evolve(&mut self, slot: usize) -> Result<(), PopulationError> {
-        let parent = self.robots.get(slot).ok_or(PopulationError::NoSuchRobot(slot))?;
+        let parent = self
+            .robots
+            .get(slot)
+            .ok_or(PopulationError::NoSuchRobot(slot))?
+            .clone();
         let generation = self.generation + 1;
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;
         self.robots = viability::offspring(&parent.genome, s.rate, seed, s.params, s.viability);
+        self.parent = Some(parent);
         self.push_generation(seed, Some(slot), None);
         Ok(())
     }
@@ -145,6 +175,7 @@ impl Population {
             let mut rng = slot_rng(seed, slot);
             viability::draw_until_viable(|| mutate(&genome, s.rate, &mut rng), s.params, s.viability)
         }));
+        self.parent = robots.first().cloned();
         self.robots = robots;
         self.push_generation(seed, None, Some(source.into()));
     }

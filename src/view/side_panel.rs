@@ -7,9 +7,11 @@ use super::breeding::NextSeed;
 use super::camera::PanelArea;
 use super::files::{ExportChoice, SavedList};
 use super::{Mode, SavedGenomesDir, Selection};
+use crate::model::diff::Difference;
 use crate::model::growth::{MAX_STEM_CELLS_LIMIT, MAX_STEPS_LIMIT};
 use crate::model::mutation::RATE_RANGE;
 use crate::model::{DevParams, MutationRate};
+use crate::report;
 use crate::sim::arena::Robot;
 use crate::sim::measure::RobotMeasure;
 use crate::sim::oscillator::{CYCLE_S, MAX_SPEED, MIN_SPEED, Phase, SETTLE_S, SimClock};
@@ -267,6 +269,29 @@ fn robot_card(ui: &mut egui::Ui, view: &View, slot: usize, actions: &mut Message
             }
         });
     });
+    if let Some(difference) = view.population.difference(slot) {
+        mutated(ui, slot, &difference);
+    }
+}
+
+/// What mutated from the parent: one line, opening to what `watchmaker diff` prints.
+fn mutated(ui: &mut egui::Ui, slot: usize, difference: &Difference) {
+    let mut detail = Vec::new();
+    if report::write_difference(&mut detail, difference).is_err() {
+        return;
+    }
+    let detail = String::from_utf8_lossy(&detail);
+    let wrapped = |ui: &mut egui::Ui, text: &str| {
+        ui.add(egui::Label::new(RichText::new(text).small()).wrap());
+    };
+    wrapped(ui, &format!("mutated: {}", difference.summary()));
+    egui::CollapsingHeader::new(RichText::new("what mutated").small())
+        .id_salt(("mutated", slot))
+        .show_unindented(ui, |ui| {
+            for line in detail.lines().skip(1) {
+                wrapped(ui, line.trim());
+            }
+        });
 }
 
 fn load_list(ui: &mut egui::Ui, view: &View, actions: &mut MessageWriter<UiAction>) {

@@ -429,3 +429,50 @@ fn gui_refuses_bad_arguments_before_opening_a_window() {
         assert!(!stderr(&out).contains("panicked"));
     }
 }
+
+#[test]
+fn diff_names_what_a_mutation_changed() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let write = |name: &str, text: String| fs::write(dir.path().join(name), text).unwrap();
+    write(
+        "p.ron",
+        ok(&watchmaker(&["random-genome", "--seed", "1"], dir.path())),
+    );
+    ok(&watchmaker(
+        &["mutate", "p.ron", "--seed", "3", "-o", "c.ron"],
+        dir.path(),
+    ));
+
+    let text = ok(&watchmaker(&["diff", "p.ron", "c.ron"], dir.path()));
+    assert!(text.starts_with("p.ron -> c.ron: +"), "{text}");
+    assert!(
+        text.contains("  checkpoints: ") && text.contains("  body: "),
+        "{text}"
+    );
+    let doc: serde_json::Value = serde_json::from_str(&ok(&watchmaker(
+        &["diff", "p.ron", "c.ron", "--json"],
+        dir.path(),
+    )))
+    .unwrap();
+    // About 10% of the 7744 checkpoints are redrawn.
+    let checkpoints = doc["genome"]["checkpoints_changed"].as_u64().unwrap();
+    assert!((500..1100).contains(&checkpoints), "{checkpoints}");
+    assert_eq!(doc["genome"]["surfaces_changed"].as_array().unwrap().len(), 64);
+    // The body side agrees with what develop grows from each file.
+    let blocks = |file: &str| {
+        let grown: serde_json::Value =
+            serde_json::from_str(&ok(&watchmaker(&["develop", file, "--json"], dir.path()))).unwrap();
+        grown["blocks"].as_array().unwrap().len() as u64
+    };
+    assert_eq!(doc["body"]["blocks_before"].as_u64(), Some(blocks("p.ron")));
+    assert_eq!(doc["body"]["blocks_after"].as_u64(), Some(blocks("c.ron")));
+
+    let same = ok(&watchmaker(&["diff", "p.ron", "p.ron"], dir.path()));
+    assert!(
+        same.starts_with("p.ron -> p.ron: +0 -0 ~0 proteins; same body"),
+        "{same}"
+    );
+    let bad = watchmaker(&["diff", "p.ron", "missing.ron"], dir.path());
+    assert_eq!(bad.status.code(), Some(1));
+    assert_eq!(stderr(&bad).lines().count(), 1, "{}", stderr(&bad));
+}

@@ -147,3 +147,40 @@ fn export_writes_ron_json_and_the_body_plan_of_each_chosen_robot() {
         "nothing ticked"
     );
 }
+
+#[test]
+fn an_export_of_mutants_says_what_mutated_in_each() {
+    let dir = Scratch::new("files-export-diff");
+    let mut p = population();
+    p.evolve(4).unwrap();
+    let t = SystemTime::UNIX_EPOCH + Duration::from_secs(1_765_000_000);
+    let export = saved_genomes::export(dir.path(), &p, &[1], t).unwrap();
+    let names: Vec<_> = export
+        .files
+        .iter()
+        .map(|f| f.file_name().unwrap().to_owned())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "robot2.ron",
+            "robot2.json",
+            "robot2-body.json",
+            "robot2-diff.json"
+        ]
+    );
+    let diff: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(&export.files[3]).unwrap()).unwrap();
+    assert_eq!(diff["parent"], "generation 0 robot 5");
+    assert_eq!(diff["child"], "generation 1 robot 2");
+    let expected = p.difference(1).unwrap();
+    assert_eq!(
+        diff["genome"]["checkpoints_changed"],
+        expected.genome.checkpoints_changed
+    );
+    assert_eq!(diff["body"]["blocks_after"], p.robots()[1].body_plan.blocks.len());
+    assert!(
+        population().difference(0).is_none(),
+        "a random robot has no parent"
+    );
+}
