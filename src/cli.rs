@@ -179,6 +179,10 @@ pub struct ViabilityArgs {
     /// Redraw robots with fewer actuated hinges than this (0: no minimum).
     #[arg(long, default_value_t = Viability::default().min_hinges)]
     min_hinges: usize,
+    /// Keep robots whose body repeats their parent's or an earlier robot's (distinct bodies
+    /// off; by default such a draw is redrawn like a non-viable one).
+    #[arg(long)]
+    allow_same_bodies: bool,
 }
 
 impl DevArgs {
@@ -201,6 +205,7 @@ impl ViabilityArgs {
         Viability {
             min_blocks: self.min_blocks,
             min_hinges: self.min_hinges,
+            distinct_bodies: !self.allow_same_bodies,
         }
     }
 }
@@ -398,8 +403,17 @@ fn population(args: &PopulationArgs, out: &mut impl Write) -> Result<(), CliErro
     }
     writeln!(
         out,
-        "generation 0, seed {}: {} steps, {} stem cells; redraw below {} blocks or {} actuated hinges",
-        report.seed, report.max_steps, report.max_stem_cells, viability.min_blocks, viability.min_hinges
+        "generation 0, seed {}: {} steps, {} stem cells; redraw below {} blocks or {} actuated hinges{}",
+        report.seed,
+        report.max_steps,
+        report.max_stem_cells,
+        viability.min_blocks,
+        viability.min_hinges,
+        if viability.distinct_bodies {
+            ", or a body seen before"
+        } else {
+            ""
+        }
     )?;
     Ok(report::write_bodies(out, &report.robots)?)
 }

@@ -3,7 +3,7 @@
 //! difference between a parent and a child, as text or as JSON.
 
 use crate::model::diff::Difference;
-use crate::model::{BlockCounts, Individual};
+use crate::model::{BlockCounts, Individual, SameBodyAs};
 use crate::sim::arena::Robot;
 use crate::sim::measure::RobotMeasure;
 use serde::Serialize;
@@ -19,6 +19,9 @@ pub struct RobotRow {
     pub extent: [i32; 3],
     pub draws: u32,
     pub viable: bool,
+    /// Whose body it repeats, when its draws ran out with distinct bodies on.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub same_body_as: Option<SameBodyAs>,
     /// Present when the robot was simulated.
     #[serde(flatten)]
     pub run: Option<RunRow>,
@@ -52,6 +55,7 @@ impl RobotRow {
             extent: individual.body_plan.extent().into(),
             draws: individual.draws,
             viable: individual.viable,
+            same_body_as: individual.same_body_as,
             run: None,
         }
     }

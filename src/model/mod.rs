@@ -14,7 +14,7 @@ pub use body_plan::{Block, BlockCounts, BlockKind, BodyPlan};
 pub use genome::{Genome, GenomeError, Protein, ProteinKind};
 pub use growth::{Action, DevParams, Growth, Organism, Orientation, Turn, Voxel, develop};
 pub use mutation::{MutationRate, mutate};
-pub use viability::{Individual, Viability};
+pub use viability::{Individual, SameBodyAs, Viability};
 
 use rand::SeedableRng;
 

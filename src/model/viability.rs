@@ -1,6 +1,8 @@
 //! The blind watchmaker's draws (SPEC 7): generation 0 from a seed, offspring of a chosen
-//! parent, and the viability filter that redraws trivial robots. Each of the nine slots has
-//! its own ChaCha stream of the generation's seed, so one slot's redraws never shift another's.
+//! parent, and the viability filter that redraws trivial robots and, with distinct bodies
+//! on, robots whose body plan repeats their parent's or an earlier sibling's. Each of the
+//! nine slots has its own ChaCha stream of the generation's seed, so one slot's redraws never
+//! shift another's draws (though they decide which bodies a later slot must differ from).
 
 use super::body_plan::BodyPlan;
 use super::genome::Genome;
@@ -14,12 +16,19 @@ pub const GENERATION_SIZE: usize = 9;
 /// Draws per slot before the last one is kept and marked non-viable.
 pub const MAX_DRAWS: u32 = 200;
 
-/// Minimums a robot must reach to be kept; 0 turns a check off.
+/// Minimums a robot must reach to be kept (0 turns a check off), and whether its body must
+/// differ from its parent's and its earlier siblings'.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Viability {
     pub min_blocks: usize,
     /// Counted over actuated hinges (a hinge that touches at least one motor).
     pub min_hinges: usize,
+    #[serde(default = "distinct_by_default")]
+    pub distinct_bodies: bool,
+}
+
+fn distinct_by_default() -> bool {
+    true
 }
 
 impl Default for Viability {
@@ -27,6 +36,7 @@ impl Default for Viability {
         Viability {
             min_blocks: 4,
             min_hinges: 1,
+            distinct_bodies: true,
         }
     }
 }
@@ -35,6 +45,7 @@ impl Viability {
     pub const OFF: Viability = Viability {
         min_blocks: 0,
         min_hinges: 0,
+        distinct_bodies: false,
     };
 
     pub fn accepts(&self, plan: &BodyPlan) -> bool {
@@ -52,6 +63,16 @@ pub struct Individual {
     pub draws: u32,
     /// False when all [`MAX_DRAWS`] draws failed the filter and the last was kept.
     pub viable: bool,
+    /// Set when the draw that was kept has the body of its parent or of an earlier robot.
+    pub same_body_as: Option<SameBodyAs>,
+}
+
+/// Whose body plan a robot repeats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SameBodyAs {
+    Parent,
+    /// Robot `slot` (0-based) of the same generation.
+    Robot(usize),
 }
 
 impl Individual {
@@ -64,23 +85,61 @@ impl Individual {
             growth,
             draws: 1,
             viable: true,
+            same_body_as: None,
         }
     }
 }
 
-/// Draws genomes until one passes `viability` or [`MAX_DRAWS`] are spent.
+/// The bodies a new robot must not repeat: its parent's, then its earlier siblings'.
+#[derive(Clone, Debug, Default)]
+pub struct Taken {
+    parent: Option<BodyPlan>,
+    siblings: Vec<BodyPlan>,
+}
+
+impl Taken {
+    pub fn with_parent(parent: &BodyPlan) -> Taken {
+        Taken {
+            parent: Some(parent.clone()),
+            siblings: Vec::new(),
+        }
+    }
+
+    /// Whose body `plan` repeats, if anyone's.
+    pub fn find(&self, plan: &BodyPlan) -> Option<SameBodyAs> {
+        if self.parent.as_ref() == Some(plan) {
+            return Some(SameBodyAs::Parent);
+        }
+        self.siblings
+            .iter()
+            .position(|p| p == plan)
+            .map(SameBodyAs::Robot)
+    }
+
+    fn push(&mut self, plan: &BodyPlan) {
+        self.siblings.push(plan.clone());
+    }
+}
+
+/// Draws genomes until one passes `viability` (and, with distinct bodies, repeats nobody in
+/// `taken`) or [`MAX_DRAWS`] are spent; the kept robot's body joins `taken`.
 pub fn draw_until_viable(
     mut draw: impl FnMut() -> Genome,
     params: DevParams,
     viability: Viability,
+    taken: &mut Taken,
 ) -> Individual {
     let mut draws = 0;
     loop {
         draws += 1;
         let mut individual = Individual::grow(draw(), params);
         individual.draws = draws;
-        individual.viable = viability.accepts(&individual.body_plan);
+        individual.same_body_as = taken
+            .find(&individual.body_plan)
+            .filter(|_| viability.distinct_bodies);
+        individual.viable = viability.accepts(&individual.body_plan) && individual.same_body_as.is_none();
         if individual.viable || draws == MAX_DRAWS {
+            taken.push(&individual.body_plan);
             return individual;
         }
     }
@@ -88,26 +147,29 @@ pub fn draw_until_viable(
 
 /// Generation 0: nine random genomes, slot k drawn from stream k of `seed`.
 pub fn random_generation(seed: u64, params: DevParams, viability: Viability) -> Vec<Individual> {
+    let mut taken = Taken::default();
     (0..GENERATION_SIZE)
         .map(|slot| {
             let mut rng = slot_rng(seed, slot);
-            draw_until_viable(|| Genome::random(&mut rng), params, viability)
+            draw_until_viable(|| Genome::random(&mut rng), params, viability, &mut taken)
         })
         .collect()
 }
 
-/// Nine viable mutants of `parent`, slot k drawn from stream k of `seed`.
+/// Nine viable mutants of `parent` (whose body is `parent_plan`), slot k drawn from stream k
+/// of `seed`.
 pub fn offspring(
-    parent: &Genome,
+    (parent, parent_plan): (&Genome, &BodyPlan),
     rate: MutationRate,
     seed: u64,
     params: DevParams,
     viability: Viability,
 ) -> Vec<Individual> {
+    let mut taken = Taken::with_parent(parent_plan);
     (0..GENERATION_SIZE)
         .map(|slot| {
             let mut rng = slot_rng(seed, slot);
-            draw_until_viable(|| mutate(parent, rate, &mut rng), params, viability)
+            draw_until_viable(|| mutate(parent, rate, &mut rng), params, viability, &mut taken)
         })
         .collect()
 }
@@ -141,12 +203,13 @@ mod tests {
     fn an_impossible_filter_keeps_the_last_draw_and_marks_it() {
         let impossible = Viability {
             min_blocks: 100_000,
-            min_hinges: 0,
+            ..Viability::OFF
         };
         let r = draw_until_viable(
             || Genome::random(&mut crate::model::seeded_rng(5)),
             DevParams::default(),
             impossible,
+            &mut Taken::default(),
         );
         assert_eq!(r.draws, MAX_DRAWS);
         assert!(!r.viable);
@@ -155,11 +218,77 @@ mod tests {
     #[test]
     fn offspring_are_viable_mutants_of_the_parent() {
         let params = DevParams::default();
-        let parent = random_generation(2, params, Viability::default())
-            .remove(4)
-            .genome;
-        let kids = offspring(&parent, MutationRate::default(), 77, params, Viability::default());
+        let parent = random_generation(2, params, Viability::default()).remove(4);
+        let kids = offspring(
+            (&parent.genome, &parent.body_plan),
+            MutationRate::default(),
+            77,
+            params,
+            Viability::default(),
+        );
         assert_eq!(kids.len(), GENERATION_SIZE);
-        assert!(kids.iter().all(|k| k.genome != parent && k.viable));
+        assert!(kids.iter().all(|k| k.genome != parent.genome && k.viable));
+        assert!(
+            kids.iter().all(|k| k.body_plan != parent.body_plan),
+            "distinct from the parent"
+        );
+    }
+
+    #[test]
+    fn generation_zero_of_seeds_1_to_4_has_nine_distinct_bodies() {
+        for seed in 1..=4 {
+            let g = random_generation(seed, DevParams::default(), Viability::default());
+            for (i, a) in g.iter().enumerate() {
+                assert!(
+                    a.viable && a.same_body_as.is_none(),
+                    "seed {seed} robot {}",
+                    i + 1
+                );
+                assert!(
+                    g[..i].iter().all(|b| b.body_plan != a.body_plan),
+                    "seed {seed} robot {}",
+                    i + 1
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_repeat_kept_when_the_draws_run_out_says_whose_body_it_has() {
+        // A genome that cannot change: every draw is the parent's body again.
+        let parent = random_generation(1, DevParams::default(), Viability::default()).remove(0);
+        let mut taken = Taken::with_parent(&parent.body_plan);
+        let viability = Viability::default();
+        let r = draw_until_viable(
+            || parent.genome.clone(),
+            DevParams::default(),
+            viability,
+            &mut taken,
+        );
+        assert_eq!(
+            (r.draws, r.viable, r.same_body_as),
+            (MAX_DRAWS, false, Some(SameBodyAs::Parent))
+        );
+        let again = draw_until_viable(
+            || parent.genome.clone(),
+            DevParams::default(),
+            viability,
+            &mut taken,
+        );
+        assert_eq!(
+            again.same_body_as,
+            Some(SameBodyAs::Parent),
+            "the parent is named first"
+        );
+        let off = Viability {
+            distinct_bodies: false,
+            ..viability
+        };
+        let r = draw_until_viable(|| parent.genome.clone(), DevParams::default(), off, &mut taken);
+        assert_eq!(
+            (r.draws, r.viable, r.same_body_as),
+            (1, true, None),
+            "off: as before"
+        );
     }
 }

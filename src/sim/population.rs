@@ -156,7 +156,13 @@ impl Population {
         let generation = self.generation + 1;
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;
-        self.robots = viability::offspring(&parent.genome, s.rate, seed, s.params, s.viability);
+        self.robots = viability::offspring(
+            (&parent.genome, &parent.body_plan),
+            s.rate,
+            seed,
+            s.params,
+            s.viability,
+        );
         self.parent = Some(parent);
         self.push_generation(seed, Some(slot), None);
         Ok(())
@@ -170,11 +176,19 @@ impl Population {
         let generation = self.generation + 1;
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;
-        let mut robots = vec![Individual::grow(genome.clone(), s.params)];
-        robots.extend((1..GENERATION_SIZE).map(|slot| {
+        let loaded = Individual::grow(genome.clone(), s.params);
+        let mut taken = viability::Taken::with_parent(&loaded.body_plan);
+        let mut robots = vec![loaded];
+        for slot in 1..GENERATION_SIZE {
             let mut rng = slot_rng(seed, slot);
-            viability::draw_until_viable(|| mutate(&genome, s.rate, &mut rng), s.params, s.viability)
-        }));
+            let draw = || mutate(&genome, s.rate, &mut rng);
+            robots.push(viability::draw_until_viable(
+                draw,
+                s.params,
+                s.viability,
+                &mut taken,
+            ));
+        }
         self.parent = robots.first().cloned();
         self.robots = robots;
         self.push_generation(seed, None, Some(source.into()));

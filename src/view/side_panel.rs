@@ -10,7 +10,7 @@ use super::{Mode, SavedGenomesDir, Selection};
 use crate::model::diff::Difference;
 use crate::model::growth::{MAX_STEM_CELLS_LIMIT, MAX_STEPS_LIMIT};
 use crate::model::mutation::RATE_RANGE;
-use crate::model::{DevParams, MutationRate};
+use crate::model::{DevParams, MutationRate, SameBodyAs};
 use crate::report;
 use crate::sim::arena::Robot;
 use crate::sim::measure::RobotMeasure;
@@ -262,6 +262,7 @@ fn robot_card(ui: &mut egui::Ui, view: &View, slot: usize, actions: &mut Message
         }
         let draws = if robot.draws == 1 { "draw" } else { "draws" };
         ui.label(format!("· {} {draws}", robot.draws));
+
         ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
             let mut chosen = view.choice.chosen[slot];
             if ui.checkbox(&mut chosen, "export").changed() {
@@ -269,6 +270,15 @@ fn robot_card(ui: &mut egui::Ui, view: &View, slot: usize, actions: &mut Message
             }
         });
     });
+    // Distinct bodies could not be had within the draws.
+    let same = match robot.same_body_as {
+        None => None,
+        Some(SameBodyAs::Parent) => Some("same body as its parent".to_string()),
+        Some(SameBodyAs::Robot(k)) => Some(format!("same body as robot {}", k + 1)),
+    };
+    if let Some(same) = same {
+        ui.colored_label(ERROR_COLOUR, RichText::new(same).small());
+    }
     if let Some(difference) = view.population.difference(slot) {
         mutated(ui, slot, &difference);
     }
@@ -380,6 +390,10 @@ fn settings_grid(ui: &mut egui::Ui, settings: &mut Settings, next_seed: &mut u64
     ui.end_row();
     ui.label("min hinges");
     ui.add(egui::DragValue::new(&mut settings.viability.min_hinges).range(0..=1_000));
+    ui.end_row();
+    ui.label("distinct bodies");
+    ui.checkbox(&mut settings.viability.distinct_bodies, "")
+        .on_hover_text("redraw a robot whose body repeats its parent's or an earlier robot's");
     ui.end_row();
     ui.label("seed of New random");
     ui.add(egui::DragValue::new(next_seed));

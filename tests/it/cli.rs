@@ -476,3 +476,27 @@ fn diff_names_what_a_mutation_changed() {
     assert_eq!(bad.status.code(), Some(1));
     assert_eq!(stderr(&bad).lines().count(), 1, "{}", stderr(&bad));
 }
+
+#[test]
+fn allow_same_bodies_gives_back_the_repeats_distinct_bodies_redraw() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let robots = |args: &[&str]| -> Vec<serde_json::Value> {
+        let doc: serde_json::Value = serde_json::from_str(&ok(&watchmaker(args, dir.path()))).unwrap();
+        doc["robots"].as_array().unwrap().clone()
+    };
+    // Seed 1 without the rule: robots 1 and 7 are the same 41-block chain, as are 4 and 9.
+    let off = robots(&["population", "--seed", "1", "--json", "--allow-same-bodies"]);
+    assert_eq!(off[0]["counts"], off[6]["counts"]);
+    assert_eq!(off[3]["counts"], off[8]["counts"]);
+    let on = robots(&["population", "--seed", "1", "--json"]);
+    assert_ne!(on[0]["counts"], on[6]["counts"]);
+    assert_ne!(on[3]["counts"], on[8]["counts"]);
+    for k in [0, 1, 2, 3, 4, 5, 7] {
+        assert_eq!(
+            on[k],
+            off[k],
+            "robot {} draws from its own stream either way",
+            k + 1
+        );
+    }
+}

@@ -686,3 +686,52 @@ fn displacement_counts_from_the_end_of_settling() {
         assert_eq!(r.displacement_m, travelled);
     }
 }
+
+/// Issue 10's measurement: every robot of generation 0 of seeds 1..4 evolved as Evolve does,
+/// with distinct bodies off and on. On, no mutant may repeat its parent's or a sibling's body
+/// unless it is marked so. `cargo test --test it distinct -- --nocapture` prints the numbers.
+#[test]
+fn with_distinct_bodies_no_mutant_repeats_its_parent_or_a_sibling_unmarked() {
+    let count = |distinct_bodies: bool| {
+        let (mut same_as_parent, mut marked, mut draws) = (0, 0, 0);
+        for seed in 1..=4 {
+            let settings = Settings {
+                seed,
+                viability: watchmaker::model::Viability {
+                    distinct_bodies,
+                    ..Default::default()
+                },
+                ..Settings::default()
+            };
+            let generation0 = Population::random(settings);
+            for slot in 0..9 {
+                let mut p = Population::random(settings);
+                p.evolve(slot).unwrap();
+                let parent = &generation0.robots()[slot].body_plan;
+                for (k, kid) in p.robots().iter().enumerate() {
+                    draws += kid.draws;
+                    marked += usize::from(kid.same_body_as.is_some());
+                    let repeats = &kid.body_plan == parent
+                        || p.robots()[..k].iter().any(|s| s.body_plan == kid.body_plan);
+                    same_as_parent += usize::from(&kid.body_plan == parent);
+                    if distinct_bodies {
+                        assert_eq!(
+                            repeats,
+                            kid.same_body_as.is_some(),
+                            "seed {seed} robot {} kid {k}",
+                            slot + 1
+                        );
+                    }
+                }
+            }
+        }
+        (same_as_parent, marked, draws)
+    };
+    let (off_same, _, off_draws) = count(false);
+    let (on_same, on_marked, on_draws) = count(true);
+    eprintln!(
+        "324 mutants: distinct bodies off: {off_same} with the parent's body, {off_draws} draws; \
+         on: {on_same} with the parent's body ({on_marked} marked repeats), {on_draws} draws"
+    );
+    assert!(on_same <= on_marked);
+}
