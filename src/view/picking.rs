@@ -1,7 +1,7 @@
-//! Clicking a robot: any block of it selects it, a double-click also flies the camera there,
-//! and the one under the pointer is hinted. egui's picking backend sits on top of the meshes,
-//! so a click on the panel never reaches a robot behind it. A drag (orbiting the camera) that
-//! happens to end on the robot it started on is not a click.
+//! Clicking a robot: any block of it, or its pad, selects it, a double-click also flies the
+//! camera there, and the one under the pointer is hinted. egui's picking backend sits on top
+//! of the meshes, so a click on the panel never reaches a robot behind it. A drag (orbiting
+//! the camera) that happens to end on the robot it started on is not a click.
 
 use super::actions::{UiAction, ViewAction};
 use super::scene::RobotMesh;

@@ -27,7 +27,7 @@ pub const AXIS_COLOUR: Color = Color::srgb(0.10, 0.10, 0.12);
 pub const SELECTED_COLOUR: Color = Color::srgb(1.0, 0.84, 0.20);
 pub const HOVERED_COLOUR: Color = Color::srgb(0.70, 0.86, 1.0);
 
-/// Every mesh of robot `slot`; a click on one selects the robot.
+/// Every mesh of robot `slot`, and its pad; a click on one selects the robot.
 #[derive(Component, Debug, Clone, Copy)]
 pub struct RobotMesh {
     pub slot: usize,
@@ -260,13 +260,15 @@ fn pads_and_ground(
     ));
     let pad = PAD_FRACTION * arena.spacing;
     for (slot, centre) in arena.pads.iter().enumerate() {
+        // Pickable as the robot itself: a robot in the overview is a few pixels wide and moves,
+        // its pad is a broad target that stays put.
         commands.spawn((
             Floor,
             Pad { slot },
+            RobotMesh { slot },
             Mesh3d(palette.cube.clone()),
             MeshMaterial3d(palette.pads[0].clone()),
             Transform::from_translation(*centre + Vec3::Y * 0.001).with_scale(Vec3::new(pad, 0.002, pad)),
-            Pickable::IGNORE,
         ));
     }
 }
