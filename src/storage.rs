@@ -358,10 +358,37 @@ pub fn to_text<T: Serialize>(value: &T, format: Format) -> String {
 /// is then hard-linked to a free name: the link fails rather than replace an existing file,
 /// so a concurrent writer cannot be overwritten either.
 pub fn write_new(path: &Path, contents: &[u8]) -> Result<PathBuf, FileError> {
-    let dir = match path.parent() {
+    let tmp = write_temporary(path, contents)?;
+    let result = link_to_free_name(&tmp, path);
+    let _ = fs::remove_file(&tmp);
+    result
+}
+
+/// Replaces `path` with `contents` atomically: a temporary file in the same folder, synced,
+/// renamed over it, and the folder synced, so a crash at any moment leaves either the old
+/// version or the new one whole (what an autosave needs).
+pub fn write_replacing(path: &Path, contents: &[u8]) -> Result<(), FileError> {
+    let tmp = write_temporary(path, contents)?;
+    if let Err(e) = fs::rename(&tmp, path) {
+        let _ = fs::remove_file(&tmp);
+        return Err(FileError::io(path, &e));
+    }
+    // The rename itself lives in the folder's entry, which needs syncing too.
+    fs::File::open(folder_of(path))
+        .and_then(|dir| dir.sync_all())
+        .map_err(|e| FileError::io(path, &e))
+}
+
+fn folder_of(path: &Path) -> PathBuf {
+    match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
-    };
+    }
+}
+
+/// `contents` in a fresh, synced temporary file next to `path`.
+fn write_temporary(path: &Path, contents: &[u8]) -> Result<PathBuf, FileError> {
+    let dir = folder_of(path);
     if !dir.is_dir() {
         return Err(FileError::new(
             path,
@@ -382,13 +409,13 @@ pub fn write_new(path: &Path, contents: &[u8]) -> Result<PathBuf, FileError> {
         f.write_all(contents)?;
         f.sync_all()
     });
-    if let Err(e) = written {
-        let _ = fs::remove_file(&tmp);
-        return Err(FileError::io(path, &e));
+    match written {
+        Ok(()) => Ok(tmp),
+        Err(e) => {
+            let _ = fs::remove_file(&tmp);
+            Err(FileError::io(path, &e))
+        }
     }
-    let result = link_to_free_name(&tmp, path);
-    let _ = fs::remove_file(&tmp);
-    result
 }
 
 fn link_to_free_name(tmp: &Path, path: &Path) -> Result<PathBuf, FileError> {

@@ -3,7 +3,7 @@
 
 use crate::Scratch;
 use std::fs;
-use watchmaker::storage::{MAX_FILE_BYTES, load, write_new};
+use watchmaker::storage::{MAX_FILE_BYTES, load, write_new, write_replacing};
 
 #[test]
 fn write_new_never_overwrites_and_leaves_no_temporary_files() {
@@ -58,4 +58,30 @@ fn an_oversized_or_missing_file_is_refused_before_parsing() {
     let binary = dir.path().join("bin.ron");
     fs::write(&binary, [0xff, 0xfe, 0x00]).unwrap();
     assert!(load(&binary).unwrap_err().problem.to_string().contains("UTF-8"));
+}
+
+#[test]
+fn write_replacing_swaps_the_whole_file_or_leaves_the_old_one() {
+    let dir = Scratch::new("replace");
+    let path = dir.path().join("session.ron");
+    write_replacing(&path, b"first version").unwrap();
+    write_replacing(&path, b"second").unwrap();
+    assert_eq!(fs::read(&path).unwrap(), b"second");
+    let names: Vec<_> = fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, ["session.ron"], "no temporary file is left");
+    // A replacement that cannot land (a folder stands in the way) changes nothing.
+    let blocked = dir.path().join("blocked.ron");
+    fs::create_dir(&blocked).unwrap();
+    fs::write(blocked.join("inside"), b"x").unwrap();
+    assert!(write_replacing(&blocked, b"new").is_err());
+    assert!(blocked.join("inside").is_file());
+    assert!(write_replacing(&dir.path().join("nope/s.ron"), b"x").is_err());
+    assert_eq!(
+        fs::read_dir(dir.path()).unwrap().count(),
+        2,
+        "nothing left behind"
+    );
 }
