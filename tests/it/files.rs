@@ -104,6 +104,14 @@ fn load_makes_the_file_the_parent_of_a_new_generation_grown_with_its_parameters(
     assert_eq!(p.current().source.as_deref(), Some("small.ron"));
 }
 
+fn file_names(export: &saved_genomes::Export) -> Vec<std::ffi::OsString> {
+    export
+        .files
+        .iter()
+        .map(|f| f.file_name().unwrap().to_owned())
+        .collect()
+}
+
 #[test]
 fn export_writes_ron_json_and_the_body_plan_of_each_chosen_robot() {
     let dir = Scratch::new("files-export");
@@ -111,11 +119,7 @@ fn export_writes_ron_json_and_the_body_plan_of_each_chosen_robot() {
     let t = SystemTime::UNIX_EPOCH + Duration::from_secs(1_765_000_000);
     let export = saved_genomes::export(dir.path(), &p, &[0, 6], t).unwrap();
     assert_eq!(export.folder, dir.path().join("export-20251206-054640"));
-    let names: Vec<_> = export
-        .files
-        .iter()
-        .map(|f| f.file_name().unwrap().to_owned())
-        .collect();
+    let names = file_names(&export);
     assert_eq!(
         names,
         [
@@ -155,11 +159,7 @@ fn an_export_of_mutants_says_what_mutated_in_each() {
     p.evolve(4).unwrap();
     let t = SystemTime::UNIX_EPOCH + Duration::from_secs(1_765_000_000);
     let export = saved_genomes::export(dir.path(), &p, &[1], t).unwrap();
-    let names: Vec<_> = export
-        .files
-        .iter()
-        .map(|f| f.file_name().unwrap().to_owned())
-        .collect();
+    let names = file_names(&export);
     assert_eq!(
         names,
         [
