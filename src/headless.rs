@@ -8,7 +8,9 @@ use crate::saved_genomes::{self, SavedGenomesError};
 use crate::sim::measure::measured_robots;
 use crate::sim::physics::PHYSICS_HZ;
 use crate::sim::population::{Breed, Population, Settings};
+use crate::sim::session::{Origin, Session};
 use crate::sim::{headless_app, oscillator::SimClock};
+use crate::storage;
 use bevy::prelude::*;
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::RngExt;
@@ -69,6 +71,9 @@ pub struct Options {
     pub progress: bool,
 }
 
+/// The lineage of a run, as a session file in `--out` (what `gui --session` will open).
+pub const SESSION_FILE: &str = "session.ron";
+
 /// Upper bounds that keep a typo from running for days.
 pub const MAX_GENERATIONS: u32 = 100_000;
 pub const MAX_SECONDS: f64 = 3_600.0;
@@ -121,8 +126,11 @@ pub fn run(options: &Options) -> Result<Report, HeadlessError> {
     saved_genomes::create_dir(&options.out)?;
     let steps = (options.seconds * PHYSICS_HZ).round().max(1.0) as u64;
     let bar = progress_bar(options, steps);
-    let mut app = headless_app(Population::random(options.settings));
-    let mut generations = Vec::new();
+    let population = Population::random(options.settings);
+    let mut session = Session::start(&population);
+    let session_file = options.out.join(SESSION_FILE);
+    let mut app = headless_app(population);
+    let mut generations: Vec<GenerationReport> = Vec::new();
     for g in 0..options.generations {
         app.update(); // spawns the generation; the clock restarts at 0
         while app.world().resource::<SimClock>().steps() < steps {
@@ -133,6 +141,14 @@ pub fn run(options: &Options) -> Result<Report, HeadlessError> {
             }
         }
         let report = generation_report(app.world_mut(), options)?;
+        if let Some(parent) = generations.last() {
+            let (from, robot) = (session.current, parent.picked - 1);
+            let population = app.world().resource::<Population>();
+            session.record(Origin::Evolved { from, robot }, population);
+        }
+        session.pick(report.picked - 1);
+        // After every generation, so a run stopped half-way still opens where it was.
+        storage::save_session(&session_file, &session).map_err(SavedGenomesError::from)?;
         if g + 1 < options.generations {
             bar.set_message(format!("generation {}", g + 1));
             app.world_mut().write_message(Breed::Evolve(report.picked - 1));

@@ -5,6 +5,7 @@
 
 use crate::model::growth::{DevParams, GrowthStep, ParamsError};
 use crate::model::{Block, BlockCounts, BodyPlan, Genome, Growth};
+use crate::sim::session::{Origin, Session, SessionError};
 use serde::de::{DeserializeOwned, IgnoredAny};
 use serde::{Deserialize, Deserializer, Serialize};
 use std::fs;
@@ -186,6 +187,8 @@ pub enum ParseError {
     Invalid(String),
     #[error(transparent)]
     Params(#[from] ParamsError),
+    #[error(transparent)]
+    Session(#[from] SessionError),
 }
 
 impl FileError {
@@ -314,6 +317,61 @@ pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, ParseErro
     // The one place development parameters from outside are checked.
     saved.params().validate()?;
     Ok(saved)
+}
+
+/// Version of the session format this app writes and the newest it reads.
+pub const SESSION_FORMAT_VERSION: u32 = 1;
+
+/// A session file: the breeding session's tree of generations (see `sim::session`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SessionFile {
+    pub format_version: u32,
+    #[serde(default)]
+    pub app_version: String,
+    pub session: Session,
+}
+
+/// Reads a session document, checking its version, its tree and every loaded genome's
+/// parameters (the genomes check themselves as they are read).
+pub fn parse_session(text: &str, format: Format) -> Result<Session, ParseError> {
+    if text.trim().is_empty() {
+        return Err(ParseError::Empty);
+    }
+    if let Ok(Peek {
+        format_version: Some(v),
+        ..
+    }) = parse(text, format)
+        && v > u64::from(SESSION_FORMAT_VERSION)
+    {
+        return Err(ParseError::Newer(v));
+    }
+    let file: SessionFile = parse(text, format)?;
+    if file.format_version == 0 {
+        return Err(ParseError::VersionZero);
+    }
+    file.session.check()?;
+    for node in &file.session.nodes {
+        if let Origin::Loaded { params, .. } = &node.origin {
+            params.validate()?;
+        }
+    }
+    Ok(file.session)
+}
+
+pub fn load_session(path: &Path) -> Result<Session, FileError> {
+    let text = read_text(path)?;
+    let format = Format::from_path(path).unwrap_or_else(|| Format::sniff(&text));
+    parse_session(&text, format).map_err(|e| FileError::new(path, e))
+}
+
+/// Writes `session` over `path` atomically, as RON.
+pub fn save_session(path: &Path, session: &Session) -> Result<(), FileError> {
+    let file = SessionFile {
+        format_version: SESSION_FORMAT_VERSION,
+        app_version: env!("CARGO_PKG_VERSION").into(),
+        session: session.clone(),
+    };
+    write_replacing(path, to_text(&file, Format::Ron).as_bytes())
 }
 
 /// Reads a whole file, refusing anything larger than [`MAX_FILE_BYTES`]. `-` is stdin.

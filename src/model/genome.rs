@@ -219,6 +219,27 @@ impl Genome {
     pub fn count(&self, kind: ProteinKind) -> usize {
         self.proteins.iter().filter(|p| p.kind == kind).count()
     }
+
+    /// FNV-1a over every gene's bits: equal for bit-identical genomes on every platform and
+    /// version (unlike `std`'s hasher), so a file can record it and a reader check it.
+    pub fn fingerprint(&self) -> u64 {
+        let kinds = |k: ProteinKind| match k {
+            ProteinKind::Input => 0u8,
+            ProteinKind::Output => 1,
+            ProteinKind::Regulatory => 2,
+        };
+        let proteins = self
+            .proteins
+            .iter()
+            .flat_map(|p| [p.id, p.enhancer, p.inhibitor, kinds(p.kind)]);
+        let floats = [self.beta, self.delta]
+            .into_iter()
+            .chain(self.hormones.iter().copied())
+            .flat_map(|x| x.to_bits().to_le_bytes());
+        proteins.chain(floats).fold(0xcbf2_9ce4_8422_2325, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+        })
+    }
 }
 
 pub(crate) fn random_dynamics(rng: &mut impl Rng) -> f64 {

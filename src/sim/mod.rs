@@ -7,6 +7,7 @@ pub mod measure;
 pub mod oscillator;
 pub mod physics;
 pub mod population;
+pub mod session;
 
 use bevy::prelude::*;
 

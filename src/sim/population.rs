@@ -8,10 +8,10 @@ use crate::model::diff::Difference;
 use crate::model::viability::{self, GENERATION_SIZE, Individual};
 use crate::model::{DevParams, Genome, MutationRate, Viability, mutate, slot_rng};
 use bevy::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// What the next generation is made with; the window's settings panel edits these.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Settings {
     pub rate: MutationRate,
     pub params: DevParams,

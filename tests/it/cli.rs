@@ -306,20 +306,19 @@ fn headless_prints_the_same_tables_twice_and_saves_each_pick() {
     assert_eq!(first.matches("\ngeneration ").count(), 2, "{first}");
     assert!(first.contains("picked robot"));
     for run in ["a", "b"] {
-        let files: Vec<_> = fs::read_dir(dir.path().join(run))
+        let mut files: Vec<_> = fs::read_dir(dir.path().join(run))
             .unwrap()
             .map(|e| e.unwrap().file_name())
             .collect();
-        assert_eq!(files.len(), 2, "{files:?}");
+        files.sort();
+        assert_eq!(
+            files,
+            ["gen0-robot6.ron", "gen1-robot7.ron", "session.ron"],
+            "two picks and the lineage"
+        );
     }
     // A saved pick loads back and grows.
-    let saved = fs::read_dir(dir.path().join("a"))
-        .unwrap()
-        .next()
-        .unwrap()
-        .unwrap()
-        .path();
-    ok(&watchmaker(&["develop", saved.to_str().unwrap()], dir.path()));
+    ok(&watchmaker(&["develop", "a/gen1-robot7.ron"], dir.path()));
 }
 
 #[test]
@@ -498,5 +497,37 @@ fn allow_same_bodies_gives_back_the_repeats_distinct_bodies_redraw() {
             "robot {} draws from its own stream either way",
             k + 1
         );
+    }
+}
+
+#[test]
+fn headless_writes_its_lineage_as_a_session_that_regrows_its_picks() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let args = [
+        "headless",
+        "--seed",
+        "2",
+        "--generations",
+        "3",
+        "--seconds",
+        "1",
+        "--pick",
+        "random",
+        "--json",
+        "--out",
+        "o",
+    ];
+    let doc: serde_json::Value = serde_json::from_str(&ok(&watchmaker(&args, dir.path()))).unwrap();
+    let session = watchmaker::storage::load_session(&dir.path().join("o/session.ron")).unwrap();
+    assert_eq!(session.nodes.len(), 3);
+    assert_eq!(session.current, 2);
+    for (g, generation) in doc["generations"].as_array().unwrap().iter().enumerate() {
+        let picked = generation["picked"].as_u64().unwrap() as usize - 1;
+        assert_eq!(session.nodes[g].picked, Some(picked), "generation {g}");
+        // The regrown generation holds the very genome the run saved for its pick.
+        let regrown = session.regrow(g).unwrap();
+        let saved =
+            watchmaker::storage::load(&dir.path().join(format!("o/gen{g}-robot{}.ron", picked + 1))).unwrap();
+        assert_eq!(regrown.robots()[picked].genome, saved.genome, "generation {g}");
     }
 }

@@ -3,6 +3,7 @@
 mod cli;
 mod files;
 mod gui;
+mod session;
 mod sim;
 mod storage;
 mod view;
