@@ -36,13 +36,20 @@ pub struct Node {
     pub fingerprint: u64,
 }
 
+impl Origin {
+    /// The node it was made from; none for a root.
+    pub fn made_from(&self) -> Option<usize> {
+        match self {
+            Origin::Random => None,
+            Origin::Evolved { from, .. } | Origin::Loaded { from, .. } => Some(*from),
+        }
+    }
+}
+
 impl Node {
     /// The node this one was made from; none for a root.
     pub fn parent(&self) -> Option<usize> {
-        match self.origin {
-            Origin::Random => None,
-            Origin::Evolved { from, .. } | Origin::Loaded { from, .. } => Some(from),
-        }
+        self.origin.made_from()
     }
 }
 
@@ -95,10 +102,7 @@ impl Session {
     /// child of the node it came from; it becomes the current one.
     pub fn record(&mut self, origin: Origin, population: &Population) {
         let id = self.nodes.len();
-        if let Some(from) = match &origin {
-            Origin::Evolved { from, .. } | Origin::Loaded { from, .. } => Some(*from),
-            Origin::Random => None,
-        } {
+        if let Some(from) = origin.made_from() {
             let parent = &mut self.nodes[from];
             parent.forward = Some(id);
             if let Origin::Evolved { robot, .. } = origin {
