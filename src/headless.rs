@@ -108,6 +108,8 @@ pub enum HeadlessError {
     Seconds(f64),
     #[error(transparent)]
     Save(#[from] SavedGenomesError),
+    #[error(transparent)]
+    Session(#[from] storage::FileError),
 }
 
 pub fn validate(options: &Options) -> Result<(), HeadlessError> {
@@ -148,7 +150,7 @@ pub fn run(options: &Options) -> Result<Report, HeadlessError> {
         }
         session.pick(report.picked - 1);
         // After every generation, so a run stopped half-way still opens where it was.
-        storage::save_session(&session_file, &session).map_err(SavedGenomesError::from)?;
+        storage::save_session(&session_file, &session)?;
         if g + 1 < options.generations {
             bar.set_message(format!("generation {}", g + 1));
             app.world_mut().write_message(Breed::Evolve(report.picked - 1));

@@ -6,6 +6,7 @@
 //! fingerprint of each node's nine genomes proves the regrown ones bit-identical.
 
 use super::population::{Population, Settings};
+use crate::model::viability::GENERATION_SIZE;
 use crate::model::{DevParams, Genome};
 use serde::{Deserialize, Serialize};
 
@@ -71,6 +72,8 @@ pub enum SessionError {
     BadCurrent(usize),
     #[error("generation node {0} picks or evolves a robot that does not exist")]
     NoSuchRobot(usize),
+    #[error("generation node {0} goes forward to a node that is not one of its later ones")]
+    BadForward(usize),
     #[error("node {0} regrew other genomes than were bred (made by another version of Watchmaker?)")]
     Regrown(usize),
 }
@@ -165,10 +168,16 @@ impl Session {
                 Origin::Evolved { robot, .. } => Some(robot),
                 _ => None,
             };
-            if node.picked.into_iter().chain(evolved).any(|r| r >= 9)
-                || node.forward.is_some_and(|f| f <= id || f >= self.nodes.len())
+            if node
+                .picked
+                .into_iter()
+                .chain(evolved)
+                .any(|r| r >= GENERATION_SIZE)
             {
                 return Err(SessionError::NoSuchRobot(id));
+            }
+            if node.forward.is_some_and(|f| f <= id || f >= self.nodes.len()) {
+                return Err(SessionError::BadForward(id));
             }
         }
         Ok(())
