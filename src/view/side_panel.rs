@@ -270,18 +270,21 @@ fn robot_card(ui: &mut egui::Ui, view: &View, slot: usize, actions: &mut Message
             }
         });
     });
-    // Distinct bodies could not be had within the draws.
-    let same = match robot.same_body_as {
-        None => None,
-        Some(SameBodyAs::Parent) => Some("same body as its parent".to_string()),
-        Some(SameBodyAs::Robot(k)) => Some(format!("same body as robot {}", k + 1)),
-    };
-    if let Some(same) = same {
-        ui.colored_label(ERROR_COLOUR, RichText::new(same).small());
+    if let Some(same) = robot.same_body_as {
+        same_body(ui, same);
     }
     if let Some(difference) = view.population.difference(slot) {
         mutated(ui, slot, &difference);
     }
+}
+
+/// Distinct bodies could not be had within the draws: whose body this robot repeats.
+fn same_body(ui: &mut egui::Ui, same: SameBodyAs) {
+    let text = match same {
+        SameBodyAs::Parent => "same body as its parent".to_string(),
+        SameBodyAs::Robot(k) => format!("same body as robot {}", k + 1),
+    };
+    ui.colored_label(ERROR_COLOUR, RichText::new(text).small());
 }
 
 /// What mutated from the parent: one line, opening to what `watchmaker diff` prints.
