@@ -116,7 +116,8 @@ impl Taken {
             .map(SameBodyAs::Robot)
     }
 
-    fn push(&mut self, plan: &BodyPlan) {
+    /// The next robot of the generation, in slot order (so `SameBodyAs::Robot(k)` is slot k).
+    pub fn push(&mut self, plan: &BodyPlan) {
         self.siblings.push(plan.clone());
     }
 }
@@ -251,6 +252,18 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn repeats_are_named_by_slot_and_the_parent_first() {
+        let g = random_generation(1, DevParams::default(), Viability::default());
+        let mut taken = Taken::with_parent(&g[0].body_plan);
+        // An adopted generation: slot 0 is the parent itself, then slot 1.
+        taken.push(&g[0].body_plan);
+        taken.push(&g[1].body_plan);
+        assert_eq!(taken.find(&g[0].body_plan), Some(SameBodyAs::Parent));
+        assert_eq!(taken.find(&g[1].body_plan), Some(SameBodyAs::Robot(1)));
+        assert_eq!(taken.find(&g[2].body_plan), None);
     }
 
     #[test]

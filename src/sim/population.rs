@@ -177,7 +177,9 @@ impl Population {
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;
         let loaded = Individual::grow(genome.clone(), s.params);
+        // Slot 0 is the parent itself, so a mutant repeating it is "same body as its parent".
         let mut taken = viability::Taken::with_parent(&loaded.body_plan);
+        taken.push(&loaded.body_plan);
         let mut robots = vec![loaded];
         for slot in 1..GENERATION_SIZE {
             let mut rng = slot_rng(seed, slot);
