@@ -71,93 +71,13 @@ pub struct Assembly {
 }
 
 impl Assembly {
+    /// Parts joined across touching faces make segments; hinges whose halves fall in
+    /// different segments become joints, the others are locked.
     pub fn of(plan: &BodyPlan) -> Assembly {
-        let blocks = &plan.blocks;
-        let index = plan.index();
-        // Part 2i is block i (or its base half); part 2i+1 is a hinge's moving half.
-        let mut sets = UnionFind::new(2 * blocks.len());
-        let face_part = |i: usize, dir: Voxel| -> usize {
-            let b = &blocks[i];
-            if b.kind == BlockKind::Hinge && b.forward == Some(dir) {
-                2 * i + 1
-            } else {
-                2 * i
-            }
-        };
-        for (i, b) in blocks.iter().enumerate() {
-            for f in FACES {
-                let dir = Voxel::from(f);
-                if let Some(&j) = index.get(&(b.pos + dir))
-                    && i < j
-                {
-                    sets.union(face_part(i, dir), face_part(j, -dir));
-                }
-            }
-        }
-
-        let edge = BLOCK_EDGE_M as f32;
-        let centre_of = |i: usize| grid_offset_m(blocks[i].pos - blocks[0].pos);
-        let mut parts: Vec<(usize, Part)> = Vec::new();
-        for (i, b) in blocks.iter().enumerate() {
-            let centre = centre_of(i);
-            match (b.kind, b.forward) {
-                (BlockKind::Hinge, Some(forward)) => {
-                    // Split across the forward axis: two slabs half a block thick.
-                    let f = to_vec3(forward);
-                    let half = (Vec3::splat(edge) - f.abs() * edge / 2.0) / 2.0;
-                    for (part, side) in [(2 * i, -1.0), (2 * i + 1, 1.0)] {
-                        let part_centre = centre + f * side * edge / 4.0;
-                        parts.push((
-                            part,
-                            Part::new(i, BlockKind::Hinge, part_centre, half, HINGE_MASS_KG / 2.0),
-                        ));
-                    }
-                }
-                (kind, _) => {
-                    // A hinge without a forward axis cannot be split; it stays whole (and locked).
-                    let mass = match kind {
-                        BlockKind::Noop => NOOP_MASS_KG,
-                        BlockKind::Hinge => HINGE_MASS_KG,
-                        BlockKind::Motor => MOTOR_MASS_KG,
-                    };
-                    parts.push((2 * i, Part::new(i, kind, centre, Vec3::splat(edge / 2.0), mass)));
-                }
-            }
-        }
-
-        // Segments numbered in order of their first part, so the core's is segment 0.
-        let mut segment_of_root: HashMap<usize, usize> = HashMap::new();
-        let mut segments: Vec<SegmentPlan> = Vec::new();
-        let mut segment_of_part = vec![usize::MAX; 2 * blocks.len()];
-        for (id, part) in parts {
-            let root = sets.find(id);
-            let s = *segment_of_root.entry(root).or_insert_with(|| {
-                segments.push(SegmentPlan { parts: Vec::new() });
-                segments.len() - 1
-            });
-            segments[s].parts.push(part);
-            segment_of_part[id] = s;
-        }
-
-        let motors = plan.motors_per_hinge();
-        let mut joints = Vec::new();
-        let mut locked_hinges = Vec::new();
-        for (hinge, &i) in plan.hinges().iter().enumerate() {
-            let (base, moving) = (segment_of_part[2 * i], segment_of_part[2 * i + 1]);
-            let split = moving != usize::MAX && base != moving;
-            let Some(axis) = blocks[i].axis.filter(|_| split) else {
-                locked_hinges.push(hinge);
-                continue;
-            };
-            joints.push(Joint {
-                hinge,
-                base,
-                moving,
-                anchor: centre_of(i),
-                axis: to_vec3(axis),
-                motors: motors[hinge],
-            });
-        }
+        let mut sets = face_contacts(plan);
+        let (segments, segment_of_part) =
+            group_into_segments(block_parts(plan), &mut sets, plan.blocks.len());
+        let (joints, locked_hinges) = joints(plan, &segment_of_part);
         Assembly {
             segments,
             joints,
@@ -221,6 +141,117 @@ impl Part {
             mass_kg,
         }
     }
+}
+
+/// Part 2i is block i (or a hinge's base half); part 2i+1 is a hinge's moving half. Two
+/// parts touching across a face are one set.
+fn face_contacts(plan: &BodyPlan) -> UnionFind {
+    let blocks = &plan.blocks;
+    let index = plan.index();
+    let mut sets = UnionFind::new(2 * blocks.len());
+    let face_part = |i: usize, dir: Voxel| -> usize {
+        let b = &blocks[i];
+        if b.kind == BlockKind::Hinge && b.forward == Some(dir) {
+            2 * i + 1
+        } else {
+            2 * i
+        }
+    };
+    for (i, b) in blocks.iter().enumerate() {
+        for f in FACES {
+            let dir = Voxel::from(f);
+            if let Some(&j) = index.get(&(b.pos + dir))
+                && i < j
+            {
+                sets.union(face_part(i, dir), face_part(j, -dir));
+            }
+        }
+    }
+    sets
+}
+
+/// Block `i`'s centre in the robot's frame (block 0's centre is the origin).
+fn centre_of(plan: &BodyPlan, i: usize) -> Vec3 {
+    grid_offset_m(plan.blocks[i].pos - plan.blocks[0].pos)
+}
+
+/// Every collider with its part number, in block order.
+fn block_parts(plan: &BodyPlan) -> Vec<(usize, Part)> {
+    let edge = BLOCK_EDGE_M as f32;
+    let mut parts = Vec::new();
+    for (i, b) in plan.blocks.iter().enumerate() {
+        let centre = centre_of(plan, i);
+        match (b.kind, b.forward) {
+            (BlockKind::Hinge, Some(forward)) => {
+                // Split across the forward axis: two slabs half a block thick.
+                let f = to_vec3(forward);
+                let half = (Vec3::splat(edge) - f.abs() * edge / 2.0) / 2.0;
+                for (part, side) in [(2 * i, -1.0), (2 * i + 1, 1.0)] {
+                    let part_centre = centre + f * side * edge / 4.0;
+                    parts.push((
+                        part,
+                        Part::new(i, BlockKind::Hinge, part_centre, half, HINGE_MASS_KG / 2.0),
+                    ));
+                }
+            }
+            (kind, _) => {
+                // A hinge without a forward axis cannot be split; it stays whole (and locked).
+                let mass = match kind {
+                    BlockKind::Noop => NOOP_MASS_KG,
+                    BlockKind::Hinge => HINGE_MASS_KG,
+                    BlockKind::Motor => MOTOR_MASS_KG,
+                };
+                parts.push((2 * i, Part::new(i, kind, centre, Vec3::splat(edge / 2.0), mass)));
+            }
+        }
+    }
+    parts
+}
+
+/// Segments numbered in order of their first part, so the core's is segment 0; and the
+/// segment of each part number (`usize::MAX` for a half that does not exist).
+fn group_into_segments(
+    parts: Vec<(usize, Part)>,
+    sets: &mut UnionFind,
+    blocks: usize,
+) -> (Vec<SegmentPlan>, Vec<usize>) {
+    let mut segment_of_root: HashMap<usize, usize> = HashMap::new();
+    let mut segments: Vec<SegmentPlan> = Vec::new();
+    let mut segment_of_part = vec![usize::MAX; 2 * blocks];
+    for (id, part) in parts {
+        let root = sets.find(id);
+        let s = *segment_of_root.entry(root).or_insert_with(|| {
+            segments.push(SegmentPlan { parts: Vec::new() });
+            segments.len() - 1
+        });
+        segments[s].parts.push(part);
+        segment_of_part[id] = s;
+    }
+    (segments, segment_of_part)
+}
+
+/// A joint for every hinge whose halves are in different segments; the others' numbers.
+fn joints(plan: &BodyPlan, segment_of_part: &[usize]) -> (Vec<Joint>, Vec<usize>) {
+    let motors = plan.motors_per_hinge();
+    let mut joints = Vec::new();
+    let mut locked_hinges = Vec::new();
+    for (hinge, &i) in plan.hinges().iter().enumerate() {
+        let (base, moving) = (segment_of_part[2 * i], segment_of_part[2 * i + 1]);
+        let split = moving != usize::MAX && base != moving;
+        let Some(axis) = plan.blocks[i].axis.filter(|_| split) else {
+            locked_hinges.push(hinge);
+            continue;
+        };
+        joints.push(Joint {
+            hinge,
+            base,
+            moving,
+            anchor: centre_of(plan, i),
+            axis: to_vec3(axis),
+            motors: motors[hinge],
+        });
+    }
+    (joints, locked_hinges)
 }
 
 /// A grid vector as a Bevy vector (the same axes, y up).
