@@ -35,11 +35,13 @@ pub fn saved_genome(population: &Population, slot: usize) -> Option<SavedGenome>
         seed: Some(record.seed),
         generation: Some(population.generation()),
         slot: Some(slot as u32),
-        parent: match (&record.parent, &record.source) {
-            (Some(p), _) => Some(format!("generation {} robot {}", p.generation, p.slot + 1)),
-            (None, Some(source)) if unchanged => Some(format!("{source} (unchanged)")),
-            (None, source) => source.clone(),
-        },
+        parent: record.parent_name().map(|name| {
+            if unchanged {
+                format!("{name} (unchanged)")
+            } else {
+                name
+            }
+        }),
         mutation_rate: (population.generation() > 0 && !unchanged).then(|| record.settings.rate.get()),
         draws: Some(robot.draws),
         ..Provenance::new()

@@ -282,22 +282,26 @@ fn ron_message(text: &str, e: &ron::error::SpannedError, path: Option<&serde_pat
     )
 }
 
-/// Reads a genome document: a saved file, or a bare genome (which gets the default
-/// development parameters and an empty provenance).
-pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, ParseError> {
+/// Refuses an empty document and one from a newer version than `newest` (whose other fields
+/// would only confuse the reader), and says what the document looks like, when it can tell.
+fn peek(text: &str, format: Format, newest: u32) -> Result<Option<Peek>, ParseError> {
     if text.trim().is_empty() {
         return Err(ParseError::Empty);
     }
-    // A file from a newer version may have other fields: say so before reading them.
     let peek: Option<Peek> = parse(text, format).ok();
-    if let Some(Peek {
-        format_version: Some(v),
-        ..
-    }) = peek
-        && v > u64::from(FORMAT_VERSION)
-    {
-        return Err(ParseError::Newer(v));
+    match peek {
+        Some(Peek {
+            format_version: Some(v),
+            ..
+        }) if v > u64::from(newest) => Err(ParseError::Newer(v)),
+        _ => Ok(peek),
     }
+}
+
+/// Reads a genome document: a saved file, or a bare genome (which gets the default
+/// development parameters and an empty provenance).
+pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, ParseError> {
+    let peek = peek(text, format, FORMAT_VERSION)?;
     let bare = matches!(
         peek,
         Some(Peek {
@@ -334,17 +338,7 @@ pub struct SessionFile {
 /// Reads a session document, checking its version, its tree and every loaded genome's
 /// parameters (the genomes check themselves as they are read).
 pub fn parse_session(text: &str, format: Format) -> Result<Session, ParseError> {
-    if text.trim().is_empty() {
-        return Err(ParseError::Empty);
-    }
-    if let Ok(Peek {
-        format_version: Some(v),
-        ..
-    }) = parse(text, format)
-        && v > u64::from(SESSION_FORMAT_VERSION)
-    {
-        return Err(ParseError::Newer(v));
-    }
+    peek(text, format, SESSION_FORMAT_VERSION)?;
     let file: SessionFile = parse(text, format)?;
     if file.format_version == 0 {
         return Err(ParseError::VersionZero);
@@ -359,9 +353,7 @@ pub fn parse_session(text: &str, format: Format) -> Result<Session, ParseError> 
 }
 
 pub fn load_session(path: &Path) -> Result<Session, FileError> {
-    let text = read_text(path)?;
-    let format = Format::from_path(path).unwrap_or_else(|| Format::sniff(&text));
-    parse_session(&text, format).map_err(|e| FileError::new(path, e))
+    load_with(path, parse_session)
 }
 
 /// Writes `session` over `path` atomically, as RON.
@@ -395,9 +387,14 @@ pub fn read_text(path: &Path) -> Result<String, FileError> {
 
 /// Loads a genome file; the format comes from the extension, or from the content.
 pub fn load(path: &Path) -> Result<SavedGenome, FileError> {
+    load_with(path, parse_genome)
+}
+
+/// Reads `path` and parses it in the format its extension (or its content) says.
+fn load_with<T>(path: &Path, parse: fn(&str, Format) -> Result<T, ParseError>) -> Result<T, FileError> {
     let text = read_text(path)?;
     let format = Format::from_path(path).unwrap_or_else(|| Format::sniff(&text));
-    parse_genome(&text, format).map_err(|e| FileError::new(path, e))
+    parse(&text, format).map_err(|e| FileError::new(path, e))
 }
 
 /// Serialises any document: pretty RON, or pretty JSON; both end with a newline.

@@ -167,10 +167,23 @@ pub fn offspring(
     viability: Viability,
 ) -> Vec<Individual> {
     let mut taken = Taken::with_parent(parent_plan);
-    (0..GENERATION_SIZE)
+    mutants(parent, (rate, seed), params, viability, &mut taken, 0)
+}
+
+/// Viable mutants of `parent` for slots `first..9`, slot k drawn from stream k of `seed`,
+/// each differing (with distinct bodies on) from what `taken` holds and from each other.
+pub fn mutants(
+    parent: &Genome,
+    (rate, seed): (MutationRate, u64),
+    params: DevParams,
+    viability: Viability,
+    taken: &mut Taken,
+    first: usize,
+) -> Vec<Individual> {
+    (first..GENERATION_SIZE)
         .map(|slot| {
             let mut rng = slot_rng(seed, slot);
-            draw_until_viable(|| mutate(parent, rate, &mut rng), params, viability, &mut taken)
+            draw_until_viable(|| mutate(parent, rate, &mut rng), params, viability, taken)
         })
         .collect()
 }

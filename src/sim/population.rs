@@ -6,7 +6,7 @@
 use super::SimSet;
 use crate::model::diff::Difference;
 use crate::model::viability::{self, GENERATION_SIZE, Individual};
-use crate::model::{DevParams, Genome, MutationRate, Viability, mutate, slot_rng};
+use crate::model::{DevParams, Genome, MutationRate, Viability};
 use bevy::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -49,6 +49,16 @@ pub struct GenerationRecord {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub source: Option<String>,
     pub settings: Settings,
+}
+
+impl GenerationRecord {
+    /// Its parent as files and diffs name it: "generation 0 robot 5", or the loaded file.
+    pub fn parent_name(&self) -> Option<String> {
+        match (&self.parent, &self.source) {
+            (Some(p), _) => Some(format!("generation {} robot {}", p.generation, p.slot + 1)),
+            (None, source) => source.clone(),
+        }
+    }
 }
 
 /// The data of the current generation. Its methods change only the data: in an app, send a
@@ -114,12 +124,11 @@ impl Population {
     /// an adopted genome itself (slot 0 of a loaded generation).
     pub fn difference(&self, slot: usize) -> Option<Difference> {
         let (parent, child) = (self.parent.as_ref()?, self.robots.get(slot)?);
+        // An adopted generation's slot 0 is its parent, not a mutant of it.
         let record = self.current();
-        let parent_name = match (&record.parent, &record.source) {
-            (Some(p), _) => format!("generation {} robot {}", p.generation, p.slot + 1),
-            (None, Some(source)) if slot > 0 => source.clone(),
-            _ => return None,
-        };
+        let parent_name = record
+            .parent_name()
+            .filter(|_| record.parent.is_some() || slot > 0)?;
         Some(Difference::of(
             (parent_name, &parent.genome, &parent.body_plan),
             (
@@ -181,16 +190,14 @@ impl Population {
         let mut taken = viability::Taken::with_parent(&loaded.body_plan);
         taken.push(&loaded.body_plan);
         let mut robots = vec![loaded];
-        for slot in 1..GENERATION_SIZE {
-            let mut rng = slot_rng(seed, slot);
-            let draw = || mutate(&genome, s.rate, &mut rng);
-            robots.push(viability::draw_until_viable(
-                draw,
-                s.params,
-                s.viability,
-                &mut taken,
-            ));
-        }
+        robots.extend(viability::mutants(
+            &genome,
+            (s.rate, seed),
+            s.params,
+            s.viability,
+            &mut taken,
+            1,
+        ));
         self.parent = robots.first().cloned();
         self.robots = robots;
         self.push_generation(seed, None, Some(source.into()));

@@ -15,7 +15,7 @@ use crate::report;
 use crate::sim::arena::Robot;
 use crate::sim::measure::RobotMeasure;
 use crate::sim::oscillator::{CYCLE_S, MAX_SPEED, MIN_SPEED, Phase, SETTLE_S, SimClock};
-use crate::sim::population::{Population, Settings};
+use crate::sim::population::{GenerationStarted, Population, Settings};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
@@ -43,6 +43,8 @@ pub(super) fn plugin(app: &mut App) {
         EguiPrimaryContextPass,
         (PanelSet::Side, PanelSet::Bottom, PanelSet::Labels).chain(),
     )
+    .init_resource::<Mutations>()
+    .add_systems(Update, remember_mutations)
     .add_systems(EguiPrimaryContextPass, side_panel.in_set(PanelSet::Side));
 }
 
@@ -59,6 +61,7 @@ struct View<'w, 's> {
     mode: Res<'w, State<Mode>>,
     choice: Res<'w, ExportChoice>,
     next_seed: Res<'w, NextSeed>,
+    mutations: Res<'w, Mutations>,
 }
 
 impl View<'_, '_> {
@@ -273,8 +276,8 @@ fn robot_card(ui: &mut egui::Ui, view: &View, slot: usize, actions: &mut Message
     if let Some(same) = robot.same_body_as {
         same_body(ui, same);
     }
-    if let Some(difference) = view.population.difference(slot) {
-        mutated(ui, slot, &difference);
+    if let Some(mutation) = view.mutations.0.get(slot).and_then(Option::as_ref) {
+        mutated(ui, slot, mutation);
     }
 }
 
@@ -287,22 +290,56 @@ fn same_body(ui: &mut egui::Ui, same: SameBodyAs) {
     ui.colored_label(ERROR_COLOUR, RichText::new(text).small());
 }
 
-/// What mutated from the parent: one line, opening to what `watchmaker diff` prints.
-fn mutated(ui: &mut egui::Ui, slot: usize, difference: &Difference) {
-    let mut detail = Vec::new();
-    if report::write_difference(&mut detail, difference).is_err() {
+/// What mutated in each robot from its parent: a line and the lines `watchmaker diff`
+/// prints, worked out once per generation (the cards are drawn every frame).
+#[derive(Resource, Debug, Default)]
+struct Mutations(Vec<Option<Mutation>>);
+
+#[derive(Debug)]
+struct Mutation {
+    summary: String,
+    detail: Vec<String>,
+}
+
+impl Mutation {
+    fn of(difference: &Difference) -> Mutation {
+        let mut text = Vec::new();
+        // Writing into memory cannot fail.
+        let _ = report::write_difference(&mut text, difference);
+        Mutation {
+            summary: format!("mutated: {}", difference.summary()),
+            detail: String::from_utf8_lossy(&text)
+                .lines()
+                .skip(1)
+                .map(|l| l.trim().to_string())
+                .collect(),
+        }
+    }
+}
+
+fn remember_mutations(
+    mut started: MessageReader<GenerationStarted>,
+    population: Res<Population>,
+    mut mutations: ResMut<Mutations>,
+) {
+    if !started.read().any(GenerationStarted::is_new) {
         return;
     }
-    let detail = String::from_utf8_lossy(&detail);
+    let of = |slot| population.difference(slot).as_ref().map(Mutation::of);
+    mutations.0 = (0..population.robots().len()).map(of).collect();
+}
+
+/// A mutant's line, opening to the detail.
+fn mutated(ui: &mut egui::Ui, slot: usize, mutation: &Mutation) {
     let wrapped = |ui: &mut egui::Ui, text: &str| {
         ui.add(egui::Label::new(RichText::new(text).small()).wrap());
     };
-    wrapped(ui, &format!("mutated: {}", difference.summary()));
+    wrapped(ui, &mutation.summary);
     egui::CollapsingHeader::new(RichText::new("what mutated").small())
         .id_salt(("mutated", slot))
         .show_unindented(ui, |ui| {
-            for line in detail.lines().skip(1) {
-                wrapped(ui, line.trim());
+            for line in &mutation.detail {
+                wrapped(ui, line);
             }
         });
 }
