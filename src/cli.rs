@@ -123,6 +123,12 @@ pub struct HeadlessArgs {
 
 #[derive(Args, Debug)]
 pub struct GuiArgs {
+    /// A genome file to start from (as Load does) or a session file to reopen.
+    #[arg(conflicts_with = "session")]
+    file: Option<PathBuf>,
+    /// Reopen this session file where it was left, and keep autosaving into it.
+    #[arg(long, conflicts_with = "seed")]
+    session: Option<PathBuf>,
     /// Seed of generation 0.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -276,6 +282,8 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
 fn gui(args: GuiArgs, out: &mut impl Write) -> Result<(), CliError> {
     out.flush()?;
     let request = GuiRequest {
+        open: args.file,
+        session: args.session,
         seed: args.seed,
         select: args.select,
         replay_step: args.replay_step,

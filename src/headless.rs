@@ -8,7 +8,7 @@ use crate::saved_genomes::{self, SavedGenomesError};
 use crate::sim::measure::measured_robots;
 use crate::sim::physics::PHYSICS_HZ;
 use crate::sim::population::{Breed, Population, Settings};
-use crate::sim::session::{Origin, Session};
+use crate::sim::session::Session;
 use crate::sim::{headless_app, oscillator::SimClock};
 use crate::storage;
 use bevy::prelude::*;
@@ -128,10 +128,8 @@ pub fn run(options: &Options) -> Result<Report, HeadlessError> {
     saved_genomes::create_dir(&options.out)?;
     let steps = (options.seconds * PHYSICS_HZ).round().max(1.0) as u64;
     let bar = progress_bar(options, steps);
-    let population = Population::random(options.settings);
-    let mut session = Session::start(&population);
     let session_file = options.out.join(SESSION_FILE);
-    let mut app = headless_app(population);
+    let mut app = headless_app(Population::random(options.settings));
     let mut generations: Vec<GenerationReport> = Vec::new();
     for g in 0..options.generations {
         app.update(); // spawns the generation; the clock restarts at 0
@@ -143,11 +141,7 @@ pub fn run(options: &Options) -> Result<Report, HeadlessError> {
             }
         }
         let report = generation_report(app.world_mut(), options)?;
-        if let Some(parent) = generations.last() {
-            let (from, robot) = (session.current, parent.picked - 1);
-            let population = app.world().resource::<Population>();
-            session.record(Origin::Evolved { from, robot }, population);
-        }
+        let mut session = app.world_mut().resource_mut::<Session>();
         session.pick(report.picked - 1);
         // After every generation, so a run stopped half-way still opens where it was.
         storage::save_session(&session_file, &session)?;

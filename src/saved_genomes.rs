@@ -5,7 +5,8 @@
 
 use crate::model::develop;
 use crate::sim::population::{Breed, Population};
-use crate::storage::{self, DevelopmentReport, FileError, Format, Provenance, SavedGenome};
+use crate::sim::session::Session;
+use crate::storage::{self, DevelopmentReport, Document, FileError, Format, Provenance, SavedGenome};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
@@ -105,19 +106,9 @@ fn file_name(path: &Path) -> String {
 /// The genome files (`.ron`, `.json`) directly in `dir`, by name, each parsed and validated.
 /// A missing folder is an empty list: nothing has been saved yet.
 pub fn list(dir: &Path) -> Result<Vec<Listing>, SavedGenomesError> {
-    let entries = match fs::read_dir(dir) {
-        Ok(entries) => entries,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
-        Err(source) => {
-            return Err(SavedGenomesError::ReadFolder {
-                path: dir.display().to_string(),
-                source,
-            });
-        }
-    };
-    let mut paths: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_file() && Format::from_path(p).is_some())
+    let mut paths: Vec<PathBuf> = files_in(dir)?
+        .into_iter()
+        .filter(|p| Format::from_path(p).is_some())
         .collect();
     paths.sort();
     Ok(paths
@@ -134,11 +125,87 @@ pub fn list(dir: &Path) -> Result<Vec<Listing>, SavedGenomesError> {
 /// Reading changes nothing; the population changes when the request is carried out.
 pub fn adoption(path: &Path) -> Result<Breed, SavedGenomesError> {
     let saved = storage::load(path)?;
-    Ok(Breed::Adopt {
+    Ok(adopt(saved, path))
+}
+
+fn adopt(saved: SavedGenome, path: &Path) -> Breed {
+    Breed::Adopt {
         params: saved.params(),
         genome: saved.genome,
         source: file_name(path),
+    }
+}
+
+/// Reads a genome file (as [`adoption`] does) or a session file (a request to resume it).
+pub fn opening(path: &Path) -> Result<Breed, SavedGenomesError> {
+    Ok(match storage::load_document(path)? {
+        Document::Genome(saved) => adopt(*saved, path),
+        Document::Session(session) => Breed::Resume(Box::new(session)),
     })
+}
+
+/// The folder of `dir` that the window autosaves its sessions into.
+pub const SESSIONS: &str = "sessions";
+
+/// Where a session started at `now` is autosaved: `dir/sessions/<UTC start time>.ron`.
+pub fn new_session_path(dir: &Path, now: SystemTime) -> PathBuf {
+    dir.join(SESSIONS)
+        .join(format!("{}.ron", storage::utc_timestamp(now)))
+}
+
+/// One session file of `dir/sessions/`, read or not.
+#[derive(Clone, Debug)]
+pub struct SessionListing {
+    pub path: PathBuf,
+    pub session: Result<Session, storage::FileProblem>,
+}
+
+impl SessionListing {
+    pub fn name(&self) -> String {
+        file_name(&self.path)
+    }
+
+    /// "14 generations, 2 branches, at generation 5".
+    pub fn summary(&self) -> String {
+        match &self.session {
+            Err(e) => format!("unreadable: {e}"),
+            Ok(s) => {
+                let branches = s.branch_tips();
+                let current = s.nodes[s.current].generation;
+                format!(
+                    "{} generations, {branches} branch{}, at generation {current}",
+                    s.nodes.len(),
+                    if branches == 1 { "" } else { "es" }
+                )
+            }
+        }
+    }
+}
+
+/// The session files of `dir/sessions/`, the last written first. A missing folder is an
+/// empty list.
+pub fn list_sessions(dir: &Path) -> Result<Vec<SessionListing>, SavedGenomesError> {
+    let folder = dir.join(SESSIONS);
+    let mut paths: Vec<(SystemTime, PathBuf)> = files_in(&folder)?
+        .into_iter()
+        .filter(|p| Format::from_path(p) == Some(Format::Ron))
+        .map(|p| {
+            (
+                fs::metadata(&p)
+                    .and_then(|m| m.modified())
+                    .unwrap_or(SystemTime::UNIX_EPOCH),
+                p,
+            )
+        })
+        .collect();
+    paths.sort_by(|a, b| b.cmp(a));
+    Ok(paths
+        .into_iter()
+        .map(|(_, path)| SessionListing {
+            session: storage::load_session(&path).map_err(|e| e.problem),
+            path,
+        })
+        .collect())
 }
 
 /// What an export wrote: its folder and the files in it.
@@ -196,6 +263,24 @@ pub fn export(
         }
     }
     Ok(Export { folder, files })
+}
+
+/// The files directly in `dir`; none when it does not exist.
+fn files_in(dir: &Path) -> Result<Vec<PathBuf>, SavedGenomesError> {
+    let entries = match fs::read_dir(dir) {
+        Ok(entries) => entries,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(source) => {
+            return Err(SavedGenomesError::ReadFolder {
+                path: dir.display().to_string(),
+                source,
+            });
+        }
+    };
+    Ok(entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_file())
+        .collect())
 }
 
 /// Creates `dir` and its parents when missing.

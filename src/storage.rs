@@ -217,6 +217,8 @@ struct Peek {
     format_version: Option<u64>,
     #[serde(default, deserialize_with = "present")]
     genome: bool,
+    #[serde(default, deserialize_with = "present")]
+    session: bool,
 }
 
 // RON spells an Option as `Some(1)`; the file says `format_version: 1`.
@@ -306,7 +308,8 @@ pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, ParseErro
         peek,
         Some(Peek {
             format_version: None,
-            genome: false
+            genome: false,
+            ..
         })
     );
     let saved = if bare {
@@ -358,12 +361,40 @@ pub fn load_session(path: &Path) -> Result<Session, FileError> {
 
 /// Writes `session` over `path` atomically, as RON.
 pub fn save_session(path: &Path, session: &Session) -> Result<(), FileError> {
+    write_replacing(path, session_text(session).as_bytes())
+}
+
+/// Writes `session` as a new file at `path` (or a free variant of it); returns the path.
+pub fn save_new_session(path: &Path, session: &Session) -> Result<PathBuf, FileError> {
+    write_new(path, session_text(session).as_bytes())
+}
+
+fn session_text(session: &Session) -> String {
     let file = SessionFile {
         format_version: SESSION_FORMAT_VERSION,
         app_version: env!("CARGO_PKG_VERSION").into(),
         session: session.clone(),
     };
-    write_replacing(path, to_text(&file, Format::Ron).as_bytes())
+    to_text(&file, Format::Ron)
+}
+
+/// A file the window can open: a genome or a whole session.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Document {
+    Genome(Box<SavedGenome>),
+    Session(Session),
+}
+
+/// Reads a genome file or a session file, telling them apart by their fields.
+pub fn load_document(path: &Path) -> Result<Document, FileError> {
+    load_with(path, |text, format| {
+        let session = parse::<Peek>(text, format).is_ok_and(|p| p.session);
+        if session {
+            parse_session(text, format).map(Document::Session)
+        } else {
+            parse_genome(text, format).map(|g| Document::Genome(Box::new(g)))
+        }
+    })
 }
 
 /// Reads a whole file, refusing anything larger than [`MAX_FILE_BYTES`]. `-` is stdin.

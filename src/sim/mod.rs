@@ -35,6 +35,7 @@ pub fn plugin(app: &mut App) {
     app.configure_sets(PreUpdate, (SimSet::Breed, SimSet::Spawn, SimSet::Reset).chain())
         .add_plugins((
             population::plugin,
+            session::plugin,
             physics::plugin,
             oscillator::plugin,
             arena::plugin,

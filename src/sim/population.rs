@@ -4,9 +4,11 @@
 //! arena, the clock, the measurements and the window read in that order.
 
 use super::SimSet;
+use super::session::{Grown, Origin, Session, SessionError};
 use crate::model::diff::Difference;
 use crate::model::viability::{self, GENERATION_SIZE, Individual};
 use crate::model::{DevParams, Genome, MutationRate, Viability};
+use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -63,7 +65,7 @@ impl GenerationRecord {
 
 /// The data of the current generation. Its methods change only the data: in an app, send a
 /// [`Breed`] instead, so that the change is announced and the arena respawns.
-#[derive(Resource, Debug)]
+#[derive(Resource, Clone, Debug)]
 pub struct Population {
     generation: u32,
     robots: Vec<Individual>,
@@ -219,7 +221,7 @@ impl Population {
     }
 }
 
-#[derive(Debug, thiserror::Error, PartialEq, Eq)]
+#[derive(Debug, Clone, thiserror::Error, PartialEq, Eq)]
 pub enum PopulationError {
     #[error("there is no robot {} in this generation (robots are 1..=9)", .0 + 1)]
     NoSuchRobot(usize),
@@ -250,6 +252,14 @@ pub enum Breed {
     },
     /// Drop the same robots again.
     Restart,
+    /// The generation the current one was made from (the session's Back).
+    Back,
+    /// Down the branch again (the session's Forward).
+    Forward,
+    /// Generation node `node` of the session, shown again.
+    Revisit(usize),
+    /// Another session (a reopened file) replaces this one, at its current generation.
+    Resume(Box<Session>),
 }
 
 /// A generation has been made (or dropped again): the robots in the arena are about to be
@@ -277,6 +287,14 @@ pub enum Cause {
     },
     /// The same robots, dropped again.
     Restart,
+    /// An earlier generation of the session, shown again (Back, Forward or the history).
+    Revisited {
+        node: usize,
+    },
+    /// A reopened session, at the generation it was left at.
+    Resumed {
+        node: usize,
+    },
 }
 
 impl GenerationStarted {
@@ -286,6 +304,19 @@ impl GenerationStarted {
     }
 }
 
+/// A [`Breed`] request that could not be carried out; nothing changed.
+#[derive(Message, Clone, Debug, PartialEq, thiserror::Error)]
+pub enum BreedRefused {
+    #[error("Evolve: {0}")]
+    Evolve(#[from] PopulationError),
+    #[error("Back: this is the first generation of its lineage")]
+    NoBack,
+    #[error("Forward: no generation was made from this one yet")]
+    NoForward,
+    #[error("the session cannot be regrown: {0}")]
+    Session(#[from] SessionError),
+}
+
 pub(super) fn plugin(app: &mut App) {
     // The app supplies its own Population; this default is generation 0 of seed 1.
     if !app.world().contains_resource::<Population>() {
@@ -293,6 +324,7 @@ pub(super) fn plugin(app: &mut App) {
     }
     app.add_message::<Breed>()
         .add_message::<GenerationStarted>()
+        .add_message::<BreedRefused>()
         .add_systems(Startup, announce_first)
         .add_systems(PreUpdate, breed.in_set(SimSet::Breed));
 }
@@ -304,38 +336,107 @@ fn announce_first(population: Res<Population>, mut started: MessageWriter<Genera
     });
 }
 
-/// Carries out every request of the frame, in order, announcing each result.
+/// What a request changes: the population and the session that records it.
+#[derive(SystemParam)]
+struct Breeding<'w> {
+    population: ResMut<'w, Population>,
+    session: ResMut<'w, Session>,
+    grown: ResMut<'w, Grown>,
+}
+
+/// Carries out every request of the frame, in order, announcing each result (or why not).
 fn breed(
     mut requests: MessageReader<Breed>,
-    mut population: ResMut<Population>,
+    mut b: Breeding,
     mut started: MessageWriter<GenerationStarted>,
+    mut refused: MessageWriter<BreedRefused>,
 ) {
     for request in requests.read() {
-        let cause = match request.clone() {
-            Breed::NewRandom(seed) => {
-                population.new_random(seed);
-                Cause::Random { seed }
+        let mut breeder = Breeder {
+            population: &mut b.population,
+            session: &mut b.session,
+            grown: &mut b.grown,
+        };
+        match breeder.carry_out(request.clone()) {
+            Ok(cause) => {
+                started.write(GenerationStarted {
+                    generation: b.population.generation(),
+                    cause,
+                });
             }
-            Breed::Evolve(slot) => match population.evolve(slot) {
-                Ok(()) => Cause::Evolved { parent: slot },
-                Err(e) => {
-                    warn!("Evolve: {e}");
-                    continue;
-                }
-            },
+            Err(e) => {
+                warn!("{e}");
+                refused.write(e);
+            }
+        }
+    }
+}
+
+/// A [`Breed`] request carried out on plain data: what the sim's `breed` system does, and
+/// what a caller without an app (the window's start-up) can do the same way.
+pub struct Breeder<'a> {
+    pub population: &'a mut Population,
+    pub session: &'a mut Session,
+    pub grown: &'a mut Grown,
+}
+
+impl Breeder<'_> {
+    /// Changes the population as asked and records it in the session; on an error nothing
+    /// has changed.
+    pub fn carry_out(&mut self, request: Breed) -> Result<Cause, BreedRefused> {
+        let from = self.session.current;
+        let (origin, cause) = match request {
+            Breed::NewRandom(seed) => {
+                self.population.new_random(seed);
+                (Origin::Random, Cause::Random { seed })
+            }
+            Breed::Evolve(robot) => {
+                self.population.evolve(robot)?;
+                (Origin::Evolved { from, robot }, Cause::Evolved { parent: robot })
+            }
             Breed::Adopt {
                 genome,
                 params,
                 source,
             } => {
-                population.adopt(genome, params, source.clone());
-                Cause::Adopted { source }
+                self.population.adopt(genome.clone(), params, source.clone());
+                let origin = Origin::Loaded {
+                    from,
+                    source: source.clone(),
+                    genome,
+                    params,
+                };
+                (origin, Cause::Adopted { source })
             }
-            Breed::Restart => Cause::Restart,
+            Breed::Restart => return Ok(Cause::Restart),
+            Breed::Back => {
+                let node = self.session.before().ok_or(BreedRefused::NoBack)?;
+                return self.revisit(node);
+            }
+            Breed::Forward => {
+                let node = self.session.after().ok_or(BreedRefused::NoForward)?;
+                return self.revisit(node);
+            }
+            Breed::Revisit(node) => return self.revisit(node),
+            Breed::Resume(session) => return self.resume(*session),
         };
-        started.write(GenerationStarted {
-            generation: population.generation(),
-            cause,
-        });
+        let node = self.session.record(origin, self.population);
+        self.grown.keep(node, self.population.clone());
+        Ok(cause)
+    }
+
+    fn revisit(&mut self, node: usize) -> Result<Cause, BreedRefused> {
+        *self.population = self.session.regrow_from(node, self.grown)?;
+        self.session.visit(node);
+        Ok(Cause::Revisited { node })
+    }
+
+    fn resume(&mut self, session: Session) -> Result<Cause, BreedRefused> {
+        let mut grown = Grown::default();
+        let node = session.current;
+        *self.population = session.regrow_from(node, &mut grown)?;
+        *self.session = session;
+        *self.grown = grown;
+        Ok(Cause::Resumed { node })
     }
 }

@@ -3,12 +3,15 @@
 //! of its parent node, or a loaded genome), the settings it was made with and which robot
 //! was picked in it; evolving from an older node starts a branch and keeps the old one.
 //! Generations are not stored but regrown from the root: the model is deterministic, and a
-//! fingerprint of each node's nine genomes proves the regrown ones bit-identical.
+//! fingerprint of each node's nine genomes proves the regrown ones bit-identical. The sim
+//! keeps the app's session as a resource and records every generation its `breed` makes.
 
 use super::population::{Population, Settings};
 use crate::model::viability::GENERATION_SIZE;
 use crate::model::{DevParams, Genome};
+use bevy::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::collections::{HashMap, VecDeque};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Origin {
@@ -28,7 +31,11 @@ pub enum Origin {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Node {
     pub origin: Origin,
+    /// Its generation number, as the population counts it (0 for a random one).
+    pub generation: u32,
     pub settings: Settings,
+    /// Blocks of each of its nine robots, so the history shows sizes without regrowing.
+    pub sizes: Vec<usize>,
     /// The robot picked in this generation to make its latest child, if any.
     pub picked: Option<usize>,
     /// The child Forward goes to: the one made or visited last.
@@ -54,7 +61,7 @@ impl Node {
     }
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Resource, Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Session {
     /// Every generation, each after the node it was made from.
     pub nodes: Vec<Node>,
@@ -90,36 +97,40 @@ impl Session {
     /// A session whose first generation is `population` (a random one).
     pub fn start(population: &Population) -> Session {
         Session {
-            nodes: vec![Node {
-                origin: Origin::Random,
-                settings: population.current().settings,
-                picked: None,
-                forward: None,
-                fingerprint: fingerprint(population),
-            }],
+            nodes: vec![Node::of(Origin::Random, population)],
             current: 0,
         }
     }
 
-    /// Records `population`, just made from the current generation as `origin` says, as a
-    /// child of the node it came from; it becomes the current one.
-    pub fn record(&mut self, origin: Origin, population: &Population) {
-        let id = self.nodes.len();
-        if let Some(from) = origin.made_from() {
-            let parent = &mut self.nodes[from];
-            parent.forward = Some(id);
-            if let Origin::Evolved { robot, .. } = origin {
-                parent.picked = Some(robot);
-            }
+    /// Records `population`, just made as `origin` says, as a child of the node it came from
+    /// (a random one is a new root); it becomes the current one, and its id is returned.
+    /// Making the same generation again (the same robot evolved with the same settings)
+    /// goes back to the node already there instead of repeating it.
+    pub fn record(&mut self, origin: Origin, population: &Population) -> usize {
+        let node = Node::of(origin, population);
+        let id = self
+            .nodes
+            .iter()
+            .position(|n| n.origin == node.origin && n.fingerprint == node.fingerprint)
+            .unwrap_or_else(|| {
+                self.nodes.push(node.clone());
+                self.nodes.len() - 1
+            });
+        if let Origin::Evolved { from, robot } = node.origin {
+            self.nodes[from].picked = Some(robot);
         }
-        self.nodes.push(Node {
-            origin,
-            settings: population.current().settings,
-            picked: None,
-            forward: None,
-            fingerprint: fingerprint(population),
-        });
-        self.current = id;
+        self.visit(id);
+        id
+    }
+
+    /// Makes `node` the current one, and every node on its way from the root go forward
+    /// towards it.
+    pub fn visit(&mut self, node: usize) {
+        let path = self.path(node);
+        for pair in path.windows(2) {
+            self.nodes[pair[0]].forward = Some(pair[1]);
+        }
+        self.current = node;
     }
 
     /// The robot picked in the current generation (0-based).
@@ -127,19 +138,40 @@ impl Session {
         self.nodes[self.current].picked = Some(robot);
     }
 
-    /// Back up the branch: the generation the current one was made from.
-    pub fn back(&mut self) -> Option<usize> {
-        let parent = self.nodes[self.current].parent()?;
-        self.nodes[parent].forward = Some(self.current);
-        self.current = parent;
-        Some(parent)
+    /// The generation Back goes to: the one the current one was made from.
+    pub fn before(&self) -> Option<usize> {
+        self.nodes[self.current].parent()
     }
 
-    /// Down the branch again, to the child made or visited last.
+    /// The generation Forward goes to: down the branch, to the child made or visited last.
+    pub fn after(&self) -> Option<usize> {
+        self.nodes[self.current].forward
+    }
+
+    /// Back up the branch; none at a root.
+    pub fn back(&mut self) -> Option<usize> {
+        let node = self.before()?;
+        self.visit(node);
+        Some(node)
+    }
+
+    /// Down the branch again; none at its end.
     pub fn forward(&mut self) -> Option<usize> {
-        let child = self.nodes[self.current].forward?;
-        self.current = child;
-        Some(child)
+        let node = self.after()?;
+        self.visit(node);
+        Some(node)
+    }
+
+    /// How many branches the tree has: its generations nothing was made from yet.
+    pub fn branch_tips(&self) -> usize {
+        (0..self.nodes.len())
+            .filter(|&n| self.children(n).next().is_none())
+            .count()
+    }
+
+    /// The nodes made from `node`, oldest first.
+    pub fn children(&self, node: usize) -> impl Iterator<Item = usize> + '_ {
+        (node + 1..self.nodes.len()).filter(move |&n| self.nodes[n].parent() == Some(node))
     }
 
     /// The nodes from the root down to `node`.
@@ -185,9 +217,20 @@ impl Session {
 
     /// Grows generation `node` again from its root, checking every node on the way.
     pub fn regrow(&self, node: usize) -> Result<Population, SessionError> {
+        self.regrow_from(node, &mut Grown::default())
+    }
+
+    /// As [`Session::regrow`], starting from the nearest generation on the way already in
+    /// `grown` and keeping there every generation it grows.
+    pub fn regrow_from(&self, node: usize, grown: &mut Grown) -> Result<Population, SessionError> {
         self.check()?;
-        let mut population: Option<Population> = None;
-        for id in self.path(node) {
+        if node >= self.nodes.len() {
+            return Err(SessionError::BadCurrent(node));
+        }
+        let path = self.path(node);
+        let start = path.iter().rposition(|&id| grown.get(id).is_some());
+        let mut population = start.and_then(|i| grown.get(path[i]).cloned());
+        for &id in &path[start.map_or(0, |i| i + 1)..] {
             let n = &self.nodes[id];
             let p = match (&n.origin, population.take()) {
                 (Origin::Random, _) => Population::random(n.settings),
@@ -214,8 +257,68 @@ impl Session {
             if fingerprint(&p) != n.fingerprint {
                 return Err(SessionError::Regrown(id));
             }
+            grown.keep(id, p.clone());
             population = Some(p);
         }
         population.ok_or(SessionError::Empty)
     }
+}
+
+impl Node {
+    fn of(origin: Origin, population: &Population) -> Node {
+        Node {
+            origin,
+            generation: population.generation(),
+            settings: population.current().settings,
+            sizes: population
+                .robots()
+                .iter()
+                .map(|r| r.body_plan.blocks.len())
+                .collect(),
+            picked: None,
+            forward: None,
+            fingerprint: fingerprint(population),
+        }
+    }
+}
+
+/// The generations of the app's session grown last, by node: going back to one is then
+/// instant. Not saved; a reopened session regrows what it visits.
+#[derive(Resource, Debug, Default)]
+pub struct Grown {
+    populations: HashMap<usize, Population>,
+    /// Oldest first, so the oldest is forgotten first.
+    order: VecDeque<usize>,
+}
+
+/// Generations kept grown (each holds nine genomes of 7744 checkpoints, about 0.6 MB).
+const GROWN_KEPT: usize = 64;
+
+impl Grown {
+    pub fn get(&self, node: usize) -> Option<&Population> {
+        self.populations.get(&node)
+    }
+
+    /// Keeps `population` as node `node`, forgetting the oldest beyond [`GROWN_KEPT`].
+    pub fn keep(&mut self, node: usize, population: Population) {
+        if self.populations.insert(node, population).is_none() {
+            self.order.push_back(node);
+        }
+        while self.order.len() > GROWN_KEPT {
+            if let Some(old) = self.order.pop_front() {
+                self.populations.remove(&old);
+            }
+        }
+    }
+}
+
+pub(super) fn plugin(app: &mut App) {
+    if !app.world().contains_resource::<Session>() {
+        let session = Session::start(app.world().resource::<Population>());
+        app.insert_resource(session);
+    }
+    let current = app.world().resource::<Session>().current;
+    let mut grown = Grown::default();
+    grown.keep(current, app.world().resource::<Population>().clone());
+    app.insert_resource(grown);
 }

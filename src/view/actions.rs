@@ -13,8 +13,10 @@ pub enum UiAction {
     View(ViewAction),
     /// Making generations (breeding.rs, in Live).
     Breed(BreedAction),
-    /// The sim clock (breeding.rs, in Live).
+    /// The sim clock (clock.rs, in Live).
     Clock(ClockAction),
+    /// Moving through the session's generations (history.rs, in Live).
+    History(HistoryAction),
     /// Files of `saved_genomes/` that leave the robots as they are (files.rs, in any mode).
     File(FileAction),
     /// Open the selected robot's growth replay (replay.rs, in Live).
@@ -42,6 +44,13 @@ impl UiAction {
     pub fn clock(&self) -> Option<&ClockAction> {
         match self {
             UiAction::Clock(a) => Some(a),
+            _ => None,
+        }
+    }
+
+    pub fn history(&self) -> Option<&HistoryAction> {
+        match self {
+            UiAction::History(a) => Some(a),
             _ => None,
         }
     }
@@ -79,10 +88,23 @@ pub enum BreedAction {
     NewRandom,
     /// Drop the same robots again.
     Restart,
-    /// A genome file becomes robot 1 of a new generation, with eight mutants.
+    /// A genome file becomes robot 1 of a new generation, with eight mutants; a session
+    /// file replaces the session.
     Load(PathBuf),
     /// The settings for the next generation, and the seed New random uses next.
     Configure { settings: Settings, next_seed: u64 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HistoryAction {
+    /// The generation the current one was made from (Ctrl+Z).
+    Back,
+    /// Down the branch again (Ctrl+Shift+Z).
+    Forward,
+    /// Generation node `node` of the session (a click in the history).
+    Revisit(usize),
+    /// Open or close the history window (H).
+    Toggle,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -168,7 +190,11 @@ fn drop_pending(mut actions: ResMut<Messages<UiAction>>) {
 fn refuse_in_replay(mut actions: MessageReader<UiAction>, mut status: ResMut<Status>) {
     for action in actions.read() {
         match action {
-            UiAction::View(_) | UiAction::Breed(_) | UiAction::Clock(_) | UiAction::EnterReplay => {
+            UiAction::View(_)
+            | UiAction::Breed(_)
+            | UiAction::Clock(_)
+            | UiAction::History(_)
+            | UiAction::EnterReplay => {
                 status.fail("leave the replay first (Esc)");
             }
             // Carried out in replay too.

@@ -1,11 +1,12 @@
-//! Making generations from the window: Evolve, New random, Restart, Load and the settings
-//! for the next generation become [`Breed`] requests to the sim; each generation the sim
-//! then announces is reported in the status line.
+//! Making generations from the window: Evolve, New random, Restart, Load (a genome or a
+//! session) and the settings for the next generation become [`Breed`] requests to the sim;
+//! each generation the sim then announces, or each refusal, is reported in the status line.
 
 use super::actions::{ActionSet, BreedAction, Status, UiAction};
+use super::history::SessionPath;
 use super::{Mode, Selection};
 use crate::saved_genomes;
-use crate::sim::population::{Breed, Cause, GenerationStarted, Population};
+use crate::sim::population::{Breed, BreedRefused, Cause, GenerationStarted, Population};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 
@@ -30,6 +31,7 @@ struct Breeding<'w> {
     selection: ResMut<'w, Selection>,
     next_seed: ResMut<'w, NextSeed>,
     status: ResMut<'w, Status>,
+    session_file: ResMut<'w, SessionPath>,
     requests: MessageWriter<'w, Breed>,
 }
 
@@ -53,9 +55,13 @@ fn breed(mut actions: MessageReader<UiAction>, mut b: Breeding) {
             BreedAction::Restart => {
                 b.requests.write(Breed::Restart);
             }
-            BreedAction::Load(path) => match saved_genomes::adoption(path) {
+            BreedAction::Load(path) => match saved_genomes::opening(path) {
                 Ok(request) => {
-                    b.selection.selected = Some(0);
+                    if let Breed::Resume(_) = request {
+                        b.session_file.pending = Some(path.clone());
+                    } else {
+                        b.selection.selected = Some(0);
+                    }
                     b.requests.write(request);
                 }
                 Err(e) => b.status.fail(format!("Load failed: {e}")),
@@ -68,8 +74,15 @@ fn breed(mut actions: MessageReader<UiAction>, mut b: Breeding) {
     }
 }
 
-/// Says what each new generation is.
-fn announce(mut started: MessageReader<GenerationStarted>, mut status: ResMut<Status>) {
+/// Says what each new generation is, or why a request was refused.
+fn announce(
+    mut started: MessageReader<GenerationStarted>,
+    mut refused: MessageReader<BreedRefused>,
+    mut status: ResMut<Status>,
+) {
+    for e in refused.read() {
+        status.fail(e.to_string());
+    }
     for g in started.read() {
         let text = match &g.cause {
             Cause::First | Cause::Restart => continue,
@@ -85,6 +98,8 @@ fn announce(mut started: MessageReader<GenerationStarted>, mut status: ResMut<St
                 "loaded {source}: generation {} is it (robot 1) and eight mutants",
                 g.generation
             ),
+            Cause::Revisited { .. } => format!("generation {} again", g.generation),
+            Cause::Resumed { .. } => format!("session reopened at generation {}", g.generation),
         };
         status.ok(text);
     }

@@ -4,7 +4,7 @@
 use super::actions::{ActionSet, FileAction, Status, UiAction};
 use super::{SavedGenomesDir, Selection};
 use crate::model::viability::GENERATION_SIZE;
-use crate::saved_genomes::{self, Listing};
+use crate::saved_genomes::{self, Listing, SessionListing};
 use crate::sim::population::{GenerationStarted, Population};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
@@ -22,6 +22,8 @@ pub struct ExportChoice {
 #[derive(Resource, Debug, Default)]
 pub struct SavedList {
     pub files: Vec<Listing>,
+    /// The autosaved sessions, newest first.
+    pub sessions: Vec<SessionListing>,
     pub error: Option<String>,
     /// False until read, and again once a save or an export changed the folder.
     pub current: bool,
@@ -97,12 +99,15 @@ fn export(f: &mut Folder) {
 }
 
 fn refresh(f: &mut Folder) {
-    let (files, error) = match saved_genomes::list(&f.dir.0) {
-        Ok(files) => (files, None),
-        Err(e) => (Vec::new(), Some(e.to_string())),
+    let listed =
+        saved_genomes::list(&f.dir.0).and_then(|files| Ok((files, saved_genomes::list_sessions(&f.dir.0)?)));
+    let ((files, sessions), error) = match listed {
+        Ok(lists) => (lists, None),
+        Err(e) => ((Vec::new(), Vec::new()), Some(e.to_string())),
     };
     *f.list = SavedList {
         files,
+        sessions,
         error,
         current: true,
     };

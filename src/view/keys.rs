@@ -2,7 +2,9 @@
 //! Keys are ignored while egui has the keyboard (a text field or a number being typed).
 
 use super::Mode;
-use super::actions::{ActionSet, BreedAction, ClockAction, FileAction, ReplayControl, UiAction, ViewAction};
+use super::actions::{
+    ActionSet, BreedAction, ClockAction, FileAction, HistoryAction, ReplayControl, UiAction, ViewAction,
+};
 use bevy::prelude::*;
 use bevy_egui::input::egui_wants_any_keyboard_input;
 
@@ -31,6 +33,11 @@ pub(super) fn plugin(app: &mut App) {
 }
 
 fn live(keys: Res<ButtonInput<KeyCode>>, mut actions: MessageWriter<UiAction>) {
+    let ctrl = keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight]);
+    if ctrl {
+        undo_keys(&keys, &mut actions);
+        return;
+    }
     for (slot, key) in DIGITS.iter().enumerate() {
         if keys.just_pressed(*key) {
             actions.write(UiAction::View(ViewAction::Focus(slot)));
@@ -44,11 +51,28 @@ fn live(keys: Res<ButtonInput<KeyCode>>, mut actions: MessageWriter<UiAction>) {
         (KeyCode::KeyP, UiAction::Clock(ClockAction::TogglePause)),
         (KeyCode::KeyG, UiAction::EnterReplay),
         (KeyCode::KeyS, UiAction::File(FileAction::Save)),
+        (KeyCode::KeyH, UiAction::History(HistoryAction::Toggle)),
     ];
     for (key, action) in bindings {
         if keys.just_pressed(key) {
             actions.write(action);
         }
+    }
+}
+
+/// Ctrl+Z goes Back, Ctrl+Shift+Z (or Ctrl+Y) Forward, as undo and redo do elsewhere.
+fn undo_keys(keys: &ButtonInput<KeyCode>, actions: &mut MessageWriter<UiAction>) {
+    let shift = keys.any_pressed([KeyCode::ShiftLeft, KeyCode::ShiftRight]);
+    if keys.just_pressed(KeyCode::KeyZ) {
+        let step = if shift {
+            HistoryAction::Forward
+        } else {
+            HistoryAction::Back
+        };
+        actions.write(UiAction::History(step));
+    }
+    if keys.just_pressed(KeyCode::KeyY) {
+        actions.write(UiAction::History(HistoryAction::Forward));
     }
 }
 

@@ -7,6 +7,8 @@ pub mod breeding;
 pub mod camera;
 pub mod clock;
 pub mod files;
+pub mod history;
+pub mod history_panel;
 pub mod keys;
 pub mod labels;
 pub mod options;
@@ -62,6 +64,7 @@ pub fn controls(app: &mut App, saved_genomes: PathBuf, select: Option<usize>) {
             breeding::plugin,
             clock::plugin,
             files::plugin,
+            history::plugin,
             camera::plugin,
             replay::plugin,
         ));
@@ -86,6 +89,8 @@ pub fn app(options: GuiOptions) -> App {
         bevy_panorbit_camera::PanOrbitCameraPlugin,
     ))
     .insert_resource(options.population)
+    .insert_resource(options.session)
+    .insert_resource(options.session_file)
     .add_plugins(crate::sim::plugin);
     controls(&mut app, options.saved_genomes, options.select);
     app.add_plugins((
@@ -93,6 +98,7 @@ pub fn app(options: GuiOptions) -> App {
         scene::plugin,
         picking::plugin,
         side_panel::plugin,
+        history_panel::plugin,
         replay_panel::plugin,
         replay_scene::plugin,
         labels::plugin,

@@ -1,13 +1,22 @@
 //! What `watchmaker gui` is asked for, checked before a window opens: a bad argument is one
 //! line and no window.
 
+use super::history::SessionPath;
 use super::screenshot;
-use crate::sim::population::{Population, Settings};
+use crate::saved_genomes::{self, SavedGenomesError};
+use crate::sim::population::{Breed, BreedRefused, Breeder, Population, Settings};
+use crate::sim::session::{Grown, Session};
+use crate::storage::{self, FileError};
 use std::path::PathBuf;
+use std::time::SystemTime;
 
 /// The command line's requests, unchecked.
 #[derive(Debug, Clone)]
 pub struct GuiRequest {
+    /// A genome file (adopted, as Load does) or a session file (reopened).
+    pub open: Option<PathBuf>,
+    /// A session file to reopen.
+    pub session: Option<PathBuf>,
     pub seed: u64,
     /// 1-based, as the pads are numbered.
     pub select: Option<usize>,
@@ -20,8 +29,12 @@ pub struct GuiRequest {
 /// What the window starts with, checked.
 #[derive(Debug)]
 pub struct GuiOptions {
-    /// Generation 0.
+    /// The generation on show first.
     pub population: Population,
+    /// The session it belongs to.
+    pub session: Session,
+    /// Where the session is autosaved (nowhere for a screenshot).
+    pub session_file: SessionPath,
     /// Where Save, Load and Export work.
     pub saved_genomes: PathBuf,
     /// Render `after_frames` frames, save the window as a PNG and exit.
@@ -32,7 +45,7 @@ pub struct GuiOptions {
     pub replay_step: Option<usize>,
 }
 
-#[derive(Debug, thiserror::Error, PartialEq, Eq)]
+#[derive(Debug, thiserror::Error)]
 pub enum GuiError {
     #[error("--select {0}: robots are 1..={1}")]
     NoSuchRobot(usize, usize),
@@ -53,6 +66,12 @@ pub enum GuiError {
     NoFrames,
     #[error("--saved-genomes {0}: not a folder")]
     NotAFolder(String),
+    #[error(transparent)]
+    File(#[from] FileError),
+    #[error(transparent)]
+    Open(#[from] SavedGenomesError),
+    #[error("{0}: {1}")]
+    Reopen(String, BreedRefused),
     #[error(
         "no X display (DISPLAY is not set): run it on a desktop, under `xvfb-run`, or use `watchmaker headless`"
     )]
@@ -65,22 +84,62 @@ pub enum GuiError {
 
 impl GuiRequest {
     pub fn check(self) -> Result<GuiOptions, GuiError> {
-        let population = Population::random(Settings {
-            seed: self.seed,
-            ..Settings::default()
-        });
-        let select = self.selected(&population)?;
-        let screenshot = self.screenshot()?;
         if self.saved_genomes.exists() && !self.saved_genomes.is_dir() {
             return Err(GuiError::NotAFolder(self.saved_genomes.display().to_string()));
         }
+        let screenshot = self.screenshot()?;
+        let (population, session, reopened) = self.opening()?;
+        let select = match self.selected(&population)? {
+            None if self.open.is_some() || reopened.is_some() => session.nodes[session.current].picked,
+            select => select,
+        };
+        let session_file = match (&screenshot, reopened) {
+            (Some(_), _) => SessionPath::default(),
+            (None, Some(path)) => SessionPath::reopened(path),
+            (None, None) => SessionPath::new_file(saved_genomes::new_session_path(
+                &self.saved_genomes,
+                SystemTime::now(),
+            )),
+        };
         Ok(GuiOptions {
             screenshot,
             population,
+            session,
+            session_file,
             saved_genomes: self.saved_genomes,
             select,
             replay_step: self.replay_step,
         })
+    }
+
+    /// The first generation and its session: generation 0 of the seed, a genome adopted on
+    /// top of it, or a reopened session (whose path is returned) regrown where it was.
+    fn opening(&self) -> Result<(Population, Session, Option<PathBuf>), GuiError> {
+        let mut population = Population::random(Settings {
+            seed: self.seed,
+            ..Settings::default()
+        });
+        let mut session = Session::start(&population);
+        let (path, request) = match (&self.session, &self.open) {
+            (Some(path), _) => (path, Breed::Resume(Box::new(storage::load_session(path)?))),
+            (None, Some(path)) => (path, saved_genomes::opening(path)?),
+            (None, None) => return Ok((population, session, None)),
+        };
+        let resumed = matches!(request, Breed::Resume(_)).then(|| path.clone());
+        let adopted = resumed.is_none();
+        let mut breeder = Breeder {
+            population: &mut population,
+            session: &mut session,
+            grown: &mut Grown::default(),
+        };
+        breeder
+            .carry_out(request)
+            .map_err(|e| GuiError::Reopen(path.display().to_string(), e))?;
+        if adopted {
+            // Robot 1 is the opened genome, selected as Load selects it.
+            session.pick(0);
+        }
+        Ok((population, session, resumed))
     }
 
     /// The selected slot (0-based), with a replay step that robot's growth has.

@@ -2,7 +2,7 @@
 //! the Load list and the settings for the next generation, with the last message at its
 //! foot. Every widget writes a [`UiAction`]; the panel changes nothing itself.
 
-use super::actions::{BreedAction, ClockAction, FileAction, Status, UiAction, ViewAction};
+use super::actions::{BreedAction, ClockAction, FileAction, HistoryAction, Status, UiAction, ViewAction};
 use super::breeding::NextSeed;
 use super::camera::PanelArea;
 use super::files::{ExportChoice, SavedList};
@@ -16,6 +16,7 @@ use crate::sim::arena::Robot;
 use crate::sim::measure::RobotMeasure;
 use crate::sim::oscillator::{CYCLE_S, MAX_SPEED, MIN_SPEED, Phase, SETTLE_S, SimClock};
 use crate::sim::population::{GenerationStarted, Population, Settings};
+use crate::sim::session::Session;
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
@@ -62,6 +63,7 @@ struct View<'w, 's> {
     choice: Res<'w, ExportChoice>,
     next_seed: Res<'w, NextSeed>,
     mutations: Res<'w, Mutations>,
+    session: Res<'w, Session>,
 }
 
 impl View<'_, '_> {
@@ -187,6 +189,18 @@ fn action_buttons(ui: &mut egui::Ui, view: &View, actions: &mut MessageWriter<Ui
         let ticked = view.choice.chosen.iter().filter(|&&c| c).count();
         let export = format!("Export chosen ({ticked})");
         button(ui, ticked > 0, &export, UiAction::File(FileAction::Export));
+    });
+    ui.horizontal(|ui| {
+        let (back, forward) = (view.session.before().is_some(), view.session.after().is_some());
+        button(ui, back, "Back (Ctrl+Z)", UiAction::History(HistoryAction::Back));
+        let forward_text = "Forward (Ctrl+Shift+Z)";
+        button(
+            ui,
+            forward,
+            forward_text,
+            UiAction::History(HistoryAction::Forward),
+        );
+        button(ui, true, "History (H)", UiAction::History(HistoryAction::Toggle));
     });
 }
 
@@ -347,7 +361,9 @@ fn mutated(ui: &mut egui::Ui, slot: usize, mutation: &Mutation) {
 fn load_list(ui: &mut egui::Ui, view: &View, actions: &mut MessageWriter<UiAction>) {
     let dir = view.dir.0.display().to_string();
     let count = if view.list.current {
-        format!(" ({} files)", view.list.files.len())
+        let count = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+        let (files, sessions) = (view.list.files.len(), view.list.sessions.len());
+        format!(" ({}, {})", count(files, "genome"), count(sessions, "session"))
     } else {
         String::new()
     };
@@ -362,27 +378,49 @@ fn load_list(ui: &mut egui::Ui, view: &View, actions: &mut MessageWriter<UiActio
             if let Some(e) = &view.list.error {
                 ui.colored_label(ERROR_COLOUR, e);
             }
-            if view.list.files.is_empty() && view.list.error.is_none() {
+            if view.list.files.is_empty() && view.list.sessions.is_empty() && view.list.error.is_none() {
                 ui.label("nothing saved yet");
             }
-            for file in &view.list.files {
-                ui.horizontal(|ui| {
-                    if ui
-                        .add_enabled(view.live(), egui::Button::new("Load").small())
-                        .clicked()
-                    {
-                        actions.write(UiAction::Breed(BreedAction::Load(file.path.clone())));
-                    }
-                    ui.label(file.name());
-                });
-                let summary = RichText::new(file.summary()).small();
-                if file.genome.is_err() {
-                    ui.colored_label(ERROR_COLOUR, summary);
-                } else {
-                    ui.label(summary);
+            if !view.list.sessions.is_empty() {
+                // The autosaved sessions, the last written first, then the genomes.
+                ui.label(RichText::new("Sessions").strong());
+                for file in &view.list.sessions {
+                    let entry = (file.name(), file.summary(), file.session.is_ok());
+                    file_entry(ui, view, "Open", &file.path, entry, actions);
                 }
+                ui.label(RichText::new("Genomes").strong());
+            }
+            for file in &view.list.files {
+                let entry = (file.name(), file.summary(), file.genome.is_ok());
+                file_entry(ui, view, "Load", &file.path, entry, actions);
             }
         });
+}
+
+/// A file of the list: its button and name, then its summary (in red when unreadable).
+fn file_entry(
+    ui: &mut egui::Ui,
+    view: &View,
+    verb: &str,
+    path: &std::path::Path,
+    (name, summary, readable): (String, String, bool),
+    actions: &mut MessageWriter<UiAction>,
+) {
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(view.live(), egui::Button::new(verb).small())
+            .clicked()
+        {
+            actions.write(UiAction::Breed(BreedAction::Load(path.to_path_buf())));
+        }
+        ui.label(name);
+    });
+    let summary = RichText::new(summary).small();
+    if readable {
+        ui.label(summary);
+    } else {
+        ui.colored_label(ERROR_COLOUR, summary);
+    }
 }
 
 fn settings_ui(ui: &mut egui::Ui, view: &View, actions: &mut MessageWriter<UiAction>) {

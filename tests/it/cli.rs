@@ -531,3 +531,31 @@ fn headless_writes_its_lineage_as_a_session_that_regrows_its_picks() {
         assert_eq!(regrown.robots()[picked].genome, saved.genome, "generation {g}");
     }
 }
+
+#[test]
+fn gui_refuses_a_cut_or_missing_session_in_one_line_and_leaves_it_as_it_was() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let args = ["headless", "--generations", "2", "--seconds", "0.1", "--out", "o"];
+    ok(&watchmaker(&args, dir.path()));
+    let text = fs::read_to_string(dir.path().join("o/session.ron")).unwrap();
+    fs::write(dir.path().join("cut.ron"), &text[..text.len() * 2 / 3]).unwrap();
+    for args in [
+        &["gui", "--session", "cut.ron"][..],
+        &["gui", "cut.ron"],
+        &["gui", "--session", "missing.ron"],
+        &["gui", "--session", "o"],
+    ] {
+        let out = watchmaker(args, dir.path());
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {}", stderr(&out));
+        let e = stderr(&out);
+        assert_eq!(e.trim().lines().count(), 1, "{args:?}: {e}");
+        assert!(e.contains(args.last().unwrap()) && !e.contains("panicked"), "{e}");
+    }
+    assert_eq!(
+        fs::read_to_string(dir.path().join("cut.ron")).unwrap(),
+        text[..text.len() * 2 / 3]
+    );
+    assert!(!dir.path().join("saved_genomes").exists(), "nothing was written");
+    let out = watchmaker(&["gui", "--session", "o/session.ron", "--seed", "2"], dir.path());
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+}

@@ -6,6 +6,7 @@ use std::fs;
 use watchmaker::sim::population::{Population, Settings};
 use watchmaker::sim::session::{Origin, Session, SessionError, fingerprint};
 use watchmaker::storage::{load_session, save_session};
+use watchmaker::view::history_panel::{Row, rows};
 
 /// Evolves robot `robot` of the session's current generation, as the window does.
 fn evolve(session: &mut Session, population: &mut Population, robot: usize) {
@@ -129,5 +130,71 @@ fn fifty_generations_make_a_small_file() {
     assert_eq!(
         fingerprint(&load_session(&path).unwrap().regrow(50).unwrap()),
         fingerprint(&p)
+    );
+}
+
+#[test]
+fn evolving_a_robot_again_goes_back_to_the_generation_it_made() {
+    let (mut session, _) = branched();
+    assert_eq!(session.back(), Some(1));
+    let mut at_1 = session.regrow(1).unwrap();
+    evolve(&mut session, &mut at_1, 4);
+    assert_eq!(session.nodes.len(), 5, "no node repeats another");
+    assert_eq!(session.current, 2);
+    assert_eq!(session.forward(), Some(3), "and its branch is still there");
+}
+
+#[test]
+fn the_history_lists_a_branch_under_the_generation_it_leaves() {
+    let (session, _) = branched();
+    let depth = |node, depth| Row { node, depth };
+    assert_eq!(
+        rows(&session),
+        [depth(0, 0), depth(1, 0), depth(2, 0), depth(3, 0), depth(4, 1)]
+    );
+    let text = watchmaker::view::history_panel::row_text(&session, 1);
+    assert!(
+        text.starts_with("gen 1 · robot 5 of gen 0 · picked 3 ("),
+        "{text}"
+    );
+    assert!(text.ends_with(" · 2 branches"), "{text}");
+}
+
+#[test]
+fn the_load_list_shows_sessions_newest_first_and_a_bad_one_in_one_line() {
+    let dir = Scratch::new("session-list");
+    let (session, _) = branched();
+    let folder = dir.path().join(watchmaker::saved_genomes::SESSIONS);
+    fs::create_dir_all(&folder).unwrap();
+    save_session(&folder.join("a.ron"), &session).unwrap();
+    save_session(&folder.join("b.ron"), &session).unwrap();
+    fs::write(folder.join("c.ron"), "(format_version: 1, session: (nodes: [").unwrap();
+    let now = std::time::SystemTime::now();
+    for (name, age_s) in [("a.ron", 0), ("b.ron", 20), ("c.ron", 10)] {
+        let file = fs::File::options().write(true).open(folder.join(name)).unwrap();
+        file.set_modified(now - std::time::Duration::from_secs(age_s))
+            .unwrap();
+    }
+    let listed = watchmaker::saved_genomes::list_sessions(dir.path()).unwrap();
+    let names: Vec<String> = listed.iter().map(|l| l.name()).collect();
+    assert_eq!(names, ["a.ron", "c.ron", "b.ron"], "the last written first");
+    assert_eq!(listed[0].summary(), "5 generations, 2 branches, at generation 2");
+    let bad = listed[1].summary();
+    assert!(bad.starts_with("unreadable: ") && !bad.contains('\n'), "{bad}");
+}
+
+#[test]
+fn grown_generations_beyond_the_last_64_are_forgotten_and_regrown_on_demand() {
+    let (session, bred) = branched();
+    let mut grown = watchmaker::sim::session::Grown::default();
+    for node in 0..70 {
+        grown.keep(100 + node, bred[0].clone());
+    }
+    assert!(grown.get(105).is_none() && grown.get(106).is_some() && grown.get(169).is_some());
+    let regrown = session.regrow_from(3, &mut grown).unwrap();
+    assert_eq!(fingerprint(&regrown), fingerprint(&bred[3]));
+    assert!(
+        grown.get(3).is_some() && grown.get(0).is_some(),
+        "its path is kept"
     );
 }

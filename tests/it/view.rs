@@ -14,18 +14,27 @@ use watchmaker::sim::arena::{Arena, Layout, Robot};
 use watchmaker::sim::measure::measured_robots;
 use watchmaker::sim::oscillator::SimClock;
 use watchmaker::sim::population::{Population, Settings};
+use watchmaker::sim::session::Session;
 use watchmaker::view::actions::{
-    ActionSet, BreedAction, ClockAction, FileAction, ReplayControl, Status, UiAction, ViewAction,
+    ActionSet, BreedAction, ClockAction, FileAction, HistoryAction, ReplayControl, Status, UiAction,
+    ViewAction,
 };
 use watchmaker::view::breeding::NextSeed;
 use watchmaker::view::camera::Follow;
 use watchmaker::view::files::{ExportChoice, SavedList};
+use watchmaker::view::history::{HistoryWindow, SessionPath};
 use watchmaker::view::replay::Replay;
-use watchmaker::view::{Mode, Selection};
+use watchmaker::view::{GuiRequest, Mode, Selection};
 
 /// Generation 0 of seed 1 with the window's handlers, after its first frame.
 fn controls_app(dir: &Path) -> App {
+    controls_app_saving(dir, SessionPath::default())
+}
+
+/// As [`controls_app`], autosaving the session as `session_file` says.
+fn controls_app_saving(dir: &Path, session_file: SessionPath) -> App {
     let mut app = App::new();
+    app.insert_resource(session_file);
     app.add_plugins((MinimalPlugins, bevy::transform::TransformPlugin, StatesPlugin))
         .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
         .insert_resource(Population::random(Settings::default()))
@@ -130,6 +139,8 @@ struct Seen {
     rate: f64,
     next_seed: u64,
     replay: Option<(usize, bool, f32)>,
+    node: usize,
+    history_open: bool,
 }
 
 fn seen(app: &App, dir: &Path) -> Seen {
@@ -154,6 +165,8 @@ fn seen(app: &App, dir: &Path) -> Seen {
         replay: w
             .get_resource::<Replay>()
             .map(|r| (r.step, r.playing, r.steps_per_s)),
+        node: w.resource::<Session>().current,
+        history_open: w.resource::<HistoryWindow>().open,
     }
 }
 
@@ -169,7 +182,7 @@ fn walk(dir: &Path) -> usize {
 
 /// The name of each kind of action that can arrive in the live arena, and of the replay's
 /// own controls; `kind`'s match keeps the lists whole when a kind is added.
-const LIVE_KINDS: [&str; 15] = [
+const LIVE_KINDS: [&str; 19] = [
     "Select",
     "Focus",
     "Overview",
@@ -184,6 +197,10 @@ const LIVE_KINDS: [&str; 15] = [
     "Export",
     "Choose",
     "RefreshList",
+    "HistoryBack",
+    "HistoryForward",
+    "Revisit",
+    "ToggleHistory",
     "EnterReplay",
 ];
 const REPLAY_CONTROLS: [&str; 8] = [
@@ -213,6 +230,10 @@ fn kind(action: &UiAction) -> &'static str {
         UiAction::File(FileAction::Export) => "Export",
         UiAction::File(FileAction::Choose { .. }) => "Choose",
         UiAction::File(FileAction::RefreshList) => "RefreshList",
+        UiAction::History(HistoryAction::Back) => "HistoryBack",
+        UiAction::History(HistoryAction::Forward) => "HistoryForward",
+        UiAction::History(HistoryAction::Revisit(_)) => "Revisit",
+        UiAction::History(HistoryAction::Toggle) => "ToggleHistory",
         UiAction::EnterReplay => "EnterReplay",
         UiAction::Replay(ReplayControl::First) => "First",
         UiAction::Replay(ReplayControl::Back) => "Back",
@@ -276,6 +297,17 @@ fn live_cases(genome: &Path) -> Vec<(UiAction, Check)> {
             |_, a| a.chosen.chosen[2],
         ),
         (UiAction::File(FileAction::RefreshList), |_, a| a.list_current),
+        // `live` went back from generation 1 to 0, the root.
+        (UiAction::History(HistoryAction::Back), |_, a| {
+            a.status.error && a.status.text.contains("first generation")
+        }),
+        (UiAction::History(HistoryAction::Forward), |_, a| {
+            a.node == 1 && a.generation == 1
+        }),
+        (UiAction::History(HistoryAction::Revisit(1)), |_, a| a.node == 1),
+        (UiAction::History(HistoryAction::Toggle), |b, a| {
+            a.history_open != b.history_open
+        }),
         (UiAction::EnterReplay, |_, a| a.mode == Mode::Replay),
     ]
 }
@@ -321,11 +353,16 @@ fn replay_cases(genome: &Path) -> Vec<(UiAction, Check)> {
     cases
 }
 
-/// The live arena after 30 steps with robot 1 selected and followed.
+/// The live arena after 30 steps with robot 1 selected and followed, back at generation 0
+/// after evolving robot 1 once.
 fn live(dir: &Path) -> App {
     let mut app = controls_app(dir);
+    send(&mut app, UiAction::View(ViewAction::Select(0)));
+    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    send(&mut app, UiAction::History(HistoryAction::Back));
     watchmaker::sim::run_steps(&mut app, 30);
     send(&mut app, UiAction::View(ViewAction::Focus(0)));
+    *app.world_mut().resource_mut::<Status>() = Status::default();
     app
 }
 
@@ -381,4 +418,131 @@ fn every_ui_action_is_handled_in_each_mode_it_can_arrive_in() {
             );
         }
     }
+}
+
+/// `watchmaker gui --saved-genomes DIR`.
+fn gui_request(dir: &Path) -> GuiRequest {
+    GuiRequest {
+        open: None,
+        session: None,
+        seed: 1,
+        select: None,
+        replay_step: None,
+        screenshot: None,
+        after_frames: 1,
+        saved_genomes: dir.to_path_buf(),
+    }
+}
+
+#[test]
+fn the_window_opened_on_a_genome_file_starts_from_it_as_load_does() {
+    let dir = Scratch::new("view-open-genome");
+    let bred = Population::random(Settings::default());
+    let genome = saved_genomes::save_robot(dir.path(), &bred, 4).unwrap();
+    let options = GuiRequest {
+        open: Some(genome),
+        ..gui_request(dir.path())
+    }
+    .check()
+    .unwrap();
+    assert_eq!(options.population.generation(), 1);
+    assert_eq!(options.population.robots()[0].genome, bred.robots()[4].genome);
+    assert_eq!(options.select, Some(0), "the opened genome is selected");
+    assert_eq!(parents(&options.session), [None, Some(0)]);
+    let path = options.session_file.path.unwrap();
+    assert!(
+        path.starts_with(dir.path().join("sessions")),
+        "{}",
+        path.display()
+    );
+    assert!(!path.exists(), "written at the first change, not before");
+}
+
+fn genomes(app: &App) -> Vec<watchmaker::model::Genome> {
+    let population = app.world().resource::<Population>();
+    population.robots().iter().map(|r| r.genome.clone()).collect()
+}
+
+fn parents(session: &Session) -> Vec<Option<usize>> {
+    session.nodes.iter().map(|n| n.parent()).collect()
+}
+
+#[test]
+fn back_a_branch_and_picks_are_autosaved_and_the_session_reopens_where_it_was() {
+    let dir = Scratch::new("view-history");
+    let file = dir.path().join("sessions").join("s.ron");
+    let mut app = controls_app_saving(dir.path(), SessionPath::new_file(file.clone()));
+    for _ in 0..3 {
+        send(&mut app, UiAction::View(ViewAction::Select(4)));
+        send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    }
+    send(&mut app, UiAction::History(HistoryAction::Back));
+    send(&mut app, UiAction::History(HistoryAction::Back));
+    assert_eq!(app.world().resource::<Population>().generation(), 1);
+    assert_eq!(
+        app.world().resource::<Selection>().selected,
+        Some(4),
+        "a generation shown again comes back with its pick selected"
+    );
+    send(&mut app, UiAction::View(ViewAction::Select(2)));
+    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    send(&mut app, UiAction::View(ViewAction::Select(6)));
+    let session = app.world().resource::<Session>().clone();
+    assert_eq!(parents(&session), [None, Some(0), Some(1), Some(2), Some(1)]);
+    assert_eq!(session.current, 4);
+    assert_eq!(session.nodes[4].picked, Some(6));
+    assert_eq!(
+        watchmaker::storage::load_session(&file).unwrap(),
+        session,
+        "every change is on disk"
+    );
+
+    let reopened = GuiRequest {
+        session: Some(file.clone()),
+        ..gui_request(dir.path())
+    }
+    .check()
+    .unwrap();
+    assert_eq!(reopened.session, session);
+    assert_eq!(reopened.select, Some(6), "the same selection");
+    let regrown: Vec<_> = reopened
+        .population
+        .robots()
+        .iter()
+        .map(|r| r.genome.clone())
+        .collect();
+    assert_eq!(regrown, genomes(&app), "the same nine genomes, bit for bit");
+    assert_eq!(reopened.session_file.path.as_deref(), Some(file.as_path()));
+}
+
+#[test]
+fn a_session_opened_from_the_load_list_replaces_the_session_and_is_autosaved_into() {
+    let dir = Scratch::new("view-open-session");
+    let first = dir.path().join("sessions").join("first.ron");
+    let mut app = controls_app_saving(dir.path(), SessionPath::new_file(first.clone()));
+    send(&mut app, UiAction::View(ViewAction::Select(1)));
+    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    send(&mut app, UiAction::View(ViewAction::Select(3)));
+    let bred = genomes(&app);
+    let session = app.world().resource::<Session>().clone();
+
+    let other = dir.path().join("sessions").join("other.ron");
+    let mut app = controls_app_saving(dir.path(), SessionPath::new_file(other.clone()));
+    send(&mut app, UiAction::File(FileAction::RefreshList));
+    let listed: Vec<_> = app
+        .world()
+        .resource::<SavedList>()
+        .sessions
+        .iter()
+        .map(|s| s.name())
+        .collect();
+    assert_eq!(listed, ["first.ron"]);
+    send(&mut app, UiAction::Breed(BreedAction::Load(first.clone())));
+    assert_eq!(*app.world().resource::<Session>(), session);
+    assert_eq!(genomes(&app), bred);
+    assert_eq!(app.world().resource::<Selection>().selected, Some(3));
+    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    let grown = watchmaker::storage::load_session(&first).unwrap();
+    assert_eq!(grown.nodes.len(), 3, "the opened file goes on being written");
+    assert!(!other.exists(), "the new window's own file was never needed");
 }
