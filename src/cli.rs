@@ -113,6 +113,10 @@ pub struct HeadlessArgs {
     /// Folder for the picked genomes (default saved_genomes/headless-<UTC timestamp>).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Start from this genome file (robot 1, unchanged; its mutants fill the other slots).
+    /// Repeat for up to nine: each further file takes the next slot unchanged.
+    #[arg(long = "genome", value_name = "FILE")]
+    genomes: Vec<PathBuf>,
     #[command(flatten)]
     rate: RateArgs,
     #[command(flatten)]
@@ -443,6 +447,7 @@ fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError> {
         seconds: args.seconds,
         pick: args.pick,
         out: out_dir,
+        genomes: args.genomes,
         progress: true,
     };
     let report = headless::run(&options)?;

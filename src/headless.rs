@@ -7,7 +7,7 @@ use crate::report::{self, RobotRow, RunRow};
 use crate::saved_genomes::{self, SavedGenomesError};
 use crate::sim::measure::measured_robots;
 use crate::sim::physics::PHYSICS_HZ;
-use crate::sim::population::{Breed, Population, Settings};
+use crate::sim::population::{Breed, Outsider, Population, Settings};
 use crate::sim::session::Session;
 use crate::sim::{headless_app, oscillator::SimClock};
 use crate::storage;
@@ -25,7 +25,8 @@ use std::str::FromStr;
 pub enum Pick {
     /// Robot 1..=9 (stored 0-based).
     Slot(usize),
-    /// The largest displacement since the oscillation began; unstable robots never win.
+    /// The largest displacement since the oscillation began; unstable robots never win, and
+    /// one whose hinges passed their stops wins only when every robot's did.
     Farthest,
     /// Uniformly, from a stream of the generation's seed.
     Random,
@@ -68,6 +69,8 @@ pub struct Options {
     pub pick: Pick,
     /// Where the picked genomes go; created if missing.
     pub out: PathBuf,
+    /// Genome files to start from instead of a random generation (at most nine).
+    pub genomes: Vec<PathBuf>,
     pub progress: bool,
 }
 
@@ -93,6 +96,9 @@ pub struct GenerationReport {
     pub seed: u64,
     /// The robot (1..=9) of the previous generation these are mutants of.
     pub parent: Option<usize>,
+    /// The genome file an adopted generation starts from.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub adopted: Option<String>,
     pub robots: Vec<RobotRow>,
     /// 1..=9.
     pub picked: usize,
@@ -106,10 +112,12 @@ pub enum HeadlessError {
     Generations(u32),
     #[error("--seconds {0} is outside (0, {MAX_SECONDS}]")]
     Seconds(f64),
+    #[error("--genome given {0} times: a generation holds at most {GENERATION_SIZE}")]
+    Genomes(usize),
     #[error(transparent)]
     Save(#[from] SavedGenomesError),
     #[error(transparent)]
-    Session(#[from] storage::FileError),
+    File(#[from] storage::FileError),
 }
 
 pub fn validate(options: &Options) -> Result<(), HeadlessError> {
@@ -119,17 +127,34 @@ pub fn validate(options: &Options) -> Result<(), HeadlessError> {
     if !(options.seconds > 0.0 && options.seconds <= MAX_SECONDS) {
         return Err(HeadlessError::Seconds(options.seconds));
     }
+    if options.genomes.len() > GENERATION_SIZE {
+        return Err(HeadlessError::Genomes(options.genomes.len()));
+    }
     Ok(())
+}
+
+/// The genome files to start from, read before anything is written.
+fn outsiders(options: &Options) -> Result<Vec<Outsider>, HeadlessError> {
+    options
+        .genomes
+        .iter()
+        .map(|path| Ok(saved_genomes::outsider(storage::load(path)?, path)))
+        .collect()
 }
 
 /// Runs every generation, saving each picked genome into `options.out`.
 pub fn run(options: &Options) -> Result<Report, HeadlessError> {
     validate(options)?;
+    let outsiders = outsiders(options)?;
     saved_genomes::create_dir(&options.out)?;
     let steps = (options.seconds * PHYSICS_HZ).round().max(1.0) as u64;
     let bar = progress_bar(options, steps);
     let session_file = options.out.join(SESSION_FILE);
     let mut app = headless_app(Population::random(options.settings));
+    if !outsiders.is_empty() {
+        // Adopted as Load adopts: generation 1, on top of the seed's generation 0.
+        app.world_mut().write_message(Breed::Adopt(outsiders));
+    }
     let mut generations: Vec<GenerationReport> = Vec::new();
     for g in 0..options.generations {
         app.update(); // spawns the generation; the clock restarts at 0
@@ -182,6 +207,7 @@ fn report_on(
         generation: population.generation(),
         seed: population.current().seed,
         parent: population.current().parent.map(|p| p.slot + 1),
+        adopted: population.current().source.clone(),
         robots,
         picked: picked + 1,
         saved,
@@ -211,9 +237,12 @@ pub fn pick(rule: Pick, robots: &[RunRow], seed: u64) -> usize {
             .iter()
             .enumerate()
             .filter(|(_, r)| !r.unstable)
-            .fold(None, |best: Option<(usize, f32)>, (k, r)| match best {
-                Some((_, d)) if d >= r.displacement_m => best,
-                _ => Some((k, r.displacement_m)),
+            .fold(None, |best: Option<(usize, (bool, f32))>, (k, r)| {
+                let key = (!r.past_stops, r.displacement_m);
+                match best {
+                    Some((_, b)) if b >= key => best,
+                    _ => Some((k, key)),
+                }
             })
             .map_or(0, |(k, _)| k),
         // Stream 9 of the generation's seed: slots 0..9 use streams 0..9 for their draws.
@@ -236,9 +265,10 @@ pub fn write_tables(out: &mut impl Write, report: &Report) -> io::Result<()> {
         s.params.max_stem_cells
     )?;
     for g in &report.generations {
-        let origin = match g.parent {
-            Some(p) => format!("mutants of robot {p} of generation {}", g.generation - 1),
-            None => "random".to_string(),
+        let origin = match (g.parent, &g.adopted) {
+            (Some(p), _) => format!("mutants of robot {p} of generation {}", g.generation - 1),
+            (None, Some(file)) => format!("adopted {file}, unchanged as robot 1, and its mutants"),
+            (None, None) => "random".to_string(),
         };
         writeln!(out, "\ngeneration {} (seed {}, {origin})", g.generation, g.seed)?;
         report::write_runs(out, &g.robots, g.picked)?;

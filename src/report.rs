@@ -43,6 +43,10 @@ pub struct RunRow {
     pub max_abs_angle_rad: Vec<Option<f32>>,
     pub unstable: bool,
     pub unstable_at_s: Option<f64>,
+    /// How far the worst hinge went past its stop, radians (0 when none did).
+    pub worst_stop_excess_rad: f32,
+    /// More than `STOP_TOLERANCE_RAD` past: the run is not to be trusted.
+    pub past_stops: bool,
 }
 
 impl RobotRow {
@@ -74,6 +78,8 @@ impl RobotRow {
                 max_abs_angle_rad: m.max_abs_angle.clone(),
                 unstable: m.unstable(),
                 unstable_at_s: m.unstable_at_s,
+                worst_stop_excess_rad: m.worst_stop_excess_rad(),
+                past_stops: m.past_stops(),
             }),
             ..self
         }
@@ -110,13 +116,13 @@ pub fn write_bodies(out: &mut impl Write, rows: &[RobotRow]) -> io::Result<()> {
 pub fn write_runs(out: &mut impl Write, rows: &[RobotRow], picked: usize) -> io::Result<()> {
     writeln!(
         out,
-        "robot  blocks  noop  hinge  motor  hinges  actuated  locked  displacement  unstable"
+        "robot  blocks  noop  hinge  motor  hinges  actuated  locked  displacement  past stop   unstable"
     )?;
     for (r, run) in rows.iter().filter_map(|r| Some((r, r.run.as_ref()?))) {
         let c = r.counts;
         writeln!(
             out,
-            "{:>4}{} {:>6}  {:>4}  {:>5}  {:>5}  {:>6}  {:>8}  {:>6}  {:>10.4} m  {}",
+            "{:>4}{} {:>6}  {:>4}  {:>5}  {:>5}  {:>6}  {:>8}  {:>6}  {:>10.4} m  {:<10}  {}",
             r.robot,
             if r.robot == picked { '*' } else { ' ' },
             c.total(),
@@ -127,6 +133,11 @@ pub fn write_runs(out: &mut impl Write, rows: &[RobotRow], picked: usize) -> io:
             r.actuated_hinges,
             run.locked_hinges.len(),
             run.displacement_m,
+            if run.past_stops {
+                format!("{:.2} rad", run.worst_stop_excess_rad)
+            } else {
+                "no".to_string()
+            },
             match run.unstable_at_s {
                 Some(t) => format!("yes (at {t:.2} s)"),
                 None => "no".to_string(),

@@ -4,7 +4,7 @@
 //! so nothing is ever overwritten.
 
 use crate::model::develop;
-use crate::sim::population::{Breed, Population};
+use crate::sim::population::{Breed, Outsider, Population};
 use crate::sim::session::Session;
 use crate::storage::{self, DevelopmentReport, Document, FileError, Format, Provenance, SavedGenome};
 use std::fs;
@@ -31,7 +31,7 @@ pub fn saved_genome(population: &Population, slot: usize) -> Option<SavedGenome>
     let robot = population.robots().get(slot)?;
     let record = population.current();
     // Slot 0 of an adopted generation is the loaded genome itself, not a mutant of it.
-    let unchanged = record.source.is_some() && slot == 0;
+    let unchanged = slot < record.outsiders;
     let provenance = Provenance {
         seed: Some(record.seed),
         generation: Some(population.generation()),
@@ -129,7 +129,12 @@ pub fn adoption(path: &Path) -> Result<Breed, SavedGenomesError> {
 }
 
 fn adopt(saved: SavedGenome, path: &Path) -> Breed {
-    Breed::Adopt {
+    Breed::Adopt(vec![outsider(saved, path)])
+}
+
+/// A genome file as a genome from outside the lineage, named by its file name.
+pub fn outsider(saved: SavedGenome, path: &Path) -> Outsider {
+    Outsider {
         params: saved.params(),
         genome: saved.genome,
         source: file_name(path),

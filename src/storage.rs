@@ -348,8 +348,10 @@ pub fn parse_session(text: &str, format: Format) -> Result<Session, ParseError> 
     }
     file.session.check()?;
     for node in &file.session.nodes {
-        if let Origin::Loaded { params, .. } = &node.origin {
-            params.validate()?;
+        if let Origin::Loaded { genomes, .. } = &node.origin {
+            for outsider in genomes {
+                outsider.params.validate()?;
+            }
         }
     }
     Ok(file.session)

@@ -1,12 +1,14 @@
 //! What each robot does during a run, kept on the robot entity as its [`RobotMeasure`]: its
 //! core block and centre of mass, how far it has travelled on the ground since the
-//! oscillation began, how far each hinge has swung, and whether the solver blew it up (then
-//! it is frozen and flagged, and the run goes on).
+//! oscillation began, how far each hinge has swung (and so whether one went past its stop),
+//! and whether the solver blew it up (then it is frozen and flagged, and the run goes on).
 
 use super::SimSet;
 use super::arena::{Frozen, Hinge, Robot, RobotParts, Segment};
 use super::oscillator::{SETTLE_S, SimClock};
-use super::physics::{ABSURD_DISTANCE_M, ABSURD_SPEED_M_S, ABSURD_SPIN_RAD_S};
+use super::physics::{
+    ABSURD_DISTANCE_M, ABSURD_SPEED_M_S, ABSURD_SPIN_RAD_S, HINGE_LIMIT_RAD, STOP_TOLERANCE_RAD,
+};
 use super::population::GenerationStarted;
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
@@ -31,6 +33,20 @@ pub struct RobotMeasure {
 impl RobotMeasure {
     pub fn unstable(&self) -> bool {
         self.unstable_at_s.is_some()
+    }
+
+    /// How far the worst hinge went past its stop (0 when none did), radians.
+    pub fn worst_stop_excess_rad(&self) -> f32 {
+        self.max_abs_angle
+            .iter()
+            .flatten()
+            .fold(0.0, |worst, &a| worst.max(a - HINGE_LIMIT_RAD))
+    }
+
+    /// A hinge passed its stop by more than [`STOP_TOLERANCE_RAD`]: flagged, like an unstable
+    /// robot.
+    pub fn past_stops(&self) -> bool {
+        self.worst_stop_excess_rad() > STOP_TOLERANCE_RAD
     }
 
     /// Where a robot starts: at its drop, nothing moved yet.

@@ -23,6 +23,9 @@ pub const FRICTION: f32 = 0.8;
 pub const GRAVITY_M_S2: f32 = 9.81;
 /// Hinge travel either side of straight.
 pub const HINGE_LIMIT_RAD: f32 = FRAC_PI_3;
+/// A robot one of whose hinges passed its stop by more than this in a run is flagged: the
+/// solver let the limit give way, and what the robot did is not to be trusted.
+pub const STOP_TOLERANCE_RAD: f32 = 0.05;
 /// Servo gain of an actuated hinge. With Rapier's force-based motor model the servo torque is
 /// `stiffness x error - damping x angular velocity`, clamped to the hinge's maximum torque:
 /// a hinge at rest pushes with its full torque beyond 0.04 rad (2.3 deg) of error.

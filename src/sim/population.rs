@@ -50,7 +50,23 @@ pub struct GenerationRecord {
     /// Where an adopted generation's parent came from (a loaded file's name).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub source: Option<String>,
+    /// How many of its first robots are genomes from outside, unchanged (0 unless adopted).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub outsiders: usize,
     pub settings: Settings,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
+/// A genome from outside the lineage (a loaded file): the file's name, the genome and the
+/// development parameters it grows with.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Outsider {
+    pub source: String,
+    pub genome: Genome,
+    pub params: DevParams,
 }
 
 impl GenerationRecord {
@@ -98,6 +114,7 @@ impl Population {
                 seed: settings.seed,
                 parent: None,
                 source: None,
+                outsiders: 0,
                 settings,
             }],
             robots,
@@ -123,14 +140,12 @@ impl Population {
     }
 
     /// What changed from the parent to robot `slot`; None for a random generation and for
-    /// an adopted genome itself (slot 0 of a loaded generation).
+    /// an adopted genome itself (the first slots of a loaded generation).
     pub fn difference(&self, slot: usize) -> Option<Difference> {
         let (parent, child) = (self.parent.as_ref()?, self.robots.get(slot)?);
-        // An adopted generation's slot 0 is its parent, not a mutant of it.
+        // An adopted generation's first slots are genomes from outside, not mutants.
         let record = self.current();
-        let parent_name = record
-            .parent_name()
-            .filter(|_| record.parent.is_some() || slot > 0)?;
+        let parent_name = record.parent_name().filter(|_| slot >= record.outsiders)?;
         Some(Difference::of(
             (parent_name, &parent.genome, &parent.body_plan),
             (
@@ -153,6 +168,7 @@ impl Population {
             seed,
             parent: None,
             source: None,
+            outsiders: 0,
             settings: s,
         }];
     }
@@ -183,26 +199,52 @@ impl Population {
     /// grown with the parameters it came with: slot 0 is `genome` unchanged, slots 1..9 are
     /// viable mutants of it.
     pub fn adopt(&mut self, genome: Genome, params: DevParams, source: impl Into<String>) {
-        self.settings.params = params;
+        let outsider = Outsider {
+            source: source.into(),
+            genome,
+            params,
+        };
+        self.adopt_all(vec![outsider])
+            .expect("one genome always fits a generation");
+    }
+
+    /// A new generation around genomes from outside, each unchanged in its slot and grown
+    /// with its own parameters; the slots left are viable mutants of the first, grown with
+    /// its parameters.
+    pub fn adopt_all(&mut self, outsiders: Vec<Outsider>) -> Result<(), PopulationError> {
+        let Some(first) = outsiders.first().cloned() else {
+            return Err(PopulationError::NothingToAdopt);
+        };
+        if outsiders.len() > GENERATION_SIZE {
+            return Err(PopulationError::TooManyToAdopt(outsiders.len()));
+        }
+        self.settings.params = first.params;
         let generation = self.generation + 1;
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;
-        let loaded = Individual::grow(genome.clone(), s.params);
+        let mut robots: Vec<Individual> = outsiders
+            .iter()
+            .map(|o| Individual::grow(o.genome.clone(), o.params))
+            .collect();
         // Slot 0 is the parent itself, so a mutant repeating it is "same body as its parent".
-        let mut taken = viability::Taken::with_parent(&loaded.body_plan);
-        taken.push(&loaded.body_plan);
-        let mut robots = vec![loaded];
+        let mut taken = viability::Taken::with_parent(&robots[0].body_plan);
+        for robot in &robots {
+            taken.push(&robot.body_plan);
+        }
+        let n = robots.len();
         robots.extend(viability::mutants(
-            &genome,
+            &first.genome,
             (s.rate, seed),
             s.params,
             s.viability,
             &mut taken,
-            1,
+            n,
         ));
         self.parent = robots.first().cloned();
         self.robots = robots;
-        self.push_generation(seed, None, Some(source.into()));
+        self.push_generation(seed, None, Some(first.source));
+        self.lineage.last_mut().expect("just pushed").outsiders = n;
+        Ok(())
     }
 
     fn push_generation(&mut self, seed: u64, parent_slot: Option<usize>, source: Option<String>) {
@@ -216,6 +258,7 @@ impl Population {
             seed,
             parent,
             source,
+            outsiders: 0,
             settings: self.settings,
         });
     }
@@ -225,6 +268,10 @@ impl Population {
 pub enum PopulationError {
     #[error("there is no robot {} in this generation (robots are 1..=9)", .0 + 1)]
     NoSuchRobot(usize),
+    #[error("no genome to adopt")]
+    NothingToAdopt,
+    #[error("{0} genomes do not fit one generation of {GENERATION_SIZE}")]
+    TooManyToAdopt(usize),
 }
 
 /// The seed of generation `generation` of a lineage started from `seed` (SplitMix64 of both,
@@ -244,12 +291,9 @@ pub enum Breed {
     NewRandom(u64),
     /// Nine viable mutants of robot `slot` (0-based).
     Evolve(usize),
-    /// A genome from outside (a loaded file, named by `source`) and eight of its mutants.
-    Adopt {
-        genome: Genome,
-        params: DevParams,
-        source: String,
-    },
+    /// Genomes from outside (loaded files), each unchanged in its slot, and mutants of the
+    /// first in the slots left.
+    Adopt(Vec<Outsider>),
     /// Drop the same robots again.
     Restart,
     /// The generation the current one was made from (the session's Back).
@@ -307,8 +351,8 @@ impl GenerationStarted {
 /// A [`Breed`] request that could not be carried out; nothing changed.
 #[derive(Message, Clone, Debug, PartialEq, thiserror::Error)]
 pub enum BreedRefused {
-    #[error("Evolve: {0}")]
-    Evolve(#[from] PopulationError),
+    #[error("{0}")]
+    Population(#[from] PopulationError),
     #[error("Back: this is the first generation of its lineage")]
     NoBack,
     #[error("Forward: no generation was made from this one yet")]
@@ -394,19 +438,10 @@ impl Breeder<'_> {
                 self.population.evolve(robot)?;
                 (Origin::Evolved { from, robot }, Cause::Evolved { parent: robot })
             }
-            Breed::Adopt {
-                genome,
-                params,
-                source,
-            } => {
-                self.population.adopt(genome.clone(), params, source.clone());
-                let origin = Origin::Loaded {
-                    from,
-                    source: source.clone(),
-                    genome,
-                    params,
-                };
-                (origin, Cause::Adopted { source })
+            Breed::Adopt(genomes) => {
+                self.population.adopt_all(genomes.clone())?;
+                let source = genomes[0].source.clone();
+                (Origin::Loaded { from, genomes }, Cause::Adopted { source })
             }
             Breed::Restart => return Ok(Cause::Restart),
             Breed::Back => {

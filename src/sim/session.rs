@@ -6,9 +6,8 @@
 //! fingerprint of each node's nine genomes proves the regrown ones bit-identical. The sim
 //! keeps the app's session as a resource and records every generation its `breed` makes.
 
-use super::population::{Population, Settings};
+use super::population::{Outsider, Population, Settings};
 use crate::model::viability::GENERATION_SIZE;
-use crate::model::{DevParams, Genome};
 use bevy::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, VecDeque};
@@ -19,13 +18,9 @@ pub enum Origin {
     Random,
     /// Mutants of robot `robot` (0-based) of node `from`.
     Evolved { from: usize, robot: usize },
-    /// A genome from outside and eight of its mutants, on top of node `from`.
-    Loaded {
-        from: usize,
-        source: String,
-        genome: Genome,
-        params: DevParams,
-    },
+    /// Genomes from outside (the first one's mutants in the slots left), on top of node
+    /// `from`.
+    Loaded { from: usize, genomes: Vec<Outsider> },
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -81,6 +76,8 @@ pub enum SessionError {
     NoSuchRobot(usize),
     #[error("generation node {0} goes forward to a node that is not one of its later ones")]
     BadForward(usize),
+    #[error("generation node {0} loads no genome, or more than a generation holds")]
+    BadLoad(usize),
     #[error("node {0} regrew other genomes than were bred (made by another version of Watchmaker?)")]
     Regrown(usize),
 }
@@ -211,6 +208,11 @@ impl Session {
             if node.forward.is_some_and(|f| f <= id || f >= self.nodes.len()) {
                 return Err(SessionError::BadForward(id));
             }
+            if let Origin::Loaded { genomes, .. } = &node.origin
+                && !(1..=GENERATION_SIZE).contains(&genomes.len())
+            {
+                return Err(SessionError::BadLoad(id));
+            }
         }
         Ok(())
     }
@@ -239,17 +241,10 @@ impl Session {
                     p.evolve(*robot).map_err(|_| SessionError::NoSuchRobot(id))?;
                     p
                 }
-                (
-                    Origin::Loaded {
-                        source,
-                        genome,
-                        params,
-                        ..
-                    },
-                    Some(mut p),
-                ) => {
+                (Origin::Loaded { genomes, .. }, Some(mut p)) => {
                     p.settings = n.settings;
-                    p.adopt(genome.clone(), *params, source.clone());
+                    p.adopt_all(genomes.clone())
+                        .map_err(|_| SessionError::NoSuchRobot(id))?;
                     p
                 }
                 (_, None) => return Err(SessionError::BadParent { node: id, from: id }),

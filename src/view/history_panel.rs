@@ -58,7 +58,11 @@ pub fn row_text(session: &Session, node: usize) -> String {
         Origin::Evolved { from, robot } => {
             format!("robot {} of gen {}", robot + 1, session.nodes[*from].generation)
         }
-        Origin::Loaded { source, .. } => format!("loaded {source}"),
+        Origin::Loaded { genomes, .. } => match genomes.as_slice() {
+            [one] => format!("loaded {}", one.source),
+            [first, rest @ ..] => format!("loaded {} and {} more", first.source, rest.len()),
+            [] => "loaded nothing".into(),
+        },
     };
     let picked = match n.picked {
         Some(k) => format!(

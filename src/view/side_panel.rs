@@ -5,6 +5,7 @@
 use super::actions::{BreedAction, ClockAction, FileAction, HistoryAction, Status, UiAction, ViewAction};
 use super::breeding::NextSeed;
 use super::camera::PanelArea;
+use super::clock::RunningSpeed;
 use super::files::{ExportChoice, SavedList};
 use super::{Mode, SavedGenomesDir, Selection};
 use crate::model::diff::Difference;
@@ -64,6 +65,7 @@ struct View<'w, 's> {
     next_seed: Res<'w, NextSeed>,
     mutations: Res<'w, Mutations>,
     session: Res<'w, Session>,
+    running: Res<'w, RunningSpeed>,
 }
 
 impl View<'_, '_> {
@@ -113,6 +115,13 @@ fn header(ui: &mut egui::Ui, view: &View, actions: &mut MessageWriter<UiAction>)
     ui.label(RichText::new(lineage(&view.population)).small());
     ui.add_space(4.0);
     ui.label(clock_line(&view.clock));
+    if let Some(actual) = view.running.falling_behind(view.clock.speed()) {
+        let text = format!(
+            "×{} chosen, running at ×{actual:.2}: physics cannot keep up",
+            view.clock.speed()
+        );
+        ui.colored_label(ERROR_COLOUR, RichText::new(text).small());
+    }
     ui.add_enabled_ui(view.live(), |ui| {
         clock_buttons(ui, &view.clock, actions);
         ui.add_space(4.0);
@@ -287,6 +296,13 @@ fn robot_card(ui: &mut egui::Ui, view: &View, slot: usize, actions: &mut Message
             }
         });
     });
+    if let Some((_, m)) = spawned.filter(|(_, m)| m.past_stops()) {
+        let text = format!(
+            "a hinge passed its stop by {:.2} rad: this run is not to be trusted",
+            m.worst_stop_excess_rad()
+        );
+        ui.colored_label(ERROR_COLOUR, RichText::new(text).small());
+    }
     if let Some(same) = robot.same_body_as {
         same_body(ui, same);
     }

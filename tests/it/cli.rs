@@ -559,3 +559,74 @@ fn gui_refuses_a_cut_or_missing_session_in_one_line_and_leaves_it_as_it_was() {
     let out = watchmaker(&["gui", "--session", "o/session.ron", "--seed", "2"], dir.path());
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
 }
+
+#[test]
+fn headless_starts_from_saved_genomes_unchanged_in_the_first_slots() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    ok(&watchmaker(
+        &["population", "--seed", "3", "--out", "g"],
+        dir.path(),
+    ));
+    let files = ["g/gen0-robot4.ron", "g/gen0-robot7.ron"];
+    for given in [&files[..1], &files[..]] {
+        let mut args = vec![
+            "headless",
+            "--generations",
+            "2",
+            "--seconds",
+            "0.2",
+            "--json",
+            "--out",
+            "o",
+        ];
+        for f in given {
+            args.extend(["--genome", f]);
+        }
+        let _ = fs::remove_dir_all(dir.path().join("o"));
+        let doc: serde_json::Value = serde_json::from_str(&ok(&watchmaker(&args, dir.path()))).unwrap();
+        let first = &doc["generations"][0];
+        assert_eq!(first["generation"], 1, "adopted as Load adopts");
+        assert_eq!(first["adopted"], "gen0-robot4.ron");
+        let session = watchmaker::storage::load_session(&dir.path().join("o/session.ron")).unwrap();
+        let adopted = session.regrow(1).unwrap();
+        for (slot, f) in given.iter().enumerate() {
+            let saved = watchmaker::storage::load(&dir.path().join(f)).unwrap();
+            assert_eq!(
+                adopted.robots()[slot].genome,
+                saved.genome,
+                "{f} unchanged in slot {slot}"
+            );
+            assert!(adopted.difference(slot).is_none(), "slot {slot} is no mutant");
+        }
+        let mutant = given.len();
+        assert!(
+            adopted.difference(mutant).is_some(),
+            "slot {mutant} is a mutant of the first"
+        );
+        assert_eq!(
+            session.nodes.len(),
+            3,
+            "generation 0, the adopted one, one evolved"
+        );
+    }
+    let mut ten = vec!["headless", "--out", "p"];
+    for _ in 0..10 {
+        ten.extend(["--genome", files[0]]);
+    }
+    for (args, says) in [
+        (ten, "--genome given 10 times"),
+        (
+            vec!["headless", "--out", "p", "--genome", "missing.ron"],
+            "missing.ron",
+        ),
+    ] {
+        let out = watchmaker(&args, dir.path());
+        assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+        assert!(
+            stderr(&out).contains(says) && stderr(&out).trim().lines().count() == 1,
+            "{}",
+            stderr(&out)
+        );
+        assert!(!dir.path().join("p").exists(), "nothing was written");
+    }
+}
