@@ -1,7 +1,11 @@
-//! The simulation's cost: generation 0 of seed 1 for 11 simulated seconds (660 steps at
-//! 60 Hz), once through the headless Bevy app and once as the same nine robots in bare
-//! rapier3d (its own PhysicsPipeline, no Bevy), plus the Bevy app with no robots at all, so
-//! the difference can be split into physics, bevy_rapier's syncing and the schedule.
+//! The simulation's cost, 11 simulated seconds (660 steps at 60 Hz) of two populations:
+//! generation 0 of seed 1 (246 blocks) and `large-gen7.json` adopted as Load adopts it
+//! (1358 blocks). Each is run through the headless Bevy app (what the window and `headless`
+//! run), and as the same nine robots in bare rapier3d (one PhysicsPipeline per robot, no
+//! Bevy) built from the same assemblies and constants, once per candidate, each adding one
+//! change to the one before: per-block colliders with 8 x 8 solver effort for everyone (the
+//! old construction), merged boxes, the per-robot solver effort, and the nine worlds on every
+//! core. Also the Bevy app with no robots, for the schedule's own cost.
 //!
 //! `cargo bench --bench sim`; real-time factor = 11 s / the measured time.
 
@@ -9,10 +13,11 @@ use bevy_rapier3d::rapier::prelude::*;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use watchmaker::sim::arena::Layout;
+use watchmaker::sim::assembly::Assembly;
 use watchmaker::sim::oscillator::target_angle;
 use watchmaker::sim::physics::*;
 use watchmaker::sim::population::{Population, Settings};
-use watchmaker::sim::{headless_app, run_steps};
+use watchmaker::sim::{cores, headless_app, run_steps};
 
 const STEPS: u64 = 660;
 
@@ -23,8 +28,25 @@ fn generation_zero() -> Population {
     })
 }
 
-/// The nine robots as plain Rapier sets, built from the same assemblies and constants.
-struct Bare {
+fn large_gen7() -> Population {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/large-gen7.json");
+    let saved = watchmaker::storage::load(std::path::Path::new(path)).expect("the test genome");
+    let params = saved.params();
+    let mut population = generation_zero();
+    population.adopt(saved.genome, params, "large-gen7.json");
+    population
+}
+
+/// How the bare worlds are built and run.
+#[derive(Clone, Copy)]
+struct Candidate {
+    merged: bool,
+    by_robot: bool,
+    threads: usize,
+}
+
+/// One robot in its own bare Rapier world.
+struct World {
     pipeline: PhysicsPipeline,
     params: IntegrationParameters,
     islands: IslandManager,
@@ -39,57 +61,63 @@ struct Bare {
     driven: Vec<(ImpulseJointHandle, usize)>,
 }
 
-impl Bare {
-    fn new(population: &Population) -> Bare {
+impl World {
+    fn new(a: &Assembly, origin: Vector, c: Candidate) -> World {
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
-        let mut joints = ImpulseJointSet::new();
-        let mut driven = Vec::new();
         let ground = ColliderBuilder::cuboid(GROUND_HALF_SIDE_M, 0.5, GROUND_HALF_SIDE_M)
             .translation(Vector::new(0.0, -0.5, 0.0))
-            .friction(FRICTION)
-            .collision_groups(InteractionGroups::new(
-                Group::GROUP_32,
-                Group::ALL,
-                InteractionTestMode::And,
-            ));
+            .friction(FRICTION);
         colliders.insert(ground);
-        let layout = Layout::of(population.robots().iter().map(|r| &r.body_plan));
-        for (slot, (a, origin)) in layout.robots.iter().enumerate() {
-            let own = Group::from_bits_truncate(1 << slot);
-            let groups = InteractionGroups::new(own, Group::GROUP_32 | own, InteractionTestMode::And);
-            let handles: Vec<RigidBodyHandle> = a
-                .segments
-                .iter()
-                .map(|s| {
-                    let body = bodies.insert(
-                        RigidBodyBuilder::dynamic()
-                            .translation(*origin + s.origin())
-                            .can_sleep(false),
-                    );
-                    for p in &s.parts {
-                        let (c, h) = (p.centre - s.origin(), p.half_extents);
-                        let collider = ColliderBuilder::cuboid(h.x, h.y, h.z)
-                            .translation(c)
-                            .mass(p.mass_kg)
-                            .friction(FRICTION)
-                            .collision_groups(groups);
-                        colliders.insert_with_parent(collider, body, &mut bodies);
-                    }
-                    body
-                })
-                .collect();
-            for j in &a.joints {
-                let joint = hinge_joint(a, j);
-                let handle = joints.insert(handles[j.base], handles[j.moving], joint, true);
-                if j.actuated() {
-                    driven.push((handle, j.hinge));
+        let handles: Vec<RigidBodyHandle> = a
+            .segments
+            .iter()
+            .map(|s| {
+                let mut body = RigidBodyBuilder::dynamic()
+                    .translation(origin + s.origin())
+                    .can_sleep(false);
+                if c.merged {
+                    body = body.additional_mass_properties(segment_mass(s));
                 }
+                let body = bodies.insert(body);
+                let boxes: Vec<(Vector, Vector, f32)> = if c.merged {
+                    let boxes = s.collision_boxes().into_iter();
+                    boxes.map(|b| (b.centre, b.half_extents, 0.0)).collect()
+                } else {
+                    s.parts
+                        .iter()
+                        .map(|p| (p.centre, p.half_extents, p.mass_kg))
+                        .collect()
+                };
+                for (centre, h, mass) in boxes {
+                    let collider = ColliderBuilder::cuboid(h.x, h.y, h.z)
+                        .translation(centre - s.origin())
+                        .mass(mass)
+                        .friction(FRICTION);
+                    colliders.insert_with_parent(collider, body, &mut bodies);
+                }
+                body
+            })
+            .collect();
+        let mut joints = ImpulseJointSet::new();
+        let mut driven = Vec::new();
+        for j in &a.joints {
+            let handle = joints.insert(handles[j.base], handles[j.moving], hinge_joint(a, j), true);
+            if j.actuated() {
+                driven.push((handle, j.hinge));
             }
         }
-        Bare {
+        let effort = if c.by_robot {
+            SolverEffort::ByRobot
+        } else {
+            SolverEffort::Fixed {
+                passes: SOLVER_ITERATIONS,
+                sweeps: INTERNAL_PGS_ITERATIONS,
+            }
+        };
+        World {
             pipeline: PhysicsPipeline::new(),
-            params: integration_parameters(),
+            params: effort.parameters(a),
             islands: IslandManager::new(),
             broad_phase: BroadPhaseBvh::new(),
             narrow_phase: NarrowPhase::new(),
@@ -130,16 +158,37 @@ impl Bare {
     }
 }
 
-fn simulation(c: &mut Criterion) {
-    let population = generation_zero();
-    let mut group = c.benchmark_group("gen0 seed1, 11 s");
+fn worlds(population: &Population, c: Candidate) -> Vec<World> {
+    let layout = Layout::of(population.robots().iter().map(|r| &r.body_plan));
+    let mut worlds: Vec<World> = layout
+        .robots
+        .iter()
+        .map(|(a, origin)| World::new(a, *origin, c))
+        .collect();
+    // Largest first, dealt out in turn, so the threads get about equal shares.
+    worlds.sort_by_key(|w| std::cmp::Reverse(w.colliders.len() * w.params.num_internal_pgs_iterations));
+    worlds
+}
+
+/// Every world for `steps`, on `threads` threads (the worlds share nothing).
+fn run_all(worlds: &mut [World], steps: u64, threads: usize) {
+    let mut shares: Vec<Vec<&mut World>> = (0..threads.max(1)).map(|_| Vec::new()).collect();
+    for (k, w) in worlds.iter_mut().enumerate() {
+        shares[k % threads.max(1)].push(w);
+    }
+    std::thread::scope(|s| {
+        for share in shares {
+            s.spawn(move || share.into_iter().for_each(|w| w.run(steps)));
+        }
+    });
+}
+
+fn population_group(c: &mut Criterion, name: &str, population: &Population) {
+    let mut group = c.benchmark_group(format!("{name}, 11 s"));
     group.sample_size(10);
     group.bench_function("bevy headless", |b| {
         b.iter_batched(
-            || {
-                let p = Population::from_individuals(population.settings, population.robots().to_vec());
-                headless_app(p)
-            },
+            || headless_app(population.clone()),
             |mut app| {
                 run_steps(&mut app, STEPS);
                 black_box(app)
@@ -147,27 +196,69 @@ fn simulation(c: &mut Criterion) {
             BatchSize::PerIteration,
         )
     });
-    group.bench_function("bare rapier3d", |b| {
-        b.iter_batched(
-            || Bare::new(&population),
-            |mut bare| {
-                bare.run(STEPS);
-                black_box(bare)
+    let candidates = [
+        (
+            "bare, per-block colliders, 8x8, 1 thread",
+            Candidate {
+                merged: false,
+                by_robot: false,
+                threads: 1,
             },
-            BatchSize::PerIteration,
-        )
-    });
-    group.bench_function("bevy headless, no robots", |b| {
-        b.iter_batched(
-            || headless_app(Population::from_individuals(population.settings, Vec::new())),
-            |mut app| {
-                run_steps(&mut app, STEPS);
-                black_box(app)
+        ),
+        (
+            "bare, merged boxes, 8x8, 1 thread",
+            Candidate {
+                merged: true,
+                by_robot: false,
+                threads: 1,
             },
-            BatchSize::PerIteration,
-        )
-    });
+        ),
+        (
+            "bare, merged boxes, per-robot effort, 1 thread",
+            Candidate {
+                merged: true,
+                by_robot: true,
+                threads: 1,
+            },
+        ),
+        (
+            "bare, merged boxes, per-robot effort, every core",
+            Candidate {
+                merged: true,
+                by_robot: true,
+                threads: cores(),
+            },
+        ),
+    ];
+    for (label, candidate) in candidates {
+        group.bench_function(label, |b| {
+            b.iter_batched(
+                || worlds(population, candidate),
+                |mut worlds| {
+                    run_all(&mut worlds, STEPS, candidate.threads);
+                    black_box(worlds)
+                },
+                BatchSize::PerIteration,
+            )
+        });
+    }
     group.finish();
+}
+
+fn simulation(c: &mut Criterion) {
+    population_group(c, "gen0 seed1", &generation_zero());
+    population_group(c, "large-gen7 adopted", &large_gen7());
+    let empty = generation_zero().settings;
+    c.bench_function("bevy headless, no robots, 11 s", |b| {
+        b.iter_batched(
+            || headless_app(Population::from_individuals(empty, Vec::new())),
+            |mut app| {
+                run_steps(&mut app, STEPS);
+                black_box(app)
+            },
+            BatchSize::PerIteration,
+        )
+    });
 }
 
 criterion_group!(benches, simulation);

@@ -76,6 +76,20 @@ pub enum Command {
     Gui(GuiArgs),
     /// Run generations without a window: simulate, pick a parent by rule, evolve, repeat.
     Headless(HeadlessArgs),
+    /// What each robot needs from the physics solver: every robot of generation 0 (or of a
+    /// genome adopted as Load does) run alone with each candidate of passes x sweeps, with
+    /// the wall time and how well its joints held.
+    Effort {
+        /// Adopt this genome (robot 1, and eight mutants) instead of generation 0.
+        genome: Option<PathBuf>,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Simulated seconds per run.
+        #[arg(long, default_value_t = 11.0)]
+        seconds: f64,
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 #[derive(Args, Debug)]
@@ -117,6 +131,10 @@ pub struct HeadlessArgs {
     /// Repeat for up to nine: each further file takes the next slot unchanged.
     #[arg(long = "genome", value_name = "FILE")]
     genomes: Vec<PathBuf>,
+    /// Threads that step the nine robots' worlds (default: every core); the results are
+    /// the same for any count.
+    #[arg(long)]
+    threads: Option<usize>,
     #[command(flatten)]
     rate: RateArgs,
     #[command(flatten)]
@@ -280,6 +298,12 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
         Command::Diff { parent, child, json } => diff(&parent, &child, json, out),
         Command::Population(args) => population(&args, out),
         Command::Headless(args) => headless(args, out),
+        Command::Effort {
+            genome,
+            seed,
+            seconds,
+            json,
+        } => effort(genome.as_deref(), seed, seconds, json, out),
     }
 }
 
@@ -448,6 +472,7 @@ fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError> {
         pick: args.pick,
         out: out_dir,
         genomes: args.genomes,
+        threads: args.threads.unwrap_or_else(crate::sim::cores),
         progress: true,
     };
     let report = headless::run(&options)?;
@@ -458,6 +483,33 @@ fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError> {
         out.write_all(storage::to_text(&report, Format::Json).as_bytes())?;
     } else {
         headless::write_tables(out, &report)?;
+    }
+    Ok(())
+}
+
+fn effort(
+    genome: Option<&Path>,
+    seed: u64,
+    seconds: f64,
+    json: bool,
+    out: &mut impl Write,
+) -> Result<(), CliError> {
+    if !(seconds > 0.0 && seconds <= headless::MAX_SECONDS) {
+        return Err(HeadlessError::Seconds(seconds).into());
+    }
+    let mut population = Population::random(Settings {
+        seed,
+        ..Settings::default()
+    });
+    if let Some(path) = genome {
+        let saved = storage::load(path)?;
+        population.adopt(saved.genome.clone(), saved.params(), path.display().to_string());
+    }
+    let rows = crate::effort::measure(&population, seconds);
+    if json {
+        out.write_all(storage::to_text(&rows, Format::Json).as_bytes())?;
+    } else {
+        crate::effort::write_table(out, &rows, seconds)?;
     }
     Ok(())
 }

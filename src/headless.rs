@@ -9,7 +9,7 @@ use crate::sim::measure::measured_robots;
 use crate::sim::physics::PHYSICS_HZ;
 use crate::sim::population::{Breed, Outsider, Population, Settings};
 use crate::sim::session::Session;
-use crate::sim::{headless_app, oscillator::SimClock};
+use crate::sim::{headless_app_on, oscillator::SimClock};
 use crate::storage;
 use bevy::prelude::*;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -26,7 +26,7 @@ pub enum Pick {
     /// Robot 1..=9 (stored 0-based).
     Slot(usize),
     /// The largest displacement since the oscillation began; unstable robots never win, and
-    /// one whose hinges passed their stops wins only when every robot's did.
+    /// one whose joints gave way (past a stop, or apart) wins only when every robot's did.
     Farthest,
     /// Uniformly, from a stream of the generation's seed.
     Random,
@@ -71,6 +71,8 @@ pub struct Options {
     pub out: PathBuf,
     /// Genome files to start from instead of a random generation (at most nine).
     pub genomes: Vec<PathBuf>,
+    /// Threads that step the robots' worlds; the results do not depend on it.
+    pub threads: usize,
     pub progress: bool,
 }
 
@@ -80,6 +82,7 @@ pub const SESSION_FILE: &str = "session.ron";
 /// Upper bounds that keep a typo from running for days.
 pub const MAX_GENERATIONS: u32 = 100_000;
 pub const MAX_SECONDS: f64 = 3_600.0;
+pub const MAX_THREADS: usize = 256;
 
 #[derive(Debug, Serialize)]
 pub struct Report {
@@ -112,6 +115,8 @@ pub enum HeadlessError {
     Generations(u32),
     #[error("--seconds {0} is outside (0, {MAX_SECONDS}]")]
     Seconds(f64),
+    #[error("--threads {0} is outside 1..={MAX_THREADS}")]
+    Threads(usize),
     #[error("--genome given {0} times: a generation holds at most {GENERATION_SIZE}")]
     Genomes(usize),
     #[error(transparent)]
@@ -129,6 +134,9 @@ pub fn validate(options: &Options) -> Result<(), HeadlessError> {
     }
     if options.genomes.len() > GENERATION_SIZE {
         return Err(HeadlessError::Genomes(options.genomes.len()));
+    }
+    if !(1..=MAX_THREADS).contains(&options.threads) {
+        return Err(HeadlessError::Threads(options.threads));
     }
     Ok(())
 }
@@ -150,7 +158,7 @@ pub fn run(options: &Options) -> Result<Report, HeadlessError> {
     let steps = (options.seconds * PHYSICS_HZ).round().max(1.0) as u64;
     let bar = progress_bar(options, steps);
     let session_file = options.out.join(SESSION_FILE);
-    let mut app = headless_app(Population::random(options.settings));
+    let mut app = headless_app_on(Population::random(options.settings), options.threads);
     if !outsiders.is_empty() {
         // Adopted as Load adopts: generation 1, on top of the seed's generation 0.
         app.world_mut().write_message(Breed::Adopt(outsiders));
@@ -238,7 +246,7 @@ pub fn pick(rule: Pick, robots: &[RunRow], seed: u64) -> usize {
             .enumerate()
             .filter(|(_, r)| !r.unstable)
             .fold(None, |best: Option<(usize, (bool, f32))>, (k, r)| {
-                let key = (!r.past_stops, r.displacement_m);
+                let key = (!r.joints_gave_way(), r.displacement_m);
                 match best {
                     Some((_, b)) if b >= key => best,
                     _ => Some((k, key)),

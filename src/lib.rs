@@ -6,6 +6,7 @@
 //! `cli` is what the binary runs.
 
 pub mod cli;
+pub mod effort;
 pub mod headless;
 pub mod model;
 pub mod report;

@@ -47,6 +47,32 @@ pub struct RunRow {
     pub worst_stop_excess_rad: f32,
     /// More than `STOP_TOLERANCE_RAD` past: the run is not to be trusted.
     pub past_stops: bool,
+    /// Widest a hinge came apart at its anchor during the run, metres.
+    pub widest_anchor_gap_m: f32,
+    /// More than `ANCHOR_TOLERANCE_M` apart: the run is not to be trusted either.
+    pub joints_apart: bool,
+}
+
+impl RunRow {
+    /// A joint gave way: past its stop, or apart at its anchor.
+    pub fn joints_gave_way(&self) -> bool {
+        self.past_stops || self.joints_apart
+    }
+
+    /// "ok", "0.07 rad past", "26 mm apart", or both.
+    fn joints_text(&self) -> String {
+        let past = self
+            .past_stops
+            .then(|| format!("{:.2} rad past", self.worst_stop_excess_rad));
+        let apart = self
+            .joints_apart
+            .then(|| format!("{:.0} mm apart", self.widest_anchor_gap_m * 1e3));
+        match (past, apart) {
+            (None, None) => "ok".into(),
+            (Some(t), None) | (None, Some(t)) => t,
+            (Some(p), Some(a)) => format!("{p}, {a}"),
+        }
+    }
 }
 
 impl RobotRow {
@@ -80,6 +106,8 @@ impl RobotRow {
                 unstable_at_s: m.unstable_at_s,
                 worst_stop_excess_rad: m.worst_stop_excess_rad(),
                 past_stops: m.past_stops(),
+                widest_anchor_gap_m: m.widest_anchor_gap_m,
+                joints_apart: m.joints_apart(),
             }),
             ..self
         }
@@ -116,13 +144,13 @@ pub fn write_bodies(out: &mut impl Write, rows: &[RobotRow]) -> io::Result<()> {
 pub fn write_runs(out: &mut impl Write, rows: &[RobotRow], picked: usize) -> io::Result<()> {
     writeln!(
         out,
-        "robot  blocks  noop  hinge  motor  hinges  actuated  locked  displacement  past stop   unstable"
+        "robot  blocks  noop  hinge  motor  hinges  actuated  locked  displacement  joints          unstable"
     )?;
     for (r, run) in rows.iter().filter_map(|r| Some((r, r.run.as_ref()?))) {
         let c = r.counts;
         writeln!(
             out,
-            "{:>4}{} {:>6}  {:>4}  {:>5}  {:>5}  {:>6}  {:>8}  {:>6}  {:>10.4} m  {:<10}  {}",
+            "{:>4}{} {:>6}  {:>4}  {:>5}  {:>5}  {:>6}  {:>8}  {:>6}  {:>10.4} m  {:<14}  {}",
             r.robot,
             if r.robot == picked { '*' } else { ' ' },
             c.total(),
@@ -133,11 +161,7 @@ pub fn write_runs(out: &mut impl Write, rows: &[RobotRow], picked: usize) -> io:
             r.actuated_hinges,
             run.locked_hinges.len(),
             run.displacement_m,
-            if run.past_stops {
-                format!("{:.2} rad", run.worst_stop_excess_rad)
-            } else {
-                "no".to_string()
-            },
+            run.joints_text(),
             match run.unstable_at_s {
                 Some(t) => format!("yes (at {t:.2} s)"),
                 None => "no".to_string(),

@@ -6,11 +6,12 @@
 
 use super::SimSet;
 use super::assembly::Assembly;
-use super::physics::{CLEARANCE_M, DROP_HEIGHT_M, FRICTION, GROUND_GROUP, hinge_joint};
+use super::physics::{self, CLEARANCE_M, DROP_HEIGHT_M, FRICTION, GROUND_GROUP, SolverEffort, hinge_joint};
 use super::population::{GenerationStarted, Population};
 use crate::model::{BlockKind, BodyPlan};
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
+use bevy_rapier3d::rapier::dynamics::IntegrationParameters;
 
 /// Robot `slot` (0-based, the pad it stands on) of the current generation.
 #[derive(Component, Debug)]
@@ -38,13 +39,18 @@ pub struct Segment {
     pub index: usize,
 }
 
-/// A collider child of a segment: block `block` of the body plan, or one half of it for a
-/// hinge.
+/// A child of a segment where block `block` of the body plan (or one half of it, for a
+/// hinge) sits: what the window draws. The segment collides through its merged boxes.
 #[derive(Component, Debug)]
 pub struct BlockPart {
     pub block: usize,
     pub kind: BlockKind,
+    pub half_extents: Vec3,
 }
+
+/// A collider child of a segment: one of its merged boxes (`SegmentPlan::collision_boxes`).
+#[derive(Component, Debug)]
+pub struct CollisionBox;
 
 /// A revolute joint entity (a child of the moving segment, holding the `ImpulseJoint`).
 #[derive(Component, Debug)]
@@ -119,6 +125,7 @@ fn respawn(
     mut started: MessageReader<GenerationStarted>,
     mut commands: Commands,
     population: Res<Population>,
+    effort: Res<SolverEffort>,
     mut arena: ResMut<Arena>,
     old: Query<Entity, With<Robot>>,
 ) {
@@ -131,7 +138,8 @@ fn respawn(
     }
     let layout = Layout::of(population.robots().iter().map(|r| &r.body_plan));
     for (slot, (assembly, origin)) in layout.robots.into_iter().enumerate() {
-        spawn_robot(&mut commands, slot, &assembly, origin);
+        let parameters = effort.parameters(&assembly);
+        spawn_robot(&mut commands, (slot, parameters), &assembly, origin);
     }
     *arena = Arena {
         spacing: layout.spacing,
@@ -139,10 +147,17 @@ fn respawn(
     };
 }
 
-/// Spawns one robot with its segments, colliders and joints, its lowest point where `origin`
-/// puts it; the segments are top-level bodies, unrotated.
-pub fn spawn_robot(commands: &mut Commands, slot: usize, assembly: &Assembly, origin: Vec3) -> Entity {
-    // The robot first: observers of its parts (the window's meshes) look it up.
+/// Spawns robot `slot` as its own world (stepped with `parameters`) with its ground,
+/// segments, colliders and joints, its lowest point where `origin` puts it; the segments are
+/// top-level bodies, unrotated.
+pub fn spawn_robot(
+    commands: &mut Commands,
+    (slot, parameters): (usize, IntegrationParameters),
+    assembly: &Assembly,
+    origin: Vec3,
+) -> Entity {
+    // The robot first: observers of its parts (the window's meshes) look it up. It is its
+    // own physics world, with its own ground.
     let robot = commands
         .spawn((
             Name::new(format!("Robot {}", slot + 1)),
@@ -151,8 +166,12 @@ pub fn spawn_robot(commands: &mut Commands, slot: usize, assembly: &Assembly, or
                 assembly: assembly.clone(),
                 origin,
             },
+            physics::world(parameters),
+            Transform::default(),
         ))
         .id();
+    commands.spawn((physics::ground(robot), ChildOf(robot)));
+    let world = RapierContextEntityLink(robot);
     // Robots meet the ground and themselves, never each other.
     let own = Group::from_bits_truncate(1 << slot);
     let groups = CollisionGroups::new(own, GROUND_GROUP | own);
@@ -167,31 +186,44 @@ pub fn spawn_robot(commands: &mut Commands, slot: usize, assembly: &Assembly, or
                     Name::new(format!("Robot {} segment {index}", slot + 1)),
                     Segment { index },
                     PartOf(robot),
+                    world,
                     RigidBody::Dynamic,
+                    AdditionalMassProperties::MassProperties(MassProperties::from_rapier(
+                        physics::segment_mass(segment),
+                    )),
                     Sleeping::disabled(),
                     Velocity::zero(),
                     Transform::from_translation(origin + body_origin),
                 ))
                 .with_children(|parent| {
                     for part in &segment.parts {
-                        let h = part.half_extents;
                         parent.spawn((
                             BlockPart {
                                 block: part.block,
                                 kind: part.kind,
+                                half_extents: part.half_extents,
                             },
+                            Transform::from_translation(part.centre - body_origin),
+                        ));
+                    }
+                    // Massless: the body's mass is its blocks' (`segment_mass`).
+                    for b in segment.collision_boxes() {
+                        let h = b.half_extents;
+                        parent.spawn((
+                            CollisionBox,
                             Collider::cuboid(h.x, h.y, h.z),
-                            ColliderMassProperties::Mass(part.mass_kg),
+                            ColliderMassProperties::Density(0.0),
                             Friction::coefficient(FRICTION),
                             groups,
-                            Transform::from_translation(part.centre - body_origin),
+                            world,
+                            Transform::from_translation(b.centre - body_origin),
                         ));
                     }
                 })
                 .id()
         })
         .collect();
-    spawn_joints(commands, slot, assembly, &segments);
+    spawn_joints(commands, (slot, robot), assembly, &segments);
     robot
 }
 
@@ -199,7 +231,12 @@ pub fn spawn_robot(commands: &mut Commands, slot: usize, assembly: &Assembly, or
 /// hinges between the same two segments, or a ring of three), which a multibody tree cannot
 /// hold; with `SOLVER_ITERATIONS` passes the impulse joints of a 20-hinge chain stay
 /// together (tests/it/sim.rs measures the anchor gap).
-fn spawn_joints(commands: &mut Commands, slot: usize, assembly: &Assembly, segments: &[Entity]) {
+fn spawn_joints(
+    commands: &mut Commands,
+    (slot, robot): (usize, Entity),
+    assembly: &Assembly,
+    segments: &[Entity],
+) {
     for j in &assembly.joints {
         let revolute = TypedJoint::GenericJoint(GenericJoint {
             raw: hinge_joint(assembly, j),
@@ -214,6 +251,7 @@ fn spawn_joints(commands: &mut Commands, slot: usize, assembly: &Assembly, segme
                 actuated: j.actuated(),
             },
             ImpulseJoint::new(segments[j.base], revolute),
+            RapierContextEntityLink(robot),
             Transform::default(),
             ChildOf(segments[j.moving]),
         ));

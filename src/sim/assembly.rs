@@ -6,7 +6,7 @@ use super::physics::{HINGE_MASS_KG, MOTOR_MASS_KG, MOTOR_TORQUE_NM, NOOP_MASS_KG
 use crate::model::body_plan::{BLOCK_EDGE_M, FACES};
 use crate::model::{BlockKind, BodyPlan, Voxel};
 use bevy::math::Vec3;
-use std::collections::HashMap;
+use std::collections::{BTreeSet, HashMap};
 
 /// One collider: a whole block, or one half of a hinge block.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,11 +26,83 @@ pub struct SegmentPlan {
     pub parts: Vec<Part>,
 }
 
+/// One collider of a segment: a cuboid covering whole blocks (or one hinge half), in the
+/// robot's frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CollisionBox {
+    pub centre: Vec3,
+    pub half_extents: Vec3,
+}
+
 impl SegmentPlan {
     /// The body's origin: its first part's centre, so segment 0's origin is the core block.
     pub fn origin(&self) -> Vec3 {
         self.parts[0].centre
     }
+
+    /// Cuboids that together cover exactly the segment's parts, whole blocks merged: a
+    /// greedy box cover of the block voxels (from the lowest uncovered voxel, grow along x,
+    /// then y, then z while every voxel is there and uncovered). Hinge halves stay their
+    /// own boxes. Fewer boxes touching the ground means fewer contact manifolds to solve.
+    pub fn collision_boxes(&self) -> Vec<CollisionBox> {
+        let edge = BLOCK_EDGE_M as f32;
+        let whole = |p: &&Part| p.half_extents == Vec3::splat(edge / 2.0);
+        let origin = self.origin();
+        let voxel = |p: &Part| {
+            let v = ((p.centre - origin) / edge).round();
+            Voxel::new(v.x as i32, v.y as i32, v.z as i32)
+        };
+        let mut free: BTreeSet<(i32, i32, i32)> = self
+            .parts
+            .iter()
+            .filter(whole)
+            .map(|p| {
+                let v = voxel(p);
+                (v.z, v.y, v.x)
+            })
+            .collect();
+        let mut boxes = Vec::new();
+        while let Some(&(z, y, x)) = free.iter().next() {
+            let (lo, hi) = grow_box(&free, Voxel::new(x, y, z));
+            for bz in lo.z..=hi.z {
+                for by in lo.y..=hi.y {
+                    for bx in lo.x..=hi.x {
+                        free.remove(&(bz, by, bx));
+                    }
+                }
+            }
+            let (lo, hi) = (grid_offset_m(lo), grid_offset_m(hi));
+            boxes.push(CollisionBox {
+                centre: origin + (lo + hi) / 2.0,
+                half_extents: (hi - lo) / 2.0 + Vec3::splat(edge / 2.0),
+            });
+        }
+        let halves = self.parts.iter().filter(|p| !whole(p));
+        boxes.extend(halves.map(|p| CollisionBox {
+            centre: p.centre,
+            half_extents: p.half_extents,
+        }));
+        boxes
+    }
+}
+
+/// The largest box from `start` growing along x, then y, then z, with every voxel in `free`.
+fn grow_box(free: &BTreeSet<(i32, i32, i32)>, start: Voxel) -> (Voxel, Voxel) {
+    let has = |x: i32, y: i32, z: i32| free.contains(&(z, y, x));
+    let mut x1 = start.x;
+    while has(x1 + 1, start.y, start.z) {
+        x1 += 1;
+    }
+    let row = |y: i32, z: i32| (start.x..=x1).all(|x| has(x, y, z));
+    let mut y1 = start.y;
+    while row(y1 + 1, start.z) {
+        y1 += 1;
+    }
+    let mut z1 = start.z;
+    while (start.y..=y1).all(|y| row(y, z1 + 1)) {
+        z1 += 1;
+    }
+    (start, Voxel::new(x1, y1, z1))
 }
 
 /// A hinge whose halves fell into different segments: a revolute joint between them.

@@ -7,7 +7,8 @@ use super::SimSet;
 use super::arena::{Frozen, Hinge, Robot, RobotParts, Segment};
 use super::oscillator::{SETTLE_S, SimClock};
 use super::physics::{
-    ABSURD_DISTANCE_M, ABSURD_SPEED_M_S, ABSURD_SPIN_RAD_S, HINGE_LIMIT_RAD, STOP_TOLERANCE_RAD,
+    ABSURD_DISTANCE_M, ABSURD_SPEED_M_S, ABSURD_SPIN_RAD_S, ANCHOR_TOLERANCE_M, HINGE_LIMIT_RAD,
+    STOP_TOLERANCE_RAD,
 };
 use super::population::GenerationStarted;
 use bevy::prelude::*;
@@ -24,6 +25,9 @@ pub struct RobotMeasure {
     pub displacement_m: f32,
     /// Largest |angle| each hinge reached, by hinge number; None for a locked hinge.
     pub max_abs_angle: Vec<Option<f32>>,
+    /// Widest a hinge came apart at its anchor (the two halves' anchor points), metres: how
+    /// far the solver let a joint give way.
+    pub widest_anchor_gap_m: f32,
     /// Set when any part's pose or velocity became non-finite or absurd, with the time.
     pub unstable_at_s: Option<f64>,
     /// Poses of the segments at the last healthy step, restored when the robot is frozen.
@@ -47,6 +51,17 @@ impl RobotMeasure {
     /// robot.
     pub fn past_stops(&self) -> bool {
         self.worst_stop_excess_rad() > STOP_TOLERANCE_RAD
+    }
+
+    /// A hinge came apart at its anchor by more than [`ANCHOR_TOLERANCE_M`]: flagged too.
+    pub fn joints_apart(&self) -> bool {
+        self.widest_anchor_gap_m > ANCHOR_TOLERANCE_M
+    }
+
+    /// The solver let a joint give way (past its stop, or apart): what the robot did is not
+    /// to be trusted.
+    pub fn joints_gave_way(&self) -> bool {
+        self.past_stops() || self.joints_apart()
     }
 
     /// Where a robot starts: at its drop, nothing moved yet.
@@ -172,11 +187,14 @@ fn measure(
             let start = *m.start.get_or_insert(com);
             m.displacement_m = (com - start).with_y(0.0).length();
         }
-        for j in &robot.assembly.joints {
+        let a = &robot.assembly;
+        for j in &a.joints {
             let angle = hinge_angle(poses[j.base].rotation, poses[j.moving].rotation, j.axis).abs();
             if let Some(Some(max)) = m.max_abs_angle.get_mut(j.hinge) {
                 *max = max.max(angle);
             }
+            let at = |s: usize| poses[s].transform_point(j.anchor - a.segments[s].origin());
+            m.widest_anchor_gap_m = m.widest_anchor_gap_m.max(at(j.base).distance(at(j.moving)));
         }
         m.last_good = poses;
     }

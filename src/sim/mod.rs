@@ -9,6 +9,7 @@ pub mod physics;
 pub mod population;
 pub mod session;
 
+use bevy::app::{TaskPoolOptions, TaskPoolThreadAssignmentPolicy};
 use bevy::prelude::*;
 
 /// Ordering across the sim's files. In `PreUpdate`, `Breed` (the population carries out
@@ -43,18 +44,52 @@ pub fn plugin(app: &mut App) {
         ));
 }
 
+/// Bevy's task pools with `compute` threads for the compute pool, which steps the robots'
+/// worlds. (Bevy's default gives it only the cores the IO and async pools leave: one thread
+/// on a 2-core machine.)
+pub fn task_pools(compute: usize) -> TaskPoolPlugin {
+    let compute = compute.max(1);
+    TaskPoolPlugin {
+        task_pool_options: TaskPoolOptions {
+            compute: TaskPoolThreadAssignmentPolicy {
+                min_threads: compute,
+                max_threads: compute,
+                percent: 1.0,
+                on_thread_spawn: None,
+                on_thread_destroy: None,
+            },
+            ..default()
+        },
+    }
+}
+
+/// This machine's cores.
+pub fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, usize::from)
+}
+
 /// A headless app: the sim plugins on `MinimalPlugins`, one fixed 60 Hz physics step per
-/// `update()` and no sleeping between them, so it runs as fast as the CPU allows.
+/// `update()` and no sleeping between them, so it runs as fast as the CPU allows, the worlds
+/// stepped on every core.
 pub fn headless_app(population: population::Population) -> App {
+    headless_app_on(population, cores())
+}
+
+/// As [`headless_app`], stepping the worlds on `threads` threads. A process has one set of
+/// task pools: the first app made in it decides their size.
+pub fn headless_app_on(population: population::Population, threads: usize) -> App {
     let mut app = App::new();
-    app.add_plugins((MinimalPlugins, bevy::transform::TransformPlugin))
-        .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
-        .insert_resource(population)
-        .add_plugins(plugin);
+    app.add_plugins((
+        MinimalPlugins.set(task_pools(threads)),
+        bevy::transform::TransformPlugin,
+    ))
+    .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
+    .insert_resource(population)
+    .add_plugins(plugin);
     app.finish();
     app.cleanup();
-    // A fixed step of nine small robots is one core's work (Rapier runs single-threaded); the
-    // multi-threaded executor's hand-offs between tiny systems cost more than they save.
+    // The worlds step in parallel inside one system; around it the systems are tiny, and the
+    // multi-threaded executor's hand-offs between them would cost more than they save.
     for (_, schedule) in app.world_mut().resource_mut::<Schedules>().iter_mut() {
         schedule.set_executor(bevy::ecs::schedule::SingleThreadedExecutor::new());
     }

@@ -1,13 +1,18 @@
-//! Physics configuration (SPEC 5): every physical constant in one place, Rapier stepping at a
-//! fixed 60 Hz inside `FixedUpdate`, and the ground everyone stands on.
+//! Physics configuration (SPEC 5): every physical constant in one place, and Rapier stepping
+//! at a fixed 60 Hz inside `FixedUpdate`. The robots never touch, so each robot is its own
+//! Rapier world (a bevy_rapier context, with its own ground), and the nine worlds are
+//! stepped in parallel: each is deterministic on its own, so a run does not depend on the
+//! thread count, and a blow-up in one cannot reach the others.
 
 use super::SimSet;
-use super::assembly::{Assembly, Joint};
+use super::assembly::{Assembly, Joint, SegmentPlan};
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 use bevy_rapier3d::rapier::dynamics::{
-    GenericJoint as RapierJoint, IntegrationParameters, RevoluteJointBuilder as RapierRevolute,
+    GenericJoint as RapierJoint, IntegrationParameters, MassProperties as RapierMassProperties,
+    RevoluteJointBuilder as RapierRevolute,
 };
+use bevy_rapier3d::rapier::math::Pose;
 use std::f32::consts::FRAC_PI_3;
 
 /// Physics steps per simulated second.
@@ -26,6 +31,9 @@ pub const HINGE_LIMIT_RAD: f32 = FRAC_PI_3;
 /// A robot one of whose hinges passed its stop by more than this in a run is flagged: the
 /// solver let the limit give way, and what the robot did is not to be trusted.
 pub const STOP_TOLERANCE_RAD: f32 = 0.05;
+/// Likewise a robot one of whose hinges came apart at its anchor by more than this (an
+/// over-constrained loop of hinges that the solver cannot close).
+pub const ANCHOR_TOLERANCE_M: f32 = 0.01;
 /// Servo gain of an actuated hinge. With Rapier's force-based motor model the servo torque is
 /// `stiffness x error - damping x angular velocity`, clamped to the hinge's maximum torque:
 /// a hinge at rest pushes with its full torque beyond 0.04 rad (2.3 deg) of error.
@@ -38,8 +46,9 @@ pub const MOTOR_DAMPING_NMS_PER_RAD: f32 = 0.5;
 pub const FREE_HINGE_DAMPING_NMS_PER_RAD: f32 = 0.002;
 /// Gap between a robot's lowest point and the ground when it is dropped.
 pub const DROP_HEIGHT_M: f32 = 0.01;
-/// Solver passes per step, and Gauss-Seidel sweeps inside each: enough to keep long hinge
-/// chains within their limits (README, "Simulation decisions"; tests/it/sim.rs checks it).
+/// Solver passes per step, and Gauss-Seidel sweeps inside each, for a robot of up to 64
+/// segments: enough to keep long hinge chains within their limits (`SolverEffort::needed`;
+/// tests/it/sim.rs checks it).
 pub const SOLVER_ITERATIONS: usize = 8;
 pub const INTERNAL_PGS_ITERATIONS: usize = 8;
 /// Half the side of the square ground slab.
@@ -50,20 +59,59 @@ pub const CLEARANCE_M: f32 = 1.0;
 pub const ABSURD_DISTANCE_M: f32 = 1_000.0;
 pub const ABSURD_SPEED_M_S: f32 = 100.0;
 pub const ABSURD_SPIN_RAD_S: f32 = 1_000.0;
-/// Collision group of the ground; robot `k` uses group bit `k`, so robots only meet the ground.
+/// Collision group of the ground; robot `k` uses group bit `k` (its world holds only it).
 pub const GROUND_GROUP: Group = Group::GROUP_32;
 
 /// The ground slab's top face is the plane y = 0.
 #[derive(Component, Debug)]
 pub struct Ground;
 
-/// Rapier's step settings; the bare-Rapier benchmark uses them too.
+/// Rapier's step settings of a robot's world; the bare-Rapier benchmark uses them too.
 pub fn integration_parameters() -> IntegrationParameters {
+    effort_parameters(SOLVER_ITERATIONS, INTERNAL_PGS_ITERATIONS)
+}
+
+/// Step settings with `passes` solver passes of `sweeps` Gauss-Seidel sweeps each.
+pub fn effort_parameters(passes: usize, sweeps: usize) -> IntegrationParameters {
     IntegrationParameters {
         dt: STEP_S as f32,
-        num_solver_iterations: SOLVER_ITERATIONS,
-        num_internal_pgs_iterations: INTERNAL_PGS_ITERATIONS,
+        num_solver_iterations: passes.max(1),
+        num_internal_pgs_iterations: sweeps.max(1),
         ..default()
+    }
+}
+
+/// How much solving each robot's world gets.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SolverEffort {
+    /// What the robot needs ([`SolverEffort::needed`]).
+    #[default]
+    ByRobot,
+    /// The same for every robot, to compare candidates (`watchmaker effort`).
+    Fixed { passes: usize, sweeps: usize },
+}
+
+impl SolverEffort {
+    /// The step settings of `assembly`'s world.
+    pub fn parameters(self, assembly: &Assembly) -> IntegrationParameters {
+        let (passes, sweeps) = match self {
+            SolverEffort::ByRobot => SolverEffort::needed(assembly),
+            SolverEffort::Fixed { passes, sweeps } => (passes, sweeps),
+        };
+        effort_parameters(passes, sweeps)
+    }
+
+    /// Passes x sweeps that keep a robot's hinges within 0.05 rad of their stops, by its
+    /// number of rigid segments (the length of the chains the solver must hold): measured
+    /// with `watchmaker effort` on generation 0 of seed 1 and on `large-gen7.json` (README,
+    /// "Solver effort"). A robot without joints has only contacts to solve.
+    pub fn needed(assembly: &Assembly) -> (usize, usize) {
+        match (assembly.joints.len(), assembly.segments.len()) {
+            (0, _) => (4, 1),
+            (_, ..=8) => (8, 4),
+            (_, ..=64) => (SOLVER_ITERATIONS, INTERNAL_PGS_ITERATIONS),
+            _ => (16, 8),
+        }
     }
 }
 
@@ -106,25 +154,65 @@ pub fn drive(joint: &mut RapierJoint, target: f32) -> bool {
     true
 }
 
+/// The exact mass, centre of mass and inertia of a segment's blocks (each a uniform cuboid
+/// of its kind's mass) in the segment body's frame: its colliders, merged boxes, carry none.
+pub fn segment_mass(segment: &SegmentPlan) -> RapierMassProperties {
+    let origin = segment.origin();
+    segment
+        .parts
+        .iter()
+        .map(|p| {
+            let h = p.half_extents;
+            let density = p.mass_kg / (8.0 * h.x * h.y * h.z);
+            RapierMassProperties::from_cuboid(density, h)
+                .transform_by(&Pose::from_translation(p.centre - origin))
+        })
+        .sum()
+}
+
+/// What makes a robot entity its own Rapier world, with `parameters` for its solver.
+pub fn world(parameters: IntegrationParameters) -> impl Bundle {
+    let mut simulation = RapierContextSimulation::default();
+    simulation.integration_parameters = parameters;
+    (
+        simulation,
+        RapierConfiguration {
+            gravity: Vec3::NEG_Y * GRAVITY_M_S2,
+            ..RapierConfiguration::new(1.0)
+        },
+    )
+}
+
+/// The ground of one world: a slab whose top face is the plane y = 0.
+pub fn ground(world: Entity) -> impl Bundle {
+    (
+        Name::new("Ground"),
+        Ground,
+        RigidBody::Fixed,
+        Collider::cuboid(GROUND_HALF_SIDE_M, 0.5, GROUND_HALF_SIDE_M),
+        Friction::coefficient(FRICTION),
+        CollisionGroups::new(GROUND_GROUP, Group::ALL),
+        Transform::from_xyz(0.0, -0.5, 0.0),
+        RapierContextEntityLink(world),
+    )
+}
+
 pub(super) fn plugin(app: &mut App) {
-    let integration_parameters = integration_parameters();
-    let rapier_configuration = RapierConfiguration {
-        gravity: Vec3::NEG_Y * GRAVITY_M_S2,
-        ..RapierConfiguration::new(1.0)
-    };
+    // bevy_rapier steps its worlds one after another; `step_worlds` steps them in parallel.
+    let sets = [PhysicsSet::SyncBackend, PhysicsSet::Writeback];
     app.insert_resource(Time::<Fixed>::from_hz(PHYSICS_HZ))
+        .init_resource::<SolverEffort>()
         .insert_resource(TimestepMode::Fixed {
             dt: STEP_S as f32,
             substeps: 1,
         })
         .add_plugins(
             RapierPhysicsPlugin::<NoUserData>::default()
-                .with_custom_initialization(RapierContextInitialization::InitializeDefaultRapierContext {
-                    integration_parameters,
-                    rapier_configuration,
-                })
+                .with_custom_initialization(RapierContextInitialization::NoAutomaticRapierContext)
+                .with_physics_sets_systems(sets.into_iter().collect())
                 .in_fixed_schedule(),
         )
+        .add_systems(FixedUpdate, step_worlds.in_set(PhysicsSet::StepSimulation))
         .configure_sets(
             FixedUpdate,
             (
@@ -135,18 +223,39 @@ pub(super) fn plugin(app: &mut App) {
                     .chain()
                     .after(PhysicsSet::Writeback),
             ),
-        )
-        .add_systems(Startup, spawn_ground);
+        );
 }
 
-fn spawn_ground(mut commands: Commands) {
-    commands.spawn((
-        Name::new("Ground"),
-        Ground,
-        RigidBody::Fixed,
-        Collider::cuboid(GROUND_HALF_SIDE_M, 0.5, GROUND_HALF_SIDE_M),
-        Friction::coefficient(FRICTION),
-        CollisionGroups::new(GROUND_GROUP, Group::ALL),
-        Transform::from_xyz(0.0, -0.5, 0.0),
-    ));
+/// One step of every world, on the compute task pool's threads. No collision events and no
+/// hooks are asked for, so the worlds share nothing while they step.
+fn step_worlds(
+    mut worlds: Query<(
+        &mut RapierContextSimulation,
+        &mut RapierContextColliders,
+        &mut RapierContextJoints,
+        &mut RapierRigidBodySet,
+        &RapierConfiguration,
+        &mut SimulationToRenderTime,
+    )>,
+    timestep: Res<TimestepMode>,
+    time: Res<Time>,
+) {
+    worlds.par_iter_mut().for_each(
+        |(mut world, mut colliders, mut joints, mut bodies, config, mut lag)| {
+            if config.physics_pipeline_active {
+                world.step_simulation(
+                    &mut colliders,
+                    &mut joints,
+                    &mut bodies,
+                    config.gravity,
+                    *timestep,
+                    None,
+                    &(),
+                    &time,
+                    &mut lag,
+                    None,
+                );
+            }
+        },
+    );
 }

@@ -79,10 +79,14 @@ pub fn app(options: GuiOptions) -> App {
         resolution: WindowResolution::new(WINDOW_SIZE.0, WINDOW_SIZE.1),
         ..default()
     };
-    app.add_plugins(DefaultPlugins.set(WindowPlugin {
-        primary_window: Some(window),
-        ..default()
-    }))
+    app.add_plugins(
+        DefaultPlugins
+            .set(WindowPlugin {
+                primary_window: Some(window),
+                ..default()
+            })
+            .set(crate::sim::task_pools(crate::sim::cores())),
+    )
     .add_plugins((
         bevy_egui::EguiPlugin::default(),
         MeshPickingPlugin,

@@ -10,7 +10,6 @@ use crate::sim::assembly::{grid_offset_m, to_vec3};
 use crate::sim::population::Population;
 use bevy::light::CascadeShadowConfigBuilder;
 use bevy::prelude::*;
-use bevy_rapier3d::geometry::Collider;
 
 /// Mesh cubes are drawn this much smaller than their colliders so neighbouring blocks read
 /// as separate blocks.
@@ -181,14 +180,14 @@ fn show_segment(add: On<Add, Segment>, mut commands: Commands) {
 /// hinge axis through the hinge block's centre.
 fn dress_block(
     add: On<Add, BlockPart>,
-    parts: Query<(&BlockPart, &Transform, &ChildOf, &Collider)>,
+    parts: Query<(&BlockPart, &Transform, &ChildOf)>,
     segments: Query<(&Segment, &PartOf)>,
     robots: Query<&Robot>,
     population: Res<Population>,
     palette: Res<Palette>,
     mut commands: Commands,
 ) {
-    let Ok((part, transform, child_of, collider)) = parts.get(add.entity) else {
+    let Ok((part, transform, child_of)) = parts.get(add.entity) else {
         return;
     };
     let Ok((segment, part_of)) = segments.get(child_of.parent()) else {
@@ -197,9 +196,7 @@ fn dress_block(
     let Ok(robot) = robots.get(part_of.0) else {
         return;
     };
-    let size = collider
-        .as_cuboid()
-        .map_or(Vec3::splat(BLOCK_EDGE_M as f32), |c| 2.0 * c.half_extents());
+    let size = 2.0 * part.half_extents;
     let slot = robot.slot;
     let mut entity = commands.entity(add.entity);
     entity.insert(Visibility::default());

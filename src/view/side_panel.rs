@@ -296,11 +296,13 @@ fn robot_card(ui: &mut egui::Ui, view: &View, slot: usize, actions: &mut Message
             }
         });
     });
-    if let Some((_, m)) = spawned.filter(|(_, m)| m.past_stops()) {
-        let text = format!(
-            "a hinge passed its stop by {:.2} rad: this run is not to be trusted",
-            m.worst_stop_excess_rad()
-        );
+    if let Some((_, m)) = spawned.filter(|(_, m)| m.joints_gave_way()) {
+        let text = if m.past_stops() {
+            format!("a hinge passed its stop by {:.2} rad", m.worst_stop_excess_rad())
+        } else {
+            format!("a hinge came {:.0} mm apart", m.widest_anchor_gap_m * 1e3)
+        };
+        let text = format!("{text}: this run is not to be trusted");
         ui.colored_label(ERROR_COLOUR, RichText::new(text).small());
     }
     if let Some(same) = robot.same_body_as {

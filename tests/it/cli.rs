@@ -630,3 +630,33 @@ fn headless_starts_from_saved_genomes_unchanged_in_the_first_slots() {
         assert!(!dir.path().join("p").exists(), "nothing was written");
     }
 }
+
+#[test]
+fn headless_runs_are_identical_on_any_number_of_threads() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let run = |threads: &str| {
+        let out = format!("o{threads}");
+        let args = [
+            "headless",
+            "--seed",
+            "1",
+            "--generations",
+            "2",
+            "--seconds",
+            "6",
+            "--threads",
+            threads,
+            "--out",
+            &out,
+        ];
+        ok(&watchmaker(&args, dir.path()))
+    };
+    let one = run("1");
+    assert!(one.contains("generation 1"), "{one}");
+    for threads in ["2", "3"] {
+        assert_eq!(run(threads), one, "--threads {threads} against --threads 1");
+    }
+    let out = watchmaker(&["headless", "--threads", "0", "--out", "p"], dir.path());
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("--threads 0"), "{}", stderr(&out));
+}

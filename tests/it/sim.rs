@@ -455,12 +455,21 @@ fn twenty_generations_leak_no_entities() {
         let hinges: usize = robots.iter().map(|r| r.assembly.joints.len()).sum();
         assert_eq!(
             (bodies, joints),
-            (segments + 1, hinges),
-            "Rapier bodies and joints vs the arena's"
+            (segments + robots.len(), hinges),
+            "Rapier bodies (each world's ground too) and joints vs the arena's"
         );
         let robot_entities: usize = robots
             .iter()
-            .map(|r| 1 + r.segments.len() + r.assembly.joints.len() + r.assembly.parts().count())
+            .map(|r| {
+                let boxes: usize = r
+                    .assembly
+                    .segments
+                    .iter()
+                    .map(|s| s.collision_boxes().len())
+                    .sum();
+                // The robot with its ground, segments, joints, drawn parts and merged boxes.
+                2 + r.segments.len() + r.assembly.joints.len() + r.assembly.parts().count() + boxes
+            })
             .sum();
         extra.push(app.world().entities().count_spawned() as usize - robot_entities);
     }
@@ -471,14 +480,16 @@ fn twenty_generations_leak_no_entities() {
     );
 }
 
-/// Rigid bodies (the ground included) and impulse joints inside Rapier itself.
+/// Rigid bodies (the grounds included) and impulse joints inside Rapier itself, over every
+/// robot's world.
 fn rapier_counts(app: &mut App) -> (usize, usize) {
     let world = app.world_mut();
-    let (bodies, joints) = world
+    world
         .query::<(&RapierRigidBodySet, &RapierContextJoints)>()
-        .single(world)
-        .unwrap();
-    (bodies.bodies.len(), joints.impulse_joints.len())
+        .iter(world)
+        .fold((0, 0), |(b, j), (bodies, joints)| {
+            (b + bodies.bodies.len(), j + joints.impulse_joints.len())
+        })
 }
 
 #[test]
@@ -749,6 +760,8 @@ fn run_row(displacement_m: f32, worst_stop_excess_rad: f32) -> watchmaker::repor
         unstable_at_s: None,
         worst_stop_excess_rad,
         past_stops: worst_stop_excess_rad > 0.05,
+        widest_anchor_gap_m: 0.0,
+        joints_apart: false,
     }
 }
 
@@ -781,6 +794,42 @@ fn a_robot_whose_hinge_passed_its_stop_is_flagged_and_wins_farthest_only_when_al
     watchmaker::report::write_runs(&mut table, &[row(0, rows[0].clone()), row(1, rows[1].clone())], 1)
         .unwrap();
     let table = String::from_utf8(table).unwrap();
-    assert!(table.contains("past stop"), "{table}");
-    assert!(table.lines().nth(1).unwrap().contains("0.30 rad"), "{table}");
+    assert!(table.contains("joints"), "{table}");
+    assert!(table.lines().nth(1).unwrap().contains("0.30 rad past"), "{table}");
+    assert!(table.lines().nth(2).unwrap().contains(" ok "), "{table}");
+    let mut apart = RobotMeasure::default();
+    apart.widest_anchor_gap_m = 0.026;
+    assert!(apart.joints_apart() && apart.joints_gave_way() && !apart.past_stops());
+}
+
+#[test]
+fn the_adopted_large_population_keeps_its_hinges_within_their_stops() {
+    let saved = watchmaker::storage::load(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/large-gen7.json"
+    )))
+    .unwrap();
+    let mut population = Population::random(Settings::default());
+    let params = saved.params();
+    population.adopt(saved.genome, params, "large-gen7.json");
+    let blocks: usize = population.robots().iter().map(|r| r.body_plan.blocks.len()).sum();
+    assert!(blocks > 1_300, "{blocks} blocks");
+    let mut app = headless_app(population);
+    run_steps(&mut app, RUN);
+    for (slot, m) in measures(&mut app).iter().enumerate() {
+        let (k, excess, gap) = (slot + 1, m.worst_stop_excess_rad(), m.widest_anchor_gap_m);
+        eprintln!(
+            "robot {k}: {excess:.3} rad past its stops, anchors {:.1} mm apart",
+            gap * 1e3
+        );
+        assert!(!m.unstable(), "robot {k} blew up");
+        assert!(excess <= 0.05, "robot {k} passed a stop by {excess} rad");
+        // Robots 8 and 9 (15 loop-closing joints each) come apart at an anchor with every solver
+        // effort tried (README, "Solver effort"), so they must be flagged instead.
+        if k == 8 || k == 9 {
+            assert!(m.joints_apart(), "robot {k} is flagged: {gap} m");
+        } else {
+            assert!(gap < 0.01, "robot {k} came {gap} m apart at an anchor");
+        }
+    }
 }

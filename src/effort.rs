@@ -1,0 +1,89 @@
+//! `watchmaker effort`: what each robot of a generation needs from the solver. Every robot
+//! runs alone in its world (as in the arena) once per candidate of solver passes x sweeps,
+//! and the table gives the wall time of its world and how well its joints held: the
+//! evidence behind `SolverEffort::ByRobot`.
+
+use crate::sim::arena::Robot;
+use crate::sim::measure::{RobotMeasure, measured_robots};
+use crate::sim::physics::{PHYSICS_HZ, SolverEffort};
+use crate::sim::population::Population;
+use crate::sim::{headless_app_on, run_steps};
+use serde::Serialize;
+use std::io::{self, Write};
+use std::time::Instant;
+
+/// Solver passes x Gauss-Seidel sweeps tried, cheapest first.
+pub const CANDIDATES: [(usize, usize); 8] =
+    [(4, 1), (8, 1), (8, 2), (8, 4), (16, 2), (8, 8), (16, 8), (32, 8)];
+
+#[derive(Clone, Debug, Serialize)]
+pub struct EffortRow {
+    /// 1..=9.
+    pub robot: usize,
+    pub blocks: usize,
+    pub segments: usize,
+    pub joints: usize,
+    pub passes: usize,
+    pub sweeps: usize,
+    /// Wall time of the run, milliseconds (this build, this machine).
+    pub wall_ms: f64,
+    pub worst_stop_excess_rad: f32,
+    pub widest_anchor_gap_m: f32,
+    pub unstable: bool,
+}
+
+/// Runs every robot of `population` alone for `seconds` with each candidate.
+pub fn measure(population: &Population, seconds: f64) -> Vec<EffortRow> {
+    let steps = (seconds * PHYSICS_HZ).round().max(1.0) as u64;
+    let mut rows = Vec::new();
+    for (slot, robot) in population.robots().iter().enumerate() {
+        for (passes, sweeps) in CANDIDATES {
+            let alone = Population::from_individuals(population.settings, vec![robot.clone()]);
+            let mut app = headless_app_on(alone, 1);
+            app.insert_resource(SolverEffort::Fixed { passes, sweeps });
+            let start = Instant::now();
+            run_steps(&mut app, steps);
+            let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+            let measured = measured_robots(app.world_mut());
+            let (r, m): (&Robot, &RobotMeasure) = measured[0];
+            rows.push(EffortRow {
+                robot: slot + 1,
+                blocks: robot.body_plan.blocks.len(),
+                segments: r.assembly.segments.len(),
+                joints: r.assembly.joints.len(),
+                passes,
+                sweeps,
+                wall_ms,
+                worst_stop_excess_rad: m.worst_stop_excess_rad(),
+                widest_anchor_gap_m: m.widest_anchor_gap_m,
+                unstable: m.unstable(),
+            });
+        }
+    }
+    rows
+}
+
+pub fn write_table(out: &mut impl Write, rows: &[EffortRow], seconds: f64) -> io::Result<()> {
+    writeln!(
+        out,
+        "robot  blocks  segments  joints  passes x sweeps  wall ms  x real time  past stop rad  anchor gap mm  unstable"
+    )?;
+    for r in rows {
+        writeln!(
+            out,
+            "{:>5}  {:>6}  {:>8}  {:>6}  {:>6} x {:<6}  {:>7.0}  {:>11.1}  {:>13.3}  {:>13.2}  {}",
+            r.robot,
+            r.blocks,
+            r.segments,
+            r.joints,
+            r.passes,
+            r.sweeps,
+            r.wall_ms,
+            seconds * 1e3 / r.wall_ms.max(1e-9),
+            r.worst_stop_excess_rad,
+            r.widest_anchor_gap_m * 1e3,
+            if r.unstable { "yes" } else { "no" }
+        )?;
+    }
+    Ok(())
+}
