@@ -22,6 +22,8 @@ pub struct EffortRow {
     pub robot: usize,
     pub blocks: usize,
     pub segments: usize,
+    /// Merged collision boxes (against one collider per block or half-block before).
+    pub boxes: usize,
     pub joints: usize,
     pub passes: usize,
     pub sweeps: usize,
@@ -50,6 +52,12 @@ pub fn measure(population: &Population, seconds: f64) -> Vec<EffortRow> {
                 robot: slot + 1,
                 blocks: robot.body_plan.blocks.len(),
                 segments: r.assembly.segments.len(),
+                boxes: r
+                    .assembly
+                    .segments
+                    .iter()
+                    .map(|s| s.collision_boxes().len())
+                    .sum(),
                 joints: r.assembly.joints.len(),
                 passes,
                 sweeps,
@@ -66,15 +74,16 @@ pub fn measure(population: &Population, seconds: f64) -> Vec<EffortRow> {
 pub fn write_table(out: &mut impl Write, rows: &[EffortRow], seconds: f64) -> io::Result<()> {
     writeln!(
         out,
-        "robot  blocks  segments  joints  passes x sweeps  wall ms  x real time  past stop rad  anchor gap mm  unstable"
+        "robot  blocks  segments  boxes  joints  passes x sweeps  wall ms  x real time  past stop rad  anchor gap mm  unstable"
     )?;
     for r in rows {
         writeln!(
             out,
-            "{:>5}  {:>6}  {:>8}  {:>6}  {:>6} x {:<6}  {:>7.0}  {:>11.1}  {:>13.3}  {:>13.2}  {}",
+            "{:>5}  {:>6}  {:>8}  {:>5}  {:>6}  {:>6} x {:<6}  {:>7.0}  {:>11.1}  {:>13.3}  {:>13.2}  {}",
             r.robot,
             r.blocks,
             r.segments,
+            r.boxes,
             r.joints,
             r.passes,
             r.sweeps,

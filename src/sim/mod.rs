@@ -44,11 +44,11 @@ pub fn plugin(app: &mut App) {
         ));
 }
 
-/// Bevy's task pools with `compute` threads for the compute pool, which steps the robots'
-/// worlds. (Bevy's default gives it only the cores the IO and async pools leave: one thread
-/// on a 2-core machine.)
-pub fn task_pools(compute: usize) -> TaskPoolPlugin {
-    let compute = compute.max(1);
+/// Bevy's task pools for stepping the robots' worlds on `threads` threads: the thread that
+/// steps them works too, so the compute pool gets one fewer. (Bevy's default gives the
+/// compute pool only the cores the IO and async pools leave: one thread on a 2-core machine.)
+pub fn task_pools(threads: usize) -> TaskPoolPlugin {
+    let compute = threads.saturating_sub(1).max(1);
     TaskPoolPlugin {
         task_pool_options: TaskPoolOptions {
             compute: TaskPoolThreadAssignmentPolicy {
@@ -83,6 +83,7 @@ pub fn headless_app_on(population: population::Population, threads: usize) -> Ap
         MinimalPlugins.set(task_pools(threads)),
         bevy::transform::TransformPlugin,
     ))
+    .insert_resource(physics::StepThreads(threads))
     .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
     .insert_resource(population)
     .add_plugins(plugin);

@@ -7,6 +7,7 @@
 use super::SimSet;
 use super::assembly::{Assembly, Joint, SegmentPlan};
 use bevy::prelude::*;
+use bevy::tasks::ComputeTaskPool;
 use bevy_rapier3d::prelude::*;
 use bevy_rapier3d::rapier::dynamics::{
     GenericJoint as RapierJoint, IntegrationParameters, MassProperties as RapierMassProperties,
@@ -46,7 +47,7 @@ pub const MOTOR_DAMPING_NMS_PER_RAD: f32 = 0.5;
 pub const FREE_HINGE_DAMPING_NMS_PER_RAD: f32 = 0.002;
 /// Gap between a robot's lowest point and the ground when it is dropped.
 pub const DROP_HEIGHT_M: f32 = 0.01;
-/// Solver passes per step, and Gauss-Seidel sweeps inside each, for a robot of up to 64
+/// Solver passes per step, and Gauss-Seidel sweeps inside each, for a robot of 9 to 40
 /// segments: enough to keep long hinge chains within their limits (`SolverEffort::needed`;
 /// tests/it/sim.rs checks it).
 pub const SOLVER_ITERATIONS: usize = 8;
@@ -109,7 +110,7 @@ impl SolverEffort {
         match (assembly.joints.len(), assembly.segments.len()) {
             (0, _) => (4, 1),
             (_, ..=8) => (8, 4),
-            (_, ..=64) => (SOLVER_ITERATIONS, INTERNAL_PGS_ITERATIONS),
+            (_, ..=40) => (SOLVER_ITERATIONS, INTERNAL_PGS_ITERATIONS),
             _ => (16, 8),
         }
     }
@@ -202,6 +203,7 @@ pub(super) fn plugin(app: &mut App) {
     let sets = [PhysicsSet::SyncBackend, PhysicsSet::Writeback];
     app.insert_resource(Time::<Fixed>::from_hz(PHYSICS_HZ))
         .init_resource::<SolverEffort>()
+        .init_resource::<StepThreads>()
         .insert_resource(TimestepMode::Fixed {
             dt: STEP_S as f32,
             substeps: 1,
@@ -226,8 +228,31 @@ pub(super) fn plugin(app: &mut App) {
         );
 }
 
-/// One step of every world, on the compute task pool's threads. No collision events and no
-/// hooks are asked for, so the worlds share nothing while they step.
+/// How many threads step the worlds; 1 steps them one after another on the schedule's own
+/// thread.
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StepThreads(pub usize);
+
+impl Default for StepThreads {
+    fn default() -> Self {
+        StepThreads(super::cores())
+    }
+}
+
+/// A world's parts, as `step_worlds` steps it.
+type WorldItem<'a> = (
+    Mut<'a, RapierContextSimulation>,
+    Mut<'a, RapierContextColliders>,
+    Mut<'a, RapierContextJoints>,
+    Mut<'a, RapierRigidBodySet>,
+    &'a RapierConfiguration,
+    Mut<'a, SimulationToRenderTime>,
+);
+
+/// One step of every world, one task each on the compute task pool, the costliest first
+/// (the worlds differ in cost by 50x; started last, a big one would keep the other threads
+/// waiting at the end of the step). No collision events and no hooks are asked for, so the
+/// worlds share nothing while they step.
 fn step_worlds(
     mut worlds: Query<(
         &mut RapierContextSimulation,
@@ -239,23 +264,42 @@ fn step_worlds(
     )>,
     timestep: Res<TimestepMode>,
     time: Res<Time>,
+    threads: Res<StepThreads>,
 ) {
-    worlds.par_iter_mut().for_each(
-        |(mut world, mut colliders, mut joints, mut bodies, config, mut lag)| {
-            if config.physics_pipeline_active {
-                world.step_simulation(
-                    &mut colliders,
-                    &mut joints,
-                    &mut bodies,
-                    config.gravity,
-                    *timestep,
-                    None,
-                    &(),
-                    &time,
-                    &mut lag,
-                    None,
-                );
-            }
-        },
-    );
+    let mut items: Vec<WorldItem> = worlds.iter_mut().collect();
+    items.sort_by_key(|(world, colliders, joints, ..)| {
+        let p = &world.integration_parameters;
+        let rows = colliders.colliders.len() + joints.impulse_joints.len();
+        std::cmp::Reverse(rows * p.num_solver_iterations * p.num_internal_pgs_iterations)
+    });
+    let (timestep, time) = (*timestep, &*time);
+    if threads.0 <= 1 {
+        items
+            .into_iter()
+            .for_each(|item| step_world(item, timestep, time));
+        return;
+    }
+    ComputeTaskPool::get().scope(|scope| {
+        for item in items {
+            scope.spawn(async move { step_world(item, timestep, time) });
+        }
+    });
+}
+
+fn step_world(item: WorldItem, timestep: TimestepMode, time: &Time) {
+    let (mut world, mut colliders, mut joints, mut bodies, config, mut lag) = item;
+    if config.physics_pipeline_active {
+        world.step_simulation(
+            &mut colliders,
+            &mut joints,
+            &mut bodies,
+            config.gravity,
+            timestep,
+            None,
+            &(),
+            time,
+            &mut lag,
+            None,
+        );
+    }
 }
