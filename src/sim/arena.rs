@@ -5,7 +5,7 @@
 //! [`GenerationStarted`] the old robots are despawned and the population's spawned.
 
 use super::SimSet;
-use super::assembly::Assembly;
+use super::assembly::{Assembly, SegmentPlan};
 use super::physics::{self, CLEARANCE_M, DROP_HEIGHT_M, FRICTION, GROUND_GROUP, SolverEffort, hinge_joint};
 use super::population::{GenerationStarted, Population};
 use crate::model::{BlockKind, BodyPlan};
@@ -171,60 +171,73 @@ pub fn spawn_robot(
         ))
         .id();
     commands.spawn((physics::ground(robot), ChildOf(robot)));
-    let world = RapierContextEntityLink(robot);
-    // Robots meet the ground and themselves, never each other.
-    let own = Group::from_bits_truncate(1 << slot);
-    let groups = CollisionGroups::new(own, GROUND_GROUP | own);
-    let segments: Vec<Entity> = assembly
-        .segments
-        .iter()
-        .enumerate()
-        .map(|(index, segment)| {
-            let body_origin = segment.origin();
-            commands
-                .spawn((
-                    Name::new(format!("Robot {} segment {index}", slot + 1)),
-                    Segment { index },
-                    PartOf(robot),
-                    world,
-                    RigidBody::Dynamic,
-                    AdditionalMassProperties::MassProperties(MassProperties::from_rapier(
-                        physics::segment_mass(segment),
-                    )),
-                    Sleeping::disabled(),
-                    Velocity::zero(),
-                    Transform::from_translation(origin + body_origin),
-                ))
-                .with_children(|parent| {
-                    for part in &segment.parts {
-                        parent.spawn((
-                            BlockPart {
-                                block: part.block,
-                                kind: part.kind,
-                                half_extents: part.half_extents,
-                            },
-                            Transform::from_translation(part.centre - body_origin),
-                        ));
-                    }
-                    // Massless: the body's mass is its blocks' (`segment_mass`).
-                    for b in segment.collision_boxes() {
-                        let h = b.half_extents;
-                        parent.spawn((
-                            CollisionBox,
-                            Collider::cuboid(h.x, h.y, h.z),
-                            ColliderMassProperties::Density(0.0),
-                            Friction::coefficient(FRICTION),
-                            groups,
-                            world,
-                            Transform::from_translation(b.centre - body_origin),
-                        ));
-                    }
-                })
-                .id()
+    let segments: Vec<Entity> = (0..assembly.segments.len())
+        .map(|index| {
+            spawn_segment(
+                commands,
+                (robot, slot),
+                &assembly.segments[index],
+                (index, origin),
+            )
         })
         .collect();
     spawn_joints(commands, (slot, robot), assembly, &segments);
     robot
+}
+
+/// Segment `index` of robot `slot` (entity `robot`): a dynamic body with its blocks' exact
+/// mass, the parts the window draws, and its merged collision boxes.
+fn spawn_segment(
+    commands: &mut Commands,
+    (robot, slot): (Entity, usize),
+    segment: &SegmentPlan,
+    (index, origin): (usize, Vec3),
+) -> Entity {
+    let world = RapierContextEntityLink(robot);
+    // Robots meet the ground and themselves, never each other.
+    let own = Group::from_bits_truncate(1 << slot);
+    let groups = CollisionGroups::new(own, GROUND_GROUP | own);
+    let body_origin = segment.origin();
+    commands
+        .spawn((
+            Name::new(format!("Robot {} segment {index}", slot + 1)),
+            Segment { index },
+            PartOf(robot),
+            world,
+            RigidBody::Dynamic,
+            AdditionalMassProperties::MassProperties(MassProperties::from_rapier(physics::segment_mass(
+                segment,
+            ))),
+            Sleeping::disabled(),
+            Velocity::zero(),
+            Transform::from_translation(origin + body_origin),
+        ))
+        .with_children(|parent| {
+            for part in &segment.parts {
+                parent.spawn((
+                    BlockPart {
+                        block: part.block,
+                        kind: part.kind,
+                        half_extents: part.half_extents,
+                    },
+                    Transform::from_translation(part.centre - body_origin),
+                ));
+            }
+            // Massless: the body's mass is its blocks' (`segment_mass`).
+            for b in segment.collision_boxes() {
+                let h = b.half_extents;
+                parent.spawn((
+                    CollisionBox,
+                    Collider::cuboid(h.x, h.y, h.z),
+                    ColliderMassProperties::Density(0.0),
+                    Friction::coefficient(FRICTION),
+                    groups,
+                    world,
+                    Transform::from_translation(b.centre - body_origin),
+                ));
+            }
+        })
+        .id()
 }
 
 /// Impulse joints, not multibody ones: a body plan can close loops through hinges (two
