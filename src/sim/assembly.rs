@@ -40,27 +40,29 @@ impl SegmentPlan {
         self.parts[0].centre
     }
 
-    /// Cuboids that together cover exactly the segment's parts, whole blocks merged: a
-    /// greedy box cover of the block voxels (from the lowest uncovered voxel, grow along x,
-    /// then y, then z while every voxel is there and uncovered). Hinge halves stay their
-    /// own boxes. Fewer boxes touching the ground means fewer contact manifolds to solve.
+    /// Cuboids that together cover exactly the segment's parts, merged: a greedy box cover
+    /// on a grid of half-block cells (a block is 2 x 2 x 2 cells, a hinge half 2 x 2 x 1),
+    /// from the lowest uncovered cell, growing along x, then y, then z while every cell is
+    /// there and uncovered. So a hinge half merges with the blocks beside it, and fewer boxes
+    /// touching the ground mean fewer contact manifolds to solve.
     pub fn collision_boxes(&self) -> Vec<CollisionBox> {
-        let edge = BLOCK_EDGE_M as f32;
-        let whole = |p: &&Part| p.half_extents == Vec3::splat(edge / 2.0);
+        let cell = BLOCK_EDGE_M as f32 / 2.0;
         let origin = self.origin();
-        let voxel = |p: &Part| {
-            let v = ((p.centre - origin) / edge).round();
+        let index = |v: Vec3| {
+            let v = ((v - origin) / cell).round();
             Voxel::new(v.x as i32, v.y as i32, v.z as i32)
         };
-        let mut free: BTreeSet<(i32, i32, i32)> = self
-            .parts
-            .iter()
-            .filter(whole)
-            .map(|p| {
-                let v = voxel(p);
-                (v.z, v.y, v.x)
-            })
-            .collect();
+        let mut free: BTreeSet<(i32, i32, i32)> = BTreeSet::new();
+        for p in &self.parts {
+            let (lo, hi) = (index(p.centre - p.half_extents), index(p.centre + p.half_extents));
+            for z in lo.z..hi.z {
+                for y in lo.y..hi.y {
+                    for x in lo.x..hi.x {
+                        free.insert((z, y, x));
+                    }
+                }
+            }
+        }
         let mut boxes = Vec::new();
         while let Some(&(z, y, x)) = free.iter().next() {
             let (lo, hi) = grow_box(&free, Voxel::new(x, y, z));
@@ -71,22 +73,17 @@ impl SegmentPlan {
                     }
                 }
             }
-            let (lo, hi) = (grid_offset_m(lo), grid_offset_m(hi));
+            let (lo, hi) = (to_vec3(lo) * cell, (to_vec3(hi) + Vec3::ONE) * cell);
             boxes.push(CollisionBox {
                 centre: origin + (lo + hi) / 2.0,
-                half_extents: (hi - lo) / 2.0 + Vec3::splat(edge / 2.0),
+                half_extents: (hi - lo) / 2.0,
             });
         }
-        let halves = self.parts.iter().filter(|p| !whole(p));
-        boxes.extend(halves.map(|p| CollisionBox {
-            centre: p.centre,
-            half_extents: p.half_extents,
-        }));
         boxes
     }
 }
 
-/// The largest box from `start` growing along x, then y, then z, with every voxel in `free`.
+/// The largest box from `start` growing along x, then y, then z, with every cell in `free`.
 fn grow_box(free: &BTreeSet<(i32, i32, i32)>, start: Voxel) -> (Voxel, Voxel) {
     let has = |x: i32, y: i32, z: i32| free.contains(&(z, y, x));
     let mut x1 = start.x;

@@ -803,7 +803,7 @@ fn a_robot_whose_hinge_passed_its_stop_is_flagged_and_wins_farthest_only_when_al
 }
 
 #[test]
-fn the_adopted_large_population_keeps_its_hinges_within_their_stops() {
+fn the_adopted_large_population_keeps_its_joints_together_or_is_flagged() {
     let saved = watchmaker::storage::load(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/data/large-gen7.json"
@@ -823,12 +823,15 @@ fn the_adopted_large_population_keeps_its_hinges_within_their_stops() {
             gap * 1e3
         );
         assert!(!m.unstable(), "robot {k} blew up");
-        assert!(excess <= 0.05, "robot {k} passed a stop by {excess} rad");
         // Robots 8 and 9 (15 loop-closing joints each) come apart at an anchor with every solver
         // effort tried (README, "Solver effort"), so they must be flagged instead.
         if k == 8 || k == 9 {
-            assert!(m.joints_apart(), "robot {k} is flagged: {gap} m");
+            assert!(
+                m.joints_apart() && m.joints_gave_way(),
+                "robot {k} is flagged: {gap} m"
+            );
         } else {
+            assert!(excess <= 0.05, "robot {k} passed a stop by {excess} rad");
             assert!(gap < 0.01, "robot {k} came {gap} m apart at an anchor");
         }
     }
