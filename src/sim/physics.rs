@@ -32,8 +32,8 @@ pub const HINGE_LIMIT_RAD: f32 = FRAC_PI_3;
 /// A robot one of whose hinges passed its stop by more than this in a run is flagged: the
 /// solver let the limit give way, and what the robot did is not to be trusted.
 pub const STOP_TOLERANCE_RAD: f32 = 0.05;
-/// Likewise a robot one of whose hinges came apart at its anchor by more than this (an
-/// over-constrained loop of hinges that the solver cannot close).
+/// Likewise a robot one of whose hinges came apart at its anchor by more than this: the
+/// solver did not hold the joint together (README, "Solver effort").
 pub const ANCHOR_TOLERANCE_M: f32 = 0.01;
 /// Servo gain of an actuated hinge. With Rapier's force-based motor model the servo torque is
 /// `stiffness x error - damping x angular velocity`, clamped to the hinge's maximum torque:
