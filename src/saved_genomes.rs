@@ -120,18 +120,6 @@ pub fn list(dir: &Path) -> Result<Vec<Listing>, SavedGenomesError> {
         .collect())
 }
 
-/// Reads a genome file as a request to make it the parent of a new generation: it grows
-/// with the parameters it was saved with, robot 1 is it unchanged and eight are its mutants.
-/// Reading changes nothing; the population changes when the request is carried out.
-pub fn adoption(path: &Path) -> Result<Breed, SavedGenomesError> {
-    let saved = storage::load(path)?;
-    Ok(adopt(saved, path))
-}
-
-fn adopt(saved: SavedGenome, path: &Path) -> Breed {
-    Breed::Adopt(vec![outsider(saved, path)])
-}
-
 /// A genome file as a genome from outside the lineage, named by its file name.
 pub fn outsider(saved: SavedGenome, path: &Path) -> Outsider {
     Outsider {
@@ -141,10 +129,13 @@ pub fn outsider(saved: SavedGenome, path: &Path) -> Outsider {
     }
 }
 
-/// Reads a genome file (as [`adoption`] does) or a session file (a request to resume it).
+/// Reads a file as a request: a genome file to make it the parent of a new generation (it
+/// grows with the parameters it was saved with, robot 1 is it unchanged and eight are its
+/// mutants), a session file to resume it. Reading changes nothing; the population changes
+/// when the request is carried out.
 pub fn opening(path: &Path) -> Result<Breed, SavedGenomesError> {
     Ok(match storage::load_document(path)? {
-        Document::Genome(saved) => adopt(*saved, path),
+        Document::Genome(saved) => Breed::Adopt(vec![outsider(*saved, path)]),
         Document::Session(session) => Breed::Resume(Box::new(session)),
     })
 }
@@ -156,6 +147,15 @@ pub const SESSIONS: &str = "sessions";
 pub fn new_session_path(dir: &Path, now: SystemTime) -> PathBuf {
     dir.join(SESSIONS)
         .join(format!("{}.ron", storage::utc_timestamp(now)))
+}
+
+/// Writes `session` as a new file at `path` (or a free variant of it), creating its folder
+/// when needed; returns the path written.
+pub fn save_new_session(path: &Path, session: &Session) -> Result<PathBuf, SavedGenomesError> {
+    if let Some(folder) = path.parent() {
+        create_dir(folder)?;
+    }
+    Ok(storage::save_new_session(path, session)?)
 }
 
 /// One session file of `dir/sessions/`, read or not.

@@ -285,22 +285,15 @@ mod tests {
         let parent = random_generation(1, DevParams::default(), Viability::default()).remove(0);
         let mut taken = Taken::with_parent(&parent.body_plan);
         let viability = Viability::default();
-        let r = draw_until_viable(
-            || parent.genome.clone(),
-            DevParams::default(),
-            viability,
-            &mut taken,
-        );
+        let draw = |viability, taken: &mut Taken| {
+            draw_until_viable(|| parent.genome.clone(), DevParams::default(), viability, taken)
+        };
+        let r = draw(viability, &mut taken);
         assert_eq!(
             (r.draws, r.viable, r.same_body_as),
             (MAX_DRAWS, false, Some(SameBodyAs::Parent))
         );
-        let again = draw_until_viable(
-            || parent.genome.clone(),
-            DevParams::default(),
-            viability,
-            &mut taken,
-        );
+        let again = draw(viability, &mut taken);
         assert_eq!(
             again.same_body_as,
             Some(SameBodyAs::Parent),
@@ -310,7 +303,7 @@ mod tests {
             distinct_bodies: false,
             ..viability
         };
-        let r = draw_until_viable(|| parent.genome.clone(), DevParams::default(), off, &mut taken);
+        let r = draw(off, &mut taken);
         assert_eq!(
             (r.draws, r.viable, r.same_body_as),
             (1, true, None),

@@ -48,10 +48,6 @@ pub struct BlockPart {
     pub half_extents: Vec3,
 }
 
-/// A collider child of a segment: one of its merged boxes (`SegmentPlan::collision_boxes`).
-#[derive(Component, Debug)]
-pub struct CollisionBox;
-
 /// A revolute joint entity (a child of the moving segment, holding the `ImpulseJoint`).
 #[derive(Component, Debug)]
 pub struct Hinge {
@@ -227,7 +223,6 @@ fn spawn_segment(
             for b in segment.collision_boxes() {
                 let h = b.half_extents;
                 parent.spawn((
-                    CollisionBox,
                     Collider::cuboid(h.x, h.y, h.z),
                     ColliderMassProperties::Density(0.0),
                     Friction::coefficient(FRICTION),

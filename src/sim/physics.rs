@@ -67,11 +67,6 @@ pub const GROUND_GROUP: Group = Group::GROUP_32;
 #[derive(Component, Debug)]
 pub struct Ground;
 
-/// Rapier's step settings of a robot's world; the bare-Rapier benchmark uses them too.
-pub fn integration_parameters() -> IntegrationParameters {
-    effort_parameters(SOLVER_ITERATIONS, INTERNAL_PGS_ITERATIONS)
-}
-
 /// Step settings with `passes` solver passes of `sweeps` Gauss-Seidel sweeps each.
 pub fn effort_parameters(passes: usize, sweeps: usize) -> IntegrationParameters {
     IntegrationParameters {
@@ -85,7 +80,7 @@ pub fn effort_parameters(passes: usize, sweeps: usize) -> IntegrationParameters 
 /// How much solving each robot's world gets.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum SolverEffort {
-    /// What the robot needs ([`SolverEffort::needed`]).
+    /// What the robot needs ([`SolverEffort::needed`]); the bare-Rapier benchmark uses it too.
     #[default]
     ByRobot,
     /// The same for every robot, to compare candidates (`watchmaker effort`).

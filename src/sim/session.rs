@@ -161,9 +161,8 @@ impl Session {
 
     /// How many branches the tree has: its generations nothing was made from yet.
     pub fn branch_tips(&self) -> usize {
-        (0..self.nodes.len())
-            .filter(|&n| self.children(n).next().is_none())
-            .count()
+        let parents: std::collections::HashSet<usize> = self.nodes.iter().filter_map(Node::parent).collect();
+        self.nodes.len() - parents.len()
     }
 
     /// The nodes made from `node`, oldest first.

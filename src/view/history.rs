@@ -5,6 +5,7 @@
 
 use super::actions::{ActionSet, HistoryAction, Status, UiAction};
 use super::{Mode, Selection};
+use crate::saved_genomes::{self, SavedGenomesError};
 use crate::sim::population::{Breed, BreedRefused, Cause, GenerationStarted};
 use crate::sim::session::Session;
 use crate::storage;
@@ -137,9 +138,11 @@ fn autosave(session: Res<Session>, mut file: ResMut<SessionPath>, mut status: Re
     }
     let Some(path) = file.path.clone() else { return };
     let saved = if file.claimed {
-        storage::save_session(&path, &session).map(|()| path)
+        storage::save_session(&path, &session)
+            .map(|()| path)
+            .map_err(SavedGenomesError::from)
     } else {
-        create_folder_of(&path).and_then(|()| storage::save_new_session(&path, &session))
+        saved_genomes::save_new_session(&path, &session)
     };
     match saved {
         Ok(path) => {
@@ -153,12 +156,5 @@ fn autosave(session: Res<Session>, mut file: ResMut<SessionPath>, mut status: Re
             };
         }
         Err(e) => status.fail(format!("autosave failed: {e}")),
-    }
-}
-
-fn create_folder_of(path: &std::path::Path) -> Result<(), storage::FileError> {
-    match path.parent() {
-        Some(dir) => std::fs::create_dir_all(dir).map_err(|e| storage::FileError::io(dir, &e)),
-        None => Ok(()),
     }
 }

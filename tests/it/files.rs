@@ -65,9 +65,7 @@ fn corrupt_files_are_listed_with_their_problem_and_load_changes_nothing() {
     assert!(listed[2].summary().contains("line"), "{}", listed[2].summary());
 
     for bad in ["truncated.ron", "binary.json", "gone.ron"] {
-        let e = saved_genomes::adoption(&folder.join(bad))
-            .unwrap_err()
-            .to_string();
+        let e = saved_genomes::opening(&folder.join(bad)).unwrap_err().to_string();
         assert!(e.contains(bad), "{e}");
         assert_eq!(e.lines().count(), 1, "{e}");
     }
@@ -86,7 +84,7 @@ fn load_makes_the_file_the_parent_of_a_new_generation_grown_with_its_parameters(
     let mut app = headless_app(population());
     app.update();
     app.world_mut()
-        .write_message(saved_genomes::adoption(&path).unwrap());
+        .write_message(saved_genomes::opening(&path).unwrap());
     app.update();
     let p = app.world().resource::<Population>();
     assert_eq!(p.generation(), 1);

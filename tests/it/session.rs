@@ -20,18 +20,16 @@ fn evolve(session: &mut Session, population: &mut Population, robot: usize) {
 fn branched() -> (Session, Vec<Population>) {
     let mut p = Population::random(Settings::default());
     let mut session = Session::start(&p);
-    let mut bred = vec![];
+    let mut bred = vec![p.clone()];
     for _ in 0..3 {
-        bred.push(Population::random(Settings::default()));
         evolve(&mut session, &mut p, 4);
+        bred.push(p.clone());
     }
     assert_eq!((session.back(), session.back()), (Some(2), Some(1)));
     let mut at_1 = session.regrow(1).unwrap();
     evolve(&mut session, &mut at_1, 2);
-    let populations = (0..session.nodes.len())
-        .map(|n| session.regrow(n).unwrap())
-        .collect();
-    (session, populations)
+    bred.push(at_1);
+    (session, bred)
 }
 
 #[test]
@@ -59,12 +57,18 @@ fn back_forward_and_a_branch_keep_every_generation() {
     );
 }
 
-#[test]
-fn a_session_written_and_read_back_regrows_bit_identical_genomes() {
-    let dir = Scratch::new("session-roundtrip");
+/// [`branched`], saved as `dir/s.ron`.
+fn saved_branched(dir: &Scratch) -> (Session, Vec<Population>, std::path::PathBuf) {
     let (session, bred) = branched();
     let path = dir.path().join("s.ron");
     save_session(&path, &session).unwrap();
+    (session, bred, path)
+}
+
+#[test]
+fn a_session_written_and_read_back_regrows_bit_identical_genomes() {
+    let dir = Scratch::new("session-roundtrip");
+    let (session, bred, path) = saved_branched(&dir);
     let back = load_session(&path).unwrap();
     assert_eq!(back, session);
     for (node, population) in bred.iter().enumerate() {
@@ -84,9 +88,7 @@ fn a_session_written_and_read_back_regrows_bit_identical_genomes() {
 #[test]
 fn a_cut_or_tampered_session_file_is_refused_in_one_line_and_left_as_it_was() {
     let dir = Scratch::new("session-bad");
-    let (session, _) = branched();
-    let path = dir.path().join("s.ron");
-    save_session(&path, &session).unwrap();
+    let (session, _, path) = saved_branched(&dir);
     let text = fs::read_to_string(&path).unwrap();
     let cases = [
         ("cut.ron", text[..text.len() / 2].to_string(), "truncated"),
