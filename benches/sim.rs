@@ -102,7 +102,7 @@ impl World {
         let mut joints = ImpulseJointSet::new();
         let mut driven = Vec::new();
         for j in &a.joints {
-            let handle = joints.insert(handles[j.base], handles[j.moving], hinge_joint(a, j), true);
+            let handle = joints.insert(handles[j.base], handles[j.moving], hinge_joint(a, j, false), true);
             if j.actuated() {
                 driven.push((handle, j.hinge));
             }
@@ -110,14 +110,11 @@ impl World {
         let effort = if c.by_robot {
             SolverEffort::ByRobot
         } else {
-            SolverEffort::Fixed {
-                passes: SOLVER_ITERATIONS,
-                sweeps: INTERNAL_PGS_ITERATIONS,
-            }
+            SolverEffort::Fixed(Solver::impulse(SOLVER_ITERATIONS, INTERNAL_PGS_ITERATIONS))
         };
         World {
             pipeline: PhysicsPipeline::new(),
-            params: effort.parameters(a),
+            params: effort.solver(a).parameters(),
             islands: IslandManager::new(),
             broad_phase: BroadPhaseBvh::new(),
             narrow_phase: NarrowPhase::new(),

@@ -1,20 +1,32 @@
 //! `watchmaker effort`: what each robot of a generation needs from the solver. Every robot
 //! runs alone in its world (as in the arena) once per candidate of solver passes x sweeps,
-//! and the table gives the wall time of its world and how well its joints held: the
-//! evidence behind `SolverEffort::ByRobot`.
+//! with impulse joints and as a multibody, and the table gives the wall time of its world and
+//! how well its joints held: the evidence behind `SolverEffort::ByRobot`.
 
 use crate::sim::arena::Robot;
 use crate::sim::measure::{RobotMeasure, measured_robots};
-use crate::sim::physics::{PHYSICS_HZ, SolverEffort};
+use crate::sim::physics::{PHYSICS_HZ, Solver, SolverEffort};
 use crate::sim::population::Population;
 use crate::sim::{headless_app_on, run_steps};
 use serde::Serialize;
 use std::io::{self, Write};
 use std::time::Instant;
 
-/// Solver passes x Gauss-Seidel sweeps tried, cheapest first.
-pub const CANDIDATES: [(usize, usize); 8] =
-    [(4, 1), (8, 1), (8, 2), (8, 4), (16, 2), (8, 8), (16, 8), (32, 8)];
+/// Solver passes x Gauss-Seidel sweeps tried with impulse joints, cheapest first, then with
+/// the joints as a multibody.
+pub const CANDIDATES: [Solver; 11] = [
+    Solver::impulse(4, 1),
+    Solver::impulse(8, 1),
+    Solver::impulse(8, 2),
+    Solver::impulse(8, 4),
+    Solver::impulse(16, 2),
+    Solver::impulse(8, 8),
+    Solver::impulse(16, 8),
+    Solver::impulse(32, 8),
+    Solver::multibody(4, 1),
+    Solver::multibody(8, 1),
+    Solver::multibody(8, 4),
+];
 
 #[derive(Clone, Debug, Serialize)]
 pub struct EffortRow {
@@ -27,6 +39,7 @@ pub struct EffortRow {
     pub joints: usize,
     pub passes: usize,
     pub sweeps: usize,
+    pub multibody: bool,
     /// Wall time of the run, milliseconds (this build, this machine).
     pub wall_ms: f64,
     pub worst_stop_excess_rad: f32,
@@ -39,10 +52,10 @@ pub fn measure(population: &Population, seconds: f64) -> Vec<EffortRow> {
     let steps = (seconds * PHYSICS_HZ).round().max(1.0) as u64;
     let mut rows = Vec::new();
     for (slot, robot) in population.robots().iter().enumerate() {
-        for (passes, sweeps) in CANDIDATES {
+        for solver in CANDIDATES {
             let alone = Population::from_individuals(population.settings, vec![robot.clone()]);
             let mut app = headless_app_on(alone, 1);
-            app.insert_resource(SolverEffort::Fixed { passes, sweeps });
+            app.insert_resource(SolverEffort::Fixed(solver));
             let start = Instant::now();
             run_steps(&mut app, steps);
             let wall_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -59,8 +72,9 @@ pub fn measure(population: &Population, seconds: f64) -> Vec<EffortRow> {
                     .map(|s| s.collision_boxes().len())
                     .sum(),
                 joints: r.assembly.joints.len(),
-                passes,
-                sweeps,
+                passes: solver.passes,
+                sweeps: solver.sweeps,
+                multibody: solver.multibody,
                 wall_ms,
                 worst_stop_excess_rad: m.worst_stop_excess_rad(),
                 widest_anchor_gap_m: m.widest_anchor_gap_m,
@@ -74,17 +88,18 @@ pub fn measure(population: &Population, seconds: f64) -> Vec<EffortRow> {
 pub fn write_table(out: &mut impl Write, rows: &[EffortRow], seconds: f64) -> io::Result<()> {
     writeln!(
         out,
-        "robot  blocks  segments  boxes  joints  passes x sweeps  wall ms  x real time  past stop rad  anchor gap mm  unstable"
+        "robot  blocks  segments  boxes  joints  joints as  passes x sweeps  wall ms  x real time  past stop rad  anchor gap mm  unstable"
     )?;
     for r in rows {
         writeln!(
             out,
-            "{:>5}  {:>6}  {:>8}  {:>5}  {:>6}  {:>6} x {:<6}  {:>7.0}  {:>11.1}  {:>13.3}  {:>13.2}  {}",
+            "{:>5}  {:>6}  {:>8}  {:>5}  {:>6}  {:<9}  {:>6} x {:<6}  {:>7.0}  {:>11.1}  {:>13.3}  {:>13.2}  {}",
             r.robot,
             r.blocks,
             r.segments,
             r.boxes,
             r.joints,
+            if r.multibody { "multibody" } else { "impulse" },
             r.passes,
             r.sweeps,
             r.wall_ms,

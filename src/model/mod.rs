@@ -7,6 +7,7 @@ pub mod genome;
 pub mod grn;
 pub mod growth;
 pub mod hormones;
+pub mod mobility;
 pub mod mutation;
 pub mod viability;
 

@@ -5,13 +5,14 @@
 //! [`GenerationStarted`] the old robots are despawned and the population's spawned.
 
 use super::SimSet;
-use super::assembly::{Assembly, SegmentPlan};
-use super::physics::{self, CLEARANCE_M, DROP_HEIGHT_M, FRICTION, GROUND_GROUP, SolverEffort, hinge_joint};
+use super::assembly::{Assembly, Linkage, SegmentPlan};
+use super::physics::{
+    self, CLEARANCE_M, DROP_HEIGHT_M, FRICTION, GROUND_GROUP, Solver, SolverEffort, hinge_joint,
+};
 use super::population::{GenerationStarted, Population};
 use crate::model::{BlockKind, BodyPlan};
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
-use bevy_rapier3d::rapier::dynamics::IntegrationParameters;
 
 /// Robot `slot` (0-based, the pad it stands on) of the current generation.
 #[derive(Component, Debug)]
@@ -48,7 +49,7 @@ pub struct BlockPart {
     pub half_extents: Vec3,
 }
 
-/// A revolute joint entity (a child of the moving segment, holding the `ImpulseJoint`).
+/// A hinge between two segments (an entity under the moving segment).
 #[derive(Component, Debug)]
 pub struct Hinge {
     /// Hinge number in birth order.
@@ -58,6 +59,11 @@ pub struct Hinge {
     /// The hinge axis in the base segment's frame (segments spawn unrotated).
     pub axis: Vec3,
     pub actuated: bool,
+    /// The entity whose joint component drives the hinge: this one (an `ImpulseJoint`) or
+    /// its child segment in the multibody tree (a `MultibodyJoint`).
+    pub joint: Entity,
+    /// The joint runs from the moving segment to the base one: its angle is negated.
+    pub reversed: bool,
 }
 
 /// Marks every entity of a robot that the solver blew up: it no longer moves or is driven.
@@ -134,8 +140,8 @@ fn respawn(
     }
     let layout = Layout::of(population.robots().iter().map(|r| &r.body_plan));
     for (slot, (assembly, origin)) in layout.robots.into_iter().enumerate() {
-        let parameters = effort.parameters(&assembly);
-        spawn_robot(&mut commands, (slot, parameters), &assembly, origin);
+        let solver = effort.solver(&assembly);
+        spawn_robot(&mut commands, (slot, solver), &assembly, origin);
     }
     *arena = Arena {
         spacing: layout.spacing,
@@ -143,12 +149,12 @@ fn respawn(
     };
 }
 
-/// Spawns robot `slot` as its own world (stepped with `parameters`) with its ground,
+/// Spawns robot `slot` as its own world (solved by `solver`) with its ground,
 /// segments, colliders and joints, its lowest point where `origin` puts it; the segments are
 /// top-level bodies, unrotated.
 pub fn spawn_robot(
     commands: &mut Commands,
-    (slot, parameters): (usize, IntegrationParameters),
+    (slot, solver): (usize, Solver),
     assembly: &Assembly,
     origin: Vec3,
 ) -> Entity {
@@ -162,7 +168,7 @@ pub fn spawn_robot(
                 assembly: assembly.clone(),
                 origin,
             },
-            physics::world(parameters),
+            physics::world(solver.parameters()),
             Transform::default(),
         ))
         .id();
@@ -177,7 +183,7 @@ pub fn spawn_robot(
             )
         })
         .collect();
-    spawn_joints(commands, (slot, robot), assembly, &segments);
+    spawn_joints(commands, (slot, robot), (assembly, solver.multibody), &segments);
     robot
 }
 
@@ -235,33 +241,51 @@ fn spawn_segment(
         .id()
 }
 
-/// Impulse joints, not multibody ones: a body plan can close loops through hinges (two
-/// hinges between the same two segments, or a ring of three), which a multibody tree cannot
-/// hold; with `SOLVER_ITERATIONS` passes the impulse joints of a 20-hinge chain stay
-/// together (tests/it/sim.rs measures the anchor gap).
+/// Each hinge is an entity under its moving segment. As impulse joints, it holds the
+/// joint; as a multibody, the joints of its spanning tree are on their child segments
+/// (`Assembly::linkages`), and only a joint that closes a loop stays an impulse joint.
 fn spawn_joints(
     commands: &mut Commands,
     (slot, robot): (usize, Entity),
-    assembly: &Assembly,
+    (assembly, multibody): (&Assembly, bool),
     segments: &[Entity],
 ) {
-    for j in &assembly.joints {
-        let revolute = TypedJoint::GenericJoint(GenericJoint {
-            raw: hinge_joint(assembly, j),
+    for (j, linkage) in assembly.joints.iter().zip(assembly.linkages()) {
+        let link = multibody && linkage != Linkage::ClosesLoop;
+        let reversed = link && linkage == Linkage::Link { child_is_base: true };
+        let joint = TypedJoint::GenericJoint(GenericJoint {
+            raw: hinge_joint(assembly, j, reversed),
         });
-        commands.spawn((
+        let (first, second) = if reversed {
+            (j.moving, j.base)
+        } else {
+            (j.base, j.moving)
+        };
+        let mut hinge = commands.spawn((
             Name::new(format!("Robot {} hinge {}", slot + 1, j.hinge)),
-            Hinge {
-                hinge: j.hinge,
-                base: segments[j.base],
-                moving: segments[j.moving],
-                axis: j.axis,
-                actuated: j.actuated(),
-            },
-            ImpulseJoint::new(segments[j.base], revolute),
             RapierContextEntityLink(robot),
             Transform::default(),
             ChildOf(segments[j.moving]),
         ));
+        let held_by = if link {
+            segments[second]
+        } else {
+            hinge.insert(ImpulseJoint::new(segments[first], joint));
+            hinge.id()
+        };
+        hinge.insert(Hinge {
+            hinge: j.hinge,
+            base: segments[j.base],
+            moving: segments[j.moving],
+            axis: j.axis,
+            actuated: j.actuated(),
+            joint: held_by,
+            reversed,
+        });
+        if link {
+            commands
+                .entity(held_by)
+                .insert(MultibodyJoint::new(segments[first], joint));
+        }
     }
 }

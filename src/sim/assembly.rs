@@ -4,6 +4,7 @@
 
 use super::physics::{HINGE_MASS_KG, MOTOR_MASS_KG, MOTOR_TORQUE_NM, NOOP_MASS_KG};
 use crate::model::body_plan::{BLOCK_EDGE_M, FACES};
+use crate::model::mobility::{self, HingeLink};
 use crate::model::{BlockKind, BodyPlan, Voxel};
 use bevy::math::Vec3;
 use std::collections::{BTreeSet, HashMap};
@@ -129,6 +130,16 @@ impl Joint {
     }
 }
 
+/// A joint's place in the robot's multibody tree.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Linkage {
+    /// A tree link; its child is the base segment when `child_is_base`, so the joint is
+    /// built the other way round and its angle is the negative of the hinge's.
+    Link { child_is_base: bool },
+    /// Closes a loop: a joint between two segments already in the tree.
+    ClosesLoop,
+}
+
 /// A body plan cut into rigid segments and the joints between them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Assembly {
@@ -142,16 +153,41 @@ pub struct Assembly {
 impl Assembly {
     /// Parts joined across touching faces make segments; hinges whose halves fall in
     /// different segments become joints, the others are locked.
+    /// A hinge that a loop of hinges holds still is locked too (`model::mobility`).
     pub fn of(plan: &BodyPlan) -> Assembly {
         let mut sets = face_contacts(plan);
-        let (segments, segment_of_part) =
-            group_into_segments(block_parts(plan), &mut sets, plan.blocks.len());
+        let blocks = plan.blocks.len();
+        let (mut segments, mut segment_of_part) = group_into_segments(block_parts(plan), &mut sets, blocks);
+        let held = held_by_loops(plan, &segment_of_part, segments.len());
+        if !held.is_empty() {
+            for i in held {
+                sets.union(2 * i, 2 * i + 1);
+            }
+            (segments, segment_of_part) = group_into_segments(block_parts(plan), &mut sets, blocks);
+        }
         let (joints, locked_hinges) = joints(plan, &segment_of_part);
         Assembly {
             segments,
             joints,
             locked_hinges,
         }
+    }
+
+    /// How each joint joins its segments into a multibody: the joints of a breadth-first
+    /// spanning tree from the core are its links, each with the segment farther from the
+    /// core as its child; the rest close loops.
+    pub fn linkages(&self) -> Vec<Linkage> {
+        let ends: Vec<(usize, usize)> = self.joints.iter().map(|j| (j.base, j.moving)).collect();
+        mobility::spanning_tree(&ends, self.segments.len())
+            .into_iter()
+            .zip(&self.joints)
+            .map(|(child, j)| match child {
+                Some(child) => Linkage::Link {
+                    child_is_base: child == j.base,
+                },
+                None => Linkage::ClosesLoop,
+            })
+            .collect()
     }
 
     /// All parts, whatever segment they are in.
@@ -321,6 +357,28 @@ fn joints(plan: &BodyPlan, segment_of_part: &[usize]) -> (Vec<Joint>, Vec<usize>
         });
     }
     (joints, locked_hinges)
+}
+
+/// Block numbers of the hinges that the loops through them hold still.
+fn held_by_loops(plan: &BodyPlan, segment_of_part: &[usize], segments: usize) -> Vec<usize> {
+    let (joints, _) = joints(plan, segment_of_part);
+    let hinge_blocks = plan.hinges();
+    let grid = |v: Vec3| Voxel::new(v.x.round() as i32, v.y.round() as i32, v.z.round() as i32);
+    let links: Vec<HingeLink> = joints
+        .iter()
+        .map(|j| HingeLink {
+            base: j.base,
+            moving: j.moving,
+            anchor: plan.blocks[hinge_blocks[j.hinge]].pos - plan.blocks[0].pos,
+            axis: grid(j.axis),
+        })
+        .collect();
+    mobility::held_by_loops(&links, segments)
+        .into_iter()
+        .zip(&joints)
+        .filter(|(held, _)| *held)
+        .map(|(_, j)| hinge_blocks[j.hinge])
+        .collect()
 }
 
 /// A grid vector as a Bevy vector (the same axes, y up).

@@ -141,14 +141,22 @@ fn tick(mut clock: ResMut<SimClock>) {
 
 /// Sets each actuated hinge's servo target for the coming step; a joint is marked changed
 /// only when its target moves, so Rapier's copy is not rebuilt every step.
-fn drive_hinges(clock: Res<SimClock>, mut hinges: Query<(&Hinge, &mut ImpulseJoint), Without<Frozen>>) {
+fn drive_hinges(
+    clock: Res<SimClock>,
+    hinges: Query<&Hinge, Without<Frozen>>,
+    mut impulse: Query<&mut ImpulseJoint>,
+    mut multibody: Query<&mut MultibodyJoint>,
+) {
     let t = clock.seconds();
-    for (hinge, mut joint) in &mut hinges {
-        if hinge.actuated
-            && drive(
-                &mut joint.bypass_change_detection().data.as_mut().raw,
-                target_angle(t, hinge.hinge),
-            )
+    for hinge in hinges.iter().filter(|h| h.actuated) {
+        let target = target_angle(t, hinge.hinge);
+        let target = if hinge.reversed { -target } else { target };
+        if let Ok(mut joint) = impulse.get_mut(hinge.joint) {
+            if drive(&mut joint.bypass_change_detection().data.as_mut().raw, target) {
+                joint.set_changed();
+            }
+        } else if let Ok(mut joint) = multibody.get_mut(hinge.joint)
+            && drive(&mut joint.bypass_change_detection().data.as_mut().raw, target)
         {
             joint.set_changed();
         }

@@ -67,13 +67,39 @@ pub const GROUND_GROUP: Group = Group::GROUP_32;
 #[derive(Component, Debug)]
 pub struct Ground;
 
-/// Step settings with `passes` solver passes of `sweeps` Gauss-Seidel sweeps each.
-pub fn effort_parameters(passes: usize, sweeps: usize) -> IntegrationParameters {
-    IntegrationParameters {
-        dt: STEP_S as f32,
-        num_solver_iterations: passes.max(1),
-        num_internal_pgs_iterations: sweeps.max(1),
-        ..default()
+/// How one robot's world is solved: solver passes of Gauss-Seidel sweeps each, and its
+/// joints as impulse joints or as a multibody (reduced coordinates, held exactly).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Solver {
+    pub passes: usize,
+    pub sweeps: usize,
+    pub multibody: bool,
+}
+
+impl Solver {
+    pub const fn impulse(passes: usize, sweeps: usize) -> Solver {
+        Solver {
+            passes,
+            sweeps,
+            multibody: false,
+        }
+    }
+
+    pub const fn multibody(passes: usize, sweeps: usize) -> Solver {
+        Solver {
+            passes,
+            sweeps,
+            multibody: true,
+        }
+    }
+
+    pub fn parameters(self) -> IntegrationParameters {
+        IntegrationParameters {
+            dt: STEP_S as f32,
+            num_solver_iterations: self.passes.max(1),
+            num_internal_pgs_iterations: self.sweeps.max(1),
+            ..default()
+        }
     }
 }
 
@@ -84,29 +110,28 @@ pub enum SolverEffort {
     #[default]
     ByRobot,
     /// The same for every robot, to compare candidates (`watchmaker effort`).
-    Fixed { passes: usize, sweeps: usize },
+    Fixed(Solver),
 }
 
 impl SolverEffort {
-    /// The step settings of `assembly`'s world.
-    pub fn parameters(self, assembly: &Assembly) -> IntegrationParameters {
-        let (passes, sweeps) = match self {
+    /// How `assembly`'s world is solved.
+    pub fn solver(self, assembly: &Assembly) -> Solver {
+        match self {
             SolverEffort::ByRobot => SolverEffort::needed(assembly),
-            SolverEffort::Fixed { passes, sweeps } => (passes, sweeps),
-        };
-        effort_parameters(passes, sweeps)
+            SolverEffort::Fixed(solver) => solver,
+        }
     }
 
     /// Passes x sweeps that keep a robot's hinges within 0.05 rad of their stops, by its
     /// number of rigid segments (the length of the chains the solver must hold): measured
     /// with `watchmaker effort` on generation 0 of seed 1 and on `large-gen7.json` (README,
     /// "Solver effort"). A robot without joints has only contacts to solve.
-    pub fn needed(assembly: &Assembly) -> (usize, usize) {
+    pub fn needed(assembly: &Assembly) -> Solver {
         match (assembly.joints.len(), assembly.segments.len()) {
-            (0, _) => (4, 1),
-            (_, ..=8) => (8, 4),
-            (_, ..=40) => (SOLVER_ITERATIONS, INTERNAL_PGS_ITERATIONS),
-            _ => (16, 8),
+            (0, _) => Solver::impulse(4, 1),
+            (_, ..=8) => Solver::impulse(8, 4),
+            (_, ..=40) => Solver::impulse(SOLVER_ITERATIONS, INTERNAL_PGS_ITERATIONS),
+            _ => Solver::impulse(16, 8),
         }
     }
 }
@@ -117,11 +142,16 @@ impl SolverEffort {
 /// stiffness and damping are N m/rad and N m s/rad as written and whose torque is clamped to
 /// max_force, so a hinge applies at most its motors' torque. An unactuated hinge gets a pure
 /// velocity damper.
-pub fn hinge_joint(assembly: &Assembly, j: &Joint) -> RapierJoint {
-    let (base, moving) = (&assembly.segments[j.base], &assembly.segments[j.moving]);
+/// `reversed` builds it from the moving segment to the base one (a multibody link whose
+/// child is the base): its angle is then the negative of the hinge's.
+pub fn hinge_joint(assembly: &Assembly, j: &Joint, reversed: bool) -> RapierJoint {
+    let (mut first, mut second) = (&assembly.segments[j.base], &assembly.segments[j.moving]);
+    if reversed {
+        (first, second) = (second, first);
+    }
     let revolute = RapierRevolute::new(j.axis)
-        .local_anchor1(j.anchor - base.origin())
-        .local_anchor2(j.anchor - moving.origin())
+        .local_anchor1(j.anchor - first.origin())
+        .local_anchor2(j.anchor - second.origin())
         .limits([-HINGE_LIMIT_RAD, HINGE_LIMIT_RAD])
         .motor_model(MotorModel::ForceBased)
         .contacts_enabled(false);

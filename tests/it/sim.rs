@@ -10,7 +10,7 @@ use watchmaker::sim::arena::{Hinge, PartOf, Robot, Segment};
 use watchmaker::sim::assembly::Assembly;
 use watchmaker::sim::measure::{RobotMeasure, hinge_angle, measured_robots};
 use watchmaker::sim::oscillator::SimClock;
-use watchmaker::sim::physics::MOTOR_TORQUE_NM;
+use watchmaker::sim::physics::{MOTOR_TORQUE_NM, Solver, SolverEffort};
 use watchmaker::sim::population::{Breed, Population, Settings};
 use watchmaker::sim::{headless_app, run_steps};
 
@@ -39,6 +39,10 @@ fn hinge(pos: Voxel, axis: Voxel, forward: Voxel) -> Block {
 
 /// An app whose generation is these body plans (the genomes are placeholders).
 fn app_with(plans: Vec<BodyPlan>) -> App {
+    app_solved_by(plans, SolverEffort::ByRobot)
+}
+
+fn app_solved_by(plans: Vec<BodyPlan>, effort: SolverEffort) -> App {
     let settings = Settings::default();
     let robots = plans
         .into_iter()
@@ -48,6 +52,7 @@ fn app_with(plans: Vec<BodyPlan>) -> App {
         })
         .collect();
     let mut app = headless_app(Population::from_individuals(settings, robots));
+    app.insert_resource(effort);
     app.update();
     app
 }
@@ -205,6 +210,83 @@ fn a_ring_closing_around_a_hinge_locks_it_into_one_body() {
         vec![None],
         "a locked hinge has no angle to report"
     );
+}
+
+/// Two hinges side by side between the same two segments (noops -x, motors +x), about +y
+/// and `second_axis`.
+fn two_hinges_between_two_segments(second_axis: Voxel) -> BodyPlan {
+    BodyPlan {
+        blocks: vec![
+            noop(-1, 0, 0),
+            noop(-1, 0, 1),
+            hinge(v(0, 0, 0), v(0, 0, 1), v(1, 0, 0)),
+            hinge(v(0, 0, 1), second_axis, v(1, 0, 0)),
+            motor(1, 0, 0),
+            motor(1, 0, 1),
+        ],
+    }
+}
+
+#[test]
+fn hinges_whose_loop_cannot_turn_are_locked_and_a_loop_on_one_axis_turns() {
+    let crossed = Assembly::of(&two_hinges_between_two_segments(v(0, 1, 0)));
+    assert_eq!((crossed.segments.len(), crossed.joints.len()), (1, 0));
+    assert_eq!(crossed.locked_hinges, vec![0, 1]);
+    let one_axis = Assembly::of(&two_hinges_between_two_segments(v(0, 0, 1)));
+    assert_eq!((one_axis.segments.len(), one_axis.joints.len()), (2, 2));
+    assert!(one_axis.locked_hinges.is_empty());
+    let mut app = app_with(vec![two_hinges_between_two_segments(v(0, 0, 1))]);
+    run_steps(&mut app, RUN);
+    let m = &measures(&mut app)[0];
+    assert!(
+        m.max_abs_angle.iter().flatten().all(|&a| a > 0.8 * FRAC_PI_3),
+        "{m:?}"
+    );
+    assert!(!m.joints_gave_way(), "{m:?}");
+}
+
+/// The free arm with its core on the moving side: as a multibody, its one joint is built
+/// from the moving segment to the base one.
+fn free_arm_from_its_motor() -> BodyPlan {
+    BodyPlan {
+        blocks: vec![
+            motor(1, 0, 0),
+            hinge(v(0, 0, 0), v(0, 1, 0), v(1, 0, 0)),
+            noop(-1, 0, 0),
+        ],
+    }
+}
+
+#[test]
+fn a_multibody_is_driven_like_impulse_joints_and_never_comes_apart() {
+    let plans = || vec![free_arm(), free_arm_from_its_motor()];
+    let mut impulse = app_with(plans());
+    let mut multibody = app_solved_by(plans(), SolverEffort::Fixed(Solver::multibody(4, 1)));
+    run_steps(&mut multibody, 1);
+    assert_eq!(count::<MultibodyJoint>(&mut multibody), 2);
+    assert_eq!(
+        count::<RapierMultibodyJointHandle>(&mut multibody),
+        2,
+        "in Rapier"
+    );
+    assert_eq!(count::<ImpulseJoint>(&mut multibody), 0);
+    run_steps(&mut impulse, 1);
+    let mut lowest = [[0.0f32; 2]; 2];
+    while impulse.world().resource::<SimClock>().steps() < SETTLED + 180 {
+        for (low, app) in lowest.iter_mut().zip([&mut impulse, &mut multibody]) {
+            app.update();
+            for (slot, low) in low.iter_mut().enumerate() {
+                *low = low.min(angle_of(app, slot, 0));
+            }
+        }
+    }
+    assert!(
+        lowest.iter().flatten().all(|&low| low <= -0.8 * FRAC_PI_3),
+        "impulse, then multibody: {lowest:?}"
+    );
+    for m in measures(&mut multibody) {
+        assert!(m.widest_anchor_gap_m < 1e-4, "{m:?}");
+    }
 }
 
 #[test]
@@ -823,8 +905,9 @@ fn the_adopted_large_population_keeps_its_joints_together_or_is_flagged() {
             gap * 1e3
         );
         assert!(!m.unstable(), "robot {k} blew up");
-        // Robots 8 and 9 (15 loop-closing joints each) come apart at an anchor with every solver
-        // effort tried (README, "Solver effort"), so they must be flagged instead.
+        // Robots 8 and 9, whose held loops are now locked, still come apart for one step when
+        // a toppling tower of theirs hits the ground at about 5 m/s (README, "Solver effort"),
+        // so they must be flagged instead.
         if k == 8 || k == 9 {
             assert!(
                 m.joints_apart() && m.joints_gave_way(),
