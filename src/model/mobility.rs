@@ -4,7 +4,7 @@
 //! say). Left as joints, such a loop can only move by tearing them apart, which is how a
 //! constraint solver "moves" it; a built robot would simply not move there.
 //!
-//! The test is first-order kinematics on the grid, exact in integers: going round a loop,
+//! The test is first-order kinematics on the grid's integer coordinates: going round a loop,
 //! the hinges' twists `θ̇ (ω, p × ω)` (axis `ω`, anchor `p`) must sum to zero. A hinge is held
 //! when every joint velocity that closes every loop gives it none.
 
