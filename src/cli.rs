@@ -494,17 +494,8 @@ fn effort(
     json: bool,
     out: &mut impl Write,
 ) -> Result<(), CliError> {
-    if !(seconds > 0.0 && seconds <= headless::MAX_SECONDS) {
-        return Err(HeadlessError::Seconds(seconds).into());
-    }
-    let mut population = Population::random(Settings {
-        seed,
-        ..Settings::default()
-    });
-    if let Some(path) = genome {
-        let saved = storage::load(path)?;
-        population.adopt(saved.genome.clone(), saved.params(), path.display().to_string());
-    }
+    headless::check_seconds(seconds)?;
+    let population = crate::effort::population(seed, genome)?;
     let rows = crate::effort::measure(&population, seconds);
     if json {
         out.write_all(storage::to_text(&rows, Format::Json).as_bytes())?;

@@ -6,10 +6,12 @@
 use crate::sim::arena::Robot;
 use crate::sim::measure::{RobotMeasure, measured_robots};
 use crate::sim::physics::{PHYSICS_HZ, Solver, SolverEffort};
-use crate::sim::population::Population;
+use crate::sim::population::{Population, Settings};
 use crate::sim::{headless_app_on, run_steps};
+use crate::storage::{self, FileError};
 use serde::Serialize;
 use std::io::{self, Write};
+use std::path::Path;
 use std::time::Instant;
 
 /// Solver passes x Gauss-Seidel sweeps tried with impulse joints, cheapest first, then with
@@ -45,6 +47,20 @@ pub struct EffortRow {
     pub worst_stop_excess_rad: f32,
     pub widest_anchor_gap_m: f32,
     pub unstable: bool,
+}
+
+/// Generation 0 of `seed`, or with `genome` adopted as Load adopts it.
+pub fn population(seed: u64, genome: Option<&Path>) -> Result<Population, FileError> {
+    let mut population = Population::random(Settings {
+        seed,
+        ..Settings::default()
+    });
+    if let Some(path) = genome {
+        let saved = storage::load(path)?;
+        let params = saved.params();
+        population.adopt(saved.genome, params, path.display().to_string());
+    }
+    Ok(population)
 }
 
 /// Runs every robot of `population` alone for `seconds` with each candidate.

@@ -129,9 +129,7 @@ pub fn validate(options: &Options) -> Result<(), HeadlessError> {
     if !(1..=MAX_GENERATIONS).contains(&options.generations) {
         return Err(HeadlessError::Generations(options.generations));
     }
-    if !(options.seconds > 0.0 && options.seconds <= MAX_SECONDS) {
-        return Err(HeadlessError::Seconds(options.seconds));
-    }
+    check_seconds(options.seconds)?;
     if options.genomes.len() > GENERATION_SIZE {
         return Err(HeadlessError::Genomes(options.genomes.len()));
     }
@@ -139,6 +137,15 @@ pub fn validate(options: &Options) -> Result<(), HeadlessError> {
         return Err(HeadlessError::Threads(options.threads));
     }
     Ok(())
+}
+
+/// A run's simulated seconds are in (0, [`MAX_SECONDS`]].
+pub fn check_seconds(seconds: f64) -> Result<(), HeadlessError> {
+    if seconds > 0.0 && seconds <= MAX_SECONDS {
+        Ok(())
+    } else {
+        Err(HeadlessError::Seconds(seconds))
+    }
 }
 
 /// The genome files to start from, read before anything is written.

@@ -48,7 +48,7 @@ fn loop_equations(links: &[HingeLink], segments: usize) -> Vec<Vec<f64>> {
         }
         let mut coefficients = vec![0.0; links.len()];
         coefficients[l] += 1.0;
-        for (t, sign) in forest.path(link.moving, link.base, links) {
+        for (t, sign) in forest.path(link.moving, link.base, &ends) {
             coefficients[t] += sign;
         }
         for axis in 0..6 {
@@ -121,16 +121,16 @@ impl Forest {
 
     /// The tree links from segment `from` to segment `to`, each with +1 when walked from its
     /// base to its moving side and -1 the other way.
-    fn path(&self, mut from: usize, mut to: usize, links: &[HingeLink]) -> Vec<(usize, f64)> {
+    fn path(&self, mut from: usize, mut to: usize, ends: &[(usize, usize)]) -> Vec<(usize, f64)> {
         let (mut up, mut down) = (Vec::new(), Vec::new());
         while from != to {
             if self.depth[from] >= self.depth[to] {
                 let (l, p) = self.parent[from].expect("a non-root has a parent");
-                up.push((l, if links[l].base == from { 1.0 } else { -1.0 }));
+                up.push((l, if ends[l].0 == from { 1.0 } else { -1.0 }));
                 from = p;
             } else {
                 let (l, p) = self.parent[to].expect("a non-root has a parent");
-                down.push((l, if links[l].base == p { 1.0 } else { -1.0 }));
+                down.push((l, if ends[l].0 == p { 1.0 } else { -1.0 }));
                 to = p;
             }
         }

@@ -256,36 +256,31 @@ fn spawn_joints(
         let joint = TypedJoint::GenericJoint(GenericJoint {
             raw: hinge_joint(assembly, j, reversed),
         });
-        let (first, second) = if reversed {
-            (j.moving, j.base)
-        } else {
-            (j.base, j.moving)
-        };
-        let mut hinge = commands.spawn((
+        let (first, second) = j.ends(reversed);
+        let hinge = commands.spawn_empty().id();
+        let held_by = if link { segments[second] } else { hinge };
+        commands.entity(hinge).insert((
             Name::new(format!("Robot {} hinge {}", slot + 1, j.hinge)),
+            Hinge {
+                hinge: j.hinge,
+                base: segments[j.base],
+                moving: segments[j.moving],
+                axis: j.axis,
+                actuated: j.actuated(),
+                joint: held_by,
+                reversed,
+            },
             RapierContextEntityLink(robot),
             Transform::default(),
             ChildOf(segments[j.moving]),
         ));
-        let held_by = if link {
-            segments[second]
-        } else {
-            hinge.insert(ImpulseJoint::new(segments[first], joint));
-            hinge.id()
-        };
-        hinge.insert(Hinge {
-            hinge: j.hinge,
-            base: segments[j.base],
-            moving: segments[j.moving],
-            axis: j.axis,
-            actuated: j.actuated(),
-            joint: held_by,
-            reversed,
-        });
         if link {
+            let joint = MultibodyJoint::new(segments[first], joint);
+            commands.entity(held_by).insert(joint);
+        } else {
             commands
-                .entity(held_by)
-                .insert(MultibodyJoint::new(segments[first], joint));
+                .entity(hinge)
+                .insert(ImpulseJoint::new(segments[first], joint));
         }
     }
 }

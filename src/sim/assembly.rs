@@ -128,6 +128,16 @@ impl Joint {
     pub fn max_torque_nm(&self) -> f32 {
         self.motors as f32 * MOTOR_TORQUE_NM
     }
+
+    /// The segments the joint is built from and to: base to moving, or the other way round
+    /// when `reversed` (a multibody link whose child is the base).
+    pub fn ends(&self, reversed: bool) -> (usize, usize) {
+        if reversed {
+            (self.moving, self.base)
+        } else {
+            (self.base, self.moving)
+        }
+    }
 }
 
 /// A joint's place in the robot's multibody tree.
@@ -156,16 +166,18 @@ impl Assembly {
     /// A hinge that a loop of hinges holds still is locked too (`model::mobility`).
     pub fn of(plan: &BodyPlan) -> Assembly {
         let mut sets = face_contacts(plan);
-        let blocks = plan.blocks.len();
-        let (mut segments, mut segment_of_part) = group_into_segments(block_parts(plan), &mut sets, blocks);
-        let held = held_by_loops(plan, &segment_of_part, segments.len());
+        let (parts, blocks) = (block_parts(plan), plan.blocks.len());
+        let (mut segments, segment_of_part) = group_into_segments(&parts, &mut sets, blocks);
+        let (mut joints, mut locked_hinges) = joints_between(plan, &segment_of_part);
+        let held = held_by_loops(plan, &joints, segments.len());
         if !held.is_empty() {
             for i in held {
                 sets.union(2 * i, 2 * i + 1);
             }
-            (segments, segment_of_part) = group_into_segments(block_parts(plan), &mut sets, blocks);
+            let segment_of_part;
+            (segments, segment_of_part) = group_into_segments(&parts, &mut sets, blocks);
+            (joints, locked_hinges) = joints_between(plan, &segment_of_part);
         }
-        let (joints, locked_hinges) = joints(plan, &segment_of_part);
         Assembly {
             segments,
             joints,
@@ -316,14 +328,14 @@ fn block_parts(plan: &BodyPlan) -> Vec<(usize, Part)> {
 /// Segments numbered in order of their first part, so the core's is segment 0; and the
 /// segment of each part number (`usize::MAX` for a half that does not exist).
 fn group_into_segments(
-    parts: Vec<(usize, Part)>,
+    parts: &[(usize, Part)],
     sets: &mut UnionFind,
     blocks: usize,
 ) -> (Vec<SegmentPlan>, Vec<usize>) {
     let mut segment_of_root: HashMap<usize, usize> = HashMap::new();
     let mut segments: Vec<SegmentPlan> = Vec::new();
     let mut segment_of_part = vec![usize::MAX; 2 * blocks];
-    for (id, part) in parts {
+    for &(id, part) in parts {
         let root = sets.find(id);
         let s = *segment_of_root.entry(root).or_insert_with(|| {
             segments.push(SegmentPlan { parts: Vec::new() });
@@ -336,7 +348,7 @@ fn group_into_segments(
 }
 
 /// A joint for every hinge whose halves are in different segments; the others' numbers.
-fn joints(plan: &BodyPlan, segment_of_part: &[usize]) -> (Vec<Joint>, Vec<usize>) {
+fn joints_between(plan: &BodyPlan, segment_of_part: &[usize]) -> (Vec<Joint>, Vec<usize>) {
     let motors = plan.motors_per_hinge();
     let mut joints = Vec::new();
     let mut locked_hinges = Vec::new();
@@ -359,23 +371,25 @@ fn joints(plan: &BodyPlan, segment_of_part: &[usize]) -> (Vec<Joint>, Vec<usize>
     (joints, locked_hinges)
 }
 
-/// Block numbers of the hinges that the loops through them hold still.
-fn held_by_loops(plan: &BodyPlan, segment_of_part: &[usize], segments: usize) -> Vec<usize> {
-    let (joints, _) = joints(plan, segment_of_part);
+/// Block numbers of the hinges that the loops through `joints` hold still.
+fn held_by_loops(plan: &BodyPlan, joints: &[Joint], segments: usize) -> Vec<usize> {
     let hinge_blocks = plan.hinges();
-    let grid = |v: Vec3| Voxel::new(v.x.round() as i32, v.y.round() as i32, v.z.round() as i32);
     let links: Vec<HingeLink> = joints
         .iter()
-        .map(|j| HingeLink {
-            base: j.base,
-            moving: j.moving,
-            anchor: plan.blocks[hinge_blocks[j.hinge]].pos - plan.blocks[0].pos,
-            axis: grid(j.axis),
+        .map(|j| {
+            let block = &plan.blocks[hinge_blocks[j.hinge]];
+            HingeLink {
+                base: j.base,
+                moving: j.moving,
+                anchor: block.pos - plan.blocks[0].pos,
+                // A joint's hinge has an axis (`joints_between`).
+                axis: block.axis.unwrap_or_default(),
+            }
         })
         .collect();
     mobility::held_by_loops(&links, segments)
         .into_iter()
-        .zip(&joints)
+        .zip(joints)
         .filter(|(held, _)| *held)
         .map(|(_, j)| hinge_blocks[j.hinge])
         .collect()

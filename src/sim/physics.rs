@@ -145,10 +145,8 @@ impl SolverEffort {
 /// `reversed` builds it from the moving segment to the base one (a multibody link whose
 /// child is the base): its angle is then the negative of the hinge's.
 pub fn hinge_joint(assembly: &Assembly, j: &Joint, reversed: bool) -> RapierJoint {
-    let (mut first, mut second) = (&assembly.segments[j.base], &assembly.segments[j.moving]);
-    if reversed {
-        (first, second) = (second, first);
-    }
+    let (first, second) = j.ends(reversed);
+    let (first, second) = (&assembly.segments[first], &assembly.segments[second]);
     let revolute = RapierRevolute::new(j.axis)
         .local_anchor1(j.anchor - first.origin())
         .local_anchor2(j.anchor - second.origin())

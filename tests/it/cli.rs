@@ -282,26 +282,20 @@ fn nan_checkpoint(ron: &str) -> String {
     format!("{}NaN{}", &ron[..value_start], &ron[value_end..])
 }
 
+/// `headless --seed 1 --generations 2 --seconds 6`, then `extra`, into folder `out`.
+fn two_generations(extra: &[&str], out: &str, dir: &Path) -> String {
+    let mut args = vec!["headless", "--seed", "1", "--generations", "2", "--seconds", "6"];
+    args.extend_from_slice(extra);
+    args.extend(["--out", out]);
+    ok(&watchmaker(&args, dir))
+}
+
 #[test]
 fn headless_prints_the_same_tables_twice_and_saves_each_pick() {
     let dir = Scratch::new(&format!("cli-{}", line!()));
-    let args = |out: &'static str| {
-        [
-            "headless",
-            "--seed",
-            "1",
-            "--generations",
-            "2",
-            "--seconds",
-            "6",
-            "--pick",
-            "farthest",
-            "--out",
-            out,
-        ]
-    };
-    let first = ok(&watchmaker(&args("a"), dir.path()));
-    let second = ok(&watchmaker(&args("b"), dir.path()));
+    let farthest = ["--pick", "farthest"];
+    let first = two_generations(&farthest, "a", dir.path());
+    let second = two_generations(&farthest, "b", dir.path());
     assert_eq!(first, second);
     assert_eq!(first.matches("\ngeneration ").count(), 2, "{first}");
     assert!(first.contains("picked robot"));
@@ -634,23 +628,7 @@ fn headless_starts_from_saved_genomes_unchanged_in_the_first_slots() {
 #[test]
 fn headless_runs_are_identical_on_any_number_of_threads() {
     let dir = Scratch::new(&format!("cli-{}", line!()));
-    let run = |threads: &str| {
-        let out = format!("o{threads}");
-        let args = [
-            "headless",
-            "--seed",
-            "1",
-            "--generations",
-            "2",
-            "--seconds",
-            "6",
-            "--threads",
-            threads,
-            "--out",
-            &out,
-        ];
-        ok(&watchmaker(&args, dir.path()))
-    };
+    let run = |threads: &str| two_generations(&["--threads", threads], &format!("o{threads}"), dir.path());
     let one = run("1");
     assert!(one.contains("generation 1"), "{one}");
     for threads in ["2", "3"] {
