@@ -65,8 +65,8 @@ impl World {
     fn new(a: &Assembly, origin: Vector, c: Candidate) -> World {
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
-        let ground = ColliderBuilder::cuboid(GROUND_HALF_SIDE_M, 0.5, GROUND_HALF_SIDE_M)
-            .translation(Vector::new(0.0, -0.5, 0.0))
+        let ground = ColliderBuilder::cuboid(GROUND_HALF_SIDE_M, GROUND_HALF_THICKNESS_M, GROUND_HALF_SIDE_M)
+            .translation(Vector::new(0.0, -GROUND_HALF_THICKNESS_M, 0.0))
             .friction(FRICTION);
         colliders.insert(ground);
         let handles: Vec<RigidBodyHandle> = a

@@ -16,7 +16,7 @@ use std::time::Instant;
 
 /// Solver passes x Gauss-Seidel sweeps tried with impulse joints, cheapest first, then with
 /// the joints as a multibody.
-pub const CANDIDATES: [Solver; 11] = [
+pub const CANDIDATES: [Solver; 13] = [
     Solver::impulse(4, 1),
     Solver::impulse(8, 1),
     Solver::impulse(8, 2),
@@ -24,6 +24,8 @@ pub const CANDIDATES: [Solver; 11] = [
     Solver::impulse(16, 2),
     Solver::impulse(8, 8),
     Solver::impulse(16, 8),
+    Solver::impulse(12, 12),
+    Solver::impulse(16, 16),
     Solver::impulse(32, 8),
     Solver::multibody(4, 1),
     Solver::multibody(8, 1),

@@ -47,13 +47,16 @@ pub const MOTOR_DAMPING_NMS_PER_RAD: f32 = 0.5;
 pub const FREE_HINGE_DAMPING_NMS_PER_RAD: f32 = 0.002;
 /// Gap between a robot's lowest point and the ground when it is dropped.
 pub const DROP_HEIGHT_M: f32 = 0.01;
-/// Solver passes per step, and Gauss-Seidel sweeps inside each, for a robot of 9 to 40
-/// segments: enough to keep long hinge chains within their limits (`SolverEffort::needed`;
+/// Solver passes per step, and Gauss-Seidel sweeps inside each, for a robot of 8 to 20
+/// joints: enough to keep long hinge chains within their limits (`SolverEffort::needed`;
 /// tests/it/sim.rs checks it).
 pub const SOLVER_ITERATIONS: usize = 8;
 pub const INTERNAL_PGS_ITERATIONS: usize = 8;
 /// Half the side of the square ground slab.
 pub const GROUND_HALF_SIDE_M: f32 = 100.0;
+/// Half the ground slab's thickness: deeper than a block moves in a step below
+/// [`ABSURD_SPEED_M_S`], so no block can pass through it (the worlds run without CCD).
+pub const GROUND_HALF_THICKNESS_M: f32 = 1.0;
 /// Free ground between the reach spheres of two neighbouring robots: room to crawl and fall.
 pub const CLEARANCE_M: f32 = 1.0;
 /// Beyond these a body is taken to have left the physics behind, and its robot is frozen.
@@ -98,6 +101,11 @@ impl Solver {
             dt: STEP_S as f32,
             num_solver_iterations: self.passes.max(1),
             num_internal_pgs_iterations: self.sweeps.max(1),
+            // Rapier's CCD moves a fast body back to its first impact with the ground after
+            // the solve, joints ignored: a falling arm's tip hit the ground at 5 m/s and its
+            // hinges came 12 to 24 mm apart for one step. Nothing here needs CCD: the only
+            // fixed collider is the ground, too thick to pass through in one step.
+            max_ccd_substeps: 0,
             ..default()
         }
     }
@@ -123,15 +131,17 @@ impl SolverEffort {
     }
 
     /// Passes x sweeps that keep a robot's hinges within 0.05 rad of their stops, by its
-    /// number of rigid segments (the length of the chains the solver must hold): measured
-    /// with `watchmaker effort` on generation 0 of seed 1 and on `large-gen7.json` (README,
-    /// "Solver effort"). A robot without joints has only contacts to solve.
+    /// number of joints (the rows of the chains and loops the solver must hold): measured
+    /// with `watchmaker effort` on generation 0 of seed 1 and on `large-gen7.json` adopted on
+    /// seeds 1 to 4 (README, "Solver effort"). A robot without joints has only contacts
+    /// to solve.
     pub fn needed(assembly: &Assembly) -> Solver {
-        match (assembly.joints.len(), assembly.segments.len()) {
-            (0, _) => Solver::impulse(4, 1),
-            (_, ..=8) => Solver::impulse(8, 4),
-            (_, ..=40) => Solver::impulse(SOLVER_ITERATIONS, INTERNAL_PGS_ITERATIONS),
-            _ => Solver::impulse(16, 8),
+        match assembly.joints.len() {
+            0 => Solver::impulse(4, 1),
+            1..=7 => Solver::impulse(8, 4),
+            8..=20 => Solver::impulse(SOLVER_ITERATIONS, INTERNAL_PGS_ITERATIONS),
+            21..=40 => Solver::impulse(12, 12),
+            _ => Solver::impulse(16, 16),
         }
     }
 }
@@ -213,10 +223,10 @@ pub fn ground(world: Entity) -> impl Bundle {
         Name::new("Ground"),
         Ground,
         RigidBody::Fixed,
-        Collider::cuboid(GROUND_HALF_SIDE_M, 0.5, GROUND_HALF_SIDE_M),
+        Collider::cuboid(GROUND_HALF_SIDE_M, GROUND_HALF_THICKNESS_M, GROUND_HALF_SIDE_M),
         Friction::coefficient(FRICTION),
         CollisionGroups::new(GROUND_GROUP, Group::ALL),
-        Transform::from_xyz(0.0, -0.5, 0.0),
+        Transform::from_xyz(0.0, -GROUND_HALF_THICKNESS_M, 0.0),
         RapierContextEntityLink(world),
     )
 }

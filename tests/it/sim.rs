@@ -885,7 +885,7 @@ fn a_robot_whose_hinge_passed_its_stop_is_flagged_and_wins_farthest_only_when_al
 }
 
 #[test]
-fn the_adopted_large_population_keeps_its_joints_together_or_is_flagged() {
+fn the_adopted_large_population_keeps_its_joints_within_their_stops_and_together() {
     let saved = watchmaker::storage::load(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/data/large-gen7.json"
@@ -905,17 +905,7 @@ fn the_adopted_large_population_keeps_its_joints_together_or_is_flagged() {
             gap * 1e3
         );
         assert!(!m.unstable(), "robot {k} blew up");
-        // Robots 8 and 9, whose held loops are now locked, still come apart for one step when
-        // a toppling tower of theirs hits the ground at about 5 m/s (README, "Solver effort"),
-        // so they must be flagged instead.
-        if k == 8 || k == 9 {
-            assert!(
-                m.joints_apart() && m.joints_gave_way(),
-                "robot {k} is flagged: {gap} m"
-            );
-        } else {
-            assert!(excess <= 0.05, "robot {k} passed a stop by {excess} rad");
-            assert!(gap < 0.01, "robot {k} came {gap} m apart at an anchor");
-        }
+        assert!(excess <= 0.05, "robot {k} passed a stop by {excess} rad");
+        assert!(gap < 0.01, "robot {k} came {gap} m apart at an anchor");
     }
 }
