@@ -90,6 +90,19 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// What random genomes grow into: the distribution of sizes, hinges, shape classes,
+    /// symmetry and regularity, over every genome and over those the viability filter keeps,
+    /// developed on every core.
+    Stats {
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        genomes: u64,
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        dev: DevArgs,
+    },
 }
 
 #[derive(Args, Debug)]
@@ -304,6 +317,12 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
             seconds,
             json,
         } => effort(genome.as_deref(), seed, seconds, json, out),
+        Command::Stats {
+            seed,
+            genomes,
+            json,
+            dev,
+        } => stats(seed, genomes as usize, json, &dev, out),
     }
 }
 
@@ -502,6 +521,24 @@ fn effort(
     } else {
         crate::effort::write_table(out, &rows, seconds)?;
     }
+    Ok(())
+}
+
+fn stats(seed: u64, genomes: usize, json: bool, dev: &DevArgs, out: &mut impl Write) -> Result<(), CliError> {
+    let params = dev.params(DevParams::default())?;
+    let start = std::time::Instant::now();
+    let report = crate::stats::StatsReport::new(seed, params, &crate::stats::sample(seed, genomes, params));
+    let wall = start.elapsed().as_secs_f64();
+    if json {
+        out.write_all(storage::to_text(&report, Format::Json).as_bytes())?;
+    } else {
+        crate::stats::write_text(out, &report)?;
+    }
+    // On stderr, so the same command prints the same stdout.
+    eprintln!(
+        "{genomes} genomes in {wall:.2} s on {} threads",
+        rayon::current_num_threads()
+    );
     Ok(())
 }
 

@@ -247,22 +247,28 @@ fn progress_bar(options: &Options, steps: u64) -> ProgressBar {
 pub fn pick(rule: Pick, robots: &[RunRow], seed: u64) -> usize {
     match rule {
         Pick::Slot(k) => k.min(robots.len().saturating_sub(1)),
-        // Ties go to the lower robot number, so the pick is reproducible.
-        Pick::Farthest => robots
-            .iter()
-            .enumerate()
-            .filter(|(_, r)| !r.unstable)
-            .fold(None, |best: Option<(usize, (bool, f32))>, (k, r)| {
-                let key = (!r.joints_gave_way(), r.displacement_m);
-                match best {
-                    Some((_, b)) if b >= key => best,
-                    _ => Some((k, key)),
-                }
-            })
-            .map_or(0, |(k, _)| k),
+        Pick::Farthest => farthest_first(robots)
+            .into_iter()
+            .find(|&k| !robots[k].unstable)
+            .unwrap_or(0),
         // Stream 9 of the generation's seed: slots 0..9 use streams 0..9 for their draws.
         Pick::Random => slot_rng(seed, GENERATION_SIZE).random_range(0..robots.len().max(1)),
     }
+}
+
+/// Slots best first by the farthest rule: stable robots before unstable ones, those whose
+/// joints held before those whose did not, then the larger displacement, and ties to the
+/// lower number, so the order is reproducible.
+pub fn farthest_first(robots: &[RunRow]) -> Vec<usize> {
+    let key = |k: usize| (!robots[k].unstable, !robots[k].joints_gave_way());
+    let mut slots: Vec<usize> = (0..robots.len()).collect();
+    slots.sort_by(|&a, &b| {
+        key(b)
+            .cmp(&key(a))
+            .then(robots[b].displacement_m.total_cmp(&robots[a].displacement_m))
+            .then(a.cmp(&b))
+    });
+    slots
 }
 
 /// The per-generation tables; the same rows `--json` prints. Saved paths are left out, so

@@ -12,5 +12,7 @@ pub mod model;
 pub mod report;
 pub mod saved_genomes;
 pub mod sim;
+pub mod stats;
 pub mod storage;
+pub mod trial;
 pub mod view;

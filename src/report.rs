@@ -3,6 +3,7 @@
 //! difference between a parent and a child, as text or as JSON.
 
 use crate::model::diff::Difference;
+use crate::model::measures::Morphology;
 use crate::model::{BlockCounts, Individual, SameBodyAs};
 use crate::sim::arena::Robot;
 use crate::sim::measure::RobotMeasure;
@@ -17,6 +18,8 @@ pub struct RobotRow {
     pub actuated_hinges: usize,
     /// Bounding box in blocks, x y z.
     pub extent: [i32; 3],
+    /// Every measure of the body (`model::measures`).
+    pub morphology: Morphology,
     pub draws: u32,
     pub viable: bool,
     /// Whose body it repeats, when its draws ran out with distinct bodies on.
@@ -83,6 +86,7 @@ impl RobotRow {
             counts: individual.body_plan.counts(),
             actuated_hinges: individual.body_plan.actuated_hinges(),
             extent: individual.body_plan.extent().into(),
+            morphology: Morphology::of(&individual.body_plan),
             draws: individual.draws,
             viable: individual.viable,
             same_body_as: individual.same_body_as,

@@ -4,6 +4,7 @@
 //! into place under a name that does not exist yet, so nothing is overwritten or half-written.
 
 use crate::model::growth::{DevParams, GrowthStep, ParamsError};
+use crate::model::measures::Morphology;
 use crate::model::{Block, BlockCounts, BodyPlan, Genome, Growth};
 use crate::sim::session::{Origin, Session, SessionError};
 use serde::de::{DeserializeOwned, IgnoredAny};
@@ -118,6 +119,8 @@ pub struct DevelopmentReport {
     pub actuated_hinges: usize,
     /// Smallest and largest voxel on each axis.
     pub bounding_box: [[i32; 3]; 2],
+    /// Every measure of the body (`model::measures`).
+    pub morphology: Morphology,
     /// Birth order; block 0 is the zygote's own cell.
     pub blocks: Vec<Block>,
     pub steps: Vec<GrowthStep>,
@@ -132,6 +135,7 @@ impl DevelopmentReport {
             counts: plan.counts(),
             actuated_hinges: plan.actuated_hinges(),
             bounding_box: [lo.into(), hi.into()],
+            morphology: Morphology::of(plan),
             blocks: plan.blocks.clone(),
             steps: growth.steps.clone(),
         }

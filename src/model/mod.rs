@@ -7,8 +7,10 @@ pub mod genome;
 pub mod grn;
 pub mod growth;
 pub mod hormones;
+pub mod measures;
 pub mod mobility;
 pub mod mutation;
+pub mod segments;
 pub mod viability;
 
 pub use body_plan::{Block, BlockCounts, BlockKind, BodyPlan};

@@ -3,11 +3,12 @@
 //! The Bevy spawning in `arena.rs` and the bare-Rapier benchmark both build from this.
 
 use super::physics::{HINGE_MASS_KG, MOTOR_MASS_KG, MOTOR_TORQUE_NM, NOOP_MASS_KG};
-use crate::model::body_plan::{BLOCK_EDGE_M, FACES};
-use crate::model::mobility::{self, HingeLink};
+use crate::model::body_plan::BLOCK_EDGE_M;
+use crate::model::mobility;
+use crate::model::segments::Segmentation;
 use crate::model::{BlockKind, BodyPlan, Voxel};
 use bevy::math::Vec3;
-use std::collections::{BTreeSet, HashMap};
+use std::collections::BTreeSet;
 
 /// One collider: a whole block, or one half of a hinge block.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -161,27 +162,33 @@ pub struct Assembly {
 }
 
 impl Assembly {
-    /// Parts joined across touching faces make segments; hinges whose halves fall in
-    /// different segments become joints, the others are locked.
-    /// A hinge that a loop of hinges holds still is locked too (`model::mobility`).
+    /// The segments, joints and locked hinges of `model::segments`, with the parts' sizes,
+    /// masses and places in metres.
     pub fn of(plan: &BodyPlan) -> Assembly {
-        let mut sets = face_contacts(plan);
-        let (parts, blocks) = (block_parts(plan), plan.blocks.len());
-        let (mut segments, segment_of_part) = group_into_segments(&parts, &mut sets, blocks);
-        let (mut joints, mut locked_hinges) = joints_between(plan, &segment_of_part);
-        let held = held_by_loops(plan, &joints, segments.len());
-        if !held.is_empty() {
-            for i in held {
-                sets.union(2 * i, 2 * i + 1);
+        let cut = Segmentation::of(plan);
+        let mut segments = vec![SegmentPlan { parts: Vec::new() }; cut.segments];
+        for (id, part) in block_parts(plan) {
+            if let Some(s) = cut.segment_of_part[id] {
+                segments[s].parts.push(part);
             }
-            let segment_of_part;
-            (segments, segment_of_part) = group_into_segments(&parts, &mut sets, blocks);
-            (joints, locked_hinges) = joints_between(plan, &segment_of_part);
         }
+        let motors = plan.motors_per_hinge();
+        let joints = cut
+            .joints
+            .iter()
+            .map(|j| Joint {
+                hinge: j.hinge,
+                base: j.base,
+                moving: j.moving,
+                anchor: centre_of(plan, j.block),
+                axis: to_vec3(plan.blocks[j.block].axis.unwrap_or_default()),
+                motors: motors[j.hinge],
+            })
+            .collect();
         Assembly {
             segments,
             joints,
-            locked_hinges,
+            locked_hinges: cut.locked_hinges,
         }
     }
 
@@ -260,33 +267,6 @@ impl Part {
     }
 }
 
-/// Part 2i is block i (or a hinge's base half); part 2i+1 is a hinge's moving half. Two
-/// parts touching across a face are one set.
-fn face_contacts(plan: &BodyPlan) -> UnionFind {
-    let blocks = &plan.blocks;
-    let index = plan.index();
-    let mut sets = UnionFind::new(2 * blocks.len());
-    let face_part = |i: usize, dir: Voxel| -> usize {
-        let b = &blocks[i];
-        if b.kind == BlockKind::Hinge && b.forward == Some(dir) {
-            2 * i + 1
-        } else {
-            2 * i
-        }
-    };
-    for (i, b) in blocks.iter().enumerate() {
-        for f in FACES {
-            let dir = Voxel::from(f);
-            if let Some(&j) = index.get(&(b.pos + dir))
-                && i < j
-            {
-                sets.union(face_part(i, dir), face_part(j, -dir));
-            }
-        }
-    }
-    sets
-}
-
 /// Block `i`'s centre in the robot's frame (block 0's centre is the origin).
 fn centre_of(plan: &BodyPlan, i: usize) -> Vec3 {
     grid_offset_m(plan.blocks[i].pos - plan.blocks[0].pos)
@@ -325,76 +305,6 @@ fn block_parts(plan: &BodyPlan) -> Vec<(usize, Part)> {
     parts
 }
 
-/// Segments numbered in order of their first part, so the core's is segment 0; and the
-/// segment of each part number (`usize::MAX` for a half that does not exist).
-fn group_into_segments(
-    parts: &[(usize, Part)],
-    sets: &mut UnionFind,
-    blocks: usize,
-) -> (Vec<SegmentPlan>, Vec<usize>) {
-    let mut segment_of_root: HashMap<usize, usize> = HashMap::new();
-    let mut segments: Vec<SegmentPlan> = Vec::new();
-    let mut segment_of_part = vec![usize::MAX; 2 * blocks];
-    for &(id, part) in parts {
-        let root = sets.find(id);
-        let s = *segment_of_root.entry(root).or_insert_with(|| {
-            segments.push(SegmentPlan { parts: Vec::new() });
-            segments.len() - 1
-        });
-        segments[s].parts.push(part);
-        segment_of_part[id] = s;
-    }
-    (segments, segment_of_part)
-}
-
-/// A joint for every hinge whose halves are in different segments; the others' numbers.
-fn joints_between(plan: &BodyPlan, segment_of_part: &[usize]) -> (Vec<Joint>, Vec<usize>) {
-    let motors = plan.motors_per_hinge();
-    let mut joints = Vec::new();
-    let mut locked_hinges = Vec::new();
-    for (hinge, &i) in plan.hinges().iter().enumerate() {
-        let (base, moving) = (segment_of_part[2 * i], segment_of_part[2 * i + 1]);
-        let split = moving != usize::MAX && base != moving;
-        let Some(axis) = plan.blocks[i].axis.filter(|_| split) else {
-            locked_hinges.push(hinge);
-            continue;
-        };
-        joints.push(Joint {
-            hinge,
-            base,
-            moving,
-            anchor: centre_of(plan, i),
-            axis: to_vec3(axis),
-            motors: motors[hinge],
-        });
-    }
-    (joints, locked_hinges)
-}
-
-/// Block numbers of the hinges that the loops through `joints` hold still.
-fn held_by_loops(plan: &BodyPlan, joints: &[Joint], segments: usize) -> Vec<usize> {
-    let hinge_blocks = plan.hinges();
-    let links: Vec<HingeLink> = joints
-        .iter()
-        .map(|j| {
-            let block = &plan.blocks[hinge_blocks[j.hinge]];
-            HingeLink {
-                base: j.base,
-                moving: j.moving,
-                anchor: block.pos - plan.blocks[0].pos,
-                // A joint's hinge has an axis (`joints_between`).
-                axis: block.axis.unwrap_or_default(),
-            }
-        })
-        .collect();
-    mobility::held_by_loops(&links, segments)
-        .into_iter()
-        .zip(joints)
-        .filter(|(held, _)| *held)
-        .map(|(_, j)| hinge_blocks[j.hinge])
-        .collect()
-}
-
 /// A grid vector as a Bevy vector (the same axes, y up).
 pub fn to_vec3(v: Voxel) -> Vec3 {
     Vec3::new(v.x as f32, v.y as f32, v.z as f32)
@@ -403,26 +313,4 @@ pub fn to_vec3(v: Voxel) -> Vec3 {
 /// How far apart, in metres, the centres of two blocks `v` voxels apart are.
 pub fn grid_offset_m(v: Voxel) -> Vec3 {
     to_vec3(v) * BLOCK_EDGE_M as f32
-}
-
-struct UnionFind(Vec<usize>);
-
-impl UnionFind {
-    fn new(n: usize) -> Self {
-        UnionFind((0..n).collect())
-    }
-
-    fn find(&mut self, mut x: usize) -> usize {
-        while self.0[x] != x {
-            self.0[x] = self.0[self.0[x]];
-            x = self.0[x];
-        }
-        x
-    }
-
-    fn union(&mut self, a: usize, b: usize) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        // The smaller root wins, so a segment's root never depends on union order.
-        self.0[ra.max(rb)] = ra.min(rb);
-    }
 }

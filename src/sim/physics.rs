@@ -133,7 +133,7 @@ impl SolverEffort {
     /// Passes x sweeps that keep a robot's hinges within 0.05 rad of their stops, by its
     /// number of joints (the rows of the chains and loops the solver must hold): measured
     /// with `watchmaker effort` on generation 0 of seed 1 and on `large-gen7.json` adopted on
-    /// seeds 1 to 4 (README, "Solver effort"). A robot without joints has only contacts
+    /// seeds 1 to 6 (README, "Solver effort"). A robot without joints has only contacts
     /// to solve.
     pub fn needed(assembly: &Assembly) -> Solver {
         match assembly.joints.len() {

@@ -3,6 +3,7 @@
 //! mode it works in; what arrives in the wrong mode is answered here.
 
 use super::Mode;
+use super::cards::SortBy;
 use crate::sim::population::Settings;
 use bevy::prelude::*;
 use std::path::PathBuf;
@@ -19,6 +20,12 @@ pub enum UiAction {
     History(HistoryAction),
     /// Files of `saved_genomes/` that leave the robots as they are (files.rs, in any mode).
     File(FileAction),
+    /// How the robot cards are listed (cards.rs, in any mode).
+    Cards(CardAction),
+    /// Locomotion trials of the current nine (trial.rs, in Live).
+    Trial(TrialAction),
+    /// The plots window (plots.rs, in any mode).
+    Plots(PlotAction),
     /// Open the selected robot's growth replay (replay.rs, in Live).
     EnterReplay,
     /// Controls of an open replay (replay.rs, in Replay).
@@ -58,6 +65,27 @@ impl UiAction {
     pub fn file(&self) -> Option<&FileAction> {
         match self {
             UiAction::File(a) => Some(a),
+            _ => None,
+        }
+    }
+
+    pub fn cards(&self) -> Option<&CardAction> {
+        match self {
+            UiAction::Cards(a) => Some(a),
+            _ => None,
+        }
+    }
+
+    pub fn trial(&self) -> Option<&TrialAction> {
+        match self {
+            UiAction::Trial(a) => Some(a),
+            _ => None,
+        }
+    }
+
+    pub fn plots(&self) -> Option<&PlotAction> {
+        match self {
+            UiAction::Plots(a) => Some(a),
             _ => None,
         }
     }
@@ -123,6 +151,28 @@ pub enum FileAction {
     Choose { slot: usize, chosen: bool },
     /// Read the folder again for the Load list.
     RefreshList,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CardAction {
+    /// List the robots by this measure (they keep their numbers).
+    SortBy(SortBy),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlotAction {
+    /// Open or close the plots window (L).
+    Toggle,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TrialAction {
+    /// Run the current nine from a fresh drop, off the frame loop (T).
+    Run,
+    /// Seconds the next trial runs.
+    SetSeconds(f64),
+    /// Close the ranking.
+    Close,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -194,11 +244,12 @@ fn refuse_in_replay(mut actions: MessageReader<UiAction>, mut status: ResMut<Sta
             | UiAction::Breed(_)
             | UiAction::Clock(_)
             | UiAction::History(_)
+            | UiAction::Trial(_)
             | UiAction::EnterReplay => {
                 status.fail("leave the replay first (Esc)");
             }
             // Carried out in replay too.
-            UiAction::File(_) | UiAction::Replay(_) => {}
+            UiAction::File(_) | UiAction::Cards(_) | UiAction::Plots(_) | UiAction::Replay(_) => {}
         }
     }
 }

@@ -3,7 +3,8 @@
 
 use super::Mode;
 use super::actions::{
-    ActionSet, BreedAction, ClockAction, FileAction, HistoryAction, ReplayControl, UiAction, ViewAction,
+    ActionSet, BreedAction, ClockAction, FileAction, HistoryAction, PlotAction, ReplayControl, TrialAction,
+    UiAction, ViewAction,
 };
 use bevy::prelude::*;
 use bevy_egui::input::egui_wants_any_keyboard_input;
@@ -52,6 +53,8 @@ fn live(keys: Res<ButtonInput<KeyCode>>, mut actions: MessageWriter<UiAction>) {
         (KeyCode::KeyG, UiAction::EnterReplay),
         (KeyCode::KeyS, UiAction::File(FileAction::Save)),
         (KeyCode::KeyH, UiAction::History(HistoryAction::Toggle)),
+        (KeyCode::KeyT, UiAction::Trial(TrialAction::Run)),
+        (KeyCode::KeyL, UiAction::Plots(PlotAction::Toggle)),
     ];
     for (key, action) in bindings {
         if keys.just_pressed(key) {

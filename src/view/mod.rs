@@ -5,6 +5,7 @@
 pub mod actions;
 pub mod breeding;
 pub mod camera;
+pub mod cards;
 pub mod clock;
 pub mod files;
 pub mod history;
@@ -13,12 +14,16 @@ pub mod keys;
 pub mod labels;
 pub mod options;
 pub mod picking;
+pub mod plots;
+pub mod plots_panel;
 pub mod replay;
 pub mod replay_panel;
 pub mod replay_scene;
 pub mod scene;
 pub mod screenshot;
 pub mod side_panel;
+pub mod trial;
+pub mod trial_panel;
 
 pub use options::{GuiError, GuiOptions, GuiRequest};
 
@@ -66,7 +71,10 @@ pub fn controls(app: &mut App, saved_genomes: PathBuf, select: Option<usize>) {
             files::plugin,
             history::plugin,
             camera::plugin,
+            cards::plugin,
             replay::plugin,
+            trial::plugin,
+            plots::plugin,
         ));
 }
 
@@ -106,6 +114,8 @@ pub fn app(options: GuiOptions) -> App {
         replay_panel::plugin,
         replay_scene::plugin,
         labels::plugin,
+        trial_panel::plugin,
+        plots_panel::plugin,
     ));
     screenshot::add(&mut app, options.select, options.replay_step, options.screenshot);
     app

@@ -2,14 +2,20 @@
 //! the Load list and the settings for the next generation, with the last message at its
 //! foot. Every widget writes a [`UiAction`]; the panel changes nothing itself.
 
-use super::actions::{BreedAction, ClockAction, FileAction, HistoryAction, Status, UiAction, ViewAction};
+use super::actions::{
+    BreedAction, CardAction, ClockAction, FileAction, HistoryAction, PlotAction, Status, TrialAction,
+    UiAction, ViewAction,
+};
 use super::breeding::NextSeed;
 use super::camera::PanelArea;
+use super::cards::{self, Cards, SortBy};
 use super::clock::RunningSpeed;
 use super::files::{ExportChoice, SavedList};
+use super::trial::Trials;
 use super::{Mode, SavedGenomesDir, Selection};
 use crate::model::diff::Difference;
 use crate::model::growth::{MAX_STEM_CELLS_LIMIT, MAX_STEPS_LIMIT};
+use crate::model::measures::{Morphology, Shape};
 use crate::model::mutation::RATE_RANGE;
 use crate::model::{DevParams, MutationRate, SameBodyAs};
 use crate::report;
@@ -18,6 +24,7 @@ use crate::sim::measure::RobotMeasure;
 use crate::sim::oscillator::{CYCLE_S, MAX_SPEED, MIN_SPEED, Phase, SETTLE_S, SimClock};
 use crate::sim::population::{GenerationStarted, Population, Settings};
 use crate::sim::session::Session;
+use crate::trial::TRIAL_RANGE_S;
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
@@ -66,6 +73,8 @@ struct View<'w, 's> {
     mutations: Res<'w, Mutations>,
     session: Res<'w, Session>,
     running: Res<'w, RunningSpeed>,
+    cards: Res<'w, Cards>,
+    trials: Res<'w, Trials>,
 }
 
 impl View<'_, '_> {
@@ -211,6 +220,28 @@ fn action_buttons(ui: &mut egui::Ui, view: &View, actions: &mut MessageWriter<Ui
         );
         button(ui, true, "History (H)", UiAction::History(HistoryAction::Toggle));
     });
+    let mut seconds = view.trials.seconds;
+    ui.horizontal(|ui| {
+        let idle = view.trials.running.is_none();
+        button(ui, idle, "Run trial (T)", UiAction::Trial(TrialAction::Run));
+        let field = egui::DragValue::new(&mut seconds)
+            .range(TRIAL_RANGE_S.0..=TRIAL_RANGE_S.1)
+            .speed(1.0)
+            .suffix(" s");
+        ui.add_enabled(idle, field);
+        button(ui, true, "Plots (L)", UiAction::Plots(PlotAction::Toggle));
+    });
+    if seconds != view.trials.seconds {
+        actions.write(UiAction::Trial(TrialAction::SetSeconds(seconds)));
+    }
+    if let Some(running) = &view.trials.running {
+        let text = format!("trial of generation {}", running.generation);
+        ui.add(
+            egui::ProgressBar::new(running.fraction())
+                .text(text)
+                .animate(true),
+        );
+    }
 }
 
 /// "gen 0 (seed 1) > robot 6 > gen 1 > loaded a.ron > gen 2" (egui's fonts have no arrow).
@@ -233,7 +264,9 @@ fn lineage(population: &Population) -> String {
 
 fn robot_cards(ui: &mut egui::Ui, view: &View, actions: &mut MessageWriter<UiAction>) {
     ui.label(RichText::new("Robots — click one in the scene, or press 1-9").strong());
-    for slot in 0..view.population.robots().len() {
+    sort_choice(ui, view, actions);
+    let runs = cards::runs_by_slot(view.population.robots().len(), view.robots.iter());
+    for slot in view.cards.order(&runs) {
         let selected = view.selection.selected == Some(slot);
         let stroke = if selected {
             egui::Stroke::new(2.0, SELECTED_MARK)
@@ -296,6 +329,9 @@ fn robot_card(ui: &mut egui::Ui, view: &View, slot: usize, actions: &mut Message
             }
         });
     });
+    if let Some(m) = view.cards.morphologies.get(slot) {
+        measures_line(ui, m);
+    }
     if let Some((_, m)) = spawned.filter(|(_, m)| m.joints_gave_way()) {
         let text = if m.past_stops() {
             format!("a hinge passed its stop by {:.2} rad", m.worst_stop_excess_rad())
@@ -311,6 +347,51 @@ fn robot_card(ui: &mut egui::Ui, view: &View, slot: usize, actions: &mut Message
     if let Some(mutation) = view.mutations.0.get(slot).and_then(Option::as_ref) {
         mutated(ui, slot, mutation);
     }
+}
+
+fn sort_choice(ui: &mut egui::Ui, view: &View, actions: &mut MessageWriter<UiAction>) {
+    ui.horizontal(|ui| {
+        ui.label("Sort by");
+        let mut by = view.cards.sort_by;
+        egui::ComboBox::from_id_salt("sort by")
+            .selected_text(by.label())
+            .show_ui(ui, |ui| {
+                for choice in SortBy::ALL {
+                    ui.selectable_value(&mut by, choice, choice.label());
+                }
+            });
+        if by != view.cards.sort_by {
+            actions.write(UiAction::Cards(CardAction::SortBy(by)));
+        }
+    });
+}
+
+/// Size, symmetry and regularity on the card; every measure on hover.
+fn measures_line(ui: &mut egui::Ui, m: &Morphology) {
+    let shape = match m.shape {
+        Shape::Line => "line",
+        Shape::Flat => "flat",
+        Shape::ThreeD => "3-D",
+    };
+    let line = format!(
+        "size {} · symmetry {:.2} · regularity {:.2} · {shape}",
+        m.size, m.symmetry, m.regularity
+    );
+    let [x, y, z] = m.extent;
+    let details = format!(
+        "box {x} x {y} x {z} blocks\n{} segments, {} joints, {} locked hinges, {} actuated\n\
+         {} limbs · limb length {:.2} · branching {:.2}\ncoverage {:.2} · proportion {:.2}",
+        m.segments,
+        m.joints,
+        m.locked_hinges,
+        m.actuated_hinges,
+        m.limbs,
+        m.limb_length,
+        m.branching,
+        m.coverage,
+        m.proportion
+    );
+    ui.label(RichText::new(line).small()).on_hover_text(details);
 }
 
 /// Distinct bodies could not be had within the draws: whose body this robot repeats.

@@ -192,7 +192,59 @@ fn population_lists_nine_viable_robots() {
             robots[k - 1]["actuated_hinges"],
             "robot {k} grows again the same"
         );
+        assert_eq!(
+            doc["morphology"],
+            robots[k - 1]["morphology"],
+            "robot {k}'s measures"
+        );
+        let symmetry = doc["morphology"]["symmetry"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&symmetry), "robot {k}: {symmetry}");
     }
+}
+
+#[test]
+fn stats_reports_both_distributions_the_same_every_time() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let args = ["stats", "--seed", "3", "--genomes", "40", "--json"];
+    let (a, b) = (watchmaker(&args, dir.path()), watchmaker(&args, dir.path()));
+    assert_eq!(ok(&a), ok(&b));
+    assert!(stderr(&a).contains("40 genomes in"), "{}", stderr(&a));
+    let doc: serde_json::Value = serde_json::from_str(&ok(&a)).unwrap();
+    let all = &doc["all"];
+    assert_eq!(all["bodies"], 40);
+    let shapes = &all["shapes"];
+    let classes = ["line", "flat", "three_d"].map(|c| shapes[c].as_u64().unwrap());
+    assert_eq!(classes.iter().sum::<u64>(), 40);
+    let viable = doc["viable"]["bodies"].as_u64().unwrap();
+    assert!(viable <= 40);
+    for d in all["distributions"].as_array().unwrap() {
+        let q: Vec<f64> = d["quantiles"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert!(q.windows(2).all(|w| w[0] <= w[1]), "{d}");
+        assert_eq!(
+            d["histogram"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|c| c.as_u64().unwrap())
+                .sum::<u64>(),
+            40
+        );
+    }
+    let text = ok(&watchmaker(
+        &["stats", "--seed", "3", "--genomes", "40"],
+        dir.path(),
+    ));
+    assert!(
+        text.contains("== all, no filter: 40 bodies") && text.contains("symmetry: min"),
+        "{text}"
+    );
+    let zero = watchmaker(&["stats", "--genomes", "0"], dir.path());
+    assert_eq!(zero.status.code(), Some(2), "{}", stderr(&zero));
 }
 
 /// The seven bad files of the model issue, plus a few more a user could make.

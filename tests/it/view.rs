@@ -16,14 +16,17 @@ use watchmaker::sim::oscillator::SimClock;
 use watchmaker::sim::population::{Population, Settings};
 use watchmaker::sim::session::Session;
 use watchmaker::view::actions::{
-    ActionSet, BreedAction, ClockAction, FileAction, HistoryAction, ReplayControl, Status, UiAction,
-    ViewAction,
+    ActionSet, BreedAction, CardAction, ClockAction, FileAction, HistoryAction, PlotAction, ReplayControl,
+    Status, TrialAction, UiAction, ViewAction,
 };
 use watchmaker::view::breeding::NextSeed;
 use watchmaker::view::camera::Follow;
+use watchmaker::view::cards::{Cards, SortBy};
 use watchmaker::view::files::{ExportChoice, SavedList};
 use watchmaker::view::history::{HistoryWindow, SessionPath};
+use watchmaker::view::plots::Plots;
 use watchmaker::view::replay::Replay;
+use watchmaker::view::trial::Trials;
 use watchmaker::view::{GuiRequest, Mode, Selection};
 
 /// Generation 0 of seed 1 with the window's handlers, after its first frame.
@@ -141,6 +144,13 @@ struct Seen {
     replay: Option<(usize, bool, f32)>,
     node: usize,
     history_open: bool,
+    sort_by: SortBy,
+    /// The cards' sizes in listing order.
+    listed_sizes: Vec<usize>,
+    trial_seconds: f64,
+    trial_running: bool,
+    trial_shown: bool,
+    plots_open: bool,
 }
 
 fn seen(app: &App, dir: &Path) -> Seen {
@@ -167,6 +177,16 @@ fn seen(app: &App, dir: &Path) -> Seen {
             .map(|r| (r.step, r.playing, r.steps_per_s)),
         node: w.resource::<Session>().current,
         history_open: w.resource::<HistoryWindow>().open,
+        sort_by: w.resource::<Cards>().sort_by,
+        listed_sizes: {
+            let cards = w.resource::<Cards>();
+            let order = cards.order(&[]);
+            order.iter().map(|&s| cards.morphologies[s].size).collect()
+        },
+        trial_seconds: w.resource::<Trials>().seconds,
+        trial_running: w.resource::<Trials>().running.is_some(),
+        trial_shown: w.resource::<Trials>().shown.is_some(),
+        plots_open: w.resource::<Plots>().open,
     }
 }
 
@@ -182,7 +202,7 @@ fn walk(dir: &Path) -> usize {
 
 /// The name of each kind of action that can arrive in the live arena, and of the replay's
 /// own controls; `kind`'s match keeps the lists whole when a kind is added.
-const LIVE_KINDS: [&str; 19] = [
+const LIVE_KINDS: [&str; 24] = [
     "Select",
     "Focus",
     "Overview",
@@ -202,6 +222,11 @@ const LIVE_KINDS: [&str; 19] = [
     "Revisit",
     "ToggleHistory",
     "EnterReplay",
+    "SortBy",
+    "RunTrial",
+    "TrialSeconds",
+    "CloseTrial",
+    "TogglePlots",
 ];
 const REPLAY_CONTROLS: [&str; 8] = [
     "First",
@@ -235,6 +260,11 @@ fn kind(action: &UiAction) -> &'static str {
         UiAction::History(HistoryAction::Revisit(_)) => "Revisit",
         UiAction::History(HistoryAction::Toggle) => "ToggleHistory",
         UiAction::EnterReplay => "EnterReplay",
+        UiAction::Cards(CardAction::SortBy(_)) => "SortBy",
+        UiAction::Trial(TrialAction::Run) => "RunTrial",
+        UiAction::Trial(TrialAction::SetSeconds(_)) => "TrialSeconds",
+        UiAction::Trial(TrialAction::Close) => "CloseTrial",
+        UiAction::Plots(PlotAction::Toggle) => "TogglePlots",
         UiAction::Replay(ReplayControl::First) => "First",
         UiAction::Replay(ReplayControl::Back) => "Back",
         UiAction::Replay(ReplayControl::Forward) => "Forward",
@@ -309,6 +339,20 @@ fn live_cases(genome: &Path) -> Vec<(UiAction, Check)> {
             a.history_open != b.history_open
         }),
         (UiAction::EnterReplay, |_, a| a.mode == Mode::Replay),
+        (UiAction::Cards(CardAction::SortBy(SortBy::Size)), |b, a| {
+            let largest_first = a.listed_sizes.windows(2).all(|w| w[0] >= w[1]);
+            a.sort_by == SortBy::Size && largest_first && b.listed_sizes.len() == 9
+        }),
+        (UiAction::Trial(TrialAction::Run), |_, a| {
+            a.trial_running || a.trial_shown
+        }),
+        (UiAction::Trial(TrialAction::SetSeconds(1e9)), |_, a| {
+            a.trial_seconds == watchmaker::trial::TRIAL_RANGE_S.1
+        }),
+        (UiAction::Trial(TrialAction::Close), |_, a| !a.trial_shown),
+        (UiAction::Plots(PlotAction::Toggle), |b, a| {
+            a.plots_open != b.plots_open
+        }),
     ]
 }
 
@@ -323,7 +367,7 @@ fn replay_cases(genome: &Path) -> Vec<(UiAction, Check)> {
     let mut cases: Vec<(UiAction, Check)> = live_cases(genome)
         .into_iter()
         .map(|(action, check)| match action {
-            UiAction::File(_) => (action, check),
+            UiAction::File(_) | UiAction::Cards(_) | UiAction::Plots(_) => (action, check),
             _ => (action, refused),
         })
         .collect();
@@ -545,4 +589,48 @@ fn a_session_opened_from_the_load_list_replaces_the_session_and_is_autosaved_int
     let grown = watchmaker::storage::load_session(&first).unwrap();
     assert_eq!(grown.nodes.len(), 3, "the opened file goes on being written");
     assert!(!other.exists(), "the new window's own file was never needed");
+}
+
+#[test]
+fn a_trial_runs_off_the_frame_loop_and_ranks_as_headless_farthest_does() {
+    let dir = Scratch::new("view-trial");
+    let mut app = controls_app(dir.path());
+    send(&mut app, UiAction::Trial(TrialAction::SetSeconds(6.0)));
+    send(&mut app, UiAction::Trial(TrialAction::Run));
+    let steps_before = app.world().resource::<SimClock>().steps();
+    let started = std::time::Instant::now();
+    while app.world().resource::<Trials>().shown.is_none() {
+        assert!(started.elapsed().as_secs() < 600, "the trial never finished");
+        app.update();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let (node, result) = app.world().resource::<Trials>().shown.clone().unwrap();
+    assert_eq!(node, app.world().resource::<Session>().current);
+    assert_eq!((result.ranking.len(), result.seconds), (9, 6.0));
+    assert!(app.world().resource::<Status>().text.contains("went farthest"));
+    assert!(
+        app.world().resource::<SimClock>().steps() > steps_before,
+        "the live arena ran on meanwhile"
+    );
+    // The same robots run by the headless mode's app for as long.
+    let mut headless = watchmaker::sim::headless_app(Population::random(Settings::default()));
+    watchmaker::sim::run_steps(&mut headless, 360);
+    let runs: Vec<watchmaker::report::RunRow> = measured_robots(headless.world_mut())
+        .into_iter()
+        .map(|(robot, m)| {
+            let population = Population::random(Settings::default());
+            let row = watchmaker::report::RobotRow::of(robot.slot, &population.robots()[robot.slot]);
+            row.with_run(robot, m).run.unwrap()
+        })
+        .collect();
+    let farthest = watchmaker::headless::pick(watchmaker::headless::Pick::Farthest, &runs, 0);
+    assert_eq!(result.ranking[0].slot, farthest);
+    for row in &result.ranking {
+        assert_eq!(
+            row.run.displacement_m,
+            runs[row.slot].displacement_m,
+            "robot {}",
+            row.slot + 1
+        );
+    }
 }
