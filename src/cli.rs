@@ -90,6 +90,14 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Everything to build a robot from real blocks: its blueprint (JSON, and CSV tables of
+    /// blocks, hinges and latches), parts list, assembly steps, glTF and STL meshes, and
+    /// the genome itself (RON and JSON), into a folder (created if missing).
+    Export {
+        genome: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// What random genomes grow into: the distribution of sizes, hinges, shape classes,
     /// symmetry and regularity, over every genome and over those the viability filter keeps,
     /// developed on every core.
@@ -263,6 +271,8 @@ pub enum CliError {
     #[error(transparent)]
     Gui(#[from] GuiError),
     #[error(transparent)]
+    Build(#[from] crate::build::BuildError),
+    #[error(transparent)]
     Params(#[from] ParamsError),
     #[error(transparent)]
     Rate(#[from] RateError),
@@ -317,6 +327,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
             seconds,
             json,
         } => effort(genome.as_deref(), seed, seconds, json, out),
+        Command::Export { genome, out: dir } => export(&genome, &dir, out),
         Command::Stats {
             seed,
             genomes,
@@ -520,6 +531,16 @@ fn effort(
         out.write_all(storage::to_text(&rows, Format::Json).as_bytes())?;
     } else {
         crate::effort::write_table(out, &rows, seconds)?;
+    }
+    Ok(())
+}
+
+fn export(genome: &Path, dir: &Path, out: &mut impl Write) -> Result<(), CliError> {
+    let saved = storage::load(genome)?;
+    saved_genomes::create_dir(dir)?;
+    let name = genome.file_stem().and_then(|s| s.to_str()).unwrap_or("robot");
+    for path in crate::build::write_bundle(dir, name, &saved)? {
+        writeln!(out, "{}", path.display())?;
     }
     Ok(())
 }

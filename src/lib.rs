@@ -5,6 +5,7 @@
 //! writes genome files and `saved_genomes` the folder of them; `report` prints robot tables;
 //! `cli` is what the binary runs.
 
+pub mod build;
 pub mod cli;
 pub mod effort;
 pub mod headless;

@@ -3,6 +3,7 @@
 //! adopt it, export a chosen few with their body plans. Every write goes through `storage`,
 //! so nothing is ever overwritten.
 
+use crate::build::{self, BuildError};
 use crate::model::develop;
 use crate::sim::population::{Breed, Outsider, Population};
 use crate::sim::session::Session;
@@ -23,6 +24,8 @@ pub enum SavedGenomesError {
     ReadFolder { path: String, source: std::io::Error },
     #[error(transparent)]
     File(#[from] FileError),
+    #[error(transparent)]
+    Build(#[from] BuildError),
 }
 
 /// Robot `slot` of the current generation as a genome file: its genome, the parameters it
@@ -250,14 +253,7 @@ pub fn export(
         let (growth, organism) = develop(&saved.genome, saved.params());
         let body = DevelopmentReport::new(&growth, &organism.body_plan());
         let write = |name: String, text: String| storage::write_new(&folder.join(name), text.as_bytes());
-        files.push(write(
-            format!("robot{k}.ron"),
-            storage::to_text(&saved, Format::Ron),
-        )?);
-        files.push(write(
-            format!("robot{k}.json"),
-            storage::to_text(&saved, Format::Json),
-        )?);
+        files.extend(build::write_bundle(&folder, &format!("robot{k}"), &saved)?);
         files.push(write(
             format!("robot{k}-body.json"),
             storage::to_text(&body, Format::Json),

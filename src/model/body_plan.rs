@@ -106,6 +106,15 @@ impl BodyPlan {
             .collect()
     }
 
+    /// Hinge number of each hinge block, by block index.
+    pub fn hinge_numbers(&self) -> HashMap<usize, usize> {
+        self.hinges()
+            .into_iter()
+            .enumerate()
+            .map(|(k, i)| (i, k))
+            .collect()
+    }
+
     /// For each hinge (in [`BodyPlan::hinges`] order), how many motor blocks touch its faces.
     pub fn motors_per_hinge(&self) -> Vec<usize> {
         let index = self.index();

@@ -3,6 +3,7 @@
 //! meshes). Colours say the block's kind; the selected robot glows and its pad lights up.
 
 use super::Selection;
+use crate::build::mesh;
 use crate::model::BlockKind;
 use crate::model::body_plan::BLOCK_EDGE_M;
 use crate::sim::arena::{Arena, BlockPart, PartOf, Robot, Segment};
@@ -19,10 +20,14 @@ const GRID_CELL_M: f32 = 0.25;
 /// Pads are this fraction of the spacing between robots.
 pub const PAD_FRACTION: f32 = 0.45;
 
-pub const NOOP_COLOUR: Color = Color::srgb(0.80, 0.82, 0.86);
-pub const HINGE_COLOUR: Color = Color::srgb(0.96, 0.62, 0.16);
-pub const MOTOR_COLOUR: Color = Color::srgb(0.16, 0.42, 0.86);
-pub const AXIS_COLOUR: Color = Color::srgb(0.10, 0.10, 0.12);
+pub const NOOP_COLOUR: Color = srgb(mesh::NOOP_SRGB);
+pub const HINGE_COLOUR: Color = srgb(mesh::HINGE_SRGB);
+pub const MOTOR_COLOUR: Color = srgb(mesh::MOTOR_SRGB);
+pub const AXIS_COLOUR: Color = srgb(mesh::AXIS_SRGB);
+/// The exported meshes have the window's colours.
+const fn srgb([r, g, b]: [f32; 3]) -> Color {
+    Color::srgb(r, g, b)
+}
 pub const SELECTED_COLOUR: Color = Color::srgb(1.0, 0.84, 0.20);
 pub const HOVERED_COLOUR: Color = Color::srgb(0.70, 0.86, 1.0);
 

@@ -690,3 +690,56 @@ fn headless_runs_are_identical_on_any_number_of_threads() {
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     assert!(stderr(&out).contains("--threads 0"), "{}", stderr(&out));
 }
+
+#[test]
+fn export_writes_the_build_bundle_of_robot_8_readable_by_csv_and_json_readers() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    ok(&watchmaker(
+        &["population", "--seed", "1", "--out", "gen"],
+        dir.path(),
+    ));
+    let listed = ok(&watchmaker(
+        &["export", "gen/gen0-robot8.ron", "--out", "build"],
+        dir.path(),
+    ));
+    let b = dir.path().join("build");
+    let names = [
+        "gen0-robot8.ron",
+        "gen0-robot8.json",
+        "gen0-robot8-blueprint.json",
+        "gen0-robot8-blocks.csv",
+        "gen0-robot8-hinges.csv",
+        "gen0-robot8-latches.csv",
+        "gen0-robot8-parts.txt",
+        "gen0-robot8-steps.txt",
+        "gen0-robot8.glb",
+        "gen0-robot8.stl",
+    ];
+    for name in names {
+        assert!(b.join(name).is_file(), "{name} missing: {listed}");
+    }
+    assert_eq!(listed.lines().count(), names.len());
+    let doc: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(b.join("gen0-robot8-blueprint.json")).unwrap()).unwrap();
+    let blocks = doc["blocks"].as_array().unwrap().len();
+    assert_eq!(blocks, 18);
+    let csv = fs::read_to_string(b.join("gen0-robot8-blocks.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("block,kind,x,y,z,axis,forward"));
+    assert_eq!(lines.count(), blocks);
+    let hinges = fs::read_to_string(b.join("gen0-robot8-hinges.csv")).unwrap();
+    assert!(hinges.starts_with("hinge,block,axis,base_segment,moving_segment,locked,motor_blocks\n"));
+    assert_eq!(hinges.lines().count(), 1 + 2);
+    let steps = fs::read_to_string(b.join("gen0-robot8-steps.txt")).unwrap();
+    assert!(steps.starts_with("18 blocks in 1 piece\n"), "{steps}");
+    assert_eq!(steps.lines().count(), 1 + 18);
+    // Again: nothing is replaced, the second bundle gets new names.
+    let again = ok(&watchmaker(
+        &["export", "gen/gen0-robot8.ron", "--out", "build"],
+        dir.path(),
+    ));
+    assert!(again.contains("gen0-robot8-1.glb"), "{again}");
+    let missing = watchmaker(&["export", "nope.ron", "--out", "build"], dir.path());
+    assert_eq!(missing.status.code(), Some(1));
+    assert_eq!(stderr(&missing).lines().count(), 1, "{}", stderr(&missing));
+}

@@ -118,23 +118,32 @@ fn export_writes_ron_json_and_the_body_plan_of_each_chosen_robot() {
     let export = saved_genomes::export(dir.path(), &p, &[0, 6], t).unwrap();
     assert_eq!(export.folder, dir.path().join("export-20251206-054640"));
     let names = file_names(&export);
-    assert_eq!(
-        names,
+    let bundle = |k: usize| {
         [
-            "robot1.ron",
-            "robot1.json",
-            "robot1-body.json",
-            "robot7.ron",
-            "robot7.json",
-            "robot7-body.json"
+            ".ron",
+            ".json",
+            "-blueprint.json",
+            "-blocks.csv",
+            "-hinges.csv",
+            "-latches.csv",
+            "-parts.txt",
+            "-steps.txt",
+            ".glb",
+            ".stl",
+            "-body.json",
         ]
-    );
-    for (slot, files) in [(0, &export.files[..3]), (6, &export.files[3..])] {
+        .map(|end| format!("robot{k}{end}"))
+    };
+    let expected: Vec<std::ffi::OsString> = bundle(1).into_iter().chain(bundle(7)).map(Into::into).collect();
+    assert_eq!(names, expected);
+    let per_robot = expected.len() / 2;
+    for (slot, files) in [(0, &export.files[..per_robot]), (6, &export.files[per_robot..])] {
         let ron = storage::load(&files[0]).unwrap();
         let json = storage::load(&files[1]).unwrap();
         assert_eq!(ron, json);
         assert_eq!(ron, saved_genome(&p, slot).unwrap());
-        let body: DevelopmentReport = serde_json::from_str(&fs::read_to_string(&files[2]).unwrap()).unwrap();
+        let body: DevelopmentReport =
+            serde_json::from_str(&fs::read_to_string(&files[per_robot - 1]).unwrap()).unwrap();
         assert_eq!(body.blocks, p.robots()[slot].body_plan.blocks);
         assert_eq!(body.steps, p.robots()[slot].growth.steps);
     }
@@ -158,17 +167,15 @@ fn an_export_of_mutants_says_what_mutated_in_each() {
     let t = SystemTime::UNIX_EPOCH + Duration::from_secs(1_765_000_000);
     let export = saved_genomes::export(dir.path(), &p, &[1], t).unwrap();
     let names = file_names(&export);
+    let last: Vec<_> = names.iter().rev().take(2).rev().cloned().collect();
     assert_eq!(
-        names,
-        [
-            "robot2.ron",
-            "robot2.json",
-            "robot2-body.json",
-            "robot2-diff.json"
-        ]
+        last,
+        ["robot2-body.json", "robot2-diff.json"],
+        "after the build bundle"
     );
+    assert_eq!(names.len(), 12);
     let diff: serde_json::Value =
-        serde_json::from_str(&fs::read_to_string(&export.files[3]).unwrap()).unwrap();
+        serde_json::from_str(&fs::read_to_string(export.files.last().unwrap()).unwrap()).unwrap();
     assert_eq!(diff["parent"], "generation 0 robot 5");
     assert_eq!(diff["child"], "generation 1 robot 2");
     let expected = p.difference(1).unwrap();
