@@ -98,6 +98,20 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Pictures of genomes' body plans without simulating them, rendered offscreen (a GPU
+    /// or software Vulkan is needed, no window), one PNG each into a folder; `--sheet`
+    /// also tiles them into `sheet.png`.
+    Render {
+        #[arg(required = true)]
+        genomes: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+        /// Picture size in pixels, WxH.
+        #[arg(long, default_value = "480x360", value_parser = parse_size)]
+        size: (u32, u32),
+        #[arg(long)]
+        sheet: bool,
+    },
     /// What random genomes grow into: the distribution of sizes, hinges, shape classes,
     /// symmetry and regularity, over every genome and over those the viability filter keeps,
     /// developed on every core.
@@ -273,6 +287,8 @@ pub enum CliError {
     #[error(transparent)]
     Build(#[from] crate::build::BuildError),
     #[error(transparent)]
+    Picture(#[from] crate::picture::PictureError),
+    #[error(transparent)]
     Params(#[from] ParamsError),
     #[error(transparent)]
     Rate(#[from] RateError),
@@ -328,6 +344,12 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
             json,
         } => effort(genome.as_deref(), seed, seconds, json, out),
         Command::Export { genome, out: dir } => export(&genome, &dir, out),
+        Command::Render {
+            genomes,
+            out: dir,
+            size,
+            sheet,
+        } => render(&genomes, &dir, size, sheet, out),
         Command::Stats {
             seed,
             genomes,
@@ -542,6 +564,65 @@ fn export(genome: &Path, dir: &Path, out: &mut impl Write) -> Result<(), CliErro
     for path in crate::build::write_bundle(dir, name, &saved)? {
         writeln!(out, "{}", path.display())?;
     }
+    Ok(())
+}
+
+/// "480x360" as (480, 360), each side 16..=4096.
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let side = |s: &str| s.parse::<u32>().ok().filter(|n| (16..=4096).contains(n));
+    match text.split_once('x') {
+        Some((w, h)) => side(w).zip(side(h)),
+        None => None,
+    }
+    .ok_or_else(|| format!("'{text}' is not WxH with each side 16..=4096"))
+}
+
+fn render(
+    genomes: &[PathBuf],
+    dir: &Path,
+    size: (u32, u32),
+    sheet: bool,
+    out: &mut impl Write,
+) -> Result<(), CliError> {
+    let plans: Vec<crate::model::BodyPlan> = genomes
+        .iter()
+        .map(|g| {
+            let saved = storage::load(g)?;
+            Ok(develop(&saved.genome, saved.params()).1.body_plan())
+        })
+        .collect::<Result<_, FileError>>()?;
+    saved_genomes::create_dir(dir)?;
+    let names: Vec<String> = genomes
+        .iter()
+        .map(|g| {
+            g.file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("robot")
+                .to_string()
+        })
+        .collect();
+    let plans: Vec<(PathBuf, crate::model::BodyPlan)> = crate::picture::free_names(dir, &names)
+        .into_iter()
+        .zip(plans)
+        .collect();
+    let start = std::time::Instant::now();
+    let mut renderer = crate::picture::Renderer::new(bevy::math::UVec2::new(size.0, size.1))?;
+    for (path, plan) in &plans {
+        renderer.picture(plan, path)?;
+        writeln!(out, "{}", path.display())?;
+    }
+    if sheet {
+        let pictures: Vec<PathBuf> = plans.iter().map(|(p, _)| p.clone()).collect();
+        let columns = (pictures.len() as f64).sqrt().ceil() as u32;
+        let path = crate::picture::free_names(dir, &["sheet".to_string()]).remove(0);
+        crate::picture::contact_sheet(&pictures, columns, &path)?;
+        writeln!(out, "{}", path.display())?;
+    }
+    eprintln!(
+        "{} pictures in {:.1} s",
+        plans.len(),
+        start.elapsed().as_secs_f64()
+    );
     Ok(())
 }
 

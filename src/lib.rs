@@ -10,6 +10,7 @@ pub mod cli;
 pub mod effort;
 pub mod headless;
 pub mod model;
+pub mod picture;
 pub mod report;
 pub mod saved_genomes;
 pub mod sim;

@@ -281,3 +281,69 @@ fn clicking_a_robot_selects_it_and_e_breeds_its_mutants() {
         "Watchmaker - generation 1 (seed 1)"
     );
 }
+
+#[test]
+fn render_draws_each_body_offscreen_and_tiles_a_sheet_without_replacing_files() {
+    if !display_available() {
+        return;
+    }
+    let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = Scratch::new("gui-render");
+    let population = Command::new(env!("CARGO_BIN_EXE_watchmaker"))
+        .args(["population", "--seed", "1", "--out", "gen"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(population.status.success());
+    let render = || {
+        Command::new("xvfb-run")
+            .args([
+                "-a",
+                "-s",
+                "-screen 0 640x480x24",
+                env!("CARGO_BIN_EXE_watchmaker"),
+                "render",
+            ])
+            .args([
+                "gen/gen0-robot6.ron",
+                "gen/gen0-robot8.ron",
+                "--out",
+                "pics",
+                "--size",
+                "200x150",
+                "--sheet",
+            ])
+            .current_dir(dir.path())
+            .output()
+            .unwrap()
+    };
+    let first = render();
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let picture = image::open(dir.path().join("pics/gen0-robot8.png"))
+        .unwrap()
+        .to_rgb8();
+    assert_eq!(picture.dimensions(), (200, 150));
+    let rgb: Vec<[u8; 3]> = picture.pixels().map(|p| p.0).collect();
+    // Robot 8 has two hinges and two motors: orange and blue pixels, on a light background.
+    let warm = |p: &&[u8; 3]| i32::from(p[0]) > i32::from(p[2]) + 60;
+    let cool = |p: &&[u8; 3]| i32::from(p[2]) > i32::from(p[0]) + 60;
+    let (orange, blue) = (rgb.iter().filter(warm).count(), rgb.iter().filter(cool).count());
+    assert!(orange > 20 && blue > 20, "orange {orange}, blue {blue}");
+    let sheet = image::open(dir.path().join("pics/sheet.png")).unwrap();
+    assert_eq!(
+        (sheet.width(), sheet.height()),
+        (400, 150),
+        "two tiles side by side"
+    );
+    let second = render();
+    assert!(second.status.success());
+    assert!(String::from_utf8_lossy(&second.stdout).contains("gen0-robot8-1.png"));
+    assert!(
+        dir.path().join("pics/sheet-1.png").is_file(),
+        "the first sheet is kept"
+    );
+}
