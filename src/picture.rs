@@ -5,7 +5,8 @@
 
 use crate::build::mesh::{AXIS_ROD, AXIS_SRGB, HINGE_SRGB, MOTOR_SRGB, NOOP_SRGB};
 use crate::model::body_plan::BLOCK_EDGE_M;
-use crate::model::{BlockKind, BodyPlan, Voxel};
+use crate::model::{BlockKind, BodyPlan};
+use crate::sim::assembly::to_vec3;
 use bevy::app::SubApps;
 use bevy::asset::RenderAssetUsages;
 use bevy::camera::RenderTarget;
@@ -46,6 +47,7 @@ pub struct Renderer {
     apps: SubApps,
     target: RenderTarget,
     size: UVec2,
+    look: Look,
 }
 
 impl Renderer {
@@ -101,10 +103,12 @@ impl Renderer {
             },
             Transform::from_xyz(2.0, 5.0, 3.0).looking_at(Vec3::ZERO, Vec3::Y),
         ));
+        let look = Look::new(app.world_mut());
         Renderer {
             apps: std::mem::take(app.sub_apps_mut()),
             target,
             size,
+            look,
         }
     }
 
@@ -127,7 +131,7 @@ impl Renderer {
         for e in old {
             world.despawn(e);
         }
-        let radius = spawn_blocks(world, plan);
+        let radius = spawn_blocks(world, &self.look, plan);
         let aspect = self.size.x as f32 / self.size.y.max(1) as f32;
         let distance = 1.05 * radius / (0.4f32).tan() / aspect.min(1.0);
         let mut cameras = world.query_filtered::<&mut Transform, With<Camera3d>>();
@@ -157,57 +161,74 @@ impl Renderer {
     }
 }
 
-/// Spawns the blocks centred on the origin; returns the radius of their bounding sphere.
-fn spawn_blocks(world: &mut World, plan: &BodyPlan) -> f32 {
-    let (lo, hi) = plan.bounding_box();
-    let edge = BLOCK_EDGE_M as f32;
-    let centre = (grid(lo) + grid(hi)) / 2.0 * edge;
-    let radius = ((grid(hi) - grid(lo)) * edge / 2.0).length() + edge;
-    let (cube, rods) = {
-        let mut meshes = world.resource_mut::<Assets<Mesh>>();
+/// The meshes and materials every picture draws with, made once per renderer.
+struct Look {
+    cube: Handle<Mesh>,
+    /// Axis rods along x, y and z.
+    rods: [Handle<Mesh>; 3],
+    noop: Handle<StandardMaterial>,
+    hinge: Handle<StandardMaterial>,
+    motor: Handle<StandardMaterial>,
+    axis: Handle<StandardMaterial>,
+}
+
+impl Look {
+    fn new(world: &mut World) -> Look {
+        let edge = BLOCK_EDGE_M as f32;
         let (t, l) = (AXIS_ROD.0 * edge, AXIS_ROD.1 * edge);
+        let mut meshes = world.resource_mut::<Assets<Mesh>>();
         let cube = meshes.add(Cuboid::new(edge, edge, edge));
         let rods = [
             meshes.add(Cuboid::new(l, t, t)),
             meshes.add(Cuboid::new(t, l, t)),
             meshes.add(Cuboid::new(t, t, l)),
         ];
-        (cube, rods)
-    };
-    let [noop, hinge, motor, axis] = {
         let mut materials = world.resource_mut::<Assets<StandardMaterial>>();
-        [NOOP_SRGB, HINGE_SRGB, MOTOR_SRGB, AXIS_SRGB].map(|[r, g, b]| {
+        let [noop, hinge, motor, axis] = [NOOP_SRGB, HINGE_SRGB, MOTOR_SRGB, AXIS_SRGB].map(|[r, g, b]| {
             materials.add(StandardMaterial {
                 base_color: Color::srgb(r, g, b),
                 perceptual_roughness: 0.8,
                 ..default()
             })
-        })
-    };
+        });
+        Look {
+            cube,
+            rods,
+            noop,
+            hinge,
+            motor,
+            axis,
+        }
+    }
+}
+
+/// Spawns the blocks centred on the origin; returns the radius of their bounding sphere.
+fn spawn_blocks(world: &mut World, look: &Look, plan: &BodyPlan) -> f32 {
+    let (lo, hi) = plan.bounding_box();
+    let edge = BLOCK_EDGE_M as f32;
+    let centre = (to_vec3(lo) + to_vec3(hi)) / 2.0 * edge;
+    let radius = ((to_vec3(hi) - to_vec3(lo)) * edge / 2.0).length() + edge;
     for b in &plan.blocks {
-        let at = grid(b.pos) * edge - centre;
+        let at = to_vec3(b.pos) * edge - centre;
         let material = match b.kind {
-            BlockKind::Noop => noop.clone(),
-            BlockKind::Hinge => hinge.clone(),
-            BlockKind::Motor => motor.clone(),
+            BlockKind::Noop => look.noop.clone(),
+            BlockKind::Hinge => look.hinge.clone(),
+            BlockKind::Motor => look.motor.clone(),
         };
         // Slightly smaller than the grid, so the seams between blocks show.
         let transform = Transform::from_translation(at).with_scale(Vec3::splat(0.96));
-        world.spawn((Shown, Mesh3d(cube.clone()), MeshMaterial3d(material), transform));
+        world.spawn((
+            Shown,
+            Mesh3d(look.cube.clone()),
+            MeshMaterial3d(material),
+            transform,
+        ));
         if let Some(a) = b.axis.and_then(|a| (0..3).find(|&k| a[k] != 0)) {
-            world.spawn((
-                Shown,
-                Mesh3d(rods[a].clone()),
-                MeshMaterial3d(axis.clone()),
-                Transform::from_translation(at),
-            ));
+            let rod = (Mesh3d(look.rods[a].clone()), MeshMaterial3d(look.axis.clone()));
+            world.spawn((Shown, rod, Transform::from_translation(at)));
         }
     }
     radius
-}
-
-fn grid(v: Voxel) -> Vec3 {
-    Vec3::new(v.x as f32, v.y as f32, v.z as f32)
 }
 
 /// Tiles the pictures into one sheet, `columns` wide, in the order given.

@@ -96,24 +96,32 @@ impl RobotRow {
 
     /// With what it did in the arena.
     pub fn with_run(self, robot: &Robot, m: &RobotMeasure) -> RobotRow {
-        let a = &robot.assembly;
         RobotRow {
-            run: Some(RunRow {
-                hinges: self.counts.hinge,
-                locked_hinges: a.locked_hinges.clone(),
-                segments: a.segments.len(),
-                displacement_m: m.displacement_m,
-                core: m.core.to_array(),
-                centre_of_mass: m.centre_of_mass.to_array(),
-                max_abs_angle_rad: m.max_abs_angle.clone(),
-                unstable: m.unstable(),
-                unstable_at_s: m.unstable_at_s,
-                worst_stop_excess_rad: m.worst_stop_excess_rad(),
-                past_stops: m.past_stops(),
-                widest_anchor_gap_m: m.widest_anchor_gap_m,
-                joints_apart: m.joints_apart(),
-            }),
+            run: Some(RunRow::of(robot, m)),
             ..self
+        }
+    }
+}
+
+impl RunRow {
+    /// What `robot` did, as `m` measured it.
+    pub fn of(robot: &Robot, m: &RobotMeasure) -> RunRow {
+        let a = &robot.assembly;
+        RunRow {
+            // Every hinge is a joint or locked.
+            hinges: a.joints.len() + a.locked_hinges.len(),
+            locked_hinges: a.locked_hinges.clone(),
+            segments: a.segments.len(),
+            displacement_m: m.displacement_m,
+            core: m.core.to_array(),
+            centre_of_mass: m.centre_of_mass.to_array(),
+            max_abs_angle_rad: m.max_abs_angle.clone(),
+            unstable: m.unstable(),
+            unstable_at_s: m.unstable_at_s,
+            worst_stop_excess_rad: m.worst_stop_excess_rad(),
+            past_stops: m.past_stops(),
+            widest_anchor_gap_m: m.widest_anchor_gap_m,
+            joints_apart: m.joints_apart(),
         }
     }
 }

@@ -4,7 +4,7 @@
 //! frames go on meanwhile.
 
 use crate::headless;
-use crate::report::{RobotRow, RunRow};
+use crate::report::RunRow;
 use crate::sim::measure::measured_robots;
 use crate::sim::physics::PHYSICS_HZ;
 use crate::sim::population::Population;
@@ -42,7 +42,6 @@ pub fn steps(seconds: f64) -> u64 {
 /// steps done in `progress`.
 pub fn run(population: Population, seconds: f64, progress: Arc<AtomicU64>) -> TrialResult {
     let generation = population.generation();
-    let robots = population.robots().to_vec();
     let steps = steps(seconds);
     let mut app = headless_app(population);
     app.update(); // spawns the generation
@@ -50,19 +49,16 @@ pub fn run(population: Population, seconds: f64, progress: Arc<AtomicU64>) -> Tr
         app.update();
         progress.store(app.world().resource::<SimClock>().steps(), Ordering::Relaxed);
     }
-    let runs: Vec<(usize, RunRow)> = measured_robots(app.world_mut())
+    // In slot order, so an index into `runs` is a slot.
+    let runs: Vec<RunRow> = measured_robots(app.world_mut())
         .into_iter()
-        .filter_map(|(robot, m)| {
-            let row = RobotRow::of(robot.slot, &robots[robot.slot]).with_run(robot, m);
-            Some((robot.slot, row.run?))
-        })
+        .map(|(robot, m)| RunRow::of(robot, m))
         .collect();
-    let by_slot: Vec<RunRow> = runs.iter().map(|(_, r)| r.clone()).collect();
-    let ranking = headless::farthest_first(&by_slot)
+    let ranking = headless::farthest_first(&runs)
         .into_iter()
-        .map(|k| TrialRow {
-            slot: runs[k].0,
-            run: runs[k].1.clone(),
+        .map(|slot| TrialRow {
+            slot,
+            run: runs[slot].clone(),
         })
         .collect();
     TrialResult {

@@ -1,12 +1,12 @@
 //! What a person needs to build a robot from real blocks: every block, hinge and latch as
 //! tables, the parts list, and an order to latch the blocks in.
 
-use crate::model::body_plan::FACES;
+use crate::model::body_plan::face_neighbours;
 use crate::model::segments::Segmentation;
 use crate::model::{BlockKind, BodyPlan, Voxel};
 use crate::sim::physics::{HINGE_MASS_KG, MOTOR_MASS_KG, NOOP_MASS_KG};
 use serde::Serialize;
-use std::collections::{BTreeSet, HashMap};
+use std::collections::BTreeSet;
 
 /// Block edge in millimetres.
 const EDGE_MM: f64 = crate::model::body_plan::BLOCK_EDGE_M * 1000.0;
@@ -159,20 +159,12 @@ fn hinges(plan: &BodyPlan) -> Vec<HingeRow> {
             base_segment: cut.segment_of_part[2 * i],
             moving_segment: cut.segment_of_part[2 * i + 1],
             locked: locked.contains(&hinge),
-            motor_blocks: neighbours(&index, plan.blocks[i].pos)
+            motor_blocks: face_neighbours(&index, plan.blocks[i].pos)
                 .filter(|&(n, _)| plan.blocks[n].kind == BlockKind::Motor)
                 .map(|(n, _)| n)
                 .collect(),
         })
         .collect()
-}
-
-/// Blocks sharing a face with `pos`, with the direction from `pos` to each.
-fn neighbours(index: &HashMap<Voxel, usize>, pos: Voxel) -> impl Iterator<Item = (usize, Voxel)> + '_ {
-    FACES.iter().filter_map(move |f| {
-        let d = Voxel::from(*f);
-        index.get(&(pos + d)).map(|&n| (n, d))
-    })
 }
 
 fn latches(plan: &BodyPlan) -> Vec<LatchRow> {
@@ -184,7 +176,7 @@ fn latches(plan: &BodyPlan) -> Vec<LatchRow> {
     };
     let mut rows = Vec::new();
     for (a, block) in plan.blocks.iter().enumerate() {
-        for (b, d) in neighbours(&index, block.pos).filter(|&(b, _)| b > a) {
+        for (b, d) in face_neighbours(&index, block.pos).filter(|&(b, _)| b > a) {
             rows.push(LatchRow {
                 latch: rows.len(),
                 block_a: a,
@@ -243,7 +235,7 @@ pub fn steps(plan: &BodyPlan) -> Vec<Step> {
             latched_to: latched.map(|(to, _)| to),
             face: latched.map(|(_, d)| face_name(d)),
         });
-        for (n, d) in neighbours(&index, plan.blocks[block].pos) {
+        for (n, d) in face_neighbours(&index, plan.blocks[block].pos) {
             if !placed[n] {
                 frontier.insert((n, block, [d.x, d.y, d.z]));
             }

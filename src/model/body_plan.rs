@@ -122,7 +122,7 @@ impl BodyPlan {
             .into_iter()
             .map(|h| {
                 face_neighbours(&index, self.blocks[h].pos)
-                    .filter(|&n| self.blocks[n].kind == BlockKind::Motor)
+                    .filter(|&(n, _)| self.blocks[n].kind == BlockKind::Motor)
                     .count()
             })
             .collect()
@@ -143,7 +143,7 @@ impl BodyPlan {
         let mut queue = VecDeque::from([0]);
         seen[0] = true;
         while let Some(i) = queue.pop_front() {
-            for n in face_neighbours(&index, self.blocks[i].pos) {
+            for (n, _) in face_neighbours(&index, self.blocks[i].pos) {
                 if !seen[n] {
                     seen[n] = true;
                     queue.push_back(n);
@@ -154,8 +154,13 @@ impl BodyPlan {
     }
 }
 
-fn face_neighbours(index: &HashMap<Voxel, usize>, pos: Voxel) -> impl Iterator<Item = usize> + '_ {
-    FACES
-        .iter()
-        .filter_map(move |f| index.get(&(pos + Voxel::from(*f))).copied())
+/// The blocks sharing a face with `pos`, each with the direction from `pos` to it.
+pub fn face_neighbours(
+    index: &HashMap<Voxel, usize>,
+    pos: Voxel,
+) -> impl Iterator<Item = (usize, Voxel)> + '_ {
+    FACES.iter().filter_map(move |f| {
+        let d = Voxel::from(*f);
+        index.get(&(pos + d)).map(|&n| (n, d))
+    })
 }

@@ -4,7 +4,7 @@
 //! comment; the README gives the worked examples.
 
 use super::BlockKind;
-use super::body_plan::{BlockCounts, BodyPlan, FACES};
+use super::body_plan::{BlockCounts, BodyPlan, face_neighbours};
 use super::growth::Voxel;
 use super::segments::Segmentation;
 use serde::{Deserialize, Serialize};
@@ -104,12 +104,7 @@ fn face_degrees(plan: &BodyPlan) -> Vec<usize> {
     let index = plan.index();
     plan.blocks
         .iter()
-        .map(|b| {
-            FACES
-                .iter()
-                .filter(|f| index.contains_key(&(b.pos + Voxel::from(**f))))
-                .count()
-        })
+        .map(|b| face_neighbours(&index, b.pos).count())
         .collect()
 }
 

@@ -16,6 +16,8 @@ pub struct Plots {
     pub open: bool,
     /// (seconds, metres) per robot slot, since the drop.
     pub traces: Vec<Vec<[f64; 2]>>,
+    /// The sim clock's step at the last sample.
+    sampled_at: Option<u64>,
 }
 
 pub(super) fn plugin(app: &mut App) {
@@ -32,23 +34,18 @@ fn toggle(mut actions: MessageReader<UiAction>, mut plots: ResMut<Plots>) {
 
 /// Samples each robot's displacement; a clock back at the drop starts the traces again.
 fn trace(clock: Res<SimClock>, robots: Query<(&Robot, &RobotMeasure)>, mut plots: ResMut<Plots>) {
-    let restarted = plots
-        .traces
-        .iter()
-        .flat_map(|t| t.last())
-        .any(|p| p[0] > clock.seconds());
-    if restarted {
+    let step = clock.steps();
+    if plots.sampled_at.is_some_and(|last| step < last) {
         plots.traces.clear();
+        plots.sampled_at = None;
     }
-    let last = plots
-        .traces
-        .iter()
-        .flat_map(|t| t.last())
-        .map(|p| p[0])
-        .fold(-1.0, f64::max);
-    if clock.seconds() < SETTLE_S || clock.seconds() - last < TRACE_EVERY_STEPS as f64 / 60.0 - 1e-9 {
+    let due = plots
+        .sampled_at
+        .is_none_or(|last| step >= last + TRACE_EVERY_STEPS);
+    if clock.seconds() < SETTLE_S || !due {
         return;
     }
+    plots.sampled_at = Some(step);
     for (robot, m) in &robots {
         if plots.traces.len() <= robot.slot {
             plots.traces.resize(robot.slot + 1, Vec::new());
