@@ -584,43 +584,25 @@ fn render(
     sheet: bool,
     out: &mut impl Write,
 ) -> Result<(), CliError> {
-    let plans: Vec<crate::model::BodyPlan> = genomes
+    let subjects: Vec<crate::picture::Subject> = genomes
         .iter()
         .map(|g| {
             let saved = storage::load(g)?;
-            Ok(develop(&saved.genome, saved.params()).1.body_plan())
+            Ok(crate::picture::Subject {
+                file: g.clone(),
+                plan: develop(&saved.genome, saved.params()).1.body_plan(),
+            })
         })
         .collect::<Result<_, FileError>>()?;
     saved_genomes::create_dir(dir)?;
-    let names: Vec<String> = genomes
-        .iter()
-        .map(|g| {
-            g.file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or("robot")
-                .to_string()
-        })
-        .collect();
-    let plans: Vec<(PathBuf, crate::model::BodyPlan)> = crate::picture::free_names(dir, &names)
-        .into_iter()
-        .zip(plans)
-        .collect();
     let start = std::time::Instant::now();
-    let mut renderer = crate::picture::Renderer::new(bevy::math::UVec2::new(size.0, size.1))?;
-    for (path, plan) in &plans {
-        renderer.picture(plan, path)?;
-        writeln!(out, "{}", path.display())?;
-    }
-    if sheet {
-        let pictures: Vec<PathBuf> = plans.iter().map(|(p, _)| p.clone()).collect();
-        let columns = (pictures.len() as f64).sqrt().ceil() as u32;
-        let path = crate::picture::free_names(dir, &["sheet".to_string()]).remove(0);
-        crate::picture::contact_sheet(&pictures, columns, &path)?;
+    let size = bevy::math::UVec2::new(size.0, size.1);
+    for path in crate::picture::render(&subjects, dir, size, sheet)? {
         writeln!(out, "{}", path.display())?;
     }
     eprintln!(
         "{} pictures in {:.1} s",
-        plans.len(),
+        subjects.len(),
         start.elapsed().as_secs_f64()
     );
     Ok(())

@@ -221,13 +221,15 @@ pub fn list_sessions(dir: &Path) -> Result<Vec<SessionListing>, SavedGenomesErro
 pub struct Export {
     pub folder: PathBuf,
     pub files: Vec<PathBuf>,
+    /// Each robot's `robot<k>.ron`, in the order of the slots.
+    pub genomes: Vec<PathBuf>,
 }
 
 /// Writes robots `slots` of the current generation into a new `dir/export-<UTC timestamp>/`
 /// (`-1`, `-2`, ... when taken): per robot `robot<k>.ron`, `robot<k>.json` (the same genome
 /// document), `robot<k>-body.json` (its body plan and growth log, as `develop --json`
 /// prints them) and, for a mutant, `robot<k>-diff.json` (what changed from its parent, as
-/// `diff --json` prints it).
+/// `diff --json` prints it), and the build bundle of `build::write_bundle`.
 pub fn export(
     dir: &Path,
     population: &Population,
@@ -247,13 +249,15 @@ pub fn export(
         .collect::<Result<_, _>>()?;
     create_dir(dir)?;
     let folder = storage::create_new_dir(&dir.join(format!("export-{}", storage::utc_timestamp(now))))?;
-    let mut files = Vec::new();
+    let (mut files, mut genomes) = (Vec::new(), Vec::new());
     for (slot, saved) in robots {
         let k = slot + 1;
         let (growth, organism) = develop(&saved.genome, saved.params());
         let body = DevelopmentReport::new(&growth, &organism.body_plan());
         let write = |name: String, text: String| storage::write_new(&folder.join(name), text.as_bytes());
-        files.extend(build::write_bundle(&folder, &format!("robot{k}"), &saved)?);
+        let bundle = build::write_bundle(&folder, &format!("robot{k}"), &saved)?;
+        genomes.extend(bundle.first().cloned());
+        files.extend(bundle);
         files.push(write(
             format!("robot{k}-body.json"),
             storage::to_text(&body, Format::Json),
@@ -263,7 +267,11 @@ pub fn export(
             files.push(write(format!("robot{k}-diff.json"), text)?);
         }
     }
-    Ok(Export { folder, files })
+    Ok(Export {
+        folder,
+        files,
+        genomes,
+    })
 }
 
 /// The files directly in `dir`; none when it does not exist.

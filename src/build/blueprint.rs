@@ -191,7 +191,6 @@ fn latches(plan: &BodyPlan) -> Vec<LatchRow> {
 
 fn parts(plan: &BodyPlan, latches: usize) -> PartsList {
     let counts = plan.counts();
-    let extent = plan.extent();
     let mass = counts.noop as f64 * f64::from(NOOP_MASS_KG)
         + counts.hinge as f64 * f64::from(HINGE_MASS_KG)
         + counts.motor as f64 * f64::from(MOTOR_MASS_KG);
@@ -201,9 +200,15 @@ fn parts(plan: &BodyPlan, latches: usize) -> PartsList {
         motor: counts.motor,
         latches,
         mass_kg: mass,
-        bounding_box_mm: [0, 1, 2].map(|a| f64::from(extent[a]) * EDGE_MM),
+        bounding_box_mm: size_mm(plan),
         motors_per_hinge: plan.motors_per_hinge(),
     }
+}
+
+/// The bounding box along x, y, z, in millimetres.
+pub fn size_mm(plan: &BodyPlan) -> [f64; 3] {
+    let extent = plan.extent();
+    [0, 1, 2].map(|a| f64::from(extent[a]) * EDGE_MM)
 }
 
 /// Blocks in an order in which each is latched to one already placed: from block 0, always

@@ -1,19 +1,30 @@
 //! Save, Export and the Load list: the files of `saved_genomes/` that leave the robots as
-//! they are, so they work in Live and in Replay alike. (Load makes a generation: breeding.rs.)
+//! they are, so they work in Live and in Replay alike. (Load makes a generation: breeding.rs;
+//! the export's contact sheet is drawn by sheet.rs.)
 
 use super::actions::{ActionSet, FileAction, Status, UiAction};
 use super::{SavedGenomesDir, Selection};
+use crate::model::BodyPlan;
 use crate::model::viability::GENERATION_SIZE;
 use crate::saved_genomes::{self, Listing, SessionListing};
 use crate::sim::population::{GenerationStarted, Population};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
+use std::path::PathBuf;
 use std::time::SystemTime;
 
 /// The "export" checkbox of each robot card; cleared with every new generation.
 #[derive(Resource, Debug, Default, Clone, PartialEq)]
 pub struct ExportChoice {
     pub chosen: [bool; GENERATION_SIZE],
+}
+
+/// An export's contact sheet, to be drawn: the export folder, and each robot's genome file
+/// name and body plan.
+#[derive(Message, Debug, Clone)]
+pub struct SheetWanted {
+    pub folder: PathBuf,
+    pub robots: Vec<(String, BodyPlan)>,
 }
 
 /// The files in `saved_genomes/` as last read (the Load list). The folder is read when the
@@ -32,6 +43,7 @@ pub struct SavedList {
 pub(super) fn plugin(app: &mut App) {
     app.init_resource::<ExportChoice>()
         .init_resource::<SavedList>()
+        .add_message::<SheetWanted>()
         .add_systems(
             Update,
             (files, clear_choice_on_new_generation)
@@ -48,6 +60,7 @@ struct Folder<'w> {
     choice: ResMut<'w, ExportChoice>,
     list: ResMut<'w, SavedList>,
     status: ResMut<'w, Status>,
+    sheets: MessageWriter<'w, SheetWanted>,
 }
 
 fn files(mut actions: MessageReader<UiAction>, mut f: Folder) {
@@ -93,6 +106,17 @@ fn export(f: &mut Folder) {
                 export.folder.display()
             ));
             f.list.current = false;
+            let robots = slots.iter().zip(&export.genomes).map(|(&slot, genome)| {
+                let name = genome.file_name().map(|n| n.to_string_lossy().into_owned());
+                (
+                    name.unwrap_or_default(),
+                    f.population.robots()[slot].body_plan.clone(),
+                )
+            });
+            f.sheets.write(SheetWanted {
+                robots: robots.collect(),
+                folder: export.folder,
+            });
         }
         Err(e) => f.status.fail(format!("Export failed: {e}")),
     }

@@ -21,6 +21,7 @@ pub mod replay_panel;
 pub mod replay_scene;
 pub mod scene;
 pub mod screenshot;
+pub mod sheet;
 pub mod side_panel;
 pub mod trial;
 pub mod trial_panel;
@@ -116,6 +117,7 @@ pub fn app(options: GuiOptions) -> App {
         labels::plugin,
         trial_panel::plugin,
         plots_panel::plugin,
+        sheet::plugin,
     ));
     screenshot::add(&mut app, options.select, options.replay_step, options.screenshot);
     app

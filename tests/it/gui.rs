@@ -1,6 +1,7 @@
 //! The window, for real: under Xvfb with Mesa's software Vulkan, `gui --screenshot` must write
-//! a PNG of the window's size that shows the scene and the panel, and a click on a robot
-//! followed by E must make generation 1 of its mutants. These need `xvfb-run`, `Xvfb` and
+//! a PNG of the window's size that shows the scene and the panel, a click on a robot
+//! followed by E must make generation 1 of its mutants, and Export chosen must write the
+//! ticked robots' bundles and their contact sheet. These need `xvfb-run`, `Xvfb` and
 //! `xdotool` (`.ci/run` installs them and sets WATCHMAKER_GUI_TESTS=require); without them
 //! the tests say so and pass, unless that variable asks for them.
 
@@ -196,6 +197,80 @@ impl Window {
         String::from_utf8_lossy(&out.stdout).trim().to_string()
     }
 
+    /// Waits for the window to be drawing frames and taking keys; returns its X id.
+    fn rendering(&mut self) -> String {
+        assert!(
+            self.wait_for("Creating new window", Duration::from_secs(60)),
+            "no window: {:?}",
+            self.seen
+        );
+        let id = self.xdotool(&["search", "--sync", "--name", "Watchmaker"]);
+        let id = id.lines().next().unwrap_or_default().to_string();
+        // F12 until a screenshot is saved: then frames are rendering and keys arrive.
+        for _ in 0..20 {
+            self.xdotool(&["windowfocus", &id]);
+            self.xdotool(&["key", "F12"]);
+            if self.wait_for("Screenshot saved", Duration::from_secs(5)) {
+                return id;
+            }
+        }
+        panic!("the window never rendered: {:?}", self.seen);
+    }
+
+    /// Presses F12 and returns the screenshot it saved, as a path relative to `dir`.
+    fn screenshot(&mut self, id: &str) -> Option<String> {
+        let before = self.seen.len();
+        self.xdotool(&["windowfocus", id]);
+        self.xdotool(&["key", "F12"]);
+        let end = Instant::now() + Duration::from_secs(20);
+        while Instant::now() < end {
+            let saved = self.seen[before..].iter().find_map(|l| {
+                l.split_once("Screenshot saved to ")
+                    .map(|(_, p)| p.trim().to_string())
+            });
+            if saved.is_some() {
+                return saved;
+            }
+            match self.log.recv_timeout(Duration::from_millis(200)) {
+                Ok(line) => self.seen.push(line),
+                Err(mpsc::RecvTimeoutError::Timeout) => {}
+                Err(mpsc::RecvTimeoutError::Disconnected) => return None,
+            }
+        }
+        None
+    }
+
+    /// Clicks the egui checkbox at (`x`, `y`) until a screenshot shows its tick: the first
+    /// frames, while the robots are spawned, can be too slow to catch a click.
+    fn tick(&mut self, id: &str, dir: &Path, x: u32, y: u32) {
+        for _ in 0..5 {
+            self.click(id, x, y);
+            // Off the box, which egui draws lighter while it is hovered.
+            self.xdotool(&["mousemove", "--window", id, "1100", "705"]);
+            let Some(shot) = self.screenshot(id) else { continue };
+            let (w, _, rgb) = pixels(&dir.join(shot));
+            // The tick is drawn light (about 100 to 170) on the box's grey of 60.
+            let light = (y - 5..y + 5)
+                .flat_map(|py| (x - 5..x + 5).map(move |px| (px, py)))
+                .filter(|&(px, py)| rgb[(py * w + px) as usize].iter().all(|&c| c > 90))
+                .count();
+            if light >= 10 {
+                return;
+            }
+        }
+        panic!("the box at ({x}, {y}) never ticked: {:?}", self.seen);
+    }
+
+    /// A click held long enough for a frame at llvmpipe's few frames per second to see it.
+    fn click(&self, id: &str, x: u32, y: u32) {
+        self.xdotool(&["mousemove", "--window", id, &x.to_string(), &y.to_string()]);
+        std::thread::sleep(Duration::from_millis(500));
+        self.xdotool(&["mousedown", "1"]);
+        std::thread::sleep(Duration::from_millis(500));
+        self.xdotool(&["mouseup", "1"]);
+        std::thread::sleep(Duration::from_millis(500));
+    }
+
     /// Waits up to `timeout` for a log line containing `text`.
     fn wait_for(&mut self, text: &str, timeout: Duration) -> bool {
         let end = Instant::now() + timeout;
@@ -229,24 +304,7 @@ fn clicking_a_robot_selects_it_and_e_breeds_its_mutants() {
     let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let dir = Scratch::new("gui-click");
     let mut window = Window::open(dir.path());
-    assert!(
-        window.wait_for("Creating new window", Duration::from_secs(60)),
-        "no window: {:?}",
-        window.seen
-    );
-    let id = window.xdotool(&["search", "--sync", "--name", "Watchmaker"]);
-    let id = id.lines().next().unwrap_or_default().to_string();
-    // F12 until a screenshot is saved: then frames are rendering and keys arrive.
-    let mut rendering = false;
-    for _ in 0..20 {
-        window.xdotool(&["windowfocus", &id]);
-        window.xdotool(&["key", "F12"]);
-        if window.wait_for("Screenshot saved", Duration::from_secs(5)) {
-            rendering = true;
-            break;
-        }
-    }
-    assert!(rendering, "the window never rendered: {:?}", window.seen);
+    let id = window.rendering();
     // Let the robots land.
     std::thread::sleep(Duration::from_secs(5));
     // Robot 5 stands on the middle pad, at the middle of the 3D view; seed 1's robot 5 is a
@@ -280,6 +338,55 @@ fn clicking_a_robot_selects_it_and_e_breeds_its_mutants() {
         window.xdotool(&["getwindowname", &id]),
         "Watchmaker - generation 1 (seed 1)"
     );
+}
+
+#[test]
+fn export_chosen_writes_each_ticked_robots_bundle_and_a_labelled_contact_sheet() {
+    if !display_available() {
+        return;
+    }
+    let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = Scratch::new("gui-export");
+    let mut window = Window::open(dir.path());
+    let id = window.rendering();
+    // The "export" boxes of robots 2 and 6, then "Export chosen", where the 1280 x 720
+    // window's panel puts them.
+    window.tick(&id, dir.path(), 1214, 379);
+    window.tick(&id, dir.path(), 1214, 655);
+    window.click(&id, 1105, 171);
+    assert!(
+        window.wait_for("exported 2 robot(s)", Duration::from_secs(30)),
+        "no export: {:?}",
+        window.seen
+    );
+    assert!(
+        window.wait_for("contact sheet written to", Duration::from_secs(120)),
+        "no sheet: {:?}",
+        window.seen
+    );
+    let exports: Vec<_> = std::fs::read_dir(dir.path().join("saved_genomes"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(exports.len(), 1, "{exports:?}");
+    for name in ["robot2.glb", "robot6.stl", "robot6-steps.txt", "sheet.png"] {
+        assert!(exports[0].join(name).is_file(), "no {name}");
+    }
+    assert!(!exports[0].join("robot1.ron").exists());
+    let sheet = image::open(exports[0].join("sheet.png")).unwrap().to_rgb8();
+    // Two 320 x 240 pictures side by side over their labels, each with a body in it.
+    assert_eq!(sheet.width(), 2 * 320 + 3 * 4);
+    assert!(sheet.height() > 240 + 8 + 20);
+    for x0 in [4, 328] {
+        let coloured = (x0..x0 + 320)
+            .flat_map(|x| (4..244).map(move |y| (x, y)))
+            .filter(|&(x, y)| {
+                let [r, _, b] = sheet.get_pixel(x, y).0.map(i32::from);
+                (r - b).abs() > 60
+            })
+            .count();
+        assert!(coloured > 100, "tile at {x0} shows no hinge or motor");
+    }
 }
 
 #[test]
@@ -333,12 +440,17 @@ fn render_draws_each_body_offscreen_and_tiles_a_sheet_without_replacing_files() 
     let cool = |p: &&[u8; 3]| i32::from(p[2]) > i32::from(p[0]) + 60;
     let (orange, blue) = (rgb.iter().filter(warm).count(), rgb.iter().filter(cool).count());
     assert!(orange > 20 && blue > 20, "orange {orange}, blue {blue}");
-    let sheet = image::open(dir.path().join("pics/sheet.png")).unwrap();
-    assert_eq!(
-        (sheet.width(), sheet.height()),
-        (400, 150),
-        "two tiles side by side"
-    );
+    let sheet = image::open(dir.path().join("pics/sheet.png")).unwrap().to_rgb8();
+    // Two tiles side by side, 4 px of paper round each, a label strip under each picture.
+    assert_eq!(sheet.width(), 412, "two tiles side by side");
+    assert!(sheet.height() > 150 + 8 + 20, "no room for labels");
+    let strip = |x0: u32| {
+        (x0..x0 + 200)
+            .flat_map(|x| (154..sheet.height()).map(move |y| (x, y)))
+            .filter(|&(x, y)| sheet.get_pixel(x, y).0.iter().all(|&c| c < 100))
+            .count()
+    };
+    assert!(strip(4) > 50 && strip(208) > 50, "a tile without its label");
     let second = render();
     assert!(second.status.success());
     assert!(String::from_utf8_lossy(&second.stdout).contains("gen0-robot8-1.png"));

@@ -1,0 +1,225 @@
+//! `watchmaker render`: pictures of body plans without simulating them. Bevy renders
+//! offscreen into an image (no window), with the window's block look, from a fixed
+//! three-quarter view, and each picture is read back and saved as PNG; `--sheet` tiles them
+//! into one labelled contact sheet.
+
+pub mod scene;
+pub mod sheet;
+
+use crate::model::BodyPlan;
+use bevy::app::SubApps;
+use bevy::camera::RenderTarget;
+use bevy::prelude::*;
+use bevy::render::RenderPlugin;
+use bevy::render::render_resource::PollType;
+use bevy::render::renderer::RenderDevice;
+use bevy::render::view::screenshot::{Screenshot, save_to_disk};
+use bevy::window::ExitCondition;
+use bevy::winit::WinitPlugin;
+use scene::Look;
+use std::path::{Path, PathBuf};
+
+/// Updates to wait for one picture to be read back and written before giving up.
+const MAX_UPDATES_PER_PICTURE: usize = 120;
+/// Frames drawn before each picture is read back.
+const WARM_UP_UPDATES: usize = 3;
+
+#[derive(Debug, thiserror::Error)]
+pub enum PictureError {
+    #[error(
+        "no graphics adapter was found (a GPU, or software Vulkan such as Mesa's llvmpipe under xvfb-run)"
+    )]
+    NoAdapter,
+    #[error("{0}: the picture was not written")]
+    NotWritten(String),
+    #[error("{path}: cannot read the picture back: {reason}")]
+    Unreadable { path: String, reason: String },
+    #[error("the label typeface does not load")]
+    Font,
+    #[error("cannot encode the contact sheet: {0}")]
+    Encode(#[source] image::ImageError),
+    #[error("{0}")]
+    Sheet(#[from] crate::storage::FileError),
+}
+
+/// The body plan's blocks, to be spawned.
+#[derive(Component)]
+struct Shown;
+
+/// An offscreen renderer whose update loop is pumped by hand.
+pub struct Renderer {
+    apps: SubApps,
+    target: RenderTarget,
+    size: UVec2,
+    look: Look,
+}
+
+impl Renderer {
+    /// Fails with [`PictureError::NoAdapter`] when wgpu finds no adapter (Bevy panics then).
+    pub fn new(size: UVec2) -> Result<Renderer, PictureError> {
+        let hook = std::panic::take_hook();
+        std::panic::set_hook(Box::new(|_| {}));
+        let built = std::panic::catch_unwind(|| Renderer::build(size));
+        std::panic::set_hook(hook);
+        built.map_err(|_| PictureError::NoAdapter)
+    }
+
+    fn build(size: UVec2) -> Renderer {
+        let mut app = App::new();
+        app.add_plugins(
+            DefaultPlugins
+                .set(WindowPlugin {
+                    primary_window: None,
+                    exit_condition: ExitCondition::DontExit,
+                    ..default()
+                })
+                .set(RenderPlugin {
+                    synchronous_pipeline_compilation: true,
+                    ..default()
+                })
+                .disable::<WinitPlugin>(),
+        );
+        app.finish();
+        app.cleanup();
+        let world = app.world_mut();
+        let target: RenderTarget = world
+            .resource_mut::<Assets<Image>>()
+            .add(scene::target(size))
+            .into();
+        world.insert_resource(ClearColor(scene::BACKGROUND));
+        world.insert_resource(GlobalAmbientLight {
+            brightness: 400.0,
+            ..default()
+        });
+        world.spawn((Camera3d::default(), target.clone(), Transform::IDENTITY));
+        world.spawn(scene::light());
+        let look = Look::from_world(world);
+        Renderer {
+            apps: std::mem::take(app.sub_apps_mut()),
+            target,
+            size,
+            look,
+        }
+    }
+
+    fn update(&mut self) {
+        self.apps.update();
+        let device = self.apps.main.world().resource::<RenderDevice>();
+        let _ = device.wgpu_device().poll(PollType::Wait {
+            submission_index: None,
+            timeout: None,
+        });
+    }
+
+    /// Renders `plan` into `path` (PNG), which must not exist yet.
+    pub fn picture(&mut self, plan: &BodyPlan, path: &Path) -> Result<(), PictureError> {
+        let world = self.apps.main.world_mut();
+        let old: Vec<Entity> = world
+            .query_filtered::<Entity, With<Shown>>()
+            .iter(world)
+            .collect();
+        for e in old {
+            world.despawn(e);
+        }
+        let (shapes, radius) = self.look.blocks(plan);
+        world.spawn_batch(shapes.into_iter().map(|shape| (Shown, shape)));
+        let view = scene::view(radius, self.size);
+        let mut cameras = world.query_filtered::<&mut Transform, With<Camera3d>>();
+        for mut t in cameras.iter_mut(world) {
+            *t = view;
+        }
+        // The new meshes reach the render world and their first frame is drawn before the
+        // picture is taken (the very first frame of a renderer is still blank).
+        for _ in 0..WARM_UP_UPDATES {
+            self.update();
+        }
+        let image = self.target.as_image().cloned().unwrap_or_default();
+        let file: PathBuf = path.into();
+        self.apps
+            .main
+            .world_mut()
+            .spawn(Screenshot::image(image))
+            .observe(save_to_disk(file));
+        for _ in 0..MAX_UPDATES_PER_PICTURE {
+            self.update();
+            if path.is_file() {
+                return Ok(());
+            }
+        }
+        Err(PictureError::NotWritten(path.display().to_string()))
+    }
+}
+
+/// A body plan to draw, and the genome file it grew from.
+pub struct Subject {
+    pub file: PathBuf,
+    pub plan: BodyPlan,
+}
+
+/// `watchmaker render`: a PNG of each subject in `dir`, named after its file (`-1`, `-2`, ...
+/// when taken), and with `sheet` their contact sheet; returns the paths written, in order.
+pub fn render(
+    subjects: &[Subject],
+    dir: &Path,
+    size: UVec2,
+    sheet: bool,
+) -> Result<Vec<PathBuf>, PictureError> {
+    let stem = |s: &Subject| {
+        s.file
+            .file_stem()
+            .and_then(|n| n.to_str())
+            .unwrap_or("robot")
+            .to_string()
+    };
+    let paths = free_names(dir, &subjects.iter().map(stem).collect::<Vec<_>>());
+    let mut renderer = Renderer::new(size)?;
+    for (path, subject) in paths.iter().zip(subjects) {
+        renderer.picture(&subject.plan, path)?;
+    }
+    if !sheet {
+        return Ok(paths);
+    }
+    let tiles = paths
+        .iter()
+        .zip(subjects)
+        .map(|(path, s)| {
+            // As given: files of different folders often share a name.
+            Ok(sheet::Tile {
+                picture: read(path)?,
+                label: sheet::label(&s.file.display().to_string(), &s.plan),
+            })
+        })
+        .collect::<Result<Vec<_>, PictureError>>()?;
+    let sheet = sheet::write(&tiles, &dir.join("sheet.png"))?;
+    Ok(paths.into_iter().chain([sheet]).collect())
+}
+
+/// A picture written by [`Renderer::picture`], read back.
+fn read(path: &Path) -> Result<image::RgbaImage, PictureError> {
+    image::open(path)
+        .map(|i| i.to_rgba8())
+        .map_err(|e| PictureError::Unreadable {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })
+}
+
+/// A PNG path in `dir` for each name, none of them an existing file or another's: `name.png`,
+/// else `name-1.png`, `name-2.png`, ...
+fn free_names(dir: &Path, names: &[String]) -> Vec<PathBuf> {
+    let mut taken = std::collections::HashSet::new();
+    names
+        .iter()
+        .map(|name| {
+            let path = (0..)
+                .map(|n| match n {
+                    0 => dir.join(format!("{name}.png")),
+                    _ => dir.join(format!("{name}-{n}.png")),
+                })
+                .find(|p| !p.exists() && !taken.contains(p))
+                .unwrap_or_default();
+            taken.insert(path.clone());
+            path
+        })
+        .collect()
+}

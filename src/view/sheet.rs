@@ -1,0 +1,176 @@
+//! Export chosen's contact sheet. The window's own renderer draws each exported robot into
+//! an image, with the look and view of `watchmaker render`, on a render layer of its own so
+//! the arena and the other pictures stay out of it; the pictures are read back, labelled and
+//! tiled into `sheet.png` in the export folder.
+
+use super::actions::{ActionSet, Status};
+use super::files::SheetWanted;
+use crate::model::viability::GENERATION_SIZE;
+use crate::picture::PictureError;
+use crate::picture::scene::{self, Look};
+use crate::picture::sheet::{self as contact, Tile};
+use bevy::camera::RenderTarget;
+use bevy::camera::visibility::RenderLayers;
+use bevy::prelude::*;
+use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
+use image::RgbaImage;
+use std::path::PathBuf;
+
+const PICTURE_SIZE: UVec2 = UVec2::new(320, 240);
+/// Frames between asking for the pictures still missing (a picture taken before its meshes
+/// and pipelines are ready shows only the background, and is asked for again).
+const FRAMES_PER_TRY: u32 = 5;
+/// Frames after which a sheet whose pictures did not all arrive is given up.
+const MAX_FRAMES: u32 = 600;
+/// Sheets whose layers may be in use at once (layer 0 is the arena's).
+const LAYER_SETS: usize = 32;
+
+/// One contact sheet being drawn; its pictures' cameras, lights and blocks are its children.
+#[derive(Component)]
+struct Sheet {
+    folder: PathBuf,
+    labels: Vec<[String; 2]>,
+    pictures: Vec<Option<RgbaImage>>,
+    frames: u32,
+}
+
+/// The camera drawing picture `index` of its parent sheet.
+#[derive(Component)]
+struct SheetCamera {
+    index: usize,
+    image: Handle<Image>,
+}
+
+pub(super) fn plugin(app: &mut App) {
+    app.init_resource::<Look>().add_systems(
+        Update,
+        (start, ask_for_pictures, finish)
+            .chain()
+            .after(ActionSet::CarryOut),
+    );
+}
+
+fn start(
+    mut wanted: MessageReader<SheetWanted>,
+    mut commands: Commands,
+    look: Res<Look>,
+    mut images: ResMut<Assets<Image>>,
+    mut sheets_started: Local<usize>,
+) {
+    for w in wanted.read() {
+        let first_layer = 1 + (*sheets_started % LAYER_SETS) * GENERATION_SIZE;
+        *sheets_started += 1;
+        let sheet = Sheet {
+            folder: w.folder.clone(),
+            labels: w
+                .robots
+                .iter()
+                .map(|(name, plan)| contact::label(name, plan))
+                .collect(),
+            pictures: vec![None; w.robots.len()],
+            frames: 0,
+        };
+        let parent = (
+            Name::new("Contact sheet"),
+            sheet,
+            Transform::default(),
+            Visibility::Visible,
+        );
+        commands.spawn(parent).with_children(|c| {
+            for (index, (_, plan)) in w.robots.iter().enumerate() {
+                let layer = RenderLayers::layer(first_layer + index);
+                let image = images.add(scene::target(PICTURE_SIZE));
+                let (shapes, radius) = look.blocks(plan);
+                c.spawn((
+                    Camera3d::default(),
+                    Camera {
+                        order: -1 - index as isize,
+                        clear_color: ClearColorConfig::Custom(scene::BACKGROUND),
+                        ..default()
+                    },
+                    RenderTarget::from(image.clone()),
+                    scene::view(radius, PICTURE_SIZE),
+                    layer.clone(),
+                    SheetCamera { index, image },
+                ));
+                c.spawn((scene::light(), layer.clone()));
+                for shape in shapes {
+                    c.spawn((shape, layer.clone()));
+                }
+            }
+        });
+    }
+}
+
+/// Every few frames, a screenshot of each picture not yet read back.
+fn ask_for_pictures(
+    mut sheets: Query<(Entity, &mut Sheet, &Children)>,
+    cameras: Query<&SheetCamera>,
+    mut commands: Commands,
+) {
+    for (entity, mut sheet, children) in &mut sheets {
+        sheet.frames += 1;
+        if sheet.frames % FRAMES_PER_TRY != 0 {
+            continue;
+        }
+        for camera in cameras.iter_many(children) {
+            if sheet.pictures[camera.index].is_some() {
+                continue;
+            }
+            let index = camera.index;
+            commands.spawn(Screenshot::image(camera.image.clone())).observe(
+                move |captured: On<ScreenshotCaptured>, mut sheets: Query<&mut Sheet>| {
+                    // A late answer to an earlier request must not undo a good picture.
+                    if let Ok(mut sheet) = sheets.get_mut(entity)
+                        && sheet.pictures[index].is_none()
+                    {
+                        sheet.pictures[index] = drawn(&captured.image);
+                    }
+                },
+            );
+        }
+    }
+}
+
+/// The picture, unless it shows nothing but the background yet.
+fn drawn(image: &Image) -> Option<RgbaImage> {
+    let picture = image.clone().try_into_dynamic().ok()?.to_rgba8();
+    let corner = *picture.get_pixel(0, 0);
+    picture.pixels().any(|p| *p != corner).then_some(picture)
+}
+
+/// Tiles a sheet once all its pictures are in (or gives it up), and removes its scene.
+fn finish(sheets: Query<(Entity, &Sheet)>, mut commands: Commands, mut status: ResMut<Status>) {
+    for (entity, sheet) in &sheets {
+        let tiles: Option<Vec<Tile>> = sheet
+            .pictures
+            .iter()
+            .zip(&sheet.labels)
+            .map(|(picture, label)| {
+                picture.clone().map(|picture| Tile {
+                    picture,
+                    label: label.clone(),
+                })
+            })
+            .collect();
+        let written = match tiles {
+            Some(tiles) => contact::write(&tiles, &sheet.path()),
+            None if sheet.frames >= MAX_FRAMES => {
+                Err(PictureError::NotWritten(sheet.path().display().to_string()))
+            }
+            None => continue,
+        };
+        match written {
+            Ok(path) => status.ok(format!("contact sheet written to {}", path.display())),
+            Err(e) => status.fail(format!("Contact sheet failed: {e}")),
+        }
+        commands.entity(entity).despawn();
+    }
+}
+
+impl Sheet {
+    /// Where it goes (or the first free name after it).
+    fn path(&self) -> PathBuf {
+        self.folder.join("sheet.png")
+    }
+}
