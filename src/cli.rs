@@ -433,10 +433,9 @@ fn convert(input: &Path, output: &Path) -> Result<(), CliError> {
 
 fn diff(parent: &Path, child: &Path, json: bool, out: &mut impl Write) -> Result<(), CliError> {
     let (a, b) = (storage::load(parent)?, storage::load(child)?);
-    let plan = |s: &SavedGenome| develop(&s.genome, s.params()).1.body_plan();
     let report = Difference::of(
-        (parent.display().to_string(), &a.genome, &plan(&a)),
-        (child.display().to_string(), &b.genome, &plan(&b)),
+        (parent.display().to_string(), &a.genome, &a.body_plan()),
+        (child.display().to_string(), &b.genome, &b.body_plan()),
     );
     if json {
         out.write_all(storage::to_text(&report, Format::Json).as_bytes())?;
@@ -561,7 +560,7 @@ fn export(genome: &Path, dir: &Path, out: &mut impl Write) -> Result<(), CliErro
     let saved = storage::load(genome)?;
     saved_genomes::create_dir(dir)?;
     let name = genome.file_stem().and_then(|s| s.to_str()).unwrap_or("robot");
-    for path in crate::build::write_bundle(dir, name, &saved)? {
+    for path in crate::build::write_bundle(dir, name, &saved, &saved.body_plan())? {
         writeln!(out, "{}", path.display())?;
     }
     Ok(())
@@ -590,7 +589,7 @@ fn render(
             let saved = storage::load(g)?;
             Ok(crate::picture::Subject {
                 file: g.clone(),
-                plan: develop(&saved.genome, saved.params()).1.body_plan(),
+                plan: saved.body_plan(),
             })
         })
         .collect::<Result<_, FileError>>()?;

@@ -5,7 +5,7 @@
 
 use crate::sim::arena::Robot;
 use crate::sim::measure::{RobotMeasure, measured_robots};
-use crate::sim::physics::{PHYSICS_HZ, Solver, SolverEffort};
+use crate::sim::physics::{Solver, SolverEffort, steps_in};
 use crate::sim::population::{Population, Settings};
 use crate::sim::{headless_app_on, run_steps};
 use crate::storage::{self, FileError};
@@ -67,7 +67,7 @@ pub fn population(seed: u64, genome: Option<&Path>) -> Result<Population, FileEr
 
 /// Runs every robot of `population` alone for `seconds` with each candidate.
 pub fn measure(population: &Population, seconds: f64) -> Vec<EffortRow> {
-    let steps = (seconds * PHYSICS_HZ).round().max(1.0) as u64;
+    let steps = steps_in(seconds);
     let mut rows = Vec::new();
     for (slot, robot) in population.robots().iter().enumerate() {
         for solver in CANDIDATES {

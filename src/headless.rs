@@ -6,10 +6,10 @@ use crate::model::viability::GENERATION_SIZE;
 use crate::report::{self, RobotRow, RunRow};
 use crate::saved_genomes::{self, SavedGenomesError};
 use crate::sim::measure::measured_robots;
-use crate::sim::physics::PHYSICS_HZ;
+use crate::sim::physics::{PHYSICS_HZ, steps_in};
 use crate::sim::population::{Breed, Outsider, Population, Settings};
 use crate::sim::session::Session;
-use crate::sim::{headless_app_on, oscillator::SimClock};
+use crate::sim::{headless_app_on, run_steps_with};
 use crate::storage;
 use bevy::prelude::*;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -162,7 +162,7 @@ pub fn run(options: &Options) -> Result<Report, HeadlessError> {
     validate(options)?;
     let outsiders = outsiders(options)?;
     saved_genomes::create_dir(&options.out)?;
-    let steps = (options.seconds * PHYSICS_HZ).round().max(1.0) as u64;
+    let steps = steps_in(options.seconds);
     let bar = progress_bar(options, steps);
     let session_file = options.out.join(SESSION_FILE);
     let mut app = headless_app_on(Population::random(options.settings), options.threads);
@@ -173,13 +173,12 @@ pub fn run(options: &Options) -> Result<Report, HeadlessError> {
     let mut generations: Vec<GenerationReport> = Vec::new();
     for g in 0..options.generations {
         app.update(); // spawns the generation; the clock restarts at 0
-        while app.world().resource::<SimClock>().steps() < steps {
-            app.update();
-            let done = u64::from(g) * steps + app.world().resource::<SimClock>().steps();
+        run_steps_with(&mut app, steps, |step| {
+            let done = u64::from(g) * steps + step;
             if done.is_multiple_of(30) {
                 bar.set_position(done);
             }
-        }
+        });
         let report = generation_report(app.world_mut(), options)?;
         let mut session = app.world_mut().resource_mut::<Session>();
         session.pick(report.picked - 1);

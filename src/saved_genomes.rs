@@ -253,9 +253,10 @@ pub fn export(
     for (slot, saved) in robots {
         let k = slot + 1;
         let (growth, organism) = develop(&saved.genome, saved.params());
-        let body = DevelopmentReport::new(&growth, &organism.body_plan());
+        let plan = organism.body_plan();
+        let body = DevelopmentReport::new(&growth, &plan);
         let write = |name: String, text: String| storage::write_new(&folder.join(name), text.as_bytes());
-        let bundle = build::write_bundle(&folder, &format!("robot{k}"), &saved)?;
+        let bundle = build::write_bundle(&folder, &format!("robot{k}"), &saved, &plan)?;
         genomes.extend(bundle.first().cloned());
         files.extend(bundle);
         files.push(write(

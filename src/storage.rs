@@ -108,6 +108,11 @@ impl SavedGenome {
             max_stem_cells: self.max_stem_cells,
         }
     }
+
+    /// What the genome grows into with its own parameters.
+    pub fn body_plan(&self) -> BodyPlan {
+        crate::model::develop(&self.genome, self.params()).1.body_plan()
+    }
 }
 
 /// The `develop --json` document and the body-plan JSON of an export (SPEC 8).

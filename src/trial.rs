@@ -6,9 +6,9 @@
 use crate::headless;
 use crate::report::RunRow;
 use crate::sim::measure::measured_robots;
-use crate::sim::physics::PHYSICS_HZ;
+use crate::sim::physics::{PHYSICS_HZ, steps_in};
 use crate::sim::population::Population;
-use crate::sim::{headless_app, oscillator::SimClock};
+use crate::sim::{headless_app, run_steps_with};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -33,22 +33,13 @@ pub struct TrialResult {
     pub ranking: Vec<TrialRow>,
 }
 
-/// Steps a trial of `seconds` takes.
-pub fn steps(seconds: f64) -> u64 {
-    (seconds * PHYSICS_HZ).round().max(1.0) as u64
-}
-
 /// Runs `population`'s current generation from a fresh drop for `seconds`, counting the
 /// steps done in `progress`.
 pub fn run(population: Population, seconds: f64, progress: Arc<AtomicU64>) -> TrialResult {
     let generation = population.generation();
-    let steps = steps(seconds);
+    let steps = steps_in(seconds);
     let mut app = headless_app(population);
-    app.update(); // spawns the generation
-    while app.world().resource::<SimClock>().steps() < steps {
-        app.update();
-        progress.store(app.world().resource::<SimClock>().steps(), Ordering::Relaxed);
-    }
+    run_steps_with(&mut app, steps, |step| progress.store(step, Ordering::Relaxed));
     // In slot order, so an index into `runs` is a slot.
     let runs: Vec<RunRow> = measured_robots(app.world_mut())
         .into_iter()

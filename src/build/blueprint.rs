@@ -1,7 +1,7 @@
 //! What a person needs to build a robot from real blocks: every block, hinge and latch as
 //! tables, the parts list, and an order to latch the blocks in.
 
-use crate::model::body_plan::face_neighbours;
+use crate::model::body_plan::{axis_of, face_neighbours};
 use crate::model::segments::Segmentation;
 use crate::model::{BlockKind, BodyPlan, Voxel};
 use crate::sim::physics::{HINGE_MASS_KG, MOTOR_MASS_KG, NOOP_MASS_KG};
@@ -22,7 +22,7 @@ pub fn kind_name(kind: BlockKind) -> &'static str {
 /// "+x", "-z", ... for a unit grid direction.
 pub fn face_name(d: Voxel) -> String {
     let axis = ["x", "y", "z"];
-    (0..3).find(|&a| d[a] != 0).map_or_else(
+    axis_of(d).map_or_else(
         || "0".into(),
         |a| format!("{}{}", if d[a] > 0 { "+" } else { "-" }, axis[a]),
     )

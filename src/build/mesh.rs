@@ -2,8 +2,9 @@
 //! window, each hinge carrying a dark rod along its axis (and the axis in the node's
 //! extras); and a binary STL of the whole assembly's outer surface, in millimetres.
 
-use crate::model::body_plan::{BLOCK_EDGE_M, FACES};
+use crate::model::body_plan::{BLOCK_EDGE_M, FACES, axis_of};
 use crate::model::{BlockKind, BodyPlan, Voxel};
+use bevy::color::{ColorToComponents, LinearRgba, Srgba};
 use gltf::json;
 use json::validation::Checked::Valid;
 use json::validation::USize64;
@@ -26,37 +27,31 @@ pub struct MeshError(String);
 fn cuboid(half: [f32; 3]) -> (Vec<[f32; 3]>, Vec<[f32; 3]>, Vec<u16>) {
     let (mut positions, mut normals, mut indices) = (Vec::new(), Vec::new(), Vec::new());
     for f in FACES {
-        let n = f.map(|c| c as f32);
-        let (u, v) = tangents(f);
         let base = positions.len() as u16;
-        for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-            positions.push(std::array::from_fn(|i| (n[i] + su * u[i] + sv * v[i]) * half[i]));
-            normals.push(n);
-        }
+        positions.extend(face_corners(f, half));
+        normals.extend([f.map(|c| c as f32); 4]);
         indices.extend([0, 1, 2, 0, 2, 3].map(|k| base + k));
     }
     (positions, normals, indices)
 }
 
+/// The corners of face `f` of a box of `half` extents round the origin, counter-clockwise
+/// seen from outside.
+fn face_corners(f: [i32; 3], half: [f32; 3]) -> [[f32; 3]; 4] {
+    let n = f.map(|c| c as f32);
+    let (u, v) = tangents(f);
+    [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .map(|(su, sv)| std::array::from_fn(|i| (n[i] + su * u[i] + sv * v[i]) * half[i]))
+}
+
 /// Two unit vectors across face `f`, ordered so that u x v points out of the face.
 fn tangents(f: [i32; 3]) -> ([f32; 3], [f32; 3]) {
-    let a = (0..3).find(|&i| f[i] != 0).unwrap_or(0);
+    let a = axis_of(Voxel::from(f)).unwrap_or(0);
     let (b, c) = ((a + 1) % 3, (a + 2) % 3);
     let (mut u, mut v) = ([0.0; 3], [0.0; 3]);
     u[b] = 1.0;
     v[c] = f[a] as f32;
     (u, v)
-}
-
-fn linear(srgb: [f32; 3]) -> [f32; 4] {
-    let l = |c: f32| {
-        if c <= 0.04045 {
-            c / 12.92
-        } else {
-            ((c + 0.055) / 1.055).powf(2.4)
-        }
-    };
-    [l(srgb[0]), l(srgb[1]), l(srgb[2]), 1.0]
 }
 
 /// The binary buffer and the JSON document being built.
@@ -140,11 +135,13 @@ impl Doc {
         }
     }
 
-    fn material(&mut self, name: &str, srgb: [f32; 3]) -> json::Index<json::Material> {
+    fn material(&mut self, name: &str, [r, g, b]: [f32; 3]) -> json::Index<json::Material> {
         self.root.push(json::Material {
             name: Some(name.into()),
             pbr_metallic_roughness: json::material::PbrMetallicRoughness {
-                base_color_factor: json::material::PbrBaseColorFactor(linear(srgb)),
+                base_color_factor: json::material::PbrBaseColorFactor(
+                    LinearRgba::from(Srgba::rgb(r, g, b)).to_f32_array(),
+                ),
                 metallic_factor: json::material::StrengthFactor(0.0),
                 roughness_factor: json::material::StrengthFactor(0.8),
                 ..Default::default()
@@ -213,7 +210,7 @@ pub fn glb(plan: &BodyPlan) -> Result<Vec<u8>, MeshError> {
             BlockKind::Noop => (meshes.noop, None),
             BlockKind::Motor => (meshes.motor, None),
             BlockKind::Hinge => {
-                let a = b.axis.and_then(|a| (0..3).find(|&k| a[k] != 0));
+                let a = b.axis.and_then(axis_of);
                 let axis = b.axis.map(|a| [a.x, a.y, a.z]);
                 let extras = serde_json::json!({ "hinge": hinge_number[&i], "axis": axis });
                 (meshes.hinge[a.map_or(0, |a| a + 1)], Some(extras))
@@ -271,20 +268,9 @@ pub fn stl_triangles(plan: &BodyPlan) -> Vec<stl_io::Triangle> {
             .iter()
             .filter(|f| !index.contains_key(&(b.pos + Voxel::from(**f))))
         {
-            let n = f.map(|c| c as f32);
-            let (u, v) = tangents(*f);
-            let corner = |su: f32, sv: f32| {
-                stl_io::Vertex::new(std::array::from_fn(|i| {
-                    centre[i] + (n[i] + su * u[i] + sv * v[i]) * edge / 2.0
-                }))
-            };
-            let (c0, c1, c2, c3) = (
-                corner(-1.0, -1.0),
-                corner(1.0, -1.0),
-                corner(1.0, 1.0),
-                corner(-1.0, 1.0),
-            );
-            let normal = stl_io::Normal::new(n);
+            let [c0, c1, c2, c3] = face_corners(*f, [edge / 2.0; 3])
+                .map(|c| stl_io::Vertex::new(std::array::from_fn(|i| centre[i] + c[i])));
+            let normal = stl_io::Normal::new(f.map(|c| c as f32));
             triangles.push(stl_io::Triangle {
                 normal,
                 vertices: [c0, c1, c2],

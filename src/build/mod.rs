@@ -5,7 +5,7 @@
 pub mod blueprint;
 pub mod mesh;
 
-use crate::model::develop;
+use crate::model::BodyPlan;
 use crate::storage::{self, FileError, Format, SavedGenome};
 use blueprint::{Blueprint, HingeRow};
 use serde::Serialize;
@@ -80,11 +80,15 @@ pub fn parts_text(b: &Blueprint) -> String {
 /// Writes the whole bundle for `saved` into `folder` as `<name>.ron`, `<name>.json`,
 /// `<name>-blueprint.json`, `<name>-blocks.csv`, `<name>-hinges.csv`, `<name>-latches.csv`,
 /// `<name>-parts.txt`, `<name>-steps.txt`, `<name>.glb` and `<name>.stl`, never replacing a
-/// file; returns the paths written.
-pub fn write_bundle(folder: &Path, name: &str, saved: &SavedGenome) -> Result<Vec<PathBuf>, BuildError> {
-    let plan = develop(&saved.genome, saved.params()).1.body_plan();
-    let b = Blueprint::of(&plan);
-    let glb = mesh::glb(&plan).map_err(|source| BuildError::Mesh {
+/// file; returns the paths written. `plan` is what `saved` grows into.
+pub fn write_bundle(
+    folder: &Path,
+    name: &str,
+    saved: &SavedGenome,
+    plan: &BodyPlan,
+) -> Result<Vec<PathBuf>, BuildError> {
+    let b = Blueprint::of(plan);
+    let glb = mesh::glb(plan).map_err(|source| BuildError::Mesh {
         path: folder.join(format!("{name}.glb")).display().to_string(),
         source,
     })?;
@@ -113,7 +117,7 @@ pub fn write_bundle(folder: &Path, name: &str, saved: &SavedGenome) -> Result<Ve
             blueprint::steps_text(&b).into_bytes(),
         ),
         (format!("{name}.glb"), glb),
-        (format!("{name}.stl"), mesh::stl(&plan)),
+        (format!("{name}.stl"), mesh::stl(plan)),
     ];
     files
         .into_iter()

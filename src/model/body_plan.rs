@@ -18,6 +18,11 @@ pub const FACES: [[i32; 3]; 6] = [
     [0, 0, -1],
 ];
 
+/// The grid axis (0 x, 1 y, 2 z) a direction along one axis points along; None for zero.
+pub fn axis_of(d: Voxel) -> Option<usize> {
+    (0..3).find(|&a| d[a] != 0)
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum BlockKind {
     Noop,

@@ -120,7 +120,7 @@ pub fn symmetry(plan: &BodyPlan) -> f64 {
         1 => return 1.0,
         _ => {}
     }
-    let kinds: HashMap<Voxel, BlockKind> = plan.blocks.iter().map(|b| (b.pos, b.kind)).collect();
+    let kinds = kinds(plan);
     let (lo, hi) = plan.bounding_box();
     let mut best = 0;
     for a in (0..3).filter(|&a| hi[a] > lo[a]) {
@@ -149,7 +149,7 @@ pub fn regularity(plan: &BodyPlan) -> f64 {
     if plan.blocks.len() < 2 {
         return 0.0;
     }
-    let kinds: HashMap<Voxel, BlockKind> = plan.blocks.iter().map(|b| (b.pos, b.kind)).collect();
+    let kinds = kinds(plan);
     let rotations = cube_rotations();
     let mut seen: HashMap<[u8; 27], usize> = HashMap::new();
     let forms: Vec<[u8; 27]> = plan
@@ -167,6 +167,11 @@ pub fn regularity(plan: &BodyPlan) -> f64 {
         .collect();
     let alike = forms.iter().filter(|f| seen[*f] > 1).count();
     alike as f64 / plan.blocks.len() as f64
+}
+
+/// The kind of block at each occupied place.
+fn kinds(plan: &BodyPlan) -> HashMap<Voxel, BlockKind> {
+    plan.blocks.iter().map(|b| (b.pos, b.kind)).collect()
 }
 
 /// The kinds around `centre` (0 empty, 1 noop, 2 hinge, 3 motor), read at offsets rotated

@@ -7,7 +7,7 @@
 //! joined; a hinge whose halves end in different segments is a joint, the others are locked.
 
 use super::BlockKind;
-use super::body_plan::{BodyPlan, FACES};
+use super::body_plan::{BodyPlan, face_neighbours};
 use super::growth::Voxel;
 use super::mobility::{self, HingeLink};
 use std::collections::HashMap;
@@ -116,13 +116,8 @@ fn face_contacts(plan: &BodyPlan) -> UnionFind {
         }
     };
     for (i, b) in blocks.iter().enumerate() {
-        for f in FACES {
-            let dir = Voxel::from(f);
-            if let Some(&j) = index.get(&(b.pos + dir))
-                && i < j
-            {
-                sets.union(face_part(i, dir), face_part(j, -dir));
-            }
+        for (j, dir) in face_neighbours(&index, b.pos).filter(|&(j, _)| i < j) {
+            sets.union(face_part(i, dir), face_part(j, -dir));
         }
     }
     sets

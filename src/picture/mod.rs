@@ -13,9 +13,11 @@ use bevy::prelude::*;
 use bevy::render::RenderPlugin;
 use bevy::render::render_resource::PollType;
 use bevy::render::renderer::RenderDevice;
-use bevy::render::view::screenshot::{Screenshot, save_to_disk};
+use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 use bevy::window::ExitCondition;
 use bevy::winit::WinitPlugin;
+use image::buffer::ConvertBuffer;
+use image::{DynamicImage, RgbaImage};
 use scene::Look;
 use std::path::{Path, PathBuf};
 
@@ -30,14 +32,12 @@ pub enum PictureError {
         "no graphics adapter was found (a GPU, or software Vulkan such as Mesa's llvmpipe under xvfb-run)"
     )]
     NoAdapter,
-    #[error("{0}: the picture was not written")]
-    NotWritten(String),
-    #[error("{path}: cannot read the picture back: {reason}")]
-    Unreadable { path: String, reason: String },
+    #[error("{0}: the picture was not drawn")]
+    NotDrawn(String),
     #[error("the label typeface does not load")]
     Font,
-    #[error("cannot encode the contact sheet: {0}")]
-    Encode(#[source] image::ImageError),
+    #[error("{path}: cannot encode the picture: {source}")]
+    Encode { path: String, source: image::ImageError },
     #[error("{0}")]
     Sheet(#[from] crate::storage::FileError),
 }
@@ -45,6 +45,10 @@ pub enum PictureError {
 /// The body plan's blocks, to be spawned.
 #[derive(Component)]
 struct Shown;
+
+/// The picture a screenshot read back.
+#[derive(Resource)]
+struct Captured(Image);
 
 /// An offscreen renderer whose update loop is pumped by hand.
 pub struct Renderer {
@@ -111,8 +115,8 @@ impl Renderer {
         });
     }
 
-    /// Renders `plan` into `path` (PNG), which must not exist yet.
-    pub fn picture(&mut self, plan: &BodyPlan, path: &Path) -> Result<(), PictureError> {
+    /// Renders `plan` and reads the picture back; `name` says which in an error.
+    pub fn picture(&mut self, plan: &BodyPlan, name: &str) -> Result<RgbaImage, PictureError> {
         let world = self.apps.main.world_mut();
         let old: Vec<Entity> = world
             .query_filtered::<Entity, With<Shown>>()
@@ -134,20 +138,39 @@ impl Renderer {
             self.update();
         }
         let image = self.target.as_image().cloned().unwrap_or_default();
-        let file: PathBuf = path.into();
         self.apps
             .main
             .world_mut()
             .spawn(Screenshot::image(image))
-            .observe(save_to_disk(file));
+            .observe(|captured: On<ScreenshotCaptured>, mut commands: Commands| {
+                commands.insert_resource(Captured(captured.image.clone()));
+            });
         for _ in 0..MAX_UPDATES_PER_PICTURE {
             self.update();
-            if path.is_file() {
-                return Ok(());
+            if let Some(Captured(image)) = self.apps.main.world_mut().remove_resource() {
+                return rgba(&image).ok_or_else(|| PictureError::NotDrawn(name.to_string()));
             }
         }
-        Err(PictureError::NotWritten(path.display().to_string()))
+        Err(PictureError::NotDrawn(name.to_string()))
     }
+}
+
+/// A read-back picture as an image of 8-bit RGBA.
+pub fn rgba(image: &Image) -> Option<RgbaImage> {
+    Some(image.clone().try_into_dynamic().ok()?.to_rgba8())
+}
+
+/// Writes `image` as a PNG at `path`, or at the first free name after it (`-1`, `-2`, ...);
+/// returns where.
+pub fn write_png(image: &DynamicImage, path: &Path) -> Result<PathBuf, PictureError> {
+    let mut png = std::io::Cursor::new(Vec::new());
+    image
+        .write_to(&mut png, image::ImageFormat::Png)
+        .map_err(|source| PictureError::Encode {
+            path: path.display().to_string(),
+            source,
+        })?;
+    Ok(crate::storage::write_new(path, png.get_ref())?)
 }
 
 /// A body plan to draw, and the genome file it grew from.
@@ -164,62 +187,25 @@ pub fn render(
     size: UVec2,
     sheet: bool,
 ) -> Result<Vec<PathBuf>, PictureError> {
-    let stem = |s: &Subject| {
-        s.file
-            .file_stem()
-            .and_then(|n| n.to_str())
-            .unwrap_or("robot")
-            .to_string()
-    };
-    let paths = free_names(dir, &subjects.iter().map(stem).collect::<Vec<_>>());
     let mut renderer = Renderer::new(size)?;
-    for (path, subject) in paths.iter().zip(subjects) {
-        renderer.picture(&subject.plan, path)?;
+    let (mut paths, mut tiles) = (Vec::new(), Vec::new());
+    for s in subjects {
+        // As given: files of different folders often share a name.
+        let name = s.file.display().to_string();
+        let picture = renderer.picture(&s.plan, &name)?;
+        let stem = s.file.file_stem().and_then(|n| n.to_str()).unwrap_or("robot");
+        // RGB, as Bevy's own screenshots are saved.
+        let rgb: image::RgbImage = picture.convert();
+        paths.push(write_png(&rgb.into(), &dir.join(format!("{stem}.png")))?);
+        if sheet {
+            tiles.push(sheet::Tile {
+                picture,
+                label: sheet::label(&name, &s.plan),
+            });
+        }
     }
-    if !sheet {
-        return Ok(paths);
+    if sheet {
+        paths.push(sheet::write(&tiles, &dir.join("sheet.png"))?);
     }
-    let tiles = paths
-        .iter()
-        .zip(subjects)
-        .map(|(path, s)| {
-            // As given: files of different folders often share a name.
-            Ok(sheet::Tile {
-                picture: read(path)?,
-                label: sheet::label(&s.file.display().to_string(), &s.plan),
-            })
-        })
-        .collect::<Result<Vec<_>, PictureError>>()?;
-    let sheet = sheet::write(&tiles, &dir.join("sheet.png"))?;
-    Ok(paths.into_iter().chain([sheet]).collect())
-}
-
-/// A picture written by [`Renderer::picture`], read back.
-fn read(path: &Path) -> Result<image::RgbaImage, PictureError> {
-    image::open(path)
-        .map(|i| i.to_rgba8())
-        .map_err(|e| PictureError::Unreadable {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })
-}
-
-/// A PNG path in `dir` for each name, none of them an existing file or another's: `name.png`,
-/// else `name-1.png`, `name-2.png`, ...
-fn free_names(dir: &Path, names: &[String]) -> Vec<PathBuf> {
-    let mut taken = std::collections::HashSet::new();
-    names
-        .iter()
-        .map(|name| {
-            let path = (0..)
-                .map(|n| match n {
-                    0 => dir.join(format!("{name}.png")),
-                    _ => dir.join(format!("{name}-{n}.png")),
-                })
-                .find(|p| !p.exists() && !taken.contains(p))
-                .unwrap_or_default();
-            taken.insert(path.clone());
-            path
-        })
-        .collect()
+    Ok(paths)
 }

@@ -2,7 +2,7 @@
 //! window's block look, the light, the background and the fixed three-quarter view.
 
 use crate::build::mesh::{AXIS_ROD, AXIS_SRGB, HINGE_SRGB, MOTOR_SRGB, NOOP_SRGB};
-use crate::model::body_plan::BLOCK_EDGE_M;
+use crate::model::body_plan::{BLOCK_EDGE_M, axis_of};
 use crate::model::{BlockKind, BodyPlan};
 use crate::sim::assembly::to_vec3;
 use bevy::asset::RenderAssetUsages;
@@ -78,7 +78,7 @@ impl Look {
             // Slightly smaller than the grid, so the seams between blocks show.
             let transform = Transform::from_translation(at).with_scale(Vec3::splat(0.96));
             shapes.push((Mesh3d(self.cube.clone()), MeshMaterial3d(material), transform));
-            if let Some(a) = b.axis.and_then(|a| (0..3).find(|&k| a[k] != 0)) {
+            if let Some(a) = b.axis.and_then(axis_of) {
                 let rod = (Mesh3d(self.rods[a].clone()), MeshMaterial3d(self.axis.clone()));
                 shapes.push((rod.0, rod.1, Transform::from_translation(at)));
             }

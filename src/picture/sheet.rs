@@ -64,11 +64,7 @@ pub fn contact_sheet(tiles: &[Tile], columns: u32) -> Result<RgbaImage, PictureE
 /// first free name after it; returns where.
 pub fn write(tiles: &[Tile], path: &Path) -> Result<PathBuf, PictureError> {
     let columns = (tiles.len() as f64).sqrt().ceil() as u32;
-    let mut png = std::io::Cursor::new(Vec::new());
-    contact_sheet(tiles, columns)?
-        .write_to(&mut png, image::ImageFormat::Png)
-        .map_err(PictureError::Encode)?;
-    Ok(crate::storage::write_new(path, png.get_ref())?)
+    super::write_png(&contact_sheet(tiles, columns)?.into(), path)
 }
 
 /// `words` as they are when they fit in `room` pixels, else with their start cut off and an

@@ -99,7 +99,13 @@ pub fn headless_app_on(population: population::Population, threads: usize) -> Ap
 
 /// Runs `app` until the sim clock has counted `steps` physics steps since the last drop.
 pub fn run_steps(app: &mut App, steps: u64) {
+    run_steps_with(app, steps, |_| {});
+}
+
+/// [`run_steps`], telling `each` the clock's step count after every update.
+pub fn run_steps_with(app: &mut App, steps: u64, mut each: impl FnMut(u64)) {
     while app.world().resource::<oscillator::SimClock>().steps() < steps {
         app.update();
+        each(app.world().resource::<oscillator::SimClock>().steps());
     }
 }

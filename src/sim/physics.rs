@@ -19,6 +19,11 @@ use std::f32::consts::FRAC_PI_3;
 /// Physics steps per simulated second.
 pub const PHYSICS_HZ: f64 = 60.0;
 pub const STEP_S: f64 = 1.0 / PHYSICS_HZ;
+
+/// Physics steps in `seconds` of simulated time (at least one).
+pub fn steps_in(seconds: f64) -> u64 {
+    (seconds * PHYSICS_HZ).round().max(1.0) as u64
+}
 pub const NOOP_MASS_KG: f32 = 0.040;
 pub const HINGE_MASS_KG: f32 = 0.050;
 pub const MOTOR_MASS_KG: f32 = 0.080;

@@ -93,9 +93,7 @@ fn lineage(ui: &mut egui::Ui, points: &[Picked]) {
         .legend(Legend::default())
         .x_axis_label("generation")
         .show(ui, |plot| {
-            let size = series(|p| Some(p.size));
-            plot.line(Line::new("size (blocks)", PlotPoints::from(size.clone())));
-            plot.points(Points::new("size (blocks)", PlotPoints::from(size)).radius(3.0));
+            marked_line(plot, "size (blocks)", series(|p| Some(p.size)));
         });
     Plot::new("lineage measures")
         .height(PLOT_HEIGHT)
@@ -109,10 +107,15 @@ fn lineage(ui: &mut egui::Ui, points: &[Picked]) {
                 ("regularity", series(|p| Some(p.regularity))),
                 ("trial displacement (m)", series(|p| p.trial_m)),
             ] {
-                plot.line(Line::new(name, PlotPoints::from(values.clone())));
-                plot.points(Points::new(name, PlotPoints::from(values)).radius(3.0));
+                marked_line(plot, name, values);
             }
         });
+}
+
+/// A line through `values` with each value marked.
+fn marked_line(plot: &mut egui_plot::PlotUi, name: &str, values: Vec<[f64; 2]>) {
+    plot.line(Line::new(name, PlotPoints::from(values.clone())));
+    plot.points(Points::new(name, PlotPoints::from(values)).radius(3.0));
 }
 
 fn live(ui: &mut egui::Ui, traces: &[Vec<[f64; 2]>]) {

@@ -25,20 +25,20 @@ const MAX_FRAMES: u32 = 600;
 /// Sheets whose layers may be in use at once (layer 0 is the arena's).
 const LAYER_SETS: usize = 32;
 
-/// One contact sheet being drawn; its pictures' cameras, lights and blocks are its children.
+/// One contact sheet being drawn; its pictures' cameras (in tile order), lights and blocks
+/// are its children.
 #[derive(Component)]
 struct Sheet {
     folder: PathBuf,
-    labels: Vec<[String; 2]>,
-    pictures: Vec<Option<RgbaImage>>,
     frames: u32,
 }
 
-/// The camera drawing picture `index` of its parent sheet.
+/// The camera drawing one picture of its parent sheet, and the picture once read back.
 #[derive(Component)]
 struct SheetCamera {
-    index: usize,
     image: Handle<Image>,
+    label: [String; 2],
+    picture: Option<RgbaImage>,
 }
 
 pub(super) fn plugin(app: &mut App) {
@@ -62,12 +62,6 @@ fn start(
         *sheets_started += 1;
         let sheet = Sheet {
             folder: w.folder.clone(),
-            labels: w
-                .robots
-                .iter()
-                .map(|(name, plan)| contact::label(name, plan))
-                .collect(),
-            pictures: vec![None; w.robots.len()],
             frames: 0,
         };
         let parent = (
@@ -77,7 +71,7 @@ fn start(
             Visibility::Visible,
         );
         commands.spawn(parent).with_children(|c| {
-            for (index, (_, plan)) in w.robots.iter().enumerate() {
+            for (index, (name, plan)) in w.robots.iter().enumerate() {
                 let layer = RenderLayers::layer(first_layer + index);
                 let image = images.add(scene::target(PICTURE_SIZE));
                 let (shapes, radius) = look.blocks(plan);
@@ -91,7 +85,11 @@ fn start(
                     RenderTarget::from(image.clone()),
                     scene::view(radius, PICTURE_SIZE),
                     layer.clone(),
-                    SheetCamera { index, image },
+                    SheetCamera {
+                        image,
+                        label: contact::label(name, plan),
+                        picture: None,
+                    },
                 ));
                 c.spawn((scene::light(), layer.clone()));
                 for shape in shapes {
@@ -104,27 +102,26 @@ fn start(
 
 /// Every few frames, a screenshot of each picture not yet read back.
 fn ask_for_pictures(
-    mut sheets: Query<(Entity, &mut Sheet, &Children)>,
-    cameras: Query<&SheetCamera>,
+    mut sheets: Query<(&mut Sheet, &Children)>,
+    cameras: Query<(Entity, &SheetCamera)>,
     mut commands: Commands,
 ) {
-    for (entity, mut sheet, children) in &mut sheets {
+    for (mut sheet, children) in &mut sheets {
         sheet.frames += 1;
         if sheet.frames % FRAMES_PER_TRY != 0 {
             continue;
         }
-        for camera in cameras.iter_many(children) {
-            if sheet.pictures[camera.index].is_some() {
+        for (camera, c) in cameras.iter_many(children) {
+            if c.picture.is_some() {
                 continue;
             }
-            let index = camera.index;
-            commands.spawn(Screenshot::image(camera.image.clone())).observe(
-                move |captured: On<ScreenshotCaptured>, mut sheets: Query<&mut Sheet>| {
+            commands.spawn(Screenshot::image(c.image.clone())).observe(
+                move |captured: On<ScreenshotCaptured>, mut cameras: Query<&mut SheetCamera>| {
                     // A late answer to an earlier request must not undo a good picture.
-                    if let Ok(mut sheet) = sheets.get_mut(entity)
-                        && sheet.pictures[index].is_none()
+                    if let Ok(mut c) = cameras.get_mut(camera)
+                        && c.picture.is_none()
                     {
-                        sheet.pictures[index] = drawn(&captured.image);
+                        c.picture = drawn(&captured.image);
                     }
                 },
             );
@@ -134,29 +131,32 @@ fn ask_for_pictures(
 
 /// The picture, unless it shows nothing but the background yet.
 fn drawn(image: &Image) -> Option<RgbaImage> {
-    let picture = image.clone().try_into_dynamic().ok()?.to_rgba8();
+    let picture = crate::picture::rgba(image)?;
     let corner = *picture.get_pixel(0, 0);
     picture.pixels().any(|p| *p != corner).then_some(picture)
 }
 
 /// Tiles a sheet once all its pictures are in (or gives it up), and removes its scene.
-fn finish(sheets: Query<(Entity, &Sheet)>, mut commands: Commands, mut status: ResMut<Status>) {
-    for (entity, sheet) in &sheets {
-        let tiles: Option<Vec<Tile>> = sheet
-            .pictures
-            .iter()
-            .zip(&sheet.labels)
-            .map(|(picture, label)| {
-                picture.clone().map(|picture| Tile {
+fn finish(
+    sheets: Query<(Entity, &Sheet, &Children)>,
+    cameras: Query<&SheetCamera>,
+    mut commands: Commands,
+    mut status: ResMut<Status>,
+) {
+    for (entity, sheet, children) in &sheets {
+        let tiles: Option<Vec<Tile>> = cameras
+            .iter_many(children)
+            .map(|c| {
+                c.picture.clone().map(|picture| Tile {
                     picture,
-                    label: label.clone(),
+                    label: c.label.clone(),
                 })
             })
             .collect();
         let written = match tiles {
             Some(tiles) => contact::write(&tiles, &sheet.path()),
             None if sheet.frames >= MAX_FRAMES => {
-                Err(PictureError::NotWritten(sheet.path().display().to_string()))
+                Err(PictureError::NotDrawn(sheet.path().display().to_string()))
             }
             None => continue,
         };

@@ -4,6 +4,7 @@
 
 use super::Mode;
 use super::actions::{ActionSet, Status, TrialAction, UiAction};
+use crate::sim::physics::steps_in;
 use crate::sim::population::Population;
 use crate::sim::session::Session;
 use crate::trial::{self, DEFAULT_TRIAL_S, TRIAL_RANGE_S, TrialResult};
@@ -76,7 +77,7 @@ fn carry_out(
                 trials.running = Some(Running {
                     generation: population.generation(),
                     node: session.current,
-                    steps: trial::steps(seconds),
+                    steps: steps_in(seconds),
                     progress,
                     handle: std::thread::spawn(move || trial::run(population, seconds, counter)),
                 });

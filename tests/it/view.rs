@@ -617,11 +617,7 @@ fn a_trial_runs_off_the_frame_loop_and_ranks_as_headless_farthest_does() {
     watchmaker::sim::run_steps(&mut headless, 360);
     let runs: Vec<watchmaker::report::RunRow> = measured_robots(headless.world_mut())
         .into_iter()
-        .map(|(robot, m)| {
-            let population = Population::random(Settings::default());
-            let row = watchmaker::report::RobotRow::of(robot.slot, &population.robots()[robot.slot]);
-            row.with_run(robot, m).run.unwrap()
-        })
+        .map(|(robot, m)| watchmaker::report::RunRow::of(robot, m))
         .collect();
     let farthest = watchmaker::headless::pick(watchmaker::headless::Pick::Farthest, &runs, 0);
     assert_eq!(result.ranking[0].slot, farthest);
