@@ -3,8 +3,8 @@
 //! (1358 blocks). Each is run through the headless Bevy app (what the window and `headless`
 //! run), and as the same nine robots in bare rapier3d (one PhysicsPipeline per robot, no
 //! Bevy) built from the same assemblies and constants, once per candidate, each adding one
-//! change to the one before: per-block colliders with 8 x 8 solver effort for everyone (the
-//! old construction), merged boxes, the per-robot solver effort, and the nine worlds on every
+//! change to the one before: one collider per block or half-block with 8 x 8 solver effort
+//! for everyone, merged boxes, the per-robot solver effort, and the nine worlds on every
 //! core. Also the Bevy app with no robots, for the schedule's own cost.
 //!
 //! `cargo bench --bench sim`; real-time factor = 11 s / the measured time.
@@ -12,11 +12,11 @@
 use bevy_rapier3d::rapier::prelude::*;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use watchmaker::breeding::{Population, Settings};
 use watchmaker::sim::arena::Layout;
 use watchmaker::sim::assembly::Assembly;
 use watchmaker::sim::oscillator::target_angle;
 use watchmaker::sim::physics::*;
-use watchmaker::sim::population::{Population, Settings};
 use watchmaker::sim::{cores, headless_app, run_steps};
 
 const STEPS: u64 = 660;
@@ -30,7 +30,7 @@ fn generation_zero() -> Population {
 
 fn large_gen7() -> Population {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/large-gen7.json");
-    let saved = watchmaker::storage::load(std::path::Path::new(path)).expect("the test genome");
+    let saved = watchmaker::files::load(std::path::Path::new(path)).expect("the test genome");
     let params = saved.params();
     let mut population = generation_zero();
     population.adopt(saved.genome, params, "large-gen7.json");

@@ -1,20 +1,20 @@
-//! Watchmaker: breed modular robots grown by a gene regulatory network.
+//! Watchmaker: breed modular robots grown by a gene regulatory network. The folders are the
+//! layers, each importing only those above it in this list:
 //!
-//! `model` is the paper's developmental model in plain Rust; `sim` the Bevy plugins shared by
-//! the window and the headless mode; `view` the window on top of them; `storage` reads and
-//! writes genome files and `saved_genomes` the folder of them; `report` prints robot tables;
-//! `cli` is what the binary runs.
+//! - `model`: the paper in plain Rust (genome, GRN, hormones, growth, body plan, measures).
+//! - `breeding`: populations, the session's tree of generations and the pick rules, plain data.
+//! - `sim`: Bevy plugins without a window (generations, physics, arena, controller, measures).
+//! - `files`: genome and session files on disk, and the `saved_genomes/` folder.
+//! - `export`: the build bundle, the one block palette, and pictures rendered offscreen.
+//! - `runs`: batch work on the sim: headless runs, trials, solver effort, statistics.
+//! - `view`: the window: meshes, camera, picking, the egui panels, growth replay.
+//! - `cli`: clap and dispatch, and everything the commands print.
 
-pub mod build;
+pub mod breeding;
 pub mod cli;
-pub mod effort;
-pub mod headless;
+pub mod export;
+pub mod files;
 pub mod model;
-pub mod picture;
-pub mod report;
-pub mod saved_genomes;
+pub mod runs;
 pub mod sim;
-pub mod stats;
-pub mod storage;
-pub mod trial;
 pub mod view;

@@ -1,27 +1,16 @@
 //! The body plan: the blocks a grown organism becomes (noop, hinge, motor) on the grid, in
 //! birth order, so that hinge indices are the birth order the oscillator needs (SPEC 6).
 
-use super::growth::Voxel;
+use super::grid::{Voxel, face_neighbours};
 use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, VecDeque};
 
 /// Edge of every block, in metres (SPEC 4).
 pub const BLOCK_EDGE_M: f64 = 0.05;
-
-/// The six face directions of a voxel.
-pub const FACES: [[i32; 3]; 6] = [
-    [1, 0, 0],
-    [-1, 0, 0],
-    [0, 1, 0],
-    [0, -1, 0],
-    [0, 0, 1],
-    [0, 0, -1],
-];
-
-/// The grid axis (0 x, 1 y, 2 z) a direction along one axis points along; None for zero.
-pub fn axis_of(d: Voxel) -> Option<usize> {
-    (0..3).find(|&a| d[a] != 0)
-}
+/// Each kind's mass (SPEC 5): what the simulation weighs and the parts list sums.
+pub const NOOP_MASS_KG: f32 = 0.040;
+pub const HINGE_MASS_KG: f32 = 0.050;
+pub const MOTOR_MASS_KG: f32 = 0.080;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum BlockKind {
@@ -40,6 +29,16 @@ pub struct Block {
     /// Hinges only: towards the half that carries the motor born with it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub forward: Option<Voxel>,
+}
+
+impl BlockKind {
+    pub fn mass_kg(self) -> f32 {
+        match self {
+            BlockKind::Noop => NOOP_MASS_KG,
+            BlockKind::Hinge => HINGE_MASS_KG,
+            BlockKind::Motor => MOTOR_MASS_KG,
+        }
+    }
 }
 
 impl Block {
@@ -157,15 +156,4 @@ impl BodyPlan {
         }
         seen.into_iter().all(|s| s)
     }
-}
-
-/// The blocks sharing a face with `pos`, each with the direction from `pos` to it.
-pub fn face_neighbours(
-    index: &HashMap<Voxel, usize>,
-    pos: Voxel,
-) -> impl Iterator<Item = (usize, Voxel)> + '_ {
-    FACES.iter().filter_map(move |f| {
-        let d = Voxel::from(*f);
-        index.get(&(pos + d)).map(|&n| (n, d))
-    })
 }

@@ -37,6 +37,56 @@ impl Difference {
     pub fn summary(&self) -> String {
         format!("{}; {}", self.genome.summary(), self.body.summary())
     }
+
+    /// Every change, a line each, as `watchmaker diff` prints them under its summary line
+    /// and a card shows them.
+    pub fn details(&self) -> Vec<String> {
+        let (g, b) = (&self.genome, &self.body);
+        let protein = |p: &Protein| {
+            format!(
+                "{:?} id {} enhancer {} inhibitor {}",
+                p.kind, p.id, p.enhancer, p.inhibitor
+            )
+        };
+        let mut lines: Vec<String> = Vec::new();
+        lines.extend(
+            g.added
+                .iter()
+                .map(|p| format!("+ protein {}: {}", p.index, protein(&p.protein))),
+        );
+        lines.extend(
+            g.removed
+                .iter()
+                .map(|p| format!("- protein {}: {}", p.index, protein(&p.protein))),
+        );
+        lines.extend(
+            g.changed
+                .iter()
+                .map(|c| format!("~ protein {} {}: {} -> {}", c.index, c.attribute, c.old, c.new)),
+        );
+        for (name, value) in [("beta", g.beta), ("delta", g.delta)] {
+            lines.extend(value.map(|(old, new)| format!("~ {name}: {old} -> {new}")));
+        }
+        let inputs: Vec<String> = g.input_surfaces_changed.iter().map(u8::to_string).collect();
+        lines.push(format!(
+            "checkpoints: {} changed on {} surfaces; surfaces of the child's inputs among them: [{}]",
+            g.checkpoints_changed,
+            g.surfaces_changed.len(),
+            inputs.join(" ")
+        ));
+        let kinds = |c: &BlockCounts| format!("{} noop, {} hinge, {} motor", c.noop, c.hinge, c.motor);
+        let size = |[x, y, z]: [i32; 3]| format!("{x}x{y}x{z}");
+        lines.push(format!(
+            "body: {} -> {} blocks, size {} -> {}; gained {}; lost {}",
+            b.blocks_before,
+            b.blocks_after,
+            size(b.size_before),
+            size(b.size_after),
+            kinds(&b.gained),
+            kinds(&b.lost)
+        ));
+        lines
+    }
 }
 
 /// One attribute of a protein that differs, old and new.

@@ -5,15 +5,12 @@
 
 use super::body_plan::{Block, BlockKind, BodyPlan};
 use super::genome::{Genome, OUTPUT_COUNT};
+use super::grid::Voxel;
 use super::grn::{Grn, STEPS_PER_ACTION, Scratch};
 use super::hormones;
-use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::fmt;
-
-/// A grid cell's integer coordinates. Y is up, as in Bevy.
-pub type Voxel = Vector3<i32>;
 
 /// The paper's limits for the blind watchmaker: 20 steps, 10 stem cells.
 pub const DEFAULT_MAX_STEPS: usize = 20;

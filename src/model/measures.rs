@@ -4,8 +4,8 @@
 //! comment; the README gives the worked examples.
 
 use super::BlockKind;
-use super::body_plan::{BlockCounts, BodyPlan, face_neighbours};
-use super::growth::Voxel;
+use super::body_plan::{BlockCounts, BodyPlan};
+use super::grid::{Voxel, face_neighbours};
 use super::segments::Segmentation;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;

@@ -4,6 +4,7 @@
 pub mod body_plan;
 pub mod diff;
 pub mod genome;
+pub mod grid;
 pub mod grn;
 pub mod growth;
 pub mod hormones;
@@ -15,7 +16,8 @@ pub mod viability;
 
 pub use body_plan::{Block, BlockCounts, BlockKind, BodyPlan};
 pub use genome::{Genome, GenomeError, Protein, ProteinKind};
-pub use growth::{Action, DevParams, Growth, Organism, Orientation, Turn, Voxel, develop};
+pub use grid::Voxel;
+pub use growth::{Action, DevParams, Growth, Organism, Orientation, Turn, develop};
 pub use mutation::{MutationRate, mutate};
 pub use viability::{Individual, SameBodyAs, Viability};
 

@@ -7,8 +7,8 @@
 //! joined; a hinge whose halves end in different segments is a joint, the others are locked.
 
 use super::BlockKind;
-use super::body_plan::{BodyPlan, face_neighbours};
-use super::growth::Voxel;
+use super::body_plan::BodyPlan;
+use super::grid::{Voxel, face_neighbours};
 use super::mobility::{self, HingeLink};
 use std::collections::HashMap;
 

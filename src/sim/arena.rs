@@ -6,10 +6,11 @@
 
 use super::SimSet;
 use super::assembly::{Assembly, Linkage, SegmentPlan};
+use super::breed::{Current, GenerationStarted};
 use super::physics::{
     self, CLEARANCE_M, DROP_HEIGHT_M, FRICTION, GROUND_GROUP, Solver, SolverEffort, hinge_joint,
 };
-use super::population::{GenerationStarted, Population};
+use crate::breeding::Population;
 use crate::model::{BlockKind, BodyPlan};
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
@@ -47,6 +48,14 @@ pub struct BlockPart {
     pub block: usize,
     pub kind: BlockKind,
     pub half_extents: Vec3,
+}
+
+/// On a part that is half of a hinge block (or a whole one that could not be split): the
+/// hinge's axis and its anchor, the hinge block's centre, in this part's own frame.
+#[derive(Component, Debug, Clone, Copy, PartialEq)]
+pub struct HingeHalf {
+    pub axis: Vec3,
+    pub anchor: Vec3,
 }
 
 /// A hinge between two segments (an entity under the moving segment).
@@ -126,7 +135,7 @@ impl Layout {
 fn respawn(
     mut started: MessageReader<GenerationStarted>,
     mut commands: Commands,
-    population: Res<Population>,
+    population: Res<Current<Population>>,
     effort: Res<SolverEffort>,
     mut arena: ResMut<Arena>,
     old: Query<Entity, With<Robot>>,
@@ -216,14 +225,24 @@ fn spawn_segment(
         ))
         .with_children(|parent| {
             for part in &segment.parts {
-                parent.spawn((
+                let drawn = (
                     BlockPart {
                         block: part.block,
                         kind: part.kind,
                         half_extents: part.half_extents,
                     },
                     Transform::from_translation(part.centre - body_origin),
-                ));
+                );
+                // In one bundle: the window dresses a part as soon as it is added.
+                match part.hinge {
+                    Some((axis, block_centre)) => {
+                        let anchor = block_centre - part.centre;
+                        parent.spawn((drawn, HingeHalf { axis, anchor }));
+                    }
+                    None => {
+                        parent.spawn(drawn);
+                    }
+                }
             }
             // Massless: the body's mass is its blocks' (`segment_mass`).
             for b in segment.collision_boxes() {

@@ -2,8 +2,9 @@
 //! half-blocks move together, where each revolute joint sits and what torque it may apply.
 //! The Bevy spawning in `arena.rs` and the bare-Rapier benchmark both build from this.
 
-use super::physics::{HINGE_MASS_KG, MOTOR_MASS_KG, MOTOR_TORQUE_NM, NOOP_MASS_KG};
-use crate::model::body_plan::BLOCK_EDGE_M;
+use super::physics::MOTOR_TORQUE_NM;
+use crate::model::body_plan::{BLOCK_EDGE_M, HINGE_MASS_KG};
+use crate::model::grid::to_f32;
 use crate::model::mobility;
 use crate::model::segments::Segmentation;
 use crate::model::{BlockKind, BodyPlan, Voxel};
@@ -20,6 +21,9 @@ pub struct Part {
     /// Cuboid half-extents, metres.
     pub half_extents: Vec3,
     pub mass_kg: f32,
+    /// For a hinge block's part: its hinge axis and its block's centre (the joint's anchor),
+    /// in the robot's frame.
+    pub hinge: Option<(Vec3, Vec3)>,
 }
 
 /// Blocks joined rigidly: one dynamic rigid body.
@@ -263,6 +267,7 @@ impl Part {
             centre,
             half_extents,
             mass_kg,
+            hinge: None,
         }
     }
 }
@@ -278,6 +283,10 @@ fn block_parts(plan: &BodyPlan) -> Vec<(usize, Part)> {
     let mut parts = Vec::new();
     for (i, b) in plan.blocks.iter().enumerate() {
         let centre = centre_of(plan, i);
+        let hinge = b
+            .axis
+            .filter(|_| b.kind == BlockKind::Hinge)
+            .map(|a| (to_vec3(a), centre));
         match (b.kind, b.forward) {
             (BlockKind::Hinge, Some(forward)) => {
                 // Split across the forward axis: two slabs half a block thick.
@@ -285,20 +294,14 @@ fn block_parts(plan: &BodyPlan) -> Vec<(usize, Part)> {
                 let half = (Vec3::splat(edge) - f.abs() * edge / 2.0) / 2.0;
                 for (part, side) in [(2 * i, -1.0), (2 * i + 1, 1.0)] {
                     let part_centre = centre + f * side * edge / 4.0;
-                    parts.push((
-                        part,
-                        Part::new(i, BlockKind::Hinge, part_centre, half, HINGE_MASS_KG / 2.0),
-                    ));
+                    let half_block = Part::new(i, BlockKind::Hinge, part_centre, half, HINGE_MASS_KG / 2.0);
+                    parts.push((part, Part { hinge, ..half_block }));
                 }
             }
             (kind, _) => {
                 // A hinge without a forward axis cannot be split; it stays whole (and locked).
-                let mass = match kind {
-                    BlockKind::Noop => NOOP_MASS_KG,
-                    BlockKind::Hinge => HINGE_MASS_KG,
-                    BlockKind::Motor => MOTOR_MASS_KG,
-                };
-                parts.push((2 * i, Part::new(i, kind, centre, Vec3::splat(edge / 2.0), mass)));
+                let part = Part::new(i, kind, centre, Vec3::splat(edge / 2.0), kind.mass_kg());
+                parts.push((2 * i, Part { hinge, ..part }));
             }
         }
     }
@@ -307,7 +310,7 @@ fn block_parts(plan: &BodyPlan) -> Vec<(usize, Part)> {
 
 /// A grid vector as a Bevy vector (the same axes, y up).
 pub fn to_vec3(v: Voxel) -> Vec3 {
-    Vec3::new(v.x as f32, v.y as f32, v.z as f32)
+    Vec3::from_array(to_f32(v))
 }
 
 /// How far apart, in metres, the centres of two blocks `v` voxels apart are.

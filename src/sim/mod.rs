@@ -1,19 +1,20 @@
-//! The simulation layer: Bevy plugins that need no window. The window and the headless mode
-//! add exactly these; nothing here knows about meshes, cameras, the panel or the file format.
+//! The simulation layer: Bevy plugins that need no window, on top of the model and breeding's
+//! plain data. The window and the headless mode add exactly these; nothing here knows about
+//! meshes, cameras, the panel or the file format.
 
 pub mod arena;
 pub mod assembly;
-pub mod measure;
+pub mod breed;
+pub mod monitor;
 pub mod oscillator;
 pub mod physics;
-pub mod population;
-pub mod session;
 
+use crate::breeding::Population;
 use bevy::app::{TaskPoolOptions, TaskPoolThreadAssignmentPolicy};
 use bevy::prelude::*;
 
-/// Ordering across the sim's files. In `PreUpdate`, `Breed` (the population carries out
-/// [`population::Breed`] requests and announces [`population::GenerationStarted`]), then
+/// Ordering across the sim's files. In `PreUpdate`, `Breed` (the breeder carries out
+/// [`breed::Breed`] requests and announces [`breed::GenerationStarted`]), then
 /// `Spawn` (the arena drops the new robots), then `Reset` (clock and measurements start
 /// over), so whatever reacts to a new generation later in the frame sees its robots. In
 /// `FixedUpdate`, `Guard` then `Control` come before Rapier's step and `Tick` then `Measure`
@@ -35,12 +36,11 @@ pub enum SimSet {
 pub fn plugin(app: &mut App) {
     app.configure_sets(PreUpdate, (SimSet::Breed, SimSet::Spawn, SimSet::Reset).chain())
         .add_plugins((
-            population::plugin,
-            session::plugin,
+            breed::plugin,
             physics::plugin,
             oscillator::plugin,
             arena::plugin,
-            measure::plugin,
+            monitor::plugin,
         ));
 }
 
@@ -71,13 +71,13 @@ pub fn cores() -> usize {
 /// A headless app: the sim plugins on `MinimalPlugins`, one fixed 60 Hz physics step per
 /// `update()` and no sleeping between them, so it runs as fast as the CPU allows, the worlds
 /// stepped on every core.
-pub fn headless_app(population: population::Population) -> App {
+pub fn headless_app(population: Population) -> App {
     headless_app_on(population, cores())
 }
 
 /// As [`headless_app`], stepping the worlds on `threads` threads. A process has one set of
 /// task pools: the first app made in it decides their size.
-pub fn headless_app_on(population: population::Population, threads: usize) -> App {
+pub fn headless_app_on(population: Population, threads: usize) -> App {
     let mut app = App::new();
     app.add_plugins((
         MinimalPlugins.set(task_pools(threads)),
@@ -85,7 +85,7 @@ pub fn headless_app_on(population: population::Population, threads: usize) -> Ap
     ))
     .insert_resource(physics::StepThreads(threads))
     .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
-    .insert_resource(population)
+    .insert_resource(breed::Current(population))
     .add_plugins(plugin);
     app.finish();
     app.cleanup();

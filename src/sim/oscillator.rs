@@ -3,8 +3,8 @@
 
 use super::SimSet;
 use super::arena::{Frozen, Hinge};
+use super::breed::GenerationStarted;
 use super::physics::{HINGE_LIMIT_RAD, PHYSICS_HZ, drive};
-use super::population::GenerationStarted;
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 

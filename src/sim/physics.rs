@@ -24,9 +24,6 @@ pub const STEP_S: f64 = 1.0 / PHYSICS_HZ;
 pub fn steps_in(seconds: f64) -> u64 {
     (seconds * PHYSICS_HZ).round().max(1.0) as u64
 }
-pub const NOOP_MASS_KG: f32 = 0.040;
-pub const HINGE_MASS_KG: f32 = 0.050;
-pub const MOTOR_MASS_KG: f32 = 0.080;
 /// Torque one motor block adds to a hinge it touches.
 pub const MOTOR_TORQUE_NM: f32 = 0.4;
 /// Coulomb friction of every block and of the ground (Rapier averages the two).
@@ -106,10 +103,9 @@ impl Solver {
             dt: STEP_S as f32,
             num_solver_iterations: self.passes.max(1),
             num_internal_pgs_iterations: self.sweeps.max(1),
-            // Rapier's CCD moves a fast body back to its first impact with the ground after
-            // the solve, joints ignored: a falling arm's tip hit the ground at 5 m/s and its
-            // hinges came 12 to 24 mm apart for one step. Nothing here needs CCD: the only
-            // fixed collider is the ground, too thick to pass through in one step.
+            // CCD moves a fast body back to its impact after the solve, joints ignored, so
+            // joints come apart (README, "Simulation decisions"). Nothing here needs it: the
+            // only fixed collider is the ground, too thick to pass through in one step.
             max_ccd_substeps: 0,
             ..default()
         }
@@ -136,10 +132,9 @@ impl SolverEffort {
     }
 
     /// Passes x sweeps that keep a robot's hinges within 0.05 rad of their stops, by its
-    /// number of joints (the rows of the chains and loops the solver must hold): measured
-    /// with `watchmaker effort` on generation 0 of seed 1 and on `large-gen7.json` adopted on
-    /// seeds 1 to 6 (README, "Solver effort"). A robot without joints has only contacts
-    /// to solve.
+    /// number of joints (the rows of the chains and loops the solver must hold), as
+    /// `watchmaker effort` measured them (README, "Solver effort"). A robot without joints
+    /// has only contacts to solve.
     pub fn needed(assembly: &Assembly) -> Solver {
         match assembly.joints.len() {
             0 => Solver::impulse(4, 1),

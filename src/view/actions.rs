@@ -4,31 +4,31 @@
 
 use super::Mode;
 use super::cards::SortBy;
-use crate::sim::population::Settings;
+use crate::breeding::Settings;
 use bevy::prelude::*;
 use std::path::PathBuf;
 
 #[derive(Message, Clone, Debug, PartialEq)]
 pub enum UiAction {
-    /// Looking at the robots (camera.rs, in Live).
+    /// Looking at the robots (input/camera.rs, in Live).
     View(ViewAction),
-    /// Making generations (breeding.rs, in Live).
+    /// Making generations (breeding/, in Live).
     Breed(BreedAction),
     /// The sim clock (clock.rs, in Live).
     Clock(ClockAction),
-    /// Moving through the session's generations (history.rs, in Live).
+    /// Moving through the session's generations (history/, in Live).
     History(HistoryAction),
-    /// Files of `saved_genomes/` that leave the robots as they are (files.rs, in any mode).
+    /// Files of `saved_genomes/` that leave the robots as they are (files/, in any mode).
     File(FileAction),
-    /// How the robot cards are listed (cards.rs, in any mode).
+    /// How the robot cards are listed (cards/, in any mode).
     Cards(CardAction),
-    /// Locomotion trials of the current nine (trial.rs, in Live).
+    /// Locomotion trials of the current nine (trial/, in Live).
     Trial(TrialAction),
-    /// The plots window (plots.rs, in any mode).
+    /// The plots window (plots/, in any mode).
     Plots(PlotAction),
-    /// Open the selected robot's growth replay (replay.rs, in Live).
+    /// Open the selected robot's growth replay (replay/, in Live).
     EnterReplay,
-    /// Controls of an open replay (replay.rs, in Replay).
+    /// Controls of an open replay (replay/, in Replay).
     Replay(ReplayControl),
 }
 
@@ -216,7 +216,7 @@ pub enum ActionSet {
     CarryOut,
 }
 
-pub(super) fn plugin(app: &mut App) {
+pub(in crate::view) fn plugin(app: &mut App) {
     app.add_message::<UiAction>()
         .init_resource::<Status>()
         .configure_sets(Update, (ActionSet::Ask, ActionSet::CarryOut).chain())

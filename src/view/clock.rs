@@ -1,11 +1,16 @@
 //! Pause, resume and the speed of the sim clock, from the window (Live only: a replay keeps
-//! the clock paused and gives it back as it was), and the speed the simulation really runs
-//! at, which falls below the chosen one when physics cannot keep up.
+//! the clock paused and gives it back as it was), the speed the simulation really runs at,
+//! which falls below the chosen one when physics cannot keep up, and the clock's line and
+//! buttons in the side panel.
 
 use super::Mode;
-use super::actions::{ActionSet, ClockAction, UiAction};
-use crate::sim::oscillator::SimClock;
+use super::actions::{ActionSet, BreedAction, ClockAction, UiAction};
+use crate::sim::oscillator::{CYCLE_S, MAX_SPEED, MIN_SPEED, Phase, SETTLE_S, SimClock};
 use bevy::prelude::*;
+use bevy_egui::egui;
+
+const SPEEDS: [f32; 6] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0];
+const _: () = assert!(SPEEDS[0] >= MIN_SPEED && SPEEDS[5] <= MAX_SPEED);
 
 /// Simulated seconds per real second over the last [`SPEED_WINDOW_S`] of real time; None
 /// while paused or not yet measured.
@@ -25,7 +30,7 @@ impl RunningSpeed {
     }
 }
 
-pub(super) fn plugin(app: &mut App) {
+pub(in crate::view) fn plugin(app: &mut App) {
     app.init_resource::<RunningSpeed>().add_systems(
         Update,
         (
@@ -63,4 +68,45 @@ fn control(mut actions: MessageReader<UiAction>, mut clock: ResMut<SimClock>) {
             ClockAction::SetSpeed(speed) => clock.set_speed(speed),
         }
     }
+}
+
+/// "t = 6.2 s · oscillating, first half (1.2 of 6 s)".
+pub fn clock_line(clock: &SimClock) -> String {
+    let t = clock.seconds();
+    let phase = match clock.phase() {
+        Phase::Settling => format!("settling ({:.1} of {SETTLE_S:.0} s)", t),
+        Phase::Oscillating { first_half } => format!(
+            "oscillating, {} half ({:.1} of {CYCLE_S:.0} s)",
+            if first_half { "first" } else { "second" },
+            (t - SETTLE_S).rem_euclid(CYCLE_S)
+        ),
+    };
+    let paused = if clock.paused() { " · paused" } else { "" };
+    format!("t = {t:.1} s · {phase}{paused}")
+}
+
+/// Pause or resume, Restart, and the speeds.
+pub fn clock_buttons(ui: &mut egui::Ui, clock: &SimClock, actions: &mut MessageWriter<UiAction>) {
+    ui.horizontal(|ui| {
+        let pause = if clock.paused() { "Resume (P)" } else { "Pause (P)" };
+        if ui.button(pause).clicked() {
+            actions.write(UiAction::Clock(ClockAction::TogglePause));
+        }
+        if ui.button("Restart (Space)").clicked() {
+            actions.write(UiAction::Breed(BreedAction::Restart));
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("speed");
+        for s in SPEEDS {
+            let label = if s < 1.0 {
+                format!("×{s}")
+            } else {
+                format!("×{s:.0}")
+            };
+            if ui.selectable_label(clock.speed() == s, label).clicked() {
+                actions.write(UiAction::Clock(ClockAction::SetSpeed(s)));
+            }
+        }
+    });
 }

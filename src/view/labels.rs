@@ -1,9 +1,9 @@
 //! Labels painted over the scene: the pad numbers in the live arena, the stem-cell ids in a
 //! replay. They go where the panels leave room.
 
-use super::camera::PanelArea;
+use super::input::camera::PanelArea;
 use super::replay::Replay;
-use super::scene::PAD_FRACTION;
+use super::scenery::PAD_FRACTION;
 use super::side_panel::{PanelSet, SELECTED_MARK};
 use super::{Mode, Selection};
 use crate::sim::arena::Arena;
@@ -14,7 +14,7 @@ use egui::{Align2, Color32, FontId};
 
 const STEM_LABEL_COLOUR: Color32 = Color32::from_rgb(20, 90, 30);
 
-pub(super) fn plugin(app: &mut App) {
+pub(in crate::view) fn plugin(app: &mut App) {
     app.add_systems(EguiPrimaryContextPass, labels.in_set(PanelSet::Labels));
 }
 

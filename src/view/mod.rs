@@ -1,59 +1,36 @@
 //! The window (DESIGN "view"): meshes, camera, picking, the egui panels and the growth
 //! replay, added on top of the unchanged sim plugins. Buttons, keys and clicks all become
-//! [`actions::UiAction`] messages; each group of them has one handler, in its own file.
+//! [`actions::UiAction`] messages; each group of them has one handler, in the folder (or
+//! file) of its group, beside that group's state and its part of the panels.
 
 pub mod actions;
 pub mod breeding;
-pub mod camera;
 pub mod cards;
 pub mod clock;
 pub mod files;
 pub mod history;
-pub mod history_panel;
-pub mod keys;
+pub mod input;
 pub mod labels;
 pub mod options;
-pub mod picking;
 pub mod plots;
-pub mod plots_panel;
 pub mod replay;
-pub mod replay_panel;
-pub mod replay_scene;
-pub mod scene;
+pub mod scenery;
 pub mod screenshot;
-pub mod sheet;
 pub mod side_panel;
+pub mod state;
 pub mod trial;
-pub mod trial_panel;
 
 pub use options::{GuiError, GuiOptions, GuiRequest};
+pub use state::{Mode, SavedGenomesDir, Selection};
 
+use crate::sim::breed::Current;
 use bevy::prelude::*;
 use bevy::window::WindowResolution;
+use input::{camera, keys, picking};
 use std::path::PathBuf;
 
 /// The window's size in logical pixels; screenshots have this size at scale factor 1.
 pub const WINDOW_SIZE: (u32, u32) = (1280, 720);
-
-/// Live: the nine robots move. Replay: the selected robot's growth, step by step; the live
-/// simulation is paused and hidden meanwhile and resumes untouched.
-#[derive(States, Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
-pub enum Mode {
-    #[default]
-    Live,
-    Replay,
-}
-
-/// Which robot is chosen (clicked, or keys 1-9) and which the pointer is over; 0-based slots.
-#[derive(Resource, Debug, Default, Clone, Copy, PartialEq, Eq)]
-pub struct Selection {
-    pub selected: Option<usize>,
-    pub hovered: Option<usize>,
-}
-
-/// The folder that Save, Load and Export use.
-#[derive(Resource, Debug, Clone)]
-pub struct SavedGenomesDir(pub PathBuf);
 
 /// What the window's commands need beyond the sim, without drawing anything: the mode, the
 /// selection and the handler of every [`actions::UiAction`]. The window adds it; tests add
@@ -101,23 +78,23 @@ pub fn app(options: GuiOptions) -> App {
         MeshPickingPlugin,
         bevy_panorbit_camera::PanOrbitCameraPlugin,
     ))
-    .insert_resource(options.population)
-    .insert_resource(options.session)
+    .insert_resource(Current(options.population))
+    .insert_resource(Current(options.session))
     .insert_resource(options.session_file)
     .add_plugins(crate::sim::plugin);
     controls(&mut app, options.saved_genomes, options.select);
     app.add_plugins((
         keys::plugin,
-        scene::plugin,
+        scenery::plugin,
         picking::plugin,
         side_panel::plugin,
-        history_panel::plugin,
-        replay_panel::plugin,
-        replay_scene::plugin,
+        history::window::plugin,
+        replay::panel::plugin,
+        replay::cells::plugin,
         labels::plugin,
-        trial_panel::plugin,
-        plots_panel::plugin,
-        sheet::plugin,
+        trial::ranking::plugin,
+        plots::window::plugin,
+        files::export_sheet::plugin,
     ));
     screenshot::add(&mut app, options.select, options.replay_step, options.screenshot);
     app

@@ -1,12 +1,13 @@
 //! What `watchmaker gui` is asked for, checked before a window opens: a bad argument is one
 //! line and no window.
 
+use super::breeding::request;
 use super::history::SessionPath;
 use super::screenshot;
-use crate::saved_genomes::{self, SavedGenomesError};
-use crate::sim::population::{Breed, BreedRefused, Breeder, Population, Settings};
-use crate::sim::session::{Grown, Session};
-use crate::storage::{self, FileError};
+use crate::breeding::{Grown, Population, Session, Settings};
+use crate::files::saved_genomes;
+use crate::files::{self, FileError};
+use crate::sim::breed::{Breed, BreedRefused, Breeder};
 use std::path::PathBuf;
 use std::time::SystemTime;
 
@@ -68,8 +69,6 @@ pub enum GuiError {
     NotAFolder(String),
     #[error(transparent)]
     File(#[from] FileError),
-    #[error(transparent)]
-    Open(#[from] SavedGenomesError),
     #[error("{0}: {1}")]
     Reopen(String, BreedRefused),
     #[error(
@@ -121,8 +120,8 @@ impl GuiRequest {
         });
         let mut session = Session::start(&population);
         let (path, request) = match (&self.session, &self.open) {
-            (Some(path), _) => (path, Breed::Resume(Box::new(storage::load_session(path)?))),
-            (None, Some(path)) => (path, saved_genomes::opening(path)?),
+            (Some(path), _) => (path, Breed::Resume(Box::new(files::load_session(path)?))),
+            (None, Some(path)) => (path, request(files::load_document(path)?, path)),
             (None, None) => return Ok((population, session, None)),
         };
         let resumed = matches!(request, Breed::Resume(_)).then(|| path.clone());

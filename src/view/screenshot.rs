@@ -76,7 +76,7 @@ fn f12(keys: Res<ButtonInput<KeyCode>>, mut commands: Commands) {
     }
     let name = format!(
         "watchmaker-{}.png",
-        crate::storage::utc_timestamp(std::time::SystemTime::now())
+        crate::files::utc_timestamp(std::time::SystemTime::now())
     );
     commands
         .spawn(Screenshot::primary_window())

@@ -564,7 +564,7 @@ fn headless_writes_its_lineage_as_a_session_that_regrows_its_picks() {
         "o",
     ];
     let doc: serde_json::Value = serde_json::from_str(&ok(&watchmaker(&args, dir.path()))).unwrap();
-    let session = watchmaker::storage::load_session(&dir.path().join("o/session.ron")).unwrap();
+    let session = watchmaker::files::load_session(&dir.path().join("o/session.ron")).unwrap();
     assert_eq!(session.nodes.len(), 3);
     assert_eq!(session.current, 2);
     for (g, generation) in doc["generations"].as_array().unwrap().iter().enumerate() {
@@ -573,7 +573,7 @@ fn headless_writes_its_lineage_as_a_session_that_regrows_its_picks() {
         // The regrown generation holds the very genome the run saved for its pick.
         let regrown = session.regrow(g).unwrap();
         let saved =
-            watchmaker::storage::load(&dir.path().join(format!("o/gen{g}-robot{}.ron", picked + 1))).unwrap();
+            watchmaker::files::load(&dir.path().join(format!("o/gen{g}-robot{}.ron", picked + 1))).unwrap();
         assert_eq!(regrown.robots()[picked].genome, saved.genome, "generation {g}");
     }
 }
@@ -633,10 +633,10 @@ fn headless_starts_from_saved_genomes_unchanged_in_the_first_slots() {
         let first = &doc["generations"][0];
         assert_eq!(first["generation"], 1, "adopted as Load adopts");
         assert_eq!(first["adopted"], "gen0-robot4.ron");
-        let session = watchmaker::storage::load_session(&dir.path().join("o/session.ron")).unwrap();
+        let session = watchmaker::files::load_session(&dir.path().join("o/session.ron")).unwrap();
         let adopted = session.regrow(1).unwrap();
         for (slot, f) in given.iter().enumerate() {
-            let saved = watchmaker::storage::load(&dir.path().join(f)).unwrap();
+            let saved = watchmaker::files::load(&dir.path().join(f)).unwrap();
             assert_eq!(
                 adopted.robots()[slot].genome,
                 saved.genome,

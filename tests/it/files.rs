@@ -1,15 +1,17 @@
-//! The `saved_genomes/` folder as the window's Save, Load and Export buttons use it.
+//! Files on disk: the `saved_genomes/` folder as the window's Save and Load buttons use it,
+//! and the writes that never lose or replace a file.
 
 use crate::Scratch;
 use std::fs;
-use std::time::{Duration, SystemTime};
+use watchmaker::breeding::{Population, Settings};
+use watchmaker::files::saved_genomes::{self, Listing, saved_genome};
+use watchmaker::files::{self, Format, MAX_FILE_BYTES, load, write_new, write_replacing};
 use watchmaker::model::DevParams;
-use watchmaker::saved_genomes::{self, Listing, saved_genome};
+use watchmaker::sim::breed::Current;
 use watchmaker::sim::headless_app;
-use watchmaker::sim::population::{Population, Settings};
-use watchmaker::storage::{self, DevelopmentReport, Format};
+use watchmaker::view::breeding::request;
 
-fn population() -> Population {
+pub fn population() -> Population {
     Population::random(Settings::default())
 }
 
@@ -65,7 +67,7 @@ fn corrupt_files_are_listed_with_their_problem_and_load_changes_nothing() {
     assert!(listed[2].summary().contains("line"), "{}", listed[2].summary());
 
     for bad in ["truncated.ron", "binary.json", "gone.ron"] {
-        let e = saved_genomes::opening(&folder.join(bad)).unwrap_err().to_string();
+        let e = files::load_document(&folder.join(bad)).unwrap_err().to_string();
         assert!(e.contains(bad), "{e}");
         assert_eq!(e.lines().count(), 1, "{e}");
     }
@@ -79,14 +81,14 @@ fn load_makes_the_file_the_parent_of_a_new_generation_grown_with_its_parameters(
     let mut small = saved.clone();
     (small.max_steps, small.max_stem_cells) = (12, 6);
     let path = dir.path().join("small.ron");
-    storage::save_new(&path, &small, Format::Ron).unwrap();
+    files::save_new(&path, &small, Format::Ron).unwrap();
 
     let mut app = headless_app(population());
     app.update();
     app.world_mut()
-        .write_message(saved_genomes::opening(&path).unwrap());
+        .write_message(request(files::load_document(&path).unwrap(), &path));
     app.update();
-    let p = app.world().resource::<Population>();
+    let p = app.world().resource::<Current<Population>>();
     assert_eq!(p.generation(), 1);
     assert_eq!(
         p.robots()[0].genome,
@@ -102,90 +104,83 @@ fn load_makes_the_file_the_parent_of_a_new_generation_grown_with_its_parameters(
     assert_eq!(p.current().source.as_deref(), Some("small.ron"));
 }
 
-fn file_names(export: &saved_genomes::Export) -> Vec<std::ffi::OsString> {
-    export
-        .files
-        .iter()
-        .map(|f| f.file_name().unwrap().to_owned())
-        .collect()
-}
-
 #[test]
-fn export_writes_ron_json_and_the_body_plan_of_each_chosen_robot() {
-    let dir = Scratch::new("files-export");
-    let p = population();
-    let t = SystemTime::UNIX_EPOCH + Duration::from_secs(1_765_000_000);
-    let export = saved_genomes::export(dir.path(), &p, &[0, 6], t).unwrap();
-    assert_eq!(export.folder, dir.path().join("export-20251206-054640"));
-    let names = file_names(&export);
-    let bundle = |k: usize| {
-        [
-            ".ron",
-            ".json",
-            "-blueprint.json",
-            "-blocks.csv",
-            "-hinges.csv",
-            "-latches.csv",
-            "-parts.txt",
-            "-steps.txt",
-            ".glb",
-            ".stl",
-            "-body.json",
-        ]
-        .map(|end| format!("robot{k}{end}"))
-    };
-    let expected: Vec<std::ffi::OsString> = bundle(1).into_iter().chain(bundle(7)).map(Into::into).collect();
-    assert_eq!(names, expected);
-    let per_robot = expected.len() / 2;
-    for (slot, files) in [(0, &export.files[..per_robot]), (6, &export.files[per_robot..])] {
-        let ron = storage::load(&files[0]).unwrap();
-        let json = storage::load(&files[1]).unwrap();
-        assert_eq!(ron, json);
-        assert_eq!(ron, saved_genome(&p, slot).unwrap());
-        let body: DevelopmentReport =
-            serde_json::from_str(&fs::read_to_string(&files[per_robot - 1]).unwrap()).unwrap();
-        assert_eq!(body.blocks, p.robots()[slot].body_plan.blocks);
-        assert_eq!(body.steps, p.robots()[slot].growth.steps);
-    }
-    let again = saved_genomes::export(dir.path(), &p, &[1], t).unwrap();
-    assert_eq!(
-        again.folder,
-        dir.path().join("export-20251206-054640-1"),
-        "a second export in the same second gets its own folder, numbered like files"
-    );
+fn write_new_never_overwrites_and_leaves_no_temporary_files() {
+    let dir = Scratch::new("write");
+    let path = dir.path().join("g.ron");
+    let first = write_new(&path, b"one").unwrap();
+    let second = write_new(&path, b"two").unwrap();
+    let third = write_new(&path, b"three").unwrap();
+    assert_eq!(first, path);
+    assert_eq!(second, dir.path().join("g-1.ron"));
+    assert_eq!(third, dir.path().join("g-2.ron"));
+    assert_eq!(fs::read(&path).unwrap(), b"one");
+    assert_eq!(fs::read(&second).unwrap(), b"two");
+    let names: Vec<_> = fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 3, "{names:?}");
+    let missing = write_new(&dir.path().join("nope/g.ron"), b"x").unwrap_err();
     assert!(
-        saved_genomes::export(dir.path(), &p, &[], t).is_err(),
-        "nothing ticked"
+        missing.problem.to_string().contains("does not exist"),
+        "{missing}"
     );
 }
 
 #[test]
-fn an_export_of_mutants_says_what_mutated_in_each() {
-    let dir = Scratch::new("files-export-diff");
-    let mut p = population();
-    p.evolve(4).unwrap();
-    let t = SystemTime::UNIX_EPOCH + Duration::from_secs(1_765_000_000);
-    let export = saved_genomes::export(dir.path(), &p, &[1], t).unwrap();
-    let names = file_names(&export);
-    let last: Vec<_> = names.iter().rev().take(2).rev().cloned().collect();
-    assert_eq!(
-        last,
-        ["robot2-body.json", "robot2-diff.json"],
-        "after the build bundle"
-    );
-    assert_eq!(names.len(), 12);
-    let diff: serde_json::Value =
-        serde_json::from_str(&fs::read_to_string(export.files.last().unwrap()).unwrap()).unwrap();
-    assert_eq!(diff["parent"], "generation 0 robot 5");
-    assert_eq!(diff["child"], "generation 1 robot 2");
-    let expected = p.difference(1).unwrap();
-    assert_eq!(
-        diff["genome"]["checkpoints_changed"],
-        expected.genome.checkpoints_changed
-    );
-    assert_eq!(diff["body"]["blocks_after"], p.robots()[1].body_plan.blocks.len());
+fn an_oversized_or_missing_file_is_refused_before_parsing() {
+    let dir = Scratch::new("load");
+    let big = dir.path().join("big.ron");
+    fs::write(&big, vec![b' '; (MAX_FILE_BYTES + 10) as usize]).unwrap();
     assert!(
-        population().difference(0).is_none(),
-        "a random robot has no parent"
+        load(&big)
+            .unwrap_err()
+            .problem
+            .to_string()
+            .contains("larger than")
+    );
+    assert!(
+        load(&dir.path().join("none.ron"))
+            .unwrap_err()
+            .problem
+            .to_string()
+            .contains("no such file")
+    );
+    assert!(
+        load(dir.path())
+            .unwrap_err()
+            .problem
+            .to_string()
+            .contains("folder")
+    );
+    let binary = dir.path().join("bin.ron");
+    fs::write(&binary, [0xff, 0xfe, 0x00]).unwrap();
+    assert!(load(&binary).unwrap_err().problem.to_string().contains("UTF-8"));
+}
+
+#[test]
+fn write_replacing_swaps_the_whole_file_or_leaves_the_old_one() {
+    let dir = Scratch::new("replace");
+    let path = dir.path().join("session.ron");
+    write_replacing(&path, b"first version").unwrap();
+    write_replacing(&path, b"second").unwrap();
+    assert_eq!(fs::read(&path).unwrap(), b"second");
+    let names: Vec<_> = fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, ["session.ron"], "no temporary file is left");
+    // A replacement that cannot land (a folder stands in the way) changes nothing.
+    let blocked = dir.path().join("blocked.ron");
+    fs::create_dir(&blocked).unwrap();
+    fs::write(blocked.join("inside"), b"x").unwrap();
+    assert!(write_replacing(&blocked, b"new").is_err());
+    assert!(blocked.join("inside").is_file());
+    assert!(write_replacing(&dir.path().join("nope/s.ron"), b"x").is_err());
+    assert_eq!(
+        fs::read_dir(dir.path()).unwrap().count(),
+        2,
+        "nothing left behind"
     );
 }

@@ -271,6 +271,23 @@ impl Window {
         std::thread::sleep(Duration::from_millis(500));
     }
 
+    /// Sends `keys` to the window and waits for the log line that says what they did.
+    fn press(&mut self, id: &str, keys: &str, done: &str) {
+        self.xdotool(&["windowfocus", id]);
+        self.xdotool(&["key", keys]);
+        assert!(
+            self.wait_for(done, Duration::from_secs(30)),
+            "{keys} did nothing: {:?}",
+            self.seen
+        );
+    }
+
+    /// The window's title, once it has had a few frames to follow the generation.
+    fn titled(&self, id: &str, title: &str) {
+        std::thread::sleep(Duration::from_secs(3));
+        assert_eq!(self.xdotool(&["getwindowname", id]), title);
+    }
+
     /// Waits up to `timeout` for a log line containing `text`.
     fn wait_for(&mut self, text: &str, timeout: Duration) -> bool {
         let end = Instant::now() + timeout;
@@ -326,18 +343,8 @@ fn clicking_a_robot_selects_it_and_e_breeds_its_mutants() {
             .iter()
             .any(|l| l.contains("selected robot") && !l.contains("robot 5"))
     );
-    window.xdotool(&["windowfocus", &id]);
-    window.xdotool(&["key", "e"]);
-    assert!(
-        window.wait_for("generation 1: nine mutants of robot 5", Duration::from_secs(30)),
-        "E did nothing: {:?}",
-        window.seen
-    );
-    std::thread::sleep(Duration::from_secs(3));
-    assert_eq!(
-        window.xdotool(&["getwindowname", &id]),
-        "Watchmaker - generation 1 (seed 1)"
-    );
+    window.press(&id, "e", "generation 1: nine mutants of robot 5");
+    window.titled(&id, "Watchmaker - generation 1 (seed 1)");
 }
 
 #[test]
@@ -458,4 +465,20 @@ fn render_draws_each_body_offscreen_and_tiles_a_sheet_without_replacing_files() 
         dir.path().join("pics/sheet-1.png").is_file(),
         "the first sheet is kept"
     );
+}
+
+#[test]
+fn a_quick_ctrl_z_goes_back_to_the_previous_generation() {
+    if !display_available() {
+        return;
+    }
+    let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = Scratch::new("gui-undo");
+    let mut window = Window::open(dir.path());
+    let id = window.rendering();
+    window.press(&id, "5", "selected robot 5");
+    window.press(&id, "e", "generation 1: nine mutants of robot 5");
+    // Ctrl pressed and released between two frames at llvmpipe's few frames a second.
+    window.press(&id, "ctrl+z", "generation 0 again");
+    window.titled(&id, "Watchmaker - generation 0 (seed 1)");
 }

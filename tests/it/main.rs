@@ -1,11 +1,15 @@
-//! One integration-test binary (it links once): the CLI as a user runs it, and files on disk.
+//! One integration-test binary (it links once), a file per layer as `src/` has them:
+//! breeding (sessions), sim (the physics and the arena in a headless app), files (on disk),
+//! export, runs (headless runs, picks, trials), view (the window's handlers, headless), gui
+//! (the real window under Xvfb) and cli (the commands as a user runs them).
 
+mod breeding;
 mod cli;
+mod export;
 mod files;
 mod gui;
-mod session;
+mod runs;
 mod sim;
-mod storage;
 mod view;
 
 use std::fs;

@@ -4,14 +4,15 @@
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 use std::f32::consts::FRAC_PI_3;
+use watchmaker::breeding::{Population, Settings};
+use watchmaker::files::saved_genomes::saved_genome;
 use watchmaker::model::{Block, BlockKind, BodyPlan, DevParams, Genome, Individual, Voxel, seeded_rng};
-use watchmaker::saved_genomes::saved_genome;
 use watchmaker::sim::arena::{Hinge, PartOf, Robot, Segment};
 use watchmaker::sim::assembly::Assembly;
-use watchmaker::sim::measure::{RobotMeasure, hinge_angle, measured_robots};
+use watchmaker::sim::breed::{Breed, Current};
+use watchmaker::sim::monitor::{RobotMeasure, hinge_angle, measured_robots};
 use watchmaker::sim::oscillator::SimClock;
 use watchmaker::sim::physics::{MOTOR_TORQUE_NM, Solver, SolverEffort};
-use watchmaker::sim::population::{Breed, Population, Settings};
 use watchmaker::sim::{headless_app, run_steps};
 
 const SETTLED: u64 = 300; // 5 s
@@ -509,7 +510,7 @@ fn two_runs_from_one_seed_end_bit_identical() {
     let mut app = App::new();
     app.add_plugins((MinimalPlugins, bevy::transform::TransformPlugin))
         .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
-        .insert_resource(Population::random(Settings::default()))
+        .insert_resource(Current(Population::random(Settings::default())))
         .add_plugins(watchmaker::sim::plugin);
     app.finish();
     app.cleanup();
@@ -555,7 +556,7 @@ fn twenty_generations_leak_no_entities() {
             .sum();
         extra.push(app.world().entities().count_spawned() as usize - robot_entities);
     }
-    assert_eq!(app.world().resource::<Population>().generation(), 20);
+    assert_eq!(app.world().resource::<Current<Population>>().generation(), 20);
     assert!(
         extra.windows(2).all(|w| w[0] == w[1]),
         "entities besides the robots: {extra:?}"
@@ -718,9 +719,8 @@ fn gantry(arm: i32, extra_motor: bool) -> BodyPlan {
 
 #[test]
 fn a_hinge_holds_up_to_its_motors_torque_and_no_more() {
-    use watchmaker::sim::physics::{
-        GRAVITY_M_S2, HINGE_MASS_KG, MOTOR_MASS_KG, MOTOR_STIFFNESS_NM_PER_RAD, NOOP_MASS_KG,
-    };
+    use watchmaker::model::body_plan::{HINGE_MASS_KG, MOTOR_MASS_KG, NOOP_MASS_KG};
+    use watchmaker::sim::physics::{GRAVITY_M_S2, MOTOR_STIFFNESS_NM_PER_RAD};
     // Gravity torque about the hinge of an arm held straight out: half the hinge at 1.25 cm,
     // the motor at 5 cm, then noops at 10, 15, ... cm.
     let load = |arm: i32| {
@@ -829,64 +829,9 @@ fn with_distinct_bodies_no_mutant_repeats_its_parent_or_a_sibling_unmarked() {
     assert!(on_same <= on_marked);
 }
 
-fn run_row(displacement_m: f32, worst_stop_excess_rad: f32) -> watchmaker::report::RunRow {
-    watchmaker::report::RunRow {
-        hinges: 1,
-        locked_hinges: vec![],
-        segments: 2,
-        displacement_m,
-        core: [0.0; 3],
-        centre_of_mass: [0.0; 3],
-        max_abs_angle_rad: vec![Some(FRAC_PI_3 + worst_stop_excess_rad)],
-        unstable: false,
-        unstable_at_s: None,
-        worst_stop_excess_rad,
-        past_stops: worst_stop_excess_rad > 0.05,
-        widest_anchor_gap_m: 0.0,
-        joints_apart: false,
-    }
-}
-
-#[test]
-fn a_robot_whose_hinge_passed_its_stop_is_flagged_and_wins_farthest_only_when_all_did() {
-    let mut within = RobotMeasure::default();
-    within.max_abs_angle = vec![Some(FRAC_PI_3 + 0.04), None, Some(0.3)];
-    assert!((within.worst_stop_excess_rad() - 0.04).abs() < 1e-6);
-    assert!(!within.past_stops(), "0.04 rad past is within the tolerance");
-    let mut past = RobotMeasure::default();
-    past.max_abs_angle = vec![Some(0.2), Some(FRAC_PI_3 + 0.3)];
-    assert!(past.past_stops());
-    assert!((past.worst_stop_excess_rad() - 0.3).abs() < 1e-6);
-    assert_eq!(RobotMeasure::default().worst_stop_excess_rad(), 0.0);
-
-    use watchmaker::headless::{Pick, pick};
-    let rows = [run_row(0.5, 0.3), run_row(0.2, 0.0), run_row(0.3, 0.01)];
-    assert_eq!(pick(Pick::Farthest, &rows, 1), 2, "the farthest honest robot");
-    let all_past = [run_row(0.5, 0.3), run_row(0.7, 0.2)];
-    assert_eq!(
-        pick(Pick::Farthest, &all_past, 1),
-        1,
-        "the farthest when every one passed"
-    );
-    let mut table = Vec::new();
-    let row = |slot, run| watchmaker::report::RobotRow {
-        run: Some(run),
-        ..watchmaker::report::RobotRow::of(slot, &Population::random(Settings::default()).robots()[slot])
-    };
-    watchmaker::report::write_runs(&mut table, &[row(0, rows[0].clone()), row(1, rows[1].clone())], 1)
-        .unwrap();
-    let table = String::from_utf8(table).unwrap();
-    assert!(table.contains("joints"), "{table}");
-    assert!(table.lines().nth(1).unwrap().contains("0.30 rad past"), "{table}");
-    assert!(table.lines().nth(2).unwrap().contains(" ok "), "{table}");
-    let mut apart = RobotMeasure::default();
-    apart.widest_anchor_gap_m = 0.026;
-    assert!(apart.joints_apart() && apart.joints_gave_way() && !apart.past_stops());
-}
-
 #[test]
 fn the_adopted_large_population_keeps_its_joints_within_their_stops_and_together() {
-    let saved = watchmaker::storage::load(std::path::Path::new(concat!(
+    let saved = watchmaker::files::load(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/data/large-gen7.json"
     )))

@@ -8,22 +8,23 @@ use bevy::state::app::StatesPlugin;
 use bevy_egui::EguiGlobalSettings;
 use bevy_panorbit_camera::PanOrbitCamera;
 use std::path::Path;
+use watchmaker::breeding::Session;
+use watchmaker::breeding::{Population, Settings};
+use watchmaker::files::saved_genomes;
 use watchmaker::model::MutationRate;
-use watchmaker::saved_genomes;
 use watchmaker::sim::arena::{Arena, Layout, Robot};
-use watchmaker::sim::measure::measured_robots;
+use watchmaker::sim::breed::Current;
+use watchmaker::sim::monitor::measured_robots;
 use watchmaker::sim::oscillator::SimClock;
-use watchmaker::sim::population::{Population, Settings};
-use watchmaker::sim::session::Session;
 use watchmaker::view::actions::{
     ActionSet, BreedAction, CardAction, ClockAction, FileAction, HistoryAction, PlotAction, ReplayControl,
     Status, TrialAction, UiAction, ViewAction,
 };
 use watchmaker::view::breeding::NextSeed;
-use watchmaker::view::camera::Follow;
 use watchmaker::view::cards::{Cards, SortBy};
-use watchmaker::view::files::{ExportChoice, SavedList};
+use watchmaker::view::files::SavedList;
 use watchmaker::view::history::{HistoryWindow, SessionPath};
+use watchmaker::view::input::camera::Follow;
 use watchmaker::view::plots::Plots;
 use watchmaker::view::replay::Replay;
 use watchmaker::view::trial::Trials;
@@ -40,7 +41,7 @@ fn controls_app_saving(dir: &Path, session_file: SessionPath) -> App {
     app.insert_resource(session_file);
     app.add_plugins((MinimalPlugins, bevy::transform::TransformPlugin, StatesPlugin))
         .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
-        .insert_resource(Population::random(Settings::default()))
+        .insert_resource(Current(Population::random(Settings::default())))
         .insert_resource(EguiGlobalSettings::default())
         .init_resource::<ButtonInput<MouseButton>>()
         .add_plugins(watchmaker::sim::plugin);
@@ -136,7 +137,7 @@ struct Seen {
     follow: Option<usize>,
     mode: Mode,
     status: Status,
-    chosen: ExportChoice,
+    chosen: Ticks,
     list_current: bool,
     files: usize,
     rate: f64,
@@ -153,9 +154,15 @@ struct Seen {
     plots_open: bool,
 }
 
+/// The robots' export boxes, by slot.
+#[derive(Clone, Debug, PartialEq)]
+struct Ticks {
+    chosen: Vec<bool>,
+}
+
 fn seen(app: &App, dir: &Path) -> Seen {
     let w = app.world();
-    let population = w.resource::<Population>();
+    let population = w.resource::<Current<Population>>();
     let clock = w.resource::<SimClock>();
     Seen {
         generation: population.generation(),
@@ -167,7 +174,11 @@ fn seen(app: &App, dir: &Path) -> Seen {
         follow: w.resource::<Follow>().0,
         mode: *w.resource::<State<Mode>>().get(),
         status: w.resource::<Status>().clone(),
-        chosen: w.resource::<ExportChoice>().clone(),
+        chosen: Ticks {
+            chosen: (0..9)
+                .map(|slot| w.resource::<Cards>().robots.get(&slot).is_some_and(|c| c.export))
+                .collect(),
+        },
         list_current: w.resource::<SavedList>().current,
         files: walk(dir),
         rate: population.settings.rate.get(),
@@ -175,13 +186,13 @@ fn seen(app: &App, dir: &Path) -> Seen {
         replay: w
             .get_resource::<Replay>()
             .map(|r| (r.step, r.playing, r.steps_per_s)),
-        node: w.resource::<Session>().current,
+        node: w.resource::<Current<Session>>().current,
         history_open: w.resource::<HistoryWindow>().open,
         sort_by: w.resource::<Cards>().sort_by,
         listed_sizes: {
             let cards = w.resource::<Cards>();
             let order = cards.order(&[]);
-            order.iter().map(|&s| cards.morphologies[s].size).collect()
+            order.iter().map(|&s| cards.robots[&s].morphology.size).collect()
         },
         trial_seconds: w.resource::<Trials>().seconds,
         trial_running: w.resource::<Trials>().running.is_some(),
@@ -347,7 +358,7 @@ fn live_cases(genome: &Path) -> Vec<(UiAction, Check)> {
             a.trial_running || a.trial_shown
         }),
         (UiAction::Trial(TrialAction::SetSeconds(1e9)), |_, a| {
-            a.trial_seconds == watchmaker::trial::TRIAL_RANGE_S.1
+            a.trial_seconds == watchmaker::runs::trial::TRIAL_RANGE_S.1
         }),
         (UiAction::Trial(TrialAction::Close), |_, a| !a.trial_shown),
         (UiAction::Plots(PlotAction::Toggle), |b, a| {
@@ -503,7 +514,7 @@ fn the_window_opened_on_a_genome_file_starts_from_it_as_load_does() {
 }
 
 fn genomes(app: &App) -> Vec<watchmaker::model::Genome> {
-    let population = app.world().resource::<Population>();
+    let population = app.world().resource::<Current<Population>>();
     population.robots().iter().map(|r| r.genome.clone()).collect()
 }
 
@@ -522,7 +533,7 @@ fn back_a_branch_and_picks_are_autosaved_and_the_session_reopens_where_it_was() 
     }
     send(&mut app, UiAction::History(HistoryAction::Back));
     send(&mut app, UiAction::History(HistoryAction::Back));
-    assert_eq!(app.world().resource::<Population>().generation(), 1);
+    assert_eq!(app.world().resource::<Current<Population>>().generation(), 1);
     assert_eq!(
         app.world().resource::<Selection>().selected,
         Some(4),
@@ -531,12 +542,12 @@ fn back_a_branch_and_picks_are_autosaved_and_the_session_reopens_where_it_was() 
     send(&mut app, UiAction::View(ViewAction::Select(2)));
     send(&mut app, UiAction::Breed(BreedAction::Evolve));
     send(&mut app, UiAction::View(ViewAction::Select(6)));
-    let session = app.world().resource::<Session>().clone();
+    let session = app.world().resource::<Current<Session>>().0.clone();
     assert_eq!(parents(&session), [None, Some(0), Some(1), Some(2), Some(1)]);
     assert_eq!(session.current, 4);
     assert_eq!(session.nodes[4].picked, Some(6));
     assert_eq!(
-        watchmaker::storage::load_session(&file).unwrap(),
+        watchmaker::files::load_session(&file).unwrap(),
         session,
         "every change is on disk"
     );
@@ -568,7 +579,7 @@ fn a_session_opened_from_the_load_list_replaces_the_session_and_is_autosaved_int
     send(&mut app, UiAction::Breed(BreedAction::Evolve));
     send(&mut app, UiAction::View(ViewAction::Select(3)));
     let bred = genomes(&app);
-    let session = app.world().resource::<Session>().clone();
+    let session = app.world().resource::<Current<Session>>().0.clone();
 
     let other = dir.path().join("sessions").join("other.ron");
     let mut app = controls_app_saving(dir.path(), SessionPath::new_file(other.clone()));
@@ -582,11 +593,11 @@ fn a_session_opened_from_the_load_list_replaces_the_session_and_is_autosaved_int
         .collect();
     assert_eq!(listed, ["first.ron"]);
     send(&mut app, UiAction::Breed(BreedAction::Load(first.clone())));
-    assert_eq!(*app.world().resource::<Session>(), session);
+    assert_eq!(app.world().resource::<Current<Session>>().0, session);
     assert_eq!(genomes(&app), bred);
     assert_eq!(app.world().resource::<Selection>().selected, Some(3));
     send(&mut app, UiAction::Breed(BreedAction::Evolve));
-    let grown = watchmaker::storage::load_session(&first).unwrap();
+    let grown = watchmaker::files::load_session(&first).unwrap();
     assert_eq!(grown.nodes.len(), 3, "the opened file goes on being written");
     assert!(!other.exists(), "the new window's own file was never needed");
 }
@@ -605,7 +616,7 @@ fn a_trial_runs_off_the_frame_loop_and_ranks_as_headless_farthest_does() {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     let (node, result) = app.world().resource::<Trials>().shown.clone().unwrap();
-    assert_eq!(node, app.world().resource::<Session>().current);
+    assert_eq!(node, app.world().resource::<Current<Session>>().current);
     assert_eq!((result.ranking.len(), result.seconds), (9, 6.0));
     assert!(app.world().resource::<Status>().text.contains("went farthest"));
     assert!(
@@ -615,11 +626,11 @@ fn a_trial_runs_off_the_frame_loop_and_ranks_as_headless_farthest_does() {
     // The same robots run by the headless mode's app for as long.
     let mut headless = watchmaker::sim::headless_app(Population::random(Settings::default()));
     watchmaker::sim::run_steps(&mut headless, 360);
-    let runs: Vec<watchmaker::report::RunRow> = measured_robots(headless.world_mut())
+    let runs: Vec<watchmaker::runs::rows::RunRow> = measured_robots(headless.world_mut())
         .into_iter()
-        .map(|(robot, m)| watchmaker::report::RunRow::of(robot, m))
+        .map(|(robot, m)| watchmaker::runs::rows::RunRow::of(robot, m))
         .collect();
-    let farthest = watchmaker::headless::pick(watchmaker::headless::Pick::Farthest, &runs, 0);
+    let farthest = watchmaker::breeding::pick::pick(watchmaker::breeding::Pick::Farthest, &runs, 0);
     assert_eq!(result.ranking[0].slot, farthest);
     for row in &result.ranking {
         assert_eq!(

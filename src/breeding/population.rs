@@ -1,0 +1,279 @@
+//! The population (SPEC 7): the nine robots of the current generation, the settings that
+//! made them and the lineage so far, as plain data. In an app it changes only through the
+//! sim's `Breed` messages (`sim::breed`), so every change is announced.
+
+use crate::model::diff::Difference;
+use crate::model::viability::{self, GENERATION_SIZE, Individual};
+use crate::model::{DevParams, Genome, MutationRate, Viability};
+use serde::{Deserialize, Serialize};
+
+/// What the next generation is made with; the window's settings panel edits these.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Settings {
+    pub rate: MutationRate,
+    pub params: DevParams,
+    pub viability: Viability,
+    /// Generation 0 is drawn from this; generation g > 0 from a seed derived from it and g.
+    pub seed: u64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            rate: MutationRate::default(),
+            params: DevParams::default(),
+            viability: Viability::default(),
+            seed: 1,
+        }
+    }
+}
+
+/// Robot `slot` (0-based) of generation `generation`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct RobotRef {
+    pub generation: u32,
+    pub slot: usize,
+}
+
+/// How one generation was made, enough to make it again.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GenerationRecord {
+    pub generation: u32,
+    pub seed: u64,
+    /// None for a random generation (or a hand-made one).
+    pub parent: Option<RobotRef>,
+    /// Where an adopted generation's parent came from (a loaded file's name).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+    /// How many of its first robots are genomes from outside, unchanged (0 unless adopted).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub outsiders: usize,
+    pub settings: Settings,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
+/// A genome from outside the lineage (a loaded file): the file's name, the genome and the
+/// development parameters it grows with.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Outsider {
+    pub source: String,
+    pub genome: Genome,
+    pub params: DevParams,
+}
+
+impl GenerationRecord {
+    /// Its parent as files and diffs name it: "generation 0 robot 5", or the loaded file.
+    pub fn parent_name(&self) -> Option<String> {
+        match (&self.parent, &self.source) {
+            (Some(p), _) => Some(format!("generation {} robot {}", p.generation, p.slot + 1)),
+            (None, source) => source.clone(),
+        }
+    }
+}
+
+/// The data of the current generation. Its methods change only the data: in an app, send a
+/// `sim::breed::Breed` instead, so that the change is announced and the arena respawns.
+#[derive(Clone, Debug)]
+pub struct Population {
+    generation: u32,
+    robots: Vec<Individual>,
+    /// One record per generation so far, the current one last.
+    lineage: Vec<GenerationRecord>,
+    /// The robot the current generation's mutants come from (none for a random one).
+    parent: Option<Individual>,
+    pub settings: Settings,
+}
+
+impl Population {
+    /// Generation 0 of `settings.seed`.
+    pub fn random(settings: Settings) -> Self {
+        let mut population = Population::from_individuals(settings, Vec::new());
+        population.new_random(settings.seed);
+        population
+    }
+
+    /// A generation made by hand (tests, or robots built outside the watchmaker loop); up to
+    /// nine robots.
+    pub fn from_individuals(settings: Settings, robots: Vec<Individual>) -> Self {
+        assert!(
+            robots.len() <= GENERATION_SIZE,
+            "at most {GENERATION_SIZE} robots"
+        );
+        Population {
+            generation: 0,
+            lineage: vec![GenerationRecord {
+                generation: 0,
+                seed: settings.seed,
+                parent: None,
+                source: None,
+                outsiders: 0,
+                settings,
+            }],
+            robots,
+            parent: None,
+            settings,
+        }
+    }
+
+    pub fn generation(&self) -> u32 {
+        self.generation
+    }
+
+    pub fn robots(&self) -> &[Individual] {
+        &self.robots
+    }
+
+    pub fn lineage(&self) -> &[GenerationRecord] {
+        &self.lineage
+    }
+
+    pub fn current(&self) -> &GenerationRecord {
+        self.lineage.last().expect("a population always has a generation")
+    }
+
+    /// What changed from the parent to robot `slot`; None for a random generation and for
+    /// an adopted genome itself (the first slots of a loaded generation).
+    pub fn difference(&self, slot: usize) -> Option<Difference> {
+        let (parent, child) = (self.parent.as_ref()?, self.robots.get(slot)?);
+        // An adopted generation's first slots are genomes from outside, not mutants.
+        let record = self.current();
+        let parent_name = record.parent_name().filter(|_| slot >= record.outsiders)?;
+        Some(Difference::of(
+            (parent_name, &parent.genome, &parent.body_plan),
+            (
+                format!("generation {} robot {}", self.generation, slot + 1),
+                &child.genome,
+                &child.body_plan,
+            ),
+        ))
+    }
+
+    /// A fresh lineage: generation 0 of nine random genomes from `seed`.
+    pub fn new_random(&mut self, seed: u64) {
+        self.settings.seed = seed;
+        let s = self.settings;
+        self.robots = viability::random_generation(seed, s.params, s.viability);
+        self.generation = 0;
+        self.parent = None;
+        self.lineage = vec![GenerationRecord {
+            generation: 0,
+            seed,
+            parent: None,
+            source: None,
+            outsiders: 0,
+            settings: s,
+        }];
+    }
+
+    /// The next generation: nine viable mutants of robot `slot` (0-based).
+    pub fn evolve(&mut self, slot: usize) -> Result<(), PopulationError> {
+        let parent = self
+            .robots
+            .get(slot)
+            .ok_or(PopulationError::NoSuchRobot(slot))?
+            .clone();
+        let generation = self.generation + 1;
+        let seed = generation_seed(self.settings.seed, generation);
+        let s = self.settings;
+        self.robots = viability::offspring(
+            (&parent.genome, &parent.body_plan),
+            s.rate,
+            seed,
+            s.params,
+            s.viability,
+        );
+        self.parent = Some(parent);
+        self.push_generation(seed, Some(slot), None);
+        Ok(())
+    }
+
+    /// A new generation around a genome from outside (a loaded file, named by `source`),
+    /// grown with the parameters it came with: slot 0 is `genome` unchanged, slots 1..9 are
+    /// viable mutants of it.
+    pub fn adopt(&mut self, genome: Genome, params: DevParams, source: impl Into<String>) {
+        let outsider = Outsider {
+            source: source.into(),
+            genome,
+            params,
+        };
+        self.adopt_all(vec![outsider])
+            .expect("one genome always fits a generation");
+    }
+
+    /// A new generation around genomes from outside, each unchanged in its slot and grown
+    /// with its own parameters; the slots left are viable mutants of the first, grown with
+    /// its parameters.
+    pub fn adopt_all(&mut self, outsiders: Vec<Outsider>) -> Result<(), PopulationError> {
+        let Some(first) = outsiders.first().cloned() else {
+            return Err(PopulationError::NothingToAdopt);
+        };
+        if outsiders.len() > GENERATION_SIZE {
+            return Err(PopulationError::TooManyToAdopt(outsiders.len()));
+        }
+        self.settings.params = first.params;
+        let generation = self.generation + 1;
+        let seed = generation_seed(self.settings.seed, generation);
+        let s = self.settings;
+        let mut robots: Vec<Individual> = outsiders
+            .iter()
+            .map(|o| Individual::grow(o.genome.clone(), o.params))
+            .collect();
+        // Slot 0 is the parent itself, so a mutant repeating it is "same body as its parent".
+        let mut taken = viability::Taken::with_parent(&robots[0].body_plan);
+        for robot in &robots {
+            taken.push(&robot.body_plan);
+        }
+        let n = robots.len();
+        robots.extend(viability::mutants(
+            &first.genome,
+            (s.rate, seed),
+            s.params,
+            s.viability,
+            &mut taken,
+            n,
+        ));
+        self.parent = robots.first().cloned();
+        self.robots = robots;
+        self.push_generation(seed, None, Some(first.source));
+        self.lineage.last_mut().expect("just pushed").outsiders = n;
+        Ok(())
+    }
+
+    fn push_generation(&mut self, seed: u64, parent_slot: Option<usize>, source: Option<String>) {
+        let parent = parent_slot.map(|slot| RobotRef {
+            generation: self.generation,
+            slot,
+        });
+        self.generation += 1;
+        self.lineage.push(GenerationRecord {
+            generation: self.generation,
+            seed,
+            parent,
+            source,
+            outsiders: 0,
+            settings: self.settings,
+        });
+    }
+}
+
+#[derive(Debug, Clone, thiserror::Error, PartialEq, Eq)]
+pub enum PopulationError {
+    #[error("there is no robot {} in this generation (robots are 1..=9)", .0 + 1)]
+    NoSuchRobot(usize),
+    #[error("no genome to adopt")]
+    NothingToAdopt,
+    #[error("{0} genomes do not fit one generation of {GENERATION_SIZE}")]
+    TooManyToAdopt(usize),
+}
+
+/// The seed of generation `generation` of a lineage started from `seed` (SplitMix64 of both,
+/// so neighbouring generations get unrelated streams).
+pub fn generation_seed(seed: u64, generation: u32) -> u64 {
+    let mut z = seed ^ u64::from(generation).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}

@@ -1,0 +1,261 @@
+//! The command line's arguments as clap parses them: each command's own, and the groups
+//! several commands share (development parameters, mutation rate, viability, output file).
+
+use crate::breeding::Pick;
+use crate::files::SAVED_GENOMES_DIR;
+use crate::model::growth::ParamsError;
+use crate::model::mutation::{DEFAULT_RATE, RateError};
+use crate::model::{DevParams, MutationRate, Viability};
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct RandomGenomeArgs {
+    #[arg(long)]
+    pub seed: u64,
+    #[command(flatten)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    pub dev: DevArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct DevelopArgs {
+    pub file: PathBuf,
+    /// Print the body plan and the growth log as JSON.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub dev: DevArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct MutateArgs {
+    pub file: PathBuf,
+    #[arg(long)]
+    pub seed: u64,
+    #[command(flatten)]
+    pub rate: RateArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct ConvertArgs {
+    pub input: PathBuf,
+    pub output: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct DiffArgs {
+    pub parent: PathBuf,
+    pub child: PathBuf,
+    /// Print the difference as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct PopulationArgs {
+    #[arg(long)]
+    pub seed: u64,
+    /// Print the generation as JSON.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub viability: ViabilityArgs,
+    /// Also save the nine genomes into this folder (created if missing).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub dev: DevArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct HeadlessArgs {
+    /// Seed of generation 0 (later generations derive theirs from it).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[arg(long, default_value_t = 1)]
+    pub generations: u32,
+    /// Simulated seconds per generation (5 s settling, then the 6 s cycle).
+    #[arg(long, default_value_t = 11.0, allow_negative_numbers = true)]
+    pub seconds: f64,
+    /// Parent of the next generation: a robot 1..=9, farthest or random.
+    #[arg(long, default_value = "farthest")]
+    pub pick: Pick,
+    /// Print the results as JSON instead of tables.
+    #[arg(long)]
+    pub json: bool,
+    /// Folder for the picked genomes (default saved_genomes/headless-<UTC timestamp>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Start from this genome file (robot 1, unchanged; its mutants fill the other slots).
+    /// Repeat for up to nine: each further file takes the next slot unchanged.
+    #[arg(long = "genome", value_name = "FILE")]
+    pub genomes: Vec<PathBuf>,
+    /// Threads that step the nine robots' worlds (default: every core); the results are
+    /// the same for any count.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub rate: RateArgs,
+    #[command(flatten)]
+    pub viability: ViabilityArgs,
+    #[command(flatten)]
+    pub dev: DevArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct EffortArgs {
+    /// Adopt this genome (robot 1, and eight mutants) instead of generation 0.
+    pub genome: Option<PathBuf>,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Simulated seconds per run.
+    #[arg(long, default_value_t = 11.0)]
+    pub seconds: f64,
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct ExportArgs {
+    pub genome: PathBuf,
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    #[arg(required = true)]
+    pub genomes: Vec<PathBuf>,
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Picture size in pixels, WxH.
+    #[arg(long, default_value = "480x360", value_parser = parse_size)]
+    pub size: (u32, u32),
+    #[arg(long)]
+    pub sheet: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct StatsArgs {
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    pub genomes: u64,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub dev: DevArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct GuiArgs {
+    /// A genome file to start from (as Load does) or a session file to reopen.
+    #[arg(conflicts_with = "session")]
+    pub file: Option<PathBuf>,
+    /// Reopen this session file where it was left, and keep autosaving into it.
+    #[arg(long, conflicts_with = "seed")]
+    pub session: Option<PathBuf>,
+    /// Seed of generation 0.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Save the window as this PNG after --after-frames frames, then exit.
+    #[arg(long)]
+    pub screenshot: Option<PathBuf>,
+    /// Frames to render before the screenshot; each frame is one 1/60 s physics step then.
+    #[arg(long, requires = "screenshot", default_value_t = 400)]
+    pub after_frames: u32,
+    /// Select robot K (1..=9) and follow it with the camera.
+    #[arg(long)]
+    pub select: Option<usize>,
+    /// Open the growth replay of the selected robot at step S.
+    #[arg(long, requires = "select")]
+    pub replay_step: Option<usize>,
+    /// Folder for Save, Load and Export.
+    #[arg(long, default_value = SAVED_GENOMES_DIR)]
+    pub saved_genomes: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct OutputArgs {
+    /// Write to this file instead of stdout; an existing file is never replaced (a free
+    /// name like FILE-1.ron is chosen and reported).
+    #[arg(short = 'o', long = "output")]
+    pub out: Option<PathBuf>,
+    /// Write JSON instead of RON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct DevArgs {
+    /// Development steps T (default: the file's, else 20).
+    #[arg(long)]
+    pub steps: Option<usize>,
+    /// Stem cells S, the zygote included (default: the file's, else 10).
+    #[arg(long)]
+    pub stems: Option<usize>,
+}
+
+#[derive(Args, Debug)]
+pub struct RateArgs {
+    /// Probability that each gene is hit when mutating.
+    #[arg(long, default_value_t = DEFAULT_RATE)]
+    pub rate: f64,
+}
+
+#[derive(Args, Debug)]
+pub struct ViabilityArgs {
+    /// Redraw robots with fewer blocks than this (0: no minimum).
+    #[arg(long, default_value_t = Viability::default().min_blocks)]
+    pub min_blocks: usize,
+    /// Redraw robots with fewer actuated hinges than this (0: no minimum).
+    #[arg(long, default_value_t = Viability::default().min_hinges)]
+    pub min_hinges: usize,
+    /// Keep robots whose body repeats their parent's or an earlier robot's (distinct bodies
+    /// off; by default such a draw is redrawn like a non-viable one).
+    #[arg(long)]
+    pub allow_same_bodies: bool,
+}
+
+impl DevArgs {
+    pub fn params(&self, base: DevParams) -> Result<DevParams, ParamsError> {
+        DevParams::new(
+            self.steps.unwrap_or(base.max_steps),
+            self.stems.unwrap_or(base.max_stem_cells),
+        )
+    }
+}
+
+impl RateArgs {
+    pub fn rate(&self) -> Result<MutationRate, RateError> {
+        MutationRate::new(self.rate)
+    }
+}
+
+impl ViabilityArgs {
+    pub fn viability(&self) -> Viability {
+        Viability {
+            min_blocks: self.min_blocks,
+            min_hinges: self.min_hinges,
+            distinct_bodies: !self.allow_same_bodies,
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+#[error("'{0}' is not WxH with each side 16..=4096")]
+pub struct SizeError(String);
+
+/// "480x360" as (480, 360), each side 16..=4096.
+fn parse_size(text: &str) -> Result<(u32, u32), SizeError> {
+    let side = |s: &str| s.parse::<u32>().ok().filter(|n| (16..=4096).contains(n));
+    match text.split_once('x') {
+        Some((w, h)) => side(w).zip(side(h)),
+        None => None,
+    }
+    .ok_or_else(|| SizeError(text.to_string()))
+}

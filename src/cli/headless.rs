@@ -1,0 +1,104 @@
+//! `watchmaker headless`: generations run by rule, printed as a table per generation (or as
+//! JSON), the picked genomes saved.
+
+use super::CliError;
+use super::args::HeadlessArgs;
+use crate::breeding::Settings;
+use crate::files::{Format, SAVED_GENOMES_DIR, to_text, utc_timestamp};
+use crate::model::DevParams;
+use crate::runs::headless::{self, HeadlessRun};
+use crate::runs::rows::RobotRow;
+use std::io::{self, Write};
+use std::path::Path;
+use std::time::SystemTime;
+
+pub fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError> {
+    let settings = Settings {
+        rate: args.rate.rate()?,
+        params: args.dev.params(DevParams::default())?,
+        viability: args.viability.viability(),
+        seed: args.seed,
+    };
+    let out_dir = args.out.unwrap_or_else(|| {
+        Path::new(SAVED_GENOMES_DIR).join(format!("headless-{}", utc_timestamp(SystemTime::now())))
+    });
+    let options = headless::Options {
+        settings,
+        generations: args.generations,
+        seconds: args.seconds,
+        pick: args.pick,
+        out: out_dir,
+        genomes: args.genomes,
+        threads: args.threads.unwrap_or_else(crate::sim::cores),
+        progress: true,
+    };
+    let run = headless::run(&options)?;
+    for g in &run.generations {
+        let _ = writeln!(io::stderr(), "saved {}", g.saved.display());
+    }
+    if args.json {
+        out.write_all(to_text(&run, Format::Json).as_bytes())?;
+    } else {
+        write_tables(out, &run)?;
+    }
+    Ok(())
+}
+
+/// The per-generation tables; the same rows `--json` prints. Saved paths are left out, so
+/// two runs of one command print identical text (the paths go to stderr).
+pub fn write_tables(out: &mut impl Write, run: &HeadlessRun) -> io::Result<()> {
+    let s = &run.settings;
+    writeln!(
+        out,
+        "headless: seed {}, {:.2} s per generation, pick {}, mutation rate {}, {} steps, {} stem cells",
+        run.seed,
+        run.seconds,
+        run.pick,
+        s.rate.get(),
+        s.params.max_steps,
+        s.params.max_stem_cells
+    )?;
+    for g in &run.generations {
+        let origin = match (g.parent, &g.adopted) {
+            (Some(p), _) => format!("mutants of robot {p} of generation {}", g.generation - 1),
+            (None, Some(file)) => format!("adopted {file}, unchanged as robot 1, and its mutants"),
+            (None, None) => "random".to_string(),
+        };
+        writeln!(out, "\ngeneration {} (seed {}, {origin})", g.generation, g.seed)?;
+        write_runs(out, &g.robots, g.picked)?;
+        writeln!(out, "picked robot {} ({})", g.picked, run.pick)?;
+    }
+    Ok(())
+}
+
+/// The simulated robots, one line each, `picked` (1..=9) starred; rows without a run are
+/// left out.
+pub fn write_runs(out: &mut impl Write, rows: &[RobotRow], picked: usize) -> io::Result<()> {
+    writeln!(
+        out,
+        "robot  blocks  noop  hinge  motor  hinges  actuated  locked  displacement  joints          unstable"
+    )?;
+    for (r, run) in rows.iter().filter_map(|r| Some((r, r.run.as_ref()?))) {
+        let c = r.counts;
+        writeln!(
+            out,
+            "{:>4}{} {:>6}  {:>4}  {:>5}  {:>5}  {:>6}  {:>8}  {:>6}  {:>10.4} m  {:<14}  {}",
+            r.robot,
+            if r.robot == picked { '*' } else { ' ' },
+            c.total(),
+            c.noop,
+            c.hinge,
+            c.motor,
+            run.hinges,
+            r.actuated_hinges,
+            run.locked_hinges.len(),
+            run.displacement_m,
+            run.joints_text(),
+            match run.unstable_at_s {
+                Some(t) => format!("yes (at {t:.2} s)"),
+                None => "no".to_string(),
+            }
+        )?;
+    }
+    Ok(())
+}

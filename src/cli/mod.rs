@@ -1,0 +1,168 @@
+//! The command line: clap parses, [`run`] dispatches to one function per subcommand, grouped
+//! by concern in the files beside this one, each with the text it prints. Every failure
+//! becomes one line on stderr and a non-zero exit; nothing here panics on user input.
+
+pub mod args;
+pub mod export;
+pub mod genomes;
+pub mod headless;
+pub mod population;
+pub mod surveys;
+
+pub use args::*;
+
+use crate::export::ExportError;
+use crate::export::picture::PictureError;
+use crate::files::FileError;
+use crate::files::saved_genomes::SavedGenomesError;
+use crate::model::growth::{DEFAULT_MAX_STEM_CELLS, DEFAULT_MAX_STEPS, ParamsError};
+use crate::model::mutation::RateError;
+use crate::runs::headless::HeadlessError;
+use crate::view::{GuiError, GuiRequest};
+use clap::{Parser, Subcommand};
+use std::io::{self, Write};
+use std::path::Path;
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "watchmaker",
+    version,
+    about = "Breed modular robots grown by a gene regulatory network"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Draw a random genome from a seed (RON on stdout unless --json or -o FILE.json).
+    RandomGenome(RandomGenomeArgs),
+    /// Grow a genome and print its body plan and growth log (FILE or - for stdin).
+    Develop(DevelopArgs),
+    /// Write a mutant of a genome (never a clone of it).
+    Mutate(MutateArgs),
+    /// Convert a genome file between RON and JSON, by the extensions of IN and OUT.
+    Convert(ConvertArgs),
+    /// What changed from a parent genome to a child: proteins, beta and delta, hormone
+    /// checkpoints by surface, and the body plan (each grown with its own file's parameters).
+    Diff(DiffArgs),
+    /// The nine robots of generation 0, with the viability filter.
+    Population(PopulationArgs),
+    /// Open the window (also what `watchmaker` alone does).
+    Gui(GuiArgs),
+    /// Run generations without a window: simulate, pick a parent by rule, evolve, repeat.
+    Headless(HeadlessArgs),
+    /// What each robot needs from the physics solver: every robot of generation 0 (or of a
+    /// genome adopted as Load does) run alone with each candidate of passes x sweeps, with
+    /// the wall time and how well its joints held.
+    Effort(EffortArgs),
+    /// Everything to build a robot from real blocks: its blueprint (JSON, and CSV tables of
+    /// blocks, hinges and latches), parts list, assembly steps, glTF and STL meshes, and
+    /// the genome itself (RON and JSON), into a folder (created if missing).
+    Export(ExportArgs),
+    /// Pictures of genomes' body plans without simulating them, rendered offscreen (a GPU
+    /// or software Vulkan is needed, no window), one PNG each into a folder; `--sheet`
+    /// also tiles them into `sheet.png`.
+    Render(RenderArgs),
+    /// What random genomes grow into: the distribution of sizes, hinges, shape classes,
+    /// symmetry and regularity, over every genome and over those the viability filter keeps,
+    /// developed on every core.
+    Stats(StatsArgs),
+}
+
+/// Everything a command can fail with; each prints as one line.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    #[error(transparent)]
+    File(#[from] FileError),
+    #[error(transparent)]
+    SavedGenomes(#[from] SavedGenomesError),
+    #[error(transparent)]
+    Headless(#[from] HeadlessError),
+    #[error(transparent)]
+    Gui(#[from] GuiError),
+    #[error(transparent)]
+    Export(#[from] ExportError),
+    #[error(transparent)]
+    Picture(#[from] PictureError),
+    #[error(transparent)]
+    Params(#[from] ParamsError),
+    #[error(transparent)]
+    Rate(#[from] RateError),
+    #[error("--json conflicts with an output file ending in .ron")]
+    JsonToRon,
+    #[error("{0}: the output needs a .ron or .json extension")]
+    NoFormat(String),
+    #[error("writing output: {0}")]
+    Io(#[from] io::Error),
+}
+
+/// Runs the command line; the binary's `main` is just this.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let mut out = io::stdout().lock();
+    match run(cli, &mut out) {
+        Ok(()) => ExitCode::SUCCESS,
+        // `watchmaker develop g.ron | head` closes the pipe early: not an error.
+        Err(CliError::Io(e)) if e.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = writeln!(io::stderr(), "watchmaker: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
+    // No subcommand is `watchmaker gui` with its defaults.
+    let command = cli
+        .command
+        .unwrap_or_else(|| match Cli::parse_from(["watchmaker", "gui"]).command {
+            Some(gui) => gui,
+            None => unreachable!("`gui` parses as the gui command"),
+        });
+    match command {
+        Command::Gui(args) => gui(args, out),
+        Command::RandomGenome(args) => genomes::random_genome(&args, out),
+        Command::Develop(args) => genomes::develop(&args, out),
+        Command::Mutate(args) => genomes::mutate(&args, out),
+        Command::Convert(args) => genomes::convert(&args),
+        Command::Diff(args) => genomes::diff(&args, out),
+        Command::Population(args) => population::population(&args, out),
+        Command::Headless(args) => headless::headless(args, out),
+        Command::Effort(args) => surveys::effort(&args, out),
+        Command::Export(args) => export::export(&args, out),
+        Command::Render(args) => export::render(&args, out),
+        Command::Stats(args) => surveys::stats(&args, out),
+    }
+}
+
+fn gui(args: GuiArgs, out: &mut impl Write) -> Result<(), CliError> {
+    out.flush()?;
+    let request = GuiRequest {
+        open: args.file,
+        session: args.session,
+        seed: args.seed,
+        select: args.select,
+        replay_step: args.replay_step,
+        screenshot: args.screenshot,
+        after_frames: args.after_frames,
+        saved_genomes: args.saved_genomes,
+    };
+    Ok(crate::view::run(request.check()?)?)
+}
+
+/// Says on stderr which file was written, and that it is not the one asked for when that
+/// name was taken.
+fn note_written(asked: &Path, written: &Path) {
+    let note = if asked == written {
+        format!("wrote {}", written.display())
+    } else {
+        format!("{} exists; wrote {} instead", asked.display(), written.display())
+    };
+    let _ = writeln!(io::stderr(), "{note}");
+}
+
+/// Defaults shown in `--help` come from the model; these keep the doc strings honest.
+const _: () = assert!(DEFAULT_MAX_STEPS == 20 && DEFAULT_MAX_STEM_CELLS == 10);

@@ -1,0 +1,96 @@
+//! `watchmaker population`: the nine robots of generation 0, a line each, or as JSON.
+
+use super::args::PopulationArgs;
+use super::{CliError, note_written};
+use crate::breeding::{Population, Settings};
+use crate::files::saved_genomes;
+use crate::files::{Format, to_text};
+use crate::model::{DevParams, Viability};
+use crate::runs::rows::RobotRow;
+use serde::Serialize;
+use std::io::{self, Write};
+
+/// The `population --json` document.
+#[derive(Serialize)]
+struct PopulationDocument {
+    seed: u64,
+    generation: u32,
+    max_steps: usize,
+    max_stem_cells: usize,
+    viability: Viability,
+    robots: Vec<RobotRow>,
+}
+
+pub fn population(args: &PopulationArgs, out: &mut impl Write) -> Result<(), CliError> {
+    let params = args.dev.params(DevParams::default())?;
+    let viability = args.viability.viability();
+    let population = Population::random(Settings {
+        seed: args.seed,
+        params,
+        viability,
+        ..Settings::default()
+    });
+    if let Some(dir) = &args.out {
+        for slot in 0..population.robots().len() {
+            let written = saved_genomes::save_robot(dir, &population, slot)?;
+            note_written(&dir.join(saved_genomes::robot_file_name(0, slot)), &written);
+        }
+    }
+    let document = PopulationDocument {
+        seed: args.seed,
+        generation: 0,
+        max_steps: params.max_steps,
+        max_stem_cells: params.max_stem_cells,
+        viability,
+        robots: population
+            .robots()
+            .iter()
+            .enumerate()
+            .map(|(slot, r)| RobotRow::of(slot, r))
+            .collect(),
+    };
+    if args.json {
+        out.write_all(to_text(&document, Format::Json).as_bytes())?;
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "generation 0, seed {}: {} steps, {} stem cells; redraw below {} blocks or {} actuated hinges{}",
+        document.seed,
+        document.max_steps,
+        document.max_stem_cells,
+        viability.min_blocks,
+        viability.min_hinges,
+        if viability.distinct_bodies {
+            ", or a body seen before"
+        } else {
+            ""
+        }
+    )?;
+    Ok(write_bodies(out, &document.robots)?)
+}
+
+/// The grown robots, one line each.
+pub fn write_bodies(out: &mut impl Write, rows: &[RobotRow]) -> io::Result<()> {
+    writeln!(
+        out,
+        "robot  blocks  noop  hinge  motor  actuated  size      draws  viable"
+    )?;
+    for r in rows {
+        let (c, [x, y, z]) = (r.counts, r.extent);
+        writeln!(
+            out,
+            "{:>5}  {:>6}  {:>4}  {:>5}  {:>5}  {:>8}  {:<8}  {:>5}  {}",
+            r.robot,
+            c.total(),
+            c.noop,
+            c.hinge,
+            c.motor,
+            r.actuated_hinges,
+            format!("{x}x{y}x{z}"),
+            r.draws,
+            if r.viable { "yes" } else { "no" }
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,164 @@
+//! The build bundle of one robot (`watchmaker export`, and each robot of Export chosen): the
+//! blueprint tables as JSON and CSV, the parts list, the assembly steps, and the robot as
+//! glTF and STL, next to its genome; and the window's export folder of chosen robots.
+
+use super::blueprint::{self, Blueprint, HingeRow};
+use super::mesh;
+use crate::files::saved_genomes::{Chosen, SavedGenomesError, create_dir};
+use crate::files::{self, Development, FileError, Format, SavedGenome, to_text};
+use crate::model::{BodyPlan, develop};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
+
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    #[error(transparent)]
+    File(#[from] FileError),
+    #[error(transparent)]
+    Folder(#[from] SavedGenomesError),
+    #[error("{path}: {source}")]
+    Mesh { path: String, source: mesh::MeshError },
+}
+
+/// A hinge as a CSV row: its motor blocks in one field, separated by spaces.
+#[derive(Serialize)]
+struct HingeCsv<'a> {
+    hinge: usize,
+    block: usize,
+    axis: &'a Option<String>,
+    base_segment: Option<usize>,
+    moving_segment: Option<usize>,
+    locked: bool,
+    motor_blocks: String,
+}
+
+impl<'a> HingeCsv<'a> {
+    fn of(h: &'a HingeRow) -> Self {
+        let motors: Vec<String> = h.motor_blocks.iter().map(usize::to_string).collect();
+        HingeCsv {
+            hinge: h.hinge,
+            block: h.block,
+            axis: &h.axis,
+            base_segment: h.base_segment,
+            moving_segment: h.moving_segment,
+            locked: h.locked,
+            motor_blocks: motors.join(" "),
+        }
+    }
+}
+
+/// One table as CSV with a header row.
+fn csv_table<T: Serialize>(rows: impl Iterator<Item = T>) -> Vec<u8> {
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        // Rows of numbers, words and options serialise; writing into memory cannot fail.
+        let _ = writer.serialize(row);
+    }
+    writer.into_inner().unwrap_or_default()
+}
+
+/// The parts list as lines a person reads.
+pub fn parts_text(b: &Blueprint) -> String {
+    let p = &b.parts;
+    let [x, y, z] = p.bounding_box_mm;
+    let motors: Vec<String> = p.motors_per_hinge.iter().map(usize::to_string).collect();
+    format!(
+        "{} noop blocks\n{} hinge blocks\n{} motor blocks\n{} latches\nmass {:.3} kg\n\
+         bounding box {x:.0} x {y:.0} x {z:.0} mm\nmotors per hinge (birth order): {}\n",
+        p.noop,
+        p.hinge,
+        p.motor,
+        p.latches,
+        p.mass_kg,
+        if motors.is_empty() {
+            "none".into()
+        } else {
+            motors.join(" ")
+        }
+    )
+}
+
+/// Writes the whole bundle for `saved` into `folder` as `<name>.ron`, `<name>.json`,
+/// `<name>-blueprint.json`, `<name>-blocks.csv`, `<name>-hinges.csv`, `<name>-latches.csv`,
+/// `<name>-parts.txt`, `<name>-steps.txt`, `<name>.glb` and `<name>.stl`, never replacing a
+/// file; returns the paths written. `plan` is what `saved` grows into.
+pub fn write_bundle(
+    folder: &Path,
+    name: &str,
+    saved: &SavedGenome,
+    plan: &BodyPlan,
+) -> Result<Vec<PathBuf>, ExportError> {
+    let b = Blueprint::of(plan);
+    let glb = mesh::glb(plan).map_err(|source| ExportError::Mesh {
+        path: folder.join(format!("{name}.glb")).display().to_string(),
+        source,
+    })?;
+    let files: Vec<(String, Vec<u8>)> = vec![
+        (format!("{name}.ron"), to_text(saved, Format::Ron).into_bytes()),
+        (format!("{name}.json"), to_text(saved, Format::Json).into_bytes()),
+        (
+            format!("{name}-blueprint.json"),
+            to_text(&b, Format::Json).into_bytes(),
+        ),
+        (format!("{name}-blocks.csv"), csv_table(b.blocks.iter())),
+        (
+            format!("{name}-hinges.csv"),
+            csv_table(b.hinges.iter().map(HingeCsv::of)),
+        ),
+        (format!("{name}-latches.csv"), csv_table(b.latches.iter())),
+        (format!("{name}-parts.txt"), parts_text(&b).into_bytes()),
+        (
+            format!("{name}-steps.txt"),
+            blueprint::steps_text(&b).into_bytes(),
+        ),
+        (format!("{name}.glb"), glb),
+        (format!("{name}.stl"), mesh::stl(plan)),
+    ];
+    files
+        .into_iter()
+        .map(|(file, bytes)| Ok(files::write_new(&folder.join(file), &bytes)?))
+        .collect()
+}
+
+/// What Export chosen wrote: its folder and the files in it.
+#[derive(Debug)]
+pub struct ExportFolder {
+    pub folder: PathBuf,
+    pub files: Vec<PathBuf>,
+    /// Each robot's `robot<k>.ron`, in the order of the robots.
+    pub genomes: Vec<PathBuf>,
+}
+
+/// Writes `robots` into a new `dir/export-<UTC timestamp>/` (`-1`, `-2`, ... when taken):
+/// per robot its build bundle as `robot<k>...` ([`write_bundle`]), `robot<k>-body.json` (its
+/// body plan and growth log, as `develop --json` prints them) and, for a mutant,
+/// `robot<k>-diff.json` (what changed from its parent, as `diff --json` prints it).
+pub fn export_chosen(dir: &Path, robots: &[Chosen], now: SystemTime) -> Result<ExportFolder, ExportError> {
+    create_dir(dir)?;
+    let folder = files::create_new_dir(&dir.join(format!("export-{}", files::utc_timestamp(now))))?;
+    let (mut written, mut genomes) = (Vec::new(), Vec::new());
+    for robot in robots {
+        let (k, saved) = (robot.slot + 1, &robot.saved);
+        let (growth, organism) = develop(&saved.genome, saved.params());
+        let plan = organism.body_plan();
+        let body = Development::new(&growth, &plan);
+        let write = |name: String, text: String| files::write_new(&folder.join(name), text.as_bytes());
+        let bundle = write_bundle(&folder, &format!("robot{k}"), saved, &plan)?;
+        genomes.extend(bundle.first().cloned());
+        written.extend(bundle);
+        written.push(write(
+            format!("robot{k}-body.json"),
+            to_text(&body, Format::Json),
+        )?);
+        if let Some(difference) = &robot.difference {
+            let text = to_text(difference, Format::Json);
+            written.push(write(format!("robot{k}-diff.json"), text)?);
+        }
+    }
+    Ok(ExportFolder {
+        folder,
+        files: written,
+        genomes,
+    })
+}

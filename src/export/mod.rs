@@ -1,0 +1,11 @@
+//! From a bred robot to things outside the app: the build bundle (blueprint tables, parts
+//! list, assembly steps, glTF and STL), the one block palette every drawing uses, and
+//! pictures rendered offscreen.
+
+pub mod blueprint;
+pub mod bundle;
+pub mod mesh;
+pub mod palette;
+pub mod picture;
+
+pub use bundle::{ExportError, ExportFolder, export_chosen, write_bundle};

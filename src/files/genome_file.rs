@@ -1,0 +1,302 @@
+//! Genome files (SPEC 8): a genome, the development parameters it is meant for and where it
+//! came from. Every read is validated (the genome checks itself while it is deserialised),
+//! and so are the parameters.
+
+use super::disk::{FileError, write_new};
+use super::text::{Format, ParseError, Peek, load_with, parse, peek, to_text};
+use crate::model::growth::{DevParams, GrowthStep};
+use crate::model::measures::Morphology;
+use crate::model::{Block, BlockCounts, BodyPlan, Genome, Growth};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Version of the genome format this app writes and the newest it reads.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Where a genome came from, so a lineage can be traced and replayed.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Provenance {
+    /// Version of Watchmaker that wrote the file.
+    #[serde(default)]
+    pub app_version: String,
+    /// Seed of the draw that produced this genome (generation seed for a population).
+    #[serde(default)]
+    pub seed: Option<u64>,
+    #[serde(default)]
+    pub generation: Option<u32>,
+    /// Slot in its generation, 0..9.
+    #[serde(default)]
+    pub slot: Option<u32>,
+    /// Name of the parent's file (or a description) when this genome is a mutant.
+    #[serde(default)]
+    pub parent: Option<String>,
+    #[serde(default)]
+    pub mutation_rate: Option<f64>,
+    /// Draws the viability filter needed for this genome.
+    #[serde(default)]
+    pub draws: Option<u32>,
+}
+
+impl Provenance {
+    pub fn new() -> Self {
+        Provenance {
+            app_version: env!("CARGO_PKG_VERSION").into(),
+            ..Provenance::default()
+        }
+    }
+}
+
+/// A genome file: the genome, the development parameters it is meant for, and its provenance.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SavedGenome {
+    pub format_version: u32,
+    pub max_steps: usize,
+    pub max_stem_cells: usize,
+    pub provenance: Provenance,
+    pub genome: Genome,
+}
+
+impl SavedGenome {
+    pub fn new(genome: Genome, params: DevParams, provenance: Provenance) -> Self {
+        SavedGenome {
+            format_version: FORMAT_VERSION,
+            max_steps: params.max_steps,
+            max_stem_cells: params.max_stem_cells,
+            provenance,
+            genome,
+        }
+    }
+
+    pub fn params(&self) -> DevParams {
+        DevParams {
+            max_steps: self.max_steps,
+            max_stem_cells: self.max_stem_cells,
+        }
+    }
+
+    /// What the genome grows into with its own parameters.
+    pub fn body_plan(&self) -> BodyPlan {
+        crate::model::develop(&self.genome, self.params()).1.body_plan()
+    }
+}
+
+/// The `develop --json` document and the body-plan JSON of an export (SPEC 8).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Development {
+    pub max_steps: usize,
+    pub max_stem_cells: usize,
+    pub counts: BlockCounts,
+    pub actuated_hinges: usize,
+    /// Smallest and largest voxel on each axis.
+    pub bounding_box: [[i32; 3]; 2],
+    /// Every measure of the body (`model::measures`).
+    pub morphology: Morphology,
+    /// Birth order; block 0 is the zygote's own cell.
+    pub blocks: Vec<Block>,
+    pub steps: Vec<GrowthStep>,
+}
+
+impl Development {
+    pub fn new(growth: &Growth, plan: &BodyPlan) -> Self {
+        let (lo, hi) = plan.bounding_box();
+        Development {
+            max_steps: growth.params.max_steps,
+            max_stem_cells: growth.params.max_stem_cells,
+            counts: plan.counts(),
+            actuated_hinges: plan.actuated_hinges(),
+            bounding_box: [lo.into(), hi.into()],
+            morphology: Morphology::of(plan),
+            blocks: plan.blocks.clone(),
+            steps: growth.steps.clone(),
+        }
+    }
+}
+
+/// Reads a genome document: a saved file, or a bare genome (which gets the default
+/// development parameters and an empty provenance).
+pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, ParseError> {
+    let peek = peek(text, format, FORMAT_VERSION)?;
+    let bare = matches!(
+        peek,
+        Some(Peek {
+            format_version: None,
+            genome: false,
+            ..
+        })
+    );
+    let saved = if bare {
+        let genome: Genome = parse(text, format)?;
+        SavedGenome::new(genome, DevParams::default(), Provenance::default())
+    } else {
+        parse::<SavedGenome>(text, format)?
+    };
+    if saved.format_version == 0 {
+        return Err(ParseError::VersionZero);
+    }
+    // The one place development parameters from outside are checked.
+    saved.params().validate()?;
+    Ok(saved)
+}
+
+/// Loads a genome file; the format comes from the extension, or from the content.
+pub fn load(path: &Path) -> Result<SavedGenome, FileError> {
+    load_with(path, parse_genome)
+}
+
+/// Saves a genome document under `path` (or a free variant of it) in `format`.
+pub fn save_new(path: &Path, saved: &SavedGenome, format: Format) -> Result<PathBuf, FileError> {
+    write_new(path, to_text(saved, format).as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::files::text::parse;
+    use crate::model::{develop, seeded_rng};
+    use proptest::prelude::*;
+
+    fn saved(seed: u64) -> SavedGenome {
+        let provenance = Provenance {
+            seed: Some(seed),
+            ..Provenance::new()
+        };
+        SavedGenome::new(
+            Genome::random(&mut seeded_rng(seed)),
+            DevParams::default(),
+            provenance,
+        )
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+        #[test]
+        fn ron_and_json_round_trips_are_exact(seed in any::<u64>()) {
+            let s = saved(seed);
+            for format in [Format::Ron, Format::Json] {
+                let back = parse_genome(&to_text(&s, format), format).unwrap();
+                prop_assert_eq!(&back, &s);
+                // bit-exact floats, not just ==
+                for (a, b) in back.genome.hormones.iter().zip(&s.genome.hormones) {
+                    prop_assert_eq!(a.to_bits(), b.to_bits());
+                }
+            }
+        }
+
+        #[test]
+        fn growth_json_round_trips(seed in any::<u64>()) {
+            let g = Genome::random(&mut seeded_rng(seed));
+            let (growth, organism) = develop(&g, DevParams::default());
+            let development = Development::new(&growth, &organism.body_plan());
+            let back: Development = parse(&to_text(&development, Format::Json), Format::Json).unwrap();
+            prop_assert_eq!(back, development);
+        }
+    }
+
+    #[test]
+    fn a_bare_genome_is_accepted_with_default_parameters() {
+        let g = saved(3).genome;
+        for format in [Format::Ron, Format::Json] {
+            let back = parse_genome(&to_text(&g, format), format).unwrap();
+            assert_eq!(back.genome, g);
+            assert_eq!(back.params(), DevParams::default());
+        }
+    }
+
+    #[test]
+    fn json_field_names_are_the_spec_ones() {
+        let g = Genome::random(&mut seeded_rng(1));
+        let (growth, organism) = develop(&g, DevParams::default());
+        let json: serde_json::Value =
+            serde_json::to_value(Development::new(&growth, &organism.body_plan())).unwrap();
+        let hinge = json["blocks"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|b| b["kind"] == "Hinge");
+        if let Some(h) = hinge {
+            assert_eq!(h["axis"].as_array().unwrap().len(), 3);
+            assert_eq!(h["forward"].as_array().unwrap().len(), 3);
+        }
+        let zygote: [i32; 3] = organism.cells()[0].pos.into();
+        assert_eq!(json["blocks"][0]["pos"], serde_json::json!(zygote));
+        let noop = json["blocks"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|b| b["kind"] == "Noop")
+            .unwrap();
+        assert!(noop.get("axis").is_none() && noop.get("forward").is_none());
+        let first = &json["steps"][0];
+        assert_eq!(first["t"], 0);
+        assert_eq!(first["actions"][0]["stem"], 0);
+        assert!(first["actions"][0]["action"].is_string());
+        let saved = serde_json::to_value(saved(1)).unwrap();
+        assert_eq!(saved["genome"]["proteins"][0]["kind"], "Output");
+        assert_eq!(saved["genome"]["hormones"].as_array().unwrap().len(), 7744);
+        assert_eq!(saved["format_version"], 1);
+    }
+
+    #[test]
+    fn each_bad_file_is_refused_with_its_field_named() {
+        let good = to_text(&saved(1), Format::Ron);
+        let json = to_text(&saved(1), Format::Json);
+        let swap_first = |text: &str, from: &str, to: &str| text.replacen(from, to, 1);
+        let mut hormones_short = saved(1);
+        hormones_short.genome.hormones.pop();
+        let mut outputs_late = saved(1);
+        outputs_late.genome.proteins.swap(0, 12);
+        let mut tag = saved(1);
+        tag.genome.proteins[12].enhancer = 64;
+        let mut beta = saved(1);
+        beta.genome.beta = 7.0;
+        let mut nan = saved(1);
+        nan.genome.hormones[100] = f64::NAN;
+        let cases: Vec<(String, Format, &str)> = vec![
+            (good[..good.len() / 2].to_string(), Format::Ron, "line "),
+            (
+                to_text(&tag, Format::Ron),
+                Format::Ron,
+                "proteins[12].enhancer = 64 is outside 0..=63",
+            ),
+            (
+                to_text(&beta, Format::Ron),
+                Format::Ron,
+                "beta = 7.0 is outside [0.5, 2.0]",
+            ),
+            (
+                to_text(&hormones_short, Format::Json),
+                Format::Json,
+                "hormones has 7743 checkpoints",
+            ),
+            (to_text(&nan, Format::Ron), Format::Ron, "hormones[100] = NaN"),
+            (to_text(&outputs_late, Format::Ron), Format::Ron, "proteins[0] is"),
+            (
+                swap_first(&good, "format_version: 1", "format_version: 2"),
+                Format::Ron,
+                "format_version 2 is newer",
+            ),
+            (
+                swap_first(&json, "\"format_version\": 1", "\"format_version\": 9"),
+                Format::Json,
+                "format_version 9 is newer",
+            ),
+            (
+                swap_first(&good, "max_steps: 20", "max_steps: 0"),
+                Format::Ron,
+                "max_steps = 0 is outside",
+            ),
+            (
+                swap_first(&json, "\"beta\": ", "\"beta\": \"x\", \"zz\": "),
+                Format::Json,
+                "genome.beta",
+            ),
+            ("  \n".into(), Format::Json, "the file is empty"),
+            ("[1, 2]".into(), Format::Json, "expected"),
+        ];
+        for (text, format, expected) in cases {
+            let err = parse_genome(&text, format).unwrap_err().to_string();
+            assert!(err.contains(expected), "expected {expected:?} in {err:?}");
+            assert!(!err.contains('\n'), "one line: {err:?}");
+        }
+    }
+}

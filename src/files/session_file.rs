@@ -1,0 +1,62 @@
+//! Session files: a breeding session's tree of generations (`breeding::session`), written
+//! atomically after every change and checked whole when read.
+
+use super::disk::{FileError, write_new, write_replacing};
+use super::text::{Format, ParseError, load_with, parse, peek, to_text};
+use crate::breeding::{Origin, Session};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Version of the session format this app writes and the newest it reads.
+pub const SESSION_FORMAT_VERSION: u32 = 1;
+
+/// A session file: the breeding session's tree of generations (see `sim::session`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SessionFile {
+    pub format_version: u32,
+    #[serde(default)]
+    pub app_version: String,
+    pub session: Session,
+}
+
+/// Reads a session document, checking its version, its tree and every loaded genome's
+/// parameters (the genomes check themselves as they are read).
+pub fn parse_session(text: &str, format: Format) -> Result<Session, ParseError> {
+    peek(text, format, SESSION_FORMAT_VERSION)?;
+    let file: SessionFile = parse(text, format)?;
+    if file.format_version == 0 {
+        return Err(ParseError::VersionZero);
+    }
+    file.session.check()?;
+    for node in &file.session.nodes {
+        if let Origin::Loaded { genomes, .. } = &node.origin {
+            for outsider in genomes {
+                outsider.params.validate()?;
+            }
+        }
+    }
+    Ok(file.session)
+}
+
+pub fn load_session(path: &Path) -> Result<Session, FileError> {
+    load_with(path, parse_session)
+}
+
+/// Writes `session` over `path` atomically, as RON.
+pub fn save_session(path: &Path, session: &Session) -> Result<(), FileError> {
+    write_replacing(path, session_text(session).as_bytes())
+}
+
+/// Writes `session` as a new file at `path` (or a free variant of it); returns the path.
+pub fn save_new_session(path: &Path, session: &Session) -> Result<PathBuf, FileError> {
+    write_new(path, session_text(session).as_bytes())
+}
+
+fn session_text(session: &Session) -> String {
+    let file = SessionFile {
+        format_version: SESSION_FORMAT_VERSION,
+        app_version: env!("CARGO_PKG_VERSION").into(),
+        session: session.clone(),
+    };
+    to_text(&file, Format::Ron)
+}

@@ -1,0 +1,163 @@
+//! Documents as text (SPEC 8): RON for what the app writes into `saved_genomes/`, JSON for
+//! interchange, one serde model for both. Every read names where it went wrong: the line and
+//! column in RON, the field's path in JSON.
+
+use super::disk::{FileError, read_text};
+use crate::breeding::session::SessionError;
+use crate::model::growth::ParamsError;
+use serde::de::{DeserializeOwned, IgnoredAny};
+use serde::{Deserialize, Deserializer, Serialize};
+use std::path::Path;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Ron,
+    Json,
+}
+
+impl Format {
+    /// By extension: `.json` is JSON, `.ron` is RON, anything else is `None`.
+    pub fn from_path(path: &Path) -> Option<Format> {
+        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "json" => Some(Format::Json),
+            "ron" => Some(Format::Ron),
+            _ => None,
+        }
+    }
+
+    /// A JSON document starts with `{` or `[`; a RON struct with `(` or a name.
+    pub fn sniff(text: &str) -> Format {
+        match text.trim_start().chars().next() {
+            Some('{') | Some('[') => Format::Json,
+            _ => Format::Ron,
+        }
+    }
+}
+
+/// Why a document's text is not what it should be; one line, naming the place.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ParseError {
+    #[error("the file is empty")]
+    Empty,
+    #[error(
+        "format_version {found} is newer than this Watchmaker reads ({newest}); update Watchmaker to open it"
+    )]
+    Newer { found: u64, newest: u32 },
+    #[error("format_version 0 is not a Watchmaker format")]
+    VersionZero,
+    /// A syntax or value error, located by line and column (RON) or field path (JSON).
+    #[error("{0}")]
+    Invalid(String),
+    #[error(transparent)]
+    Params(#[from] ParamsError),
+    #[error(transparent)]
+    Session(#[from] SessionError),
+}
+
+/// Just enough of a document to decide how to read the rest.
+#[derive(Deserialize)]
+pub(super) struct Peek {
+    #[serde(default, deserialize_with = "some")]
+    pub format_version: Option<u64>,
+    #[serde(default, deserialize_with = "present")]
+    pub genome: bool,
+    #[serde(default, deserialize_with = "present")]
+    pub session: bool,
+}
+
+// RON spells an Option as `Some(1)`; the file says `format_version: 1`.
+fn some<'de, D: Deserializer<'de>>(d: D) -> Result<Option<u64>, D::Error> {
+    u64::deserialize(d).map(Some)
+}
+
+fn present<'de, D: Deserializer<'de>>(d: D) -> Result<bool, D::Error> {
+    IgnoredAny::deserialize(d).map(|_| true)
+}
+
+/// Parses a document in `format`; the message says where and what went wrong.
+pub fn parse<T: DeserializeOwned>(text: &str, format: Format) -> Result<T, ParseError> {
+    parse_located(text, format).map_err(ParseError::Invalid)
+}
+
+fn parse_located<T: DeserializeOwned>(text: &str, format: Format) -> Result<T, String> {
+    match format {
+        Format::Json => {
+            let mut de = serde_json::Deserializer::from_str(text);
+            let value = serde_path_to_error::deserialize(&mut de)
+                .map_err(|e| located(e.path(), e.inner().to_string()))?;
+            de.end().map_err(|e| e.to_string())?;
+            Ok(value)
+        }
+        Format::Ron => {
+            let mut de = ron::Deserializer::from_str(text).map_err(|e| ron_message(text, &e, None))?;
+            let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+                let path = e.path().clone();
+                ron_message(text, &de.span_error(e.into_inner()), Some(&path))
+            })?;
+            de.end().map_err(|e| ron_message(text, &de.span_error(e), None))?;
+            Ok(value)
+        }
+    }
+}
+
+/// `genome.beta: message`; "." is the document itself and "?" a place the path lost track of.
+fn located(path: &serde_path_to_error::Path, message: String) -> String {
+    match path.to_string().as_str() {
+        "." | "?" => message,
+        p => format!("{p}: {message}"),
+    }
+}
+
+fn ron_message(text: &str, e: &ron::error::SpannedError, path: Option<&serde_path_to_error::Path>) -> String {
+    let code = e.code.to_string();
+    let message = match path {
+        Some(path) => located(path, code),
+        None => code,
+    };
+    // An error on the last line of a cut-off file is best named as such.
+    let last_line = text.trim_end().lines().count().max(1);
+    let cut_off = e.span.start.line >= last_line && !text.trim_end().ends_with(')');
+    let hint = if cut_off {
+        " (the file ends there: is it truncated?)"
+    } else {
+        ""
+    };
+    format!(
+        "line {}, column {}: {message}{hint}",
+        e.span.start.line, e.span.start.col
+    )
+}
+
+/// Refuses an empty document and one from a newer version than `newest` (whose other fields
+/// would only confuse the reader), and says what the document looks like, when it can tell.
+pub(super) fn peek(text: &str, format: Format, newest: u32) -> Result<Option<Peek>, ParseError> {
+    if text.trim().is_empty() {
+        return Err(ParseError::Empty);
+    }
+    let peek: Option<Peek> = parse(text, format).ok();
+    match peek {
+        Some(Peek {
+            format_version: Some(v),
+            ..
+        }) if v > u64::from(newest) => Err(ParseError::Newer { found: v, newest }),
+        _ => Ok(peek),
+    }
+}
+
+/// Serialises any document: pretty RON, or pretty JSON; both end with a newline.
+pub fn to_text<T: Serialize>(value: &T, format: Format) -> String {
+    let mut text = match format {
+        Format::Ron => ron::ser::to_string_pretty(value, ron::ser::PrettyConfig::default())
+            .expect("our types serialise to RON"),
+        Format::Json => serde_json::to_string_pretty(value).expect("our types serialise to JSON"),
+    };
+    text.push('\n');
+    text
+}
+
+/// Reads `path` and parses it in the format its extension (or its content) says.
+pub fn load_with<T>(path: &Path, parse: fn(&str, Format) -> Result<T, ParseError>) -> Result<T, FileError> {
+    let text = read_text(path)?;
+    let format = Format::from_path(path).unwrap_or_else(|| Format::sniff(&text));
+    parse(&text, format).map_err(|e| FileError::new(path, e))
+}

@@ -1,0 +1,137 @@
+//! The plots window (L, egui_plot): along the current branch of the lineage, the picked
+//! robot's size, symmetry and regularity and its trial displacement (where a trial was run)
+//! per generation; and for the live generation, each robot's displacement over time.
+
+use super::Plots;
+use crate::breeding::Session;
+use crate::sim::breed::Current;
+use crate::view::cards::Cards;
+use crate::view::side_panel::PanelSet;
+use crate::view::trial::Trials;
+use bevy::prelude::*;
+use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
+use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
+
+const PLOT_HEIGHT: f32 = 150.0;
+
+pub(in crate::view) fn plugin(app: &mut App) {
+    app.add_systems(EguiPrimaryContextPass, window.after(PanelSet::Side));
+}
+
+/// The picked robot of one generation on the current branch.
+struct Picked {
+    generation: f64,
+    size: f64,
+    symmetry: f64,
+    regularity: f64,
+    /// Its displacement in the generation's trial, when one was run.
+    trial_m: Option<f64>,
+}
+
+fn lineage_points(session: &Session, cards: &Cards, trials: &Trials) -> Vec<Picked> {
+    session
+        .path(session.current)
+        .into_iter()
+        .filter_map(|node| {
+            let n = &session.nodes[node];
+            let picked = n.picked?;
+            let m = cards.by_node.get(&node)?.get(picked)?;
+            let trial = trials.by_node.get(&node).and_then(|t| {
+                t.ranking
+                    .iter()
+                    .find(|r| r.slot == picked)
+                    .map(|r| f64::from(r.run.displacement_m))
+            });
+            Some(Picked {
+                generation: f64::from(n.generation),
+                size: m.size as f64,
+                symmetry: m.symmetry,
+                regularity: m.regularity,
+                trial_m: trial,
+            })
+        })
+        .collect()
+}
+
+fn window(
+    mut contexts: EguiContexts,
+    mut plots: ResMut<Plots>,
+    session: Res<Current<Session>>,
+    cards: Res<Cards>,
+    trials: Res<Trials>,
+) -> Result {
+    if !plots.open {
+        return Ok(());
+    }
+    let ctx = contexts.ctx_mut()?.clone();
+    let mut open = true;
+    egui::Window::new("Plots (L)")
+        .open(&mut open)
+        .default_width(460.0)
+        .show(&ctx, |ui| {
+            let points = lineage_points(&session, &cards, &trials);
+            lineage(ui, &points);
+            ui.separator();
+            live(ui, &cards);
+        });
+    plots.open = open;
+    Ok(())
+}
+
+fn lineage(ui: &mut egui::Ui, points: &[Picked]) {
+    ui.label(format!(
+        "The picked robot of each generation on this branch ({} so far)",
+        points.len()
+    ));
+    let series = |f: fn(&Picked) -> Option<f64>| -> Vec<[f64; 2]> {
+        points
+            .iter()
+            .filter_map(|p| Some([p.generation, f(p)?]))
+            .collect()
+    };
+    Plot::new("lineage size")
+        .height(PLOT_HEIGHT / 1.5)
+        .legend(Legend::default())
+        .x_axis_label("generation")
+        .show(ui, |plot| {
+            marked_line(plot, "size (blocks)", series(|p| Some(p.size)));
+        });
+    Plot::new("lineage measures")
+        .height(PLOT_HEIGHT)
+        .legend(Legend::default())
+        .x_axis_label("generation")
+        .include_y(0.0)
+        .include_y(1.0)
+        .show(ui, |plot| {
+            for (name, values) in [
+                ("symmetry", series(|p| Some(p.symmetry))),
+                ("regularity", series(|p| Some(p.regularity))),
+                ("trial displacement (m)", series(|p| p.trial_m)),
+            ] {
+                marked_line(plot, name, values);
+            }
+        });
+}
+
+/// A line through `values` with each value marked.
+fn marked_line(plot: &mut egui_plot::PlotUi, name: &str, values: Vec<[f64; 2]>) {
+    plot.line(Line::new(name, PlotPoints::from(values.clone())));
+    plot.points(Points::new(name, PlotPoints::from(values)).radius(3.0));
+}
+
+fn live(ui: &mut egui::Ui, cards: &Cards) {
+    ui.label("This generation: displacement of each robot's centre of mass since t = 5 s");
+    Plot::new("live displacement")
+        .height(PLOT_HEIGHT)
+        .legend(Legend::default())
+        .x_axis_label("s")
+        .y_axis_label("m")
+        .show(ui, |plot| {
+            for (slot, card) in cards.robots.iter().filter(|(_, c)| !c.trace.is_empty()) {
+                plot.line(Line::new(
+                    format!("robot {}", slot + 1),
+                    PlotPoints::from(card.trace.clone()),
+                ));
+            }
+        });
+}

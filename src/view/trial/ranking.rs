@@ -1,0 +1,63 @@
+//! The last trial's ranking window (`mod.rs` runs the trials).
+
+use super::Trials;
+use crate::breeding::Session;
+use crate::sim::breed::Current;
+use crate::view::actions::{TrialAction, UiAction, ViewAction};
+use crate::view::side_panel::{ERROR_COLOUR, PanelSet};
+use bevy::prelude::*;
+use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
+
+pub(in crate::view) fn plugin(app: &mut App) {
+    app.add_systems(EguiPrimaryContextPass, ranking_window.after(PanelSet::Side));
+}
+
+/// The last trial's ranking, best first, each row a button that selects its robot while
+/// its generation is the live one.
+fn ranking_window(
+    mut contexts: EguiContexts,
+    trials: Res<Trials>,
+    session: Res<Current<Session>>,
+    mut actions: MessageWriter<UiAction>,
+) -> Result {
+    let Some((node, result)) = &trials.shown else {
+        return Ok(());
+    };
+    let ctx = contexts.ctx_mut()?.clone();
+    let live = *node == session.current;
+    let mut open = true;
+    egui::Window::new(format!(
+        "Trial: generation {}, {:.0} s",
+        result.generation, result.seconds
+    ))
+    .open(&mut open)
+    .default_width(300.0)
+    .show(&ctx, |ui| {
+        ui.label("Displacement of the centre of mass since t = 5 s, farthest first");
+        for (rank, row) in result.ranking.iter().enumerate() {
+            let text = format!(
+                "{}. robot {}: {:.1} cm",
+                rank + 1,
+                row.slot + 1,
+                100.0 * row.run.displacement_m
+            );
+            ui.horizontal(|ui| {
+                if ui.add_enabled(live, egui::Button::new(text)).clicked() {
+                    actions.write(UiAction::View(ViewAction::Select(row.slot)));
+                }
+                if row.run.unstable {
+                    ui.colored_label(ERROR_COLOUR, "unstable");
+                } else if row.run.joints_gave_way() {
+                    ui.colored_label(ERROR_COLOUR, "joints gave way");
+                }
+            });
+        }
+        if !live {
+            ui.label("(another generation is live: its robots cannot be selected here)");
+        }
+    });
+    if !open {
+        actions.write(UiAction::Trial(TrialAction::Close));
+    }
+    Ok(())
+}

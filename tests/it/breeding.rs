@@ -1,0 +1,202 @@
+//! The breeding session as a tree of generations: Back, Forward and branches on the model, and
+//! session files that regrow every generation bit for bit or are refused in one line.
+
+use crate::Scratch;
+use std::fs;
+use watchmaker::breeding::session::{Origin, Session, SessionError, fingerprint};
+use watchmaker::breeding::{Population, Settings};
+use watchmaker::files::{load_session, save_session};
+use watchmaker::view::history::window::{Row, rows};
+
+/// Evolves robot `robot` of the session's current generation, as the window does.
+fn evolve(session: &mut Session, population: &mut Population, robot: usize) {
+    population.evolve(robot).unwrap();
+    let from = session.current;
+    session.record(Origin::Evolved { from, robot }, population);
+}
+
+/// Three generations evolved from robot 5 each time, two steps back, then robot 3 of
+/// generation 1: nodes 0 > 1 > 2 > 3 and 1 > 4. Returns every node's population.
+fn branched() -> (Session, Vec<Population>) {
+    let mut p = Population::random(Settings::default());
+    let mut session = Session::start(&p);
+    let mut bred = vec![p.clone()];
+    for _ in 0..3 {
+        evolve(&mut session, &mut p, 4);
+        bred.push(p.clone());
+    }
+    assert_eq!((session.back(), session.back()), (Some(2), Some(1)));
+    let mut at_1 = session.regrow(1).unwrap();
+    evolve(&mut session, &mut at_1, 2);
+    bred.push(at_1);
+    (session, bred)
+}
+
+#[test]
+fn back_forward_and_a_branch_keep_every_generation() {
+    let (mut session, _) = branched();
+    let parents: Vec<Option<usize>> = session.nodes.iter().map(|n| n.parent()).collect();
+    assert_eq!(
+        parents,
+        [None, Some(0), Some(1), Some(2), Some(1)],
+        "both branches are kept"
+    );
+    assert_eq!(session.current, 4);
+    assert_eq!(session.nodes[1].picked, Some(2), "generation 1's latest pick");
+    assert_eq!(session.path(3), [0, 1, 2, 3]);
+    assert_eq!(session.back(), Some(1));
+    assert_eq!(
+        session.forward(),
+        Some(4),
+        "forward goes down the branch last visited"
+    );
+    assert_eq!(session.forward(), None, "the branch ends here");
+    assert_eq!(
+        (session.back(), session.back(), session.back()),
+        (Some(1), Some(0), None)
+    );
+}
+
+/// [`branched`], saved as `dir/s.ron`.
+fn saved_branched(dir: &Scratch) -> (Session, Vec<Population>, std::path::PathBuf) {
+    let (session, bred) = branched();
+    let path = dir.path().join("s.ron");
+    save_session(&path, &session).unwrap();
+    (session, bred, path)
+}
+
+#[test]
+fn a_session_written_and_read_back_regrows_bit_identical_genomes() {
+    let dir = Scratch::new("session-roundtrip");
+    let (session, bred, path) = saved_branched(&dir);
+    let back = load_session(&path).unwrap();
+    assert_eq!(back, session);
+    for (node, population) in bred.iter().enumerate() {
+        let regrown = back.regrow(node).unwrap();
+        assert_eq!(regrown.generation(), population.generation());
+        for (a, b) in regrown.robots().iter().zip(population.robots()) {
+            assert_eq!(a.genome.fingerprint(), b.genome.fingerprint());
+            assert_eq!(a.genome, b.genome, "node {node}");
+            assert_eq!(
+                a.body_plan, b.body_plan,
+                "node {node}: the same body plans regrow"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_cut_or_tampered_session_file_is_refused_in_one_line_and_left_as_it_was() {
+    let dir = Scratch::new("session-bad");
+    let (session, _, path) = saved_branched(&dir);
+    let text = fs::read_to_string(&path).unwrap();
+    let cases = [
+        ("cut.ron", text[..text.len() / 2].to_string(), "truncated"),
+        ("empty.ron", String::new(), "empty"),
+        (
+            "newer.ron",
+            text.replacen("format_version: 1", "format_version: 7", 1),
+            "newer",
+        ),
+        (
+            "loop.ron",
+            text.replacen("from: 0", "from: 3", 1),
+            "not before it",
+        ),
+    ];
+    for (name, bad, says) in cases {
+        let file = dir.path().join(name);
+        fs::write(&file, &bad).unwrap();
+        let e = load_session(&file).unwrap_err().to_string();
+        assert!(e.contains(says) && !e.contains('\n'), "{name}: {e}");
+        assert_eq!(fs::read_to_string(&file).unwrap(), bad, "{name} is not changed");
+    }
+    let mut forged = session.clone();
+    forged.nodes[2].fingerprint ^= 1;
+    assert_eq!(forged.regrow(3).unwrap_err(), SessionError::Regrown(2));
+}
+
+#[test]
+fn fifty_generations_make_a_small_file() {
+    let dir = Scratch::new("session-size");
+    let mut p = Population::random(Settings::default());
+    let mut session = Session::start(&p);
+    for g in 0..50 {
+        evolve(&mut session, &mut p, g % 9);
+    }
+    let path = dir.path().join("s.ron");
+    save_session(&path, &session).unwrap();
+    let bytes = fs::metadata(&path).unwrap().len();
+    eprintln!("a session of 51 generations: {bytes} bytes");
+    assert!(bytes < 100_000, "{bytes}");
+    assert_eq!(
+        fingerprint(&load_session(&path).unwrap().regrow(50).unwrap()),
+        fingerprint(&p)
+    );
+}
+
+#[test]
+fn evolving_a_robot_again_goes_back_to_the_generation_it_made() {
+    let (mut session, _) = branched();
+    assert_eq!(session.back(), Some(1));
+    let mut at_1 = session.regrow(1).unwrap();
+    evolve(&mut session, &mut at_1, 4);
+    assert_eq!(session.nodes.len(), 5, "no node repeats another");
+    assert_eq!(session.current, 2);
+    assert_eq!(session.forward(), Some(3), "and its branch is still there");
+}
+
+#[test]
+fn the_history_lists_a_branch_under_the_generation_it_leaves() {
+    let (session, _) = branched();
+    let depth = |node, depth| Row { node, depth };
+    assert_eq!(
+        rows(&session),
+        [depth(0, 0), depth(1, 0), depth(2, 0), depth(3, 0), depth(4, 1)]
+    );
+    let text = watchmaker::view::history::window::row_text(&session, 1);
+    assert!(
+        text.starts_with("gen 1 · robot 5 of gen 0 · picked 3 ("),
+        "{text}"
+    );
+    assert!(text.ends_with(" · 2 branches"), "{text}");
+}
+
+#[test]
+fn the_load_list_shows_sessions_newest_first_and_a_bad_one_in_one_line() {
+    let dir = Scratch::new("session-list");
+    let (session, _) = branched();
+    let folder = dir.path().join(watchmaker::files::saved_genomes::SESSIONS);
+    fs::create_dir_all(&folder).unwrap();
+    save_session(&folder.join("a.ron"), &session).unwrap();
+    save_session(&folder.join("b.ron"), &session).unwrap();
+    fs::write(folder.join("c.ron"), "(format_version: 1, session: (nodes: [").unwrap();
+    let now = std::time::SystemTime::now();
+    for (name, age_s) in [("a.ron", 0), ("b.ron", 20), ("c.ron", 10)] {
+        let file = fs::File::options().write(true).open(folder.join(name)).unwrap();
+        file.set_modified(now - std::time::Duration::from_secs(age_s))
+            .unwrap();
+    }
+    let listed = watchmaker::files::saved_genomes::list_sessions(dir.path()).unwrap();
+    let names: Vec<String> = listed.iter().map(|l| l.name()).collect();
+    assert_eq!(names, ["a.ron", "c.ron", "b.ron"], "the last written first");
+    assert_eq!(listed[0].summary(), "5 generations, 2 branches, at generation 2");
+    let bad = listed[1].summary();
+    assert!(bad.starts_with("unreadable: ") && !bad.contains('\n'), "{bad}");
+}
+
+#[test]
+fn grown_generations_beyond_the_last_64_are_forgotten_and_regrown_on_demand() {
+    let (session, bred) = branched();
+    let mut grown = watchmaker::breeding::Grown::default();
+    for node in 0..70 {
+        grown.keep(100 + node, bred[0].clone());
+    }
+    assert!(grown.get(105).is_none() && grown.get(106).is_some() && grown.get(169).is_some());
+    let regrown = session.regrow_from(3, &mut grown).unwrap();
+    assert_eq!(fingerprint(&regrown), fingerprint(&bred[3]));
+    assert!(
+        grown.get(3).is_some() && grown.get(0).is_some(),
+        "its path is kept"
+    );
+}

@@ -1,0 +1,190 @@
+//! The export layer: the blueprint's assembly steps and parts list, the meshes, and Export
+//! chosen's folder with each ticked robot's build bundle, body plan and difference.
+
+use crate::Scratch;
+use crate::files::population;
+use std::collections::HashSet;
+use std::fs;
+use std::path::Path;
+use std::time::{Duration, SystemTime};
+use watchmaker::breeding::Population;
+use watchmaker::export::blueprint::{Blueprint, steps};
+use watchmaker::export::mesh;
+use watchmaker::export::{ExportError, ExportFolder, export_chosen};
+use watchmaker::files::saved_genomes::{self, saved_genome};
+use watchmaker::files::{self, Development};
+use watchmaker::model::{Block, BlockKind, BodyPlan, Voxel};
+use watchmaker::sim::assembly::Assembly;
+
+/// What Export chosen writes for robots `slots` of `p`.
+fn export_of(
+    dir: &Path,
+    p: &Population,
+    slots: &[usize],
+    t: SystemTime,
+) -> Result<ExportFolder, ExportError> {
+    let chosen = saved_genomes::chosen(p, slots)?;
+    export_chosen(dir, &chosen, t)
+}
+
+fn file_names(export: &ExportFolder) -> Vec<std::ffi::OsString> {
+    export
+        .files
+        .iter()
+        .map(|f| f.file_name().unwrap().to_owned())
+        .collect()
+}
+
+#[test]
+fn export_writes_ron_json_and_the_body_plan_of_each_chosen_robot() {
+    let dir = Scratch::new("files-export");
+    let p = population();
+    let t = SystemTime::UNIX_EPOCH + Duration::from_secs(1_765_000_000);
+    let export = export_of(dir.path(), &p, &[0, 6], t).unwrap();
+    assert_eq!(export.folder, dir.path().join("export-20251206-054640"));
+    let names = file_names(&export);
+    let bundle = |k: usize| {
+        [
+            ".ron",
+            ".json",
+            "-blueprint.json",
+            "-blocks.csv",
+            "-hinges.csv",
+            "-latches.csv",
+            "-parts.txt",
+            "-steps.txt",
+            ".glb",
+            ".stl",
+            "-body.json",
+        ]
+        .map(|end| format!("robot{k}{end}"))
+    };
+    let expected: Vec<std::ffi::OsString> = bundle(1).into_iter().chain(bundle(7)).map(Into::into).collect();
+    assert_eq!(names, expected);
+    let per_robot = expected.len() / 2;
+    for (slot, files) in [(0, &export.files[..per_robot]), (6, &export.files[per_robot..])] {
+        let ron = files::load(&files[0]).unwrap();
+        let json = files::load(&files[1]).unwrap();
+        assert_eq!(ron, json);
+        assert_eq!(ron, saved_genome(&p, slot).unwrap());
+        let body: Development =
+            serde_json::from_str(&fs::read_to_string(&files[per_robot - 1]).unwrap()).unwrap();
+        assert_eq!(body.blocks, p.robots()[slot].body_plan.blocks);
+        assert_eq!(body.steps, p.robots()[slot].growth.steps);
+    }
+    let again = export_of(dir.path(), &p, &[1], t).unwrap();
+    assert_eq!(
+        again.folder,
+        dir.path().join("export-20251206-054640-1"),
+        "a second export in the same second gets its own folder, numbered like files"
+    );
+    assert!(export_of(dir.path(), &p, &[], t).is_err(), "nothing ticked");
+}
+
+#[test]
+fn an_export_of_mutants_says_what_mutated_in_each() {
+    let dir = Scratch::new("files-export-diff");
+    let mut p = population();
+    p.evolve(4).unwrap();
+    let t = SystemTime::UNIX_EPOCH + Duration::from_secs(1_765_000_000);
+    let export = export_of(dir.path(), &p, &[1], t).unwrap();
+    let names = file_names(&export);
+    let last: Vec<_> = names.iter().rev().take(2).rev().cloned().collect();
+    assert_eq!(
+        last,
+        ["robot2-body.json", "robot2-diff.json"],
+        "after the build bundle"
+    );
+    assert_eq!(names.len(), 12);
+    let diff: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(export.files.last().unwrap()).unwrap()).unwrap();
+    assert_eq!(diff["parent"], "generation 0 robot 5");
+    assert_eq!(diff["child"], "generation 1 robot 2");
+    let expected = p.difference(1).unwrap();
+    assert_eq!(
+        diff["genome"]["checkpoints_changed"],
+        expected.genome.checkpoints_changed
+    );
+    assert_eq!(diff["body"]["blocks_after"], p.robots()[1].body_plan.blocks.len());
+    assert!(
+        population().difference(0).is_none(),
+        "a random robot has no parent"
+    );
+}
+
+/// Generation 0 of seed 1, and a body in two pieces that do not touch: a noop line and,
+/// apart from it, a motor pair.
+fn plans() -> Vec<BodyPlan> {
+    let mut plans: Vec<BodyPlan> = population()
+        .robots()
+        .iter()
+        .map(|r| r.body_plan.clone())
+        .collect();
+    let at = |x, kind| Block::new(Voxel::new(x, 0, 0), kind);
+    plans.push(BodyPlan {
+        blocks: vec![
+            at(0, BlockKind::Noop),
+            at(5, BlockKind::Motor),
+            at(1, BlockKind::Noop),
+            at(6, BlockKind::Motor),
+        ],
+    });
+    plans
+}
+
+#[test]
+fn every_step_latches_to_an_earlier_block_of_its_piece_and_every_block_comes_once() {
+    for (k, plan) in plans().iter().enumerate() {
+        let steps = steps(plan);
+        let mut placed: Vec<Option<usize>> = vec![None; plan.blocks.len()];
+        for s in &steps {
+            assert!(placed[s.block].is_none(), "plan {k}: block {} twice", s.block);
+            if let Some(to) = s.latched_to {
+                assert_eq!(placed[to], Some(s.piece), "plan {k}: step {}", s.step);
+                let d = plan.blocks[s.block].pos - plan.blocks[to].pos;
+                assert_eq!(d.abs().sum(), 1, "plan {k}: step {} shares no face", s.step);
+            } else {
+                let starts = steps.iter().filter(|t| t.piece == s.piece).count();
+                assert!(starts >= 1 && s.piece >= 1);
+            }
+            placed[s.block] = Some(s.piece);
+        }
+        assert!(
+            placed.iter().all(Option::is_some),
+            "plan {k}: a block never placed"
+        );
+    }
+    let split = Blueprint::of(plans().last().unwrap());
+    assert_eq!(split.pieces, 2, "the motor pair is a second piece");
+    assert_eq!(split.steps[2].latched_to, None, "piece 2 starts on its own");
+}
+
+#[test]
+fn the_glb_has_a_node_per_block_and_the_stl_a_pair_of_triangles_per_outer_face() {
+    for plan in plans() {
+        let glb = mesh::glb(&plan).unwrap();
+        let gltf = gltf::Gltf::from_slice(&glb).unwrap();
+        assert_eq!(gltf.nodes().count(), plan.blocks.len());
+        assert_eq!(gltf.scenes().count(), 1);
+        let names: HashSet<String> = gltf.nodes().filter_map(|n| n.name().map(String::from)).collect();
+        assert!(names.contains("block 0 noop") || plan.blocks[0].kind != BlockKind::Noop);
+        let latches = Blueprint::of(&plan).latches.len();
+        let triangles = stl_io::read_stl(&mut std::io::Cursor::new(mesh::stl(&plan))).unwrap();
+        assert_eq!(triangles.faces.len(), 2 * (6 * plan.blocks.len() - 2 * latches));
+    }
+}
+
+#[test]
+fn the_parts_list_weighs_what_the_simulation_weighs() {
+    for plan in plans() {
+        let parts = Blueprint::of(&plan).parts;
+        let sim = Assembly::of(&plan).mass_kg();
+        assert!(
+            (parts.mass_kg - f64::from(sim)).abs() < 1e-5,
+            "{} vs {sim}",
+            parts.mass_kg
+        );
+        let latches = Blueprint::of(&plan).latches.len();
+        assert_eq!(parts.latches, latches);
+    }
+}

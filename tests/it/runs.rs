@@ -1,0 +1,60 @@
+//! Batch runs: the flags a run raises, the rows it reports and the rule that picks by them.
+
+use std::f32::consts::FRAC_PI_3;
+use watchmaker::breeding::{Population, Settings};
+use watchmaker::sim::monitor::RobotMeasure;
+
+fn run_row(displacement_m: f32, worst_stop_excess_rad: f32) -> watchmaker::runs::rows::RunRow {
+    watchmaker::runs::rows::RunRow {
+        hinges: 1,
+        locked_hinges: vec![],
+        segments: 2,
+        displacement_m,
+        core: [0.0; 3],
+        centre_of_mass: [0.0; 3],
+        max_abs_angle_rad: vec![Some(FRAC_PI_3 + worst_stop_excess_rad)],
+        unstable: false,
+        unstable_at_s: None,
+        worst_stop_excess_rad,
+        past_stops: worst_stop_excess_rad > 0.05,
+        widest_anchor_gap_m: 0.0,
+        joints_apart: false,
+    }
+}
+
+#[test]
+fn a_robot_whose_hinge_passed_its_stop_is_flagged_and_wins_farthest_only_when_all_did() {
+    let mut within = RobotMeasure::default();
+    within.max_abs_angle = vec![Some(FRAC_PI_3 + 0.04), None, Some(0.3)];
+    assert!((within.worst_stop_excess_rad() - 0.04).abs() < 1e-6);
+    assert!(!within.past_stops(), "0.04 rad past is within the tolerance");
+    let mut past = RobotMeasure::default();
+    past.max_abs_angle = vec![Some(0.2), Some(FRAC_PI_3 + 0.3)];
+    assert!(past.past_stops());
+    assert!((past.worst_stop_excess_rad() - 0.3).abs() < 1e-6);
+    assert_eq!(RobotMeasure::default().worst_stop_excess_rad(), 0.0);
+
+    use watchmaker::breeding::pick::{Pick, pick};
+    let rows = [run_row(0.5, 0.3), run_row(0.2, 0.0), run_row(0.3, 0.01)];
+    assert_eq!(pick(Pick::Farthest, &rows, 1), 2, "the farthest honest robot");
+    let all_past = [run_row(0.5, 0.3), run_row(0.7, 0.2)];
+    assert_eq!(
+        pick(Pick::Farthest, &all_past, 1),
+        1,
+        "the farthest when every one passed"
+    );
+    let mut table = Vec::new();
+    let row = |slot, run| watchmaker::runs::rows::RobotRow {
+        run: Some(run),
+        ..watchmaker::runs::rows::RobotRow::of(slot, &Population::random(Settings::default()).robots()[slot])
+    };
+    watchmaker::cli::headless::write_runs(&mut table, &[row(0, rows[0].clone()), row(1, rows[1].clone())], 1)
+        .unwrap();
+    let table = String::from_utf8(table).unwrap();
+    assert!(table.contains("joints"), "{table}");
+    assert!(table.lines().nth(1).unwrap().contains("0.30 rad past"), "{table}");
+    assert!(table.lines().nth(2).unwrap().contains(" ok "), "{table}");
+    let mut apart = RobotMeasure::default();
+    apart.widest_anchor_gap_m = 0.026;
+    assert!(apart.joints_apart() && apart.joints_gave_way() && !apart.past_stops());
+}
