@@ -4,8 +4,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use watchmaker::model::grn::{Grn, Scratch};
-use watchmaker::model::viability::random_generation;
-use watchmaker::model::{DevParams, Genome, MutationRate, Protein, Viability, develop, mutate, seeded_rng};
+use watchmaker::model::viability::{Nursery, random_generation};
+use watchmaker::model::{DevParams, Genome, MutationRate, Protein, develop, mutate, seeded_rng};
 
 fn genome_with(proteins: usize, seed: u64) -> Genome {
     let mut rng = seeded_rng(seed);
@@ -29,13 +29,13 @@ fn grn_step(c: &mut Criterion) {
 
 fn development(c: &mut Criterion) {
     // Robot 1 of generation 0, seed 1: a genome the viability filter keeps.
-    let typical = random_generation(1, DevParams::default(), Viability::default()).remove(0);
+    let typical = random_generation(1, Nursery::default()).remove(0);
     let cells = typical.body_plan.blocks.len();
     c.bench_function(&format!("develop_seed1_robot1_{cells}_blocks"), |b| {
         b.iter(|| develop(black_box(&typical.genome), DevParams::default()))
     });
     c.bench_function("generation0_of_9_with_viability", |b| {
-        b.iter(|| random_generation(black_box(1), DevParams::default(), Viability::default()))
+        b.iter(|| random_generation(black_box(1), Nursery::default()))
     });
     let parent = typical.genome;
     let mut rng = seeded_rng(2);

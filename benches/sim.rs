@@ -13,9 +13,9 @@ use bevy_rapier3d::rapier::prelude::*;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use watchmaker::breeding::{Population, Settings};
+use watchmaker::model::controller::square_wave;
 use watchmaker::sim::arena::Layout;
 use watchmaker::sim::assembly::Assembly;
-use watchmaker::sim::oscillator::target_angle;
 use watchmaker::sim::physics::*;
 use watchmaker::sim::{cores, headless_app, run_steps};
 
@@ -57,6 +57,8 @@ struct World {
     joints: ImpulseJointSet,
     multibody: MultibodyJointSet,
     ccd: CCDSolver,
+    /// Rapier steps per 1/60 s step.
+    substeps: usize,
     /// Actuated joints and their hinge numbers.
     driven: Vec<(ImpulseJointHandle, usize)>,
 }
@@ -110,11 +112,15 @@ impl World {
         let effort = if c.by_robot {
             SolverEffort::ByRobot
         } else {
-            SolverEffort::Fixed(Solver::impulse(SOLVER_ITERATIONS, INTERNAL_PGS_ITERATIONS))
+            SolverEffort::Fixed(Solver::impulse(8, 8))
         };
+        let solver = effort.solver(a);
+        let mut params = solver.parameters();
+        params.dt /= solver.substeps as f32;
         World {
+            substeps: solver.substeps,
             pipeline: PhysicsPipeline::new(),
-            params: effort.solver(a).parameters(),
+            params,
             islands: IslandManager::new(),
             broad_phase: BroadPhaseBvh::new(),
             narrow_phase: NarrowPhase::new(),
@@ -132,25 +138,28 @@ impl World {
         for step in 0..steps {
             let t = step as f64 / PHYSICS_HZ;
             for &(handle, hinge) in &self.driven {
-                drive(
-                    &mut self.joints.get_mut(handle, false).unwrap().data,
-                    target_angle(t, hinge),
+                // As the app's stepper does: a joint is touched only when its target moves.
+                let target = square_wave(t, hinge) as f32;
+                if self.joints.get(handle).map(|j| aimed_at(&j.data)) != Some(Some(target)) {
+                    drive(&mut self.joints.get_mut(handle, false).unwrap().data, target);
+                }
+            }
+            for _ in 0..self.substeps {
+                self.pipeline.step(
+                    gravity,
+                    &self.params,
+                    &mut self.islands,
+                    &mut self.broad_phase,
+                    &mut self.narrow_phase,
+                    &mut self.bodies,
+                    &mut self.colliders,
+                    &mut self.joints,
+                    &mut self.multibody,
+                    &mut self.ccd,
+                    &(),
+                    &(),
                 );
             }
-            self.pipeline.step(
-                gravity,
-                &self.params,
-                &mut self.islands,
-                &mut self.broad_phase,
-                &mut self.narrow_phase,
-                &mut self.bodies,
-                &mut self.colliders,
-                &mut self.joints,
-                &mut self.multibody,
-                &mut self.ccd,
-                &(),
-                &(),
-            );
         }
     }
 }
@@ -163,7 +172,10 @@ fn worlds(population: &Population, c: Candidate) -> Vec<World> {
         .map(|(a, origin)| World::new(a, *origin, c))
         .collect();
     // Largest first, dealt out in turn, so the threads get about equal shares.
-    worlds.sort_by_key(|w| std::cmp::Reverse(w.colliders.len() * w.params.num_internal_pgs_iterations));
+    worlds.sort_by_key(|w| {
+        let work = w.params.num_solver_iterations * w.params.num_internal_pgs_iterations * w.substeps;
+        std::cmp::Reverse(w.colliders.len() * work)
+    });
     worlds
 }
 

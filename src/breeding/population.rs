@@ -3,8 +3,8 @@
 //! sim's `Breed` messages (`sim::breed`), so every change is announced.
 
 use crate::model::diff::Difference;
-use crate::model::viability::{self, GENERATION_SIZE, Individual};
-use crate::model::{DevParams, Genome, MutationRate, Viability};
+use crate::model::viability::{self, GENERATION_SIZE, Individual, Nursery};
+use crate::model::{Controller, DevParams, Genome, MutationRate, Viability};
 use serde::{Deserialize, Serialize};
 
 /// What the next generation is made with; the window's settings panel edits these.
@@ -15,6 +15,38 @@ pub struct Settings {
     pub viability: Viability,
     /// Generation 0 is drawn from this; generation g > 0 from a seed derived from it and g.
     pub seed: u64,
+    /// What drives the hinges of the generation's robots (SPEC 9); files without one mean the
+    /// paper's oscillator.
+    #[serde(default)]
+    pub controller: Controller,
+}
+
+/// A setting out of its range, as a file or the command line would be refused.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SettingsError {
+    #[error(transparent)]
+    Params(#[from] crate::model::growth::ParamsError),
+    #[error(transparent)]
+    Viability(#[from] crate::model::viability::ViabilityError),
+}
+
+impl Settings {
+    /// The ranges a genome file and the command line hold them to (the rate and the
+    /// controller are checked as they are read).
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        self.params.validate()?;
+        self.viability.validate()?;
+        Ok(())
+    }
+
+    /// How the generation's robots are grown, driven and judged.
+    pub fn nursery(&self) -> Nursery {
+        Nursery {
+            params: self.params,
+            viability: self.viability,
+            controller: self.controller,
+        }
+    }
 }
 
 impl Default for Settings {
@@ -24,6 +56,7 @@ impl Default for Settings {
             params: DevParams::default(),
             viability: Viability::default(),
             seed: 1,
+            controller: Controller::Oscillator,
         }
     }
 }
@@ -55,13 +88,15 @@ fn is_zero(n: &usize) -> bool {
     *n == 0
 }
 
-/// A genome from outside the lineage (a loaded file): the file's name, the genome and the
-/// development parameters it grows with.
+/// A genome from outside the lineage (a loaded file): the file's name, the genome, the
+/// development parameters it grows with and the controller it ran with.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Outsider {
     pub source: String,
     pub genome: Genome,
     pub params: DevParams,
+    #[serde(default)]
+    pub controller: Controller,
 }
 
 impl GenerationRecord {
@@ -141,21 +176,33 @@ impl Population {
         // An adopted generation's first slots are genomes from outside, not mutants.
         let record = self.current();
         let parent_name = record.parent_name().filter(|_| slot >= record.outsiders)?;
-        Some(Difference::of(
+        // An evolved generation's parent ran the generation before's controller; an adopted
+        // one's parent is the outsider, whose controller the generation took.
+        let before = match record.parent {
+            Some(_) => self
+                .lineage
+                .iter()
+                .rev()
+                .nth(1)
+                .map_or(record.settings.controller, |r| r.settings.controller),
+            None => record.settings.controller,
+        };
+        let difference = Difference::of(
             (parent_name, &parent.genome, &parent.body_plan),
             (
                 format!("generation {} robot {}", self.generation, slot + 1),
                 &child.genome,
                 &child.body_plan,
             ),
-        ))
+        );
+        Some(difference.with_controllers(before, record.settings.controller))
     }
 
     /// A fresh lineage: generation 0 of nine random genomes from `seed`.
     pub fn new_random(&mut self, seed: u64) {
         self.settings.seed = seed;
         let s = self.settings;
-        self.robots = viability::random_generation(seed, s.params, s.viability);
+        self.robots = viability::random_generation(seed, s.nursery());
         self.generation = 0;
         self.parent = None;
         self.lineage = vec![GenerationRecord {
@@ -178,13 +225,7 @@ impl Population {
         let generation = self.generation + 1;
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;
-        self.robots = viability::offspring(
-            (&parent.genome, &parent.body_plan),
-            s.rate,
-            seed,
-            s.params,
-            s.viability,
-        );
+        self.robots = viability::offspring((&parent.genome, &parent.body_plan), s.rate, seed, s.nursery());
         self.parent = Some(parent);
         self.push_generation(seed, Some(slot), None);
         Ok(())
@@ -198,6 +239,7 @@ impl Population {
             source: source.into(),
             genome,
             params,
+            controller: self.settings.controller,
         };
         self.adopt_all(vec![outsider])
             .expect("one genome always fits a generation");
@@ -205,7 +247,7 @@ impl Population {
 
     /// A new generation around genomes from outside, each unchanged in its slot and grown
     /// with its own parameters; the slots left are viable mutants of the first, grown with
-    /// its parameters.
+    /// its parameters. The generation runs the first one's controller (a lineage has one).
     pub fn adopt_all(&mut self, outsiders: Vec<Outsider>) -> Result<(), PopulationError> {
         let Some(first) = outsiders.first().cloned() else {
             return Err(PopulationError::NothingToAdopt);
@@ -214,6 +256,7 @@ impl Population {
             return Err(PopulationError::TooManyToAdopt(outsiders.len()));
         }
         self.settings.params = first.params;
+        self.settings.controller = first.controller;
         let generation = self.generation + 1;
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;
@@ -230,8 +273,7 @@ impl Population {
         robots.extend(viability::mutants(
             &first.genome,
             (s.rate, seed),
-            s.params,
-            s.viability,
+            s.nursery(),
             &mut taken,
             n,
         ));

@@ -6,7 +6,7 @@
 //! fingerprint of each node's nine genomes proves the regrown ones bit-identical. The sim
 //! keeps the app's session and records every generation its `Breeder` makes.
 
-use super::population::{Outsider, Population, Settings};
+use super::population::{Outsider, Population, Settings, SettingsError};
 use crate::model::viability::GENERATION_SIZE;
 use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, VecDeque};
@@ -79,6 +79,13 @@ pub enum SessionError {
     BadLoad(usize),
     #[error("node {0} regrew other genomes than were bred (made by another version of Watchmaker?)")]
     Regrown(usize),
+    #[error("generation node {node}'s settings: {source}")]
+    Settings { node: usize, source: SettingsError },
+    #[error("generation node {node} loads a genome whose {source}")]
+    LoadedParams {
+        node: usize,
+        source: crate::model::growth::ParamsError,
+    },
 }
 
 /// One number for a generation's genomes, in slot order.
@@ -188,6 +195,9 @@ impl Session {
             return Err(SessionError::BadCurrent(self.current));
         }
         for (id, node) in self.nodes.iter().enumerate() {
+            node.settings
+                .validate()
+                .map_err(|source| SessionError::Settings { node: id, source })?;
             if let Some(from) = node.parent().filter(|&from| from >= id) {
                 return Err(SessionError::BadParent { node: id, from });
             }
@@ -206,10 +216,16 @@ impl Session {
             if node.forward.is_some_and(|f| f <= id || f >= self.nodes.len()) {
                 return Err(SessionError::BadForward(id));
             }
-            if let Origin::Loaded { genomes, .. } = &node.origin
-                && !(1..=GENERATION_SIZE).contains(&genomes.len())
-            {
-                return Err(SessionError::BadLoad(id));
+            if let Origin::Loaded { genomes, .. } = &node.origin {
+                if !(1..=GENERATION_SIZE).contains(&genomes.len()) {
+                    return Err(SessionError::BadLoad(id));
+                }
+                for outsider in genomes {
+                    outsider
+                        .params
+                        .validate()
+                        .map_err(|source| SessionError::LoadedParams { node: id, source })?;
+                }
             }
         }
         Ok(())

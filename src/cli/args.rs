@@ -5,7 +5,9 @@ use crate::breeding::Pick;
 use crate::files::SAVED_GENOMES_DIR;
 use crate::model::growth::ParamsError;
 use crate::model::mutation::{DEFAULT_RATE, RateError};
-use crate::model::{DevParams, MutationRate, Viability};
+use crate::model::viability::ViabilityError;
+use crate::model::{Controller, DevParams, MutationRate, Viability};
+use crate::runs::effort::Candidate;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -64,6 +66,8 @@ pub struct PopulationArgs {
     pub json: bool,
     #[command(flatten)]
     pub viability: ViabilityArgs,
+    #[command(flatten)]
+    pub control: ControlArgs,
     /// Also save the nine genomes into this folder (created if missing).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -103,18 +107,41 @@ pub struct HeadlessArgs {
     #[command(flatten)]
     pub viability: ViabilityArgs,
     #[command(flatten)]
+    pub control: ControlArgs,
+    #[command(flatten)]
     pub dev: DevArgs,
 }
 
 #[derive(Args, Debug)]
 pub struct EffortArgs {
     /// Adopt this genome (robot 1, and eight mutants) instead of generation 0.
+    #[arg(conflicts_with = "session")]
     pub genome: Option<PathBuf>,
+    /// Every robot of every generation of this session file (a bred lineage).
+    #[arg(long)]
+    pub session: Option<PathBuf>,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Simulated seconds per run.
     #[arg(long, default_value_t = 11.0)]
     pub seconds: f64,
+    /// A candidate to try, repeatable (default: the standard list): PxS passes x sweeps,
+    /// mb before for a multibody, w after for warm-started joints, sN after for N substeps
+    /// (8x4, mb8x1, 12x12w, 8x4s2), or rule for the rule's choice.
+    #[arg(long = "solver", value_name = "SOLVER")]
+    pub solvers: Vec<Candidate>,
+    /// Only the robots of at least this many joints.
+    #[arg(long)]
+    pub min_joints: Option<usize>,
+    /// Only the robots of at most this many joints.
+    #[arg(long)]
+    pub max_joints: Option<usize>,
+    /// Only robot K of generation G, as G.K (repeatable).
+    #[arg(long = "robot", value_name = "G.K", value_parser = parse_robot_ref)]
+    pub robots: Vec<(u32, usize)>,
+    /// Runs at a time (their wall times then share the machine).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=256))]
+    pub jobs: u64,
     #[arg(long)]
     pub json: bool,
 }
@@ -177,6 +204,35 @@ pub struct GuiArgs {
     /// Folder for Save, Load and Export.
     #[arg(long, default_value = SAVED_GENOMES_DIR)]
     pub saved_genomes: PathBuf,
+    /// The controller of generation 0 and of New random (a loaded genome or session keeps
+    /// its own).
+    #[command(flatten)]
+    pub control: ControlArgs,
+    /// Redraw robots with fewer moving hinges than this in New random and Evolve (0: no
+    /// minimum).
+    #[arg(long, default_value_t = Viability::default().min_moving_hinges)]
+    pub min_moving_hinges: usize,
+}
+
+#[derive(Args, Debug)]
+pub struct ControlArgs {
+    /// What drives the hinges: oscillator (the paper's square wave), grn (the robot's own
+    /// GRN in each hinge) or sine (a sinusoid per hinge from its birth state).
+    #[arg(long, default_value_t = Controller::Oscillator)]
+    pub controller: Controller,
+}
+
+#[derive(Args, Debug)]
+pub struct ControlCommandArgs {
+    pub genome: PathBuf,
+    /// Seconds of targets, from t = 5 s.
+    #[arg(long, default_value_t = 12.0, value_parser = parse_control_seconds)]
+    pub seconds: f64,
+    /// Drive the hinges by this controller instead of the file's.
+    #[arg(long)]
+    pub controller: Option<Controller>,
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args, Debug)]
@@ -215,6 +271,10 @@ pub struct ViabilityArgs {
     /// Redraw robots with fewer actuated hinges than this (0: no minimum).
     #[arg(long, default_value_t = Viability::default().min_hinges)]
     pub min_hinges: usize,
+    /// Redraw robots with fewer moving hinges than this: actuated hinges whose target spans
+    /// more than 0.3 rad in the second cycle, 11 to 17 s (0: no minimum).
+    #[arg(long, default_value_t = Viability::default().min_moving_hinges)]
+    pub min_moving_hinges: usize,
     /// Keep robots whose body repeats their parent's or an earlier robot's (distinct bodies
     /// off; by default such a draw is redrawn like a non-viable one).
     #[arg(long)]
@@ -237,18 +297,47 @@ impl RateArgs {
 }
 
 impl ViabilityArgs {
-    pub fn viability(&self) -> Viability {
-        Viability {
+    pub fn viability(&self) -> Result<Viability, ViabilityError> {
+        let v = Viability {
             min_blocks: self.min_blocks,
             min_hinges: self.min_hinges,
             distinct_bodies: !self.allow_same_bodies,
-        }
+            min_moving_hinges: self.min_moving_hinges,
+        };
+        v.validate()?;
+        Ok(v)
     }
+}
+
+#[derive(Debug, thiserror::Error)]
+#[error("'{0}' is not a number of seconds in 0..=3600")]
+pub struct SecondsError(String);
+
+fn parse_control_seconds(text: &str) -> Result<f64, SecondsError> {
+    text.parse::<f64>()
+        .ok()
+        .filter(|s| (0.0..=3600.0).contains(s))
+        .ok_or_else(|| SecondsError(text.to_string()))
 }
 
 #[derive(Debug, thiserror::Error)]
 #[error("'{0}' is not WxH with each side 16..=4096")]
 pub struct SizeError(String);
+
+#[derive(Debug, thiserror::Error)]
+#[error("'{0}' is not G.K, a generation and a robot 1..=9")]
+pub struct RobotRefError(String);
+
+/// "7.3" as generation 7, robot 3 (0-based slot 2).
+fn parse_robot_ref(text: &str) -> Result<(u32, usize), RobotRefError> {
+    let bad = || RobotRefError(text.to_string());
+    let (g, k) = text.split_once('.').ok_or_else(bad)?;
+    let g = g.parse::<u32>().map_err(|_| bad())?;
+    match k.parse::<usize>() {
+        Ok(k @ 1..=9) => Ok((g, k - 1)),
+        _ => Err(bad()),
+    }
+}
 
 /// "480x360" as (480, 360), each side 16..=4096.
 fn parse_size(text: &str) -> Result<(u32, u32), SizeError> {

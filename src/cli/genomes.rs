@@ -5,7 +5,9 @@ use super::args::{ConvertArgs, DevelopArgs, DiffArgs, MutateArgs, OutputArgs, Ra
 use super::{CliError, note_written};
 use crate::files::{self, Development, Format, Provenance, SavedGenome, to_text};
 use crate::model::diff::Difference;
-use crate::model::{BodyPlan, DevParams, Genome, Growth, develop as grow, mutate as mutant, seeded_rng};
+use crate::model::{
+    BodyPlan, Controller, DevParams, Genome, Growth, develop as grow, mutate as mutant, seeded_rng,
+};
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -16,7 +18,11 @@ pub fn random_genome(args: &RandomGenomeArgs, out: &mut impl Write) -> Result<()
         seed: Some(args.seed),
         ..Provenance::new()
     };
-    emit(out, &SavedGenome::new(genome, params, provenance), &args.output)
+    emit(
+        out,
+        &SavedGenome::new(genome, params, Controller::Oscillator, provenance),
+        &args.output,
+    )
 }
 
 pub fn develop(args: &DevelopArgs, out: &mut impl Write) -> Result<(), CliError> {
@@ -46,7 +52,7 @@ pub fn mutate(args: &MutateArgs, out: &mut impl Write) -> Result<(), CliError> {
     };
     emit(
         out,
-        &SavedGenome::new(child, parent.params(), provenance),
+        &SavedGenome::new(child, parent.params(), parent.controller, provenance),
         &args.output,
     )
 }
@@ -54,7 +60,9 @@ pub fn mutate(args: &MutateArgs, out: &mut impl Write) -> Result<(), CliError> {
 pub fn convert(args: &ConvertArgs) -> Result<(), CliError> {
     let output = &args.output;
     let format = Format::from_path(output).ok_or_else(|| CliError::NoFormat(output.display().to_string()))?;
-    let saved = files::load(&args.input)?;
+    let mut saved = files::load(&args.input)?;
+    // The copy is written in today's format; the file read is left as it is.
+    saved.format_version = files::FORMAT_VERSION;
     let written = files::save_new(output, &saved, format)?;
     note_written(output, &written);
     Ok(())
@@ -65,7 +73,8 @@ pub fn diff(args: &DiffArgs, out: &mut impl Write) -> Result<(), CliError> {
     let difference = Difference::of(
         (args.parent.display().to_string(), &a.genome, &a.body_plan()),
         (args.child.display().to_string(), &b.genome, &b.body_plan()),
-    );
+    )
+    .with_controllers(a.controller, b.controller);
     if args.json {
         out.write_all(to_text(&difference, Format::Json).as_bytes())?;
     } else {

@@ -5,7 +5,7 @@ use super::CliError;
 use super::args::HeadlessArgs;
 use crate::breeding::Settings;
 use crate::files::{Format, SAVED_GENOMES_DIR, to_text, utc_timestamp};
-use crate::model::DevParams;
+use crate::model::{Controller, DevParams};
 use crate::runs::headless::{self, HeadlessRun};
 use crate::runs::rows::RobotRow;
 use std::io::{self, Write};
@@ -16,8 +16,9 @@ pub fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError
     let settings = Settings {
         rate: args.rate.rate()?,
         params: args.dev.params(DevParams::default())?,
-        viability: args.viability.viability(),
+        viability: args.viability.viability()?,
         seed: args.seed,
+        controller: args.control.controller,
     };
     let out_dir = args.out.unwrap_or_else(|| {
         Path::new(SAVED_GENOMES_DIR).join(format!("headless-{}", utc_timestamp(SystemTime::now())))
@@ -44,14 +45,24 @@ pub fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError
     Ok(())
 }
 
+/// ", controller grn" for a lineage not run by the paper's oscillator (whose header stays as
+/// it was before the controllers).
+pub fn controller_note(controller: Controller) -> String {
+    match controller {
+        Controller::Oscillator => String::new(),
+        c => format!(", controller {c}"),
+    }
+}
+
 /// The per-generation tables; the same rows `--json` prints. Saved paths are left out, so
 /// two runs of one command print identical text (the paths go to stderr).
 pub fn write_tables(out: &mut impl Write, run: &HeadlessRun) -> io::Result<()> {
     let s = &run.settings;
     writeln!(
         out,
-        "headless: seed {}, {:.2} s per generation, pick {}, mutation rate {}, {} steps, {} stem cells",
+        "headless: seed {}{}, {:.2} s per generation, pick {}, mutation rate {}, {} steps, {} stem cells",
         run.seed,
+        controller_note(s.controller),
         run.seconds,
         run.pick,
         s.rate.get(),

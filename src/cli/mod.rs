@@ -3,6 +3,7 @@
 //! becomes one line on stderr and a non-zero exit; nothing here panics on user input.
 
 pub mod args;
+pub mod control;
 pub mod export;
 pub mod genomes;
 pub mod headless;
@@ -70,6 +71,9 @@ pub enum Command {
     /// symmetry and regularity, over every genome and over those the viability filter keeps,
     /// developed on every core.
     Stats(StatsArgs),
+    /// Every hinge's target at every 20 Hz tick from t = 5 s, from the genome alone (no
+    /// physics): the controller's schedule, as rows of bars or as JSON.
+    Control(ControlCommandArgs),
 }
 
 /// Everything a command can fail with; each prints as one line.
@@ -82,6 +86,8 @@ pub enum CliError {
     #[error(transparent)]
     Headless(#[from] HeadlessError),
     #[error(transparent)]
+    Effort(#[from] crate::runs::effort::EffortError),
+    #[error(transparent)]
     Gui(#[from] GuiError),
     #[error(transparent)]
     Export(#[from] ExportError),
@@ -91,6 +97,8 @@ pub enum CliError {
     Params(#[from] ParamsError),
     #[error(transparent)]
     Rate(#[from] RateError),
+    #[error(transparent)]
+    Viability(#[from] crate::model::viability::ViabilityError),
     #[error("--json conflicts with an output file ending in .ron")]
     JsonToRon,
     #[error("{0}: the output needs a .ron or .json extension")]
@@ -135,6 +143,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
         Command::Export(args) => export::export(&args, out),
         Command::Render(args) => export::render(&args, out),
         Command::Stats(args) => surveys::stats(&args, out),
+        Command::Control(args) => control::control(&args, out),
     }
 }
 
@@ -149,6 +158,8 @@ fn gui(args: GuiArgs, out: &mut impl Write) -> Result<(), CliError> {
         screenshot: args.screenshot,
         after_frames: args.after_frames,
         saved_genomes: args.saved_genomes,
+        controller: args.control.controller,
+        min_moving_hinges: args.min_moving_hinges,
     };
     Ok(crate::view::run(request.check()?)?)
 }

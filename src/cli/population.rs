@@ -5,7 +5,7 @@ use super::{CliError, note_written};
 use crate::breeding::{Population, Settings};
 use crate::files::saved_genomes;
 use crate::files::{Format, to_text};
-use crate::model::{DevParams, Viability};
+use crate::model::{Controller, DevParams, Viability};
 use crate::runs::rows::RobotRow;
 use serde::Serialize;
 use std::io::{self, Write};
@@ -18,16 +18,18 @@ struct PopulationDocument {
     max_steps: usize,
     max_stem_cells: usize,
     viability: Viability,
+    controller: Controller,
     robots: Vec<RobotRow>,
 }
 
 pub fn population(args: &PopulationArgs, out: &mut impl Write) -> Result<(), CliError> {
     let params = args.dev.params(DevParams::default())?;
-    let viability = args.viability.viability();
+    let viability = args.viability.viability()?;
     let population = Population::random(Settings {
         seed: args.seed,
         params,
         viability,
+        controller: args.control.controller,
         ..Settings::default()
     });
     if let Some(dir) = &args.out {
@@ -42,6 +44,7 @@ pub fn population(args: &PopulationArgs, out: &mut impl Write) -> Result<(), Cli
         max_steps: params.max_steps,
         max_stem_cells: params.max_stem_cells,
         viability,
+        controller: args.control.controller,
         robots: population
             .robots()
             .iter()
@@ -55,12 +58,14 @@ pub fn population(args: &PopulationArgs, out: &mut impl Write) -> Result<(), Cli
     }
     writeln!(
         out,
-        "generation 0, seed {}: {} steps, {} stem cells; redraw below {} blocks or {} actuated hinges{}",
+        "generation 0, seed {}{}: {} steps, {} stem cells; redraw below {} blocks, {} actuated hinges or {} moving hinges{}",
         document.seed,
+        super::headless::controller_note(document.controller),
         document.max_steps,
         document.max_stem_cells,
         viability.min_blocks,
         viability.min_hinges,
+        viability.min_moving_hinges,
         if viability.distinct_bodies {
             ", or a body seen before"
         } else {

@@ -15,8 +15,21 @@ const BAR_WIDTH: usize = 40;
 
 pub fn effort(args: &EffortArgs, out: &mut impl Write) -> Result<(), CliError> {
     check_seconds(args.seconds)?;
-    let population = effort::population(args.seed, args.genome.as_deref())?;
-    let rows = effort::measure(&population, args.seconds);
+    let mut subjects = match &args.session {
+        Some(path) => effort::session_subjects(path)?,
+        None => effort::subjects(&effort::population(args.seed, args.genome.as_deref())?),
+    };
+    let joints = args.min_joints.unwrap_or(0)..=args.max_joints.unwrap_or(usize::MAX);
+    subjects.retain(|s| joints.contains(&s.joints()));
+    if !args.robots.is_empty() {
+        subjects.retain(|s| args.robots.contains(&(s.generation, s.slot)));
+    }
+    let candidates = if args.solvers.is_empty() {
+        effort::CANDIDATES.to_vec()
+    } else {
+        args.solvers.clone()
+    };
+    let rows = effort::measure(&subjects, args.seconds, &candidates, args.jobs as usize);
     if args.json {
         out.write_all(to_text(&rows, Format::Json).as_bytes())?;
     } else {
@@ -47,20 +60,24 @@ pub fn stats(args: &StatsArgs, out: &mut impl Write) -> Result<(), CliError> {
 pub fn write_table(out: &mut impl Write, rows: &[EffortRow], seconds: f64) -> io::Result<()> {
     writeln!(
         out,
-        "robot  blocks  segments  boxes  joints  joints as  passes x sweeps  wall ms  x real time  past stop rad  anchor gap mm  unstable"
+        "gen  robot  blocks  segments  boxes  joints  solver          wall ms  x real time  past stop rad  anchor gap mm  unstable"
     )?;
     for r in rows {
+        let solver = if r.rule {
+            format!("rule: {}", r.solver)
+        } else {
+            r.solver.clone()
+        };
         writeln!(
             out,
-            "{:>5}  {:>6}  {:>8}  {:>5}  {:>6}  {:<9}  {:>6} x {:<6}  {:>7.0}  {:>11.1}  {:>13.3}  {:>13.2}  {}",
+            "{:>3}  {:>5}  {:>6}  {:>8}  {:>5}  {:>6}  {:<14}  {:>7.0}  {:>11.1}  {:>13.3}  {:>13.2}  {}",
+            r.generation,
             r.robot,
             r.blocks,
             r.segments,
             r.boxes,
             r.joints,
-            if r.multibody { "multibody" } else { "impulse" },
-            r.passes,
-            r.sweeps,
+            solver,
             r.wall_ms,
             seconds * 1e3 / r.wall_ms.max(1e-9),
             r.worst_stop_excess_rad,

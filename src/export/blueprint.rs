@@ -1,7 +1,9 @@
 //! What a person needs to build a robot from real blocks: every block, hinge and latch as
-//! tables, the parts list, and an order to latch the blocks in.
+//! tables, the parts list, an order to latch the blocks in, and what drives the hinges.
 
+use crate::model::Controller;
 use crate::model::body_plan::{HINGE_MASS_KG, MOTOR_MASS_KG, NOOP_MASS_KG};
+use crate::model::controller::HingeDrive;
 use crate::model::grid::{axis_of, face_neighbours};
 use crate::model::segments::Segmentation;
 use crate::model::{BlockKind, BodyPlan, Voxel};
@@ -56,6 +58,10 @@ pub struct HingeRow {
     pub locked: bool,
     /// The motor blocks touching it, which drive it.
     pub motor_blocks: Vec<usize>,
+    /// Under the sine controller: its servo's amplitude and phase (target = amplitude x
+    /// sin(2 pi (t - 5 s) / 6 s + phase) from t = 5 s).
+    pub amplitude_rad: Option<f64>,
+    pub phase_rad: Option<f64>,
 }
 
 /// Two blocks latched face to face.
@@ -100,6 +106,8 @@ pub struct Step {
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Blueprint {
+    /// What drives the hinges: the servo program a builder writes.
+    pub controller: Controller,
     pub blocks: Vec<BlockRow>,
     pub hinges: Vec<HingeRow>,
     pub latches: Vec<LatchRow>,
@@ -115,6 +123,7 @@ impl Blueprint {
         let steps = steps(plan);
         let pieces = steps.iter().map(|s| s.piece).max().unwrap_or(0);
         Blueprint {
+            controller: Controller::Oscillator,
             blocks: blocks(plan),
             hinges: hinges(plan),
             parts: parts(plan, latches.len()),
@@ -122,6 +131,21 @@ impl Blueprint {
             pieces,
             steps,
         }
+    }
+}
+
+impl Blueprint {
+    /// The blueprint of a robot driven by `controller`, whose hinges' drives are `drives`
+    /// (birth order): the sinusoids' amplitudes and phases go into the hinge rows.
+    pub fn driven_by(mut self, controller: Controller, drives: &[HingeDrive]) -> Blueprint {
+        self.controller = controller;
+        for (row, drive) in self.hinges.iter_mut().zip(drives) {
+            if let HingeDrive::Sine(s) = drive {
+                row.amplitude_rad = Some(s.amplitude_rad);
+                row.phase_rad = Some(s.phase_rad);
+            }
+        }
+        self
     }
 }
 
@@ -163,6 +187,8 @@ fn hinges(plan: &BodyPlan) -> Vec<HingeRow> {
                 .filter(|&(n, _)| plan.blocks[n].kind == BlockKind::Motor)
                 .map(|(n, _)| n)
                 .collect(),
+            amplitude_rad: None,
+            phase_rad: None,
         })
         .collect()
 }

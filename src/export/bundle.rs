@@ -6,7 +6,8 @@ use super::blueprint::{self, Blueprint, HingeRow};
 use super::mesh;
 use crate::files::saved_genomes::{Chosen, SavedGenomesError, create_dir};
 use crate::files::{self, Development, FileError, Format, SavedGenome, to_text};
-use crate::model::{BodyPlan, develop};
+use crate::model::controller::{self, HingeDrive};
+use crate::model::{BodyPlan, Controller, Growth, develop};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
@@ -31,6 +32,8 @@ struct HingeCsv<'a> {
     moving_segment: Option<usize>,
     locked: bool,
     motor_blocks: String,
+    amplitude_rad: Option<f64>,
+    phase_rad: Option<f64>,
 }
 
 impl<'a> HingeCsv<'a> {
@@ -44,6 +47,8 @@ impl<'a> HingeCsv<'a> {
             moving_segment: h.moving_segment,
             locked: h.locked,
             motor_blocks: motors.join(" "),
+            amplitude_rad: h.amplitude_rad,
+            phase_rad: h.phase_rad,
         }
     }
 }
@@ -79,22 +84,53 @@ pub fn parts_text(b: &Blueprint) -> String {
     )
 }
 
+/// Seconds of servo targets a `-targets.csv` holds, from t = 5 s.
+pub const TARGETS_S: f64 = 60.0;
+
+/// Every actuated hinge's target at each 20 Hz tick of [`TARGETS_S`] from t = 5 s: a column
+/// `t_s`, then one `hinge_<k>` column per actuated hinge, radians.
+fn targets_csv(plan: &BodyPlan, drives: Vec<HingeDrive>) -> Vec<u8> {
+    let actuated: Vec<bool> = plan.motors_per_hinge().into_iter().map(|m| m > 0).collect();
+    let targets = controller::tick_targets(drives, TARGETS_S);
+    let columns: Vec<(usize, &Vec<f64>)> = targets.iter().enumerate().filter(|(k, _)| actuated[*k]).collect();
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    let header = std::iter::once("t_s".to_string()).chain(columns.iter().map(|(k, _)| format!("hinge_{k}")));
+    let _ = writer.write_record(header);
+    let ticks = targets.first().map_or(0, Vec::len);
+    for n in 0..ticks {
+        let t = controller::seconds(controller::SETTLE_STEPS + n as u64 * controller::STEPS_PER_TICK);
+        let row = std::iter::once(format!("{t:.2}")).chain(columns.iter().map(|(_, c)| c[n].to_string()));
+        let _ = writer.write_record(row);
+    }
+    writer.into_inner().unwrap_or_default()
+}
+
 /// Writes the whole bundle for `saved` into `folder` as `<name>.ron`, `<name>.json`,
 /// `<name>-blueprint.json`, `<name>-blocks.csv`, `<name>-hinges.csv`, `<name>-latches.csv`,
-/// `<name>-parts.txt`, `<name>-steps.txt`, `<name>.glb` and `<name>.stl`, never replacing a
-/// file; returns the paths written. `plan` is what `saved` grows into.
+/// `<name>-parts.txt`, `<name>-steps.txt`, `<name>.glb` and `<name>.stl`, and for a robot not
+/// driven by sinusoids (whose amplitudes and phases are in the hinge rows) `<name>-targets.csv`,
+/// never replacing a file; returns the paths written. `growth` and `plan` are what `saved`
+/// grows into.
 pub fn write_bundle(
     folder: &Path,
     name: &str,
     saved: &SavedGenome,
-    plan: &BodyPlan,
+    (growth, plan): (&Growth, &BodyPlan),
 ) -> Result<Vec<PathBuf>, ExportError> {
-    let b = Blueprint::of(plan);
+    let drives = || {
+        HingeDrive::all(
+            saved.controller,
+            &saved.genome,
+            &growth.births,
+            growth.params.max_stem_cells,
+        )
+    };
+    let b = Blueprint::of(plan).driven_by(saved.controller, &drives());
     let glb = mesh::glb(plan).map_err(|source| ExportError::Mesh {
         path: folder.join(format!("{name}.glb")).display().to_string(),
         source,
     })?;
-    let files: Vec<(String, Vec<u8>)> = vec![
+    let mut files: Vec<(String, Vec<u8>)> = vec![
         (format!("{name}.ron"), to_text(saved, Format::Ron).into_bytes()),
         (format!("{name}.json"), to_text(saved, Format::Json).into_bytes()),
         (
@@ -115,6 +151,9 @@ pub fn write_bundle(
         (format!("{name}.glb"), glb),
         (format!("{name}.stl"), mesh::stl(plan)),
     ];
+    if saved.controller != Controller::Sine {
+        files.push((format!("{name}-targets.csv"), targets_csv(plan, drives())));
+    }
     files
         .into_iter()
         .map(|(file, bytes)| Ok(files::write_new(&folder.join(file), &bytes)?))
@@ -144,7 +183,7 @@ pub fn export_chosen(dir: &Path, robots: &[Chosen], now: SystemTime) -> Result<E
         let plan = organism.body_plan();
         let body = Development::new(&growth, &plan);
         let write = |name: String, text: String| files::write_new(&folder.join(name), text.as_bytes());
-        let bundle = write_bundle(&folder, &format!("robot{k}"), saved, &plan)?;
+        let bundle = write_bundle(&folder, &format!("robot{k}"), saved, (&growth, &plan))?;
         genomes.extend(bundle.first().cloned());
         written.extend(bundle);
         written.push(write(

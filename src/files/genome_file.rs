@@ -6,12 +6,13 @@ use super::disk::{FileError, write_new};
 use super::text::{Format, ParseError, Peek, load_with, parse, peek, to_text};
 use crate::model::growth::{DevParams, GrowthStep};
 use crate::model::measures::Morphology;
-use crate::model::{Block, BlockCounts, BodyPlan, Genome, Growth};
+use crate::model::{Block, BlockCounts, BodyPlan, Controller, Genome, Growth};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// Version of the genome format this app writes and the newest it reads.
-pub const FORMAT_VERSION: u32 = 1;
+/// Version of the genome format this app writes and the newest it reads. Version 2 added the
+/// controller; a version-1 file means the oscillator.
+pub const FORMAT_VERSION: u32 = 2;
 
 /// Where a genome came from, so a lineage can be traced and replayed.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -52,16 +53,20 @@ pub struct SavedGenome {
     pub format_version: u32,
     pub max_steps: usize,
     pub max_stem_cells: usize,
+    /// What drove its hinges (SPEC 9); absent in version 1, which means the oscillator.
+    #[serde(default)]
+    pub controller: Controller,
     pub provenance: Provenance,
     pub genome: Genome,
 }
 
 impl SavedGenome {
-    pub fn new(genome: Genome, params: DevParams, provenance: Provenance) -> Self {
+    pub fn new(genome: Genome, params: DevParams, controller: Controller, provenance: Provenance) -> Self {
         SavedGenome {
             format_version: FORMAT_VERSION,
             max_steps: params.max_steps,
             max_stem_cells: params.max_stem_cells,
+            controller,
             provenance,
             genome,
         }
@@ -126,7 +131,12 @@ pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, ParseErro
     );
     let saved = if bare {
         let genome: Genome = parse(text, format)?;
-        SavedGenome::new(genome, DevParams::default(), Provenance::default())
+        SavedGenome::new(
+            genome,
+            DevParams::default(),
+            Controller::Oscillator,
+            Provenance::default(),
+        )
     } else {
         parse::<SavedGenome>(text, format)?
     };
@@ -163,6 +173,7 @@ mod tests {
         SavedGenome::new(
             Genome::random(&mut seeded_rng(seed)),
             DevParams::default(),
+            Controller::Oscillator,
             provenance,
         )
     }
@@ -203,6 +214,24 @@ mod tests {
     }
 
     #[test]
+    fn a_version_1_file_reads_as_the_oscillator() {
+        let mut v1 = to_text(&saved(4), Format::Ron).replacen("format_version: 2", "format_version: 1", 1);
+        v1 = v1.replacen("    controller: Oscillator,\n", "", 1);
+        assert!(!v1.contains("controller"), "{}", &v1[..200]);
+        let back = parse_genome(&v1, Format::Ron).unwrap();
+        assert_eq!(
+            (back.format_version, back.controller),
+            (1, Controller::Oscillator)
+        );
+        let mut grn = saved(4);
+        grn.controller = Controller::Grn;
+        assert_eq!(
+            parse_genome(&to_text(&grn, Format::Json), Format::Json).unwrap(),
+            grn
+        );
+    }
+
+    #[test]
     fn json_field_names_are_the_spec_ones() {
         let g = Genome::random(&mut seeded_rng(1));
         let (growth, organism) = develop(&g, DevParams::default());
@@ -233,7 +262,8 @@ mod tests {
         let saved = serde_json::to_value(saved(1)).unwrap();
         assert_eq!(saved["genome"]["proteins"][0]["kind"], "Output");
         assert_eq!(saved["genome"]["hormones"].as_array().unwrap().len(), 7744);
-        assert_eq!(saved["format_version"], 1);
+        assert_eq!(saved["format_version"], 2);
+        assert_eq!(saved["controller"], "Oscillator");
     }
 
     #[test]
@@ -271,12 +301,12 @@ mod tests {
             (to_text(&nan, Format::Ron), Format::Ron, "hormones[100] = NaN"),
             (to_text(&outputs_late, Format::Ron), Format::Ron, "proteins[0] is"),
             (
-                swap_first(&good, "format_version: 1", "format_version: 2"),
+                swap_first(&good, "format_version: 2", "format_version: 3"),
                 Format::Ron,
-                "format_version 2 is newer",
+                "format_version 3 is newer",
             ),
             (
-                swap_first(&json, "\"format_version\": 1", "\"format_version\": 9"),
+                swap_first(&json, "\"format_version\": 2", "\"format_version\": 9"),
                 Format::Json,
                 "format_version 9 is newer",
             ),
@@ -289,6 +319,11 @@ mod tests {
                 swap_first(&json, "\"beta\": ", "\"beta\": \"x\", \"zz\": "),
                 Format::Json,
                 "genome.beta",
+            ),
+            (
+                swap_first(&good, "controller: Oscillator", "controller: Square"),
+                Format::Ron,
+                "controller",
             ),
             ("  \n".into(), Format::Json, "the file is empty"),
             ("[1, 2]".into(), Format::Json, "expected"),

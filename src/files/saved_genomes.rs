@@ -55,6 +55,7 @@ pub fn saved_genome(population: &Population, slot: usize) -> Option<SavedGenome>
     Some(SavedGenome::new(
         robot.genome.clone(),
         record.settings.params,
+        record.settings.controller,
         provenance,
     ))
 }
@@ -129,6 +130,7 @@ pub fn list(dir: &Path) -> Result<Vec<Listing>, SavedGenomesError> {
 pub fn outsider(saved: SavedGenome, path: &Path) -> Outsider {
     Outsider {
         params: saved.params(),
+        controller: saved.controller,
         genome: saved.genome,
         source: file_name(path),
     }

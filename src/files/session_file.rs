@@ -3,12 +3,14 @@
 
 use super::disk::{FileError, write_new, write_replacing};
 use super::text::{Format, ParseError, load_with, parse, peek, to_text};
-use crate::breeding::{Origin, Session};
+use crate::breeding::Session;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// Version of the session format this app writes and the newest it reads.
-pub const SESSION_FORMAT_VERSION: u32 = 1;
+/// Version of the session format this app writes and the newest it reads. Version 2 added
+/// the controller and the moving-hinge minimum to the settings; a version-1 file means the
+/// oscillator and a minimum of 1.
+pub const SESSION_FORMAT_VERSION: u32 = 2;
 
 /// A session file: the breeding session's tree of generations (see `sim::session`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -19,8 +21,9 @@ pub struct SessionFile {
     pub session: Session,
 }
 
-/// Reads a session document, checking its version, its tree and every loaded genome's
-/// parameters (the genomes check themselves as they are read).
+/// Reads a session document, checking its version, its tree and every setting (the genomes,
+/// the rates and the controllers check themselves as they are read), before anything is
+/// regrown.
 pub fn parse_session(text: &str, format: Format) -> Result<Session, ParseError> {
     peek(text, format, SESSION_FORMAT_VERSION)?;
     let file: SessionFile = parse(text, format)?;
@@ -28,13 +31,6 @@ pub fn parse_session(text: &str, format: Format) -> Result<Session, ParseError> 
         return Err(ParseError::VersionZero);
     }
     file.session.check()?;
-    for node in &file.session.nodes {
-        if let Origin::Loaded { genomes, .. } = &node.origin {
-            for outsider in genomes {
-                outsider.params.validate()?;
-            }
-        }
-    }
     Ok(file.session)
 }
 

@@ -5,6 +5,7 @@
 //! reads as one, not as every later protein changed.
 
 use super::body_plan::{BlockCounts, BlockKind, BodyPlan};
+use super::controller::Controller;
 use super::genome::{CHECKPOINTS_PER_SURFACE, Genome, Protein, ProteinKind};
 use serde::Serialize;
 use std::collections::HashSet;
@@ -17,6 +18,9 @@ pub struct Difference {
     pub child: String,
     pub genome: GenomeDiff,
     pub body: BodyDiff,
+    /// (parent's, child's) controller, when they differ.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller: Option<(Controller, Controller)>,
 }
 
 impl Difference {
@@ -30,12 +34,23 @@ impl Difference {
             child,
             genome: genome_diff(parent_genome, child_genome),
             body: body_diff(parent_plan, child_plan),
+            controller: None,
         }
+    }
+
+    /// The parent ran `parent`'s controller and the child runs `child`'s.
+    pub fn with_controllers(mut self, parent: Controller, child: Controller) -> Difference {
+        self.controller = (parent != child).then_some((parent, child));
+        self
     }
 
     /// One line: "+0 -0 ~2 proteins, 769 checkpoints on 64 surfaces (4 feed inputs); same body".
     pub fn summary(&self) -> String {
-        format!("{}; {}", self.genome.summary(), self.body.summary())
+        let controller = self
+            .controller
+            .map(|(a, b)| format!("; controller {a} -> {b}"))
+            .unwrap_or_default();
+        format!("{}; {}{controller}", self.genome.summary(), self.body.summary())
     }
 
     /// Every change, a line each, as `watchmaker diff` prints them under its summary line
@@ -49,6 +64,7 @@ impl Difference {
             )
         };
         let mut lines: Vec<String> = Vec::new();
+        lines.extend(self.controller.map(|(a, b)| format!("~ controller: {a} -> {b}")));
         lines.extend(
             g.added
                 .iter()

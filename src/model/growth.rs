@@ -4,6 +4,7 @@
 //! an organism, used by [`develop`] and by [`Growth::organism_at`] alike.
 
 use super::body_plan::{Block, BlockKind, BodyPlan};
+use super::controller::HingeBirth;
 use super::genome::{Genome, OUTPUT_COUNT};
 use super::grid::Voxel;
 use super::grn::{Grn, STEPS_PER_ACTION, Scratch};
@@ -375,11 +376,14 @@ impl Organism {
     }
 }
 
-/// The whole growth of one genome: its parameters and the log of every step.
+/// The whole growth of one genome: its parameters, the log of every step and each hinge's
+/// birth state (in birth order: the order of the hinge blocks in the body plan).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Growth {
     pub params: DevParams,
     pub steps: Vec<GrowthStep>,
+    #[serde(skip)]
+    pub births: Vec<HingeBirth>,
 }
 
 /// Picks the action: the enabled one of outputs 0..5 with the highest concentration (ties:
@@ -413,6 +417,7 @@ pub fn develop(genome: &Genome, params: DevParams) -> (Growth, Organism) {
     let mut states: Vec<Vec<f64>> = vec![grn.initial_state()];
     let mut scratch = Scratch::default();
     let mut steps = Vec::new();
+    let mut births = Vec::new();
     for t in 0..params.max_steps {
         let acting = organism.living_stems();
         if acting.is_empty() {
@@ -434,15 +439,30 @@ pub fn develop(genome: &Genome, params: DevParams) -> (Growth, Organism) {
             // Validation keeps the nine outputs at the head of the chromosome.
             let action = choose_action(&state[..OUTPUT_COUNT], enabled, new_stem);
             organism.apply(stem, action).expect("an enabled action applies");
-            if let Action::SymmetricDivision { .. } = action {
-                let copy = states[stem as usize].clone();
-                states.push(copy);
+            match action {
+                Action::SymmetricDivision { .. } => {
+                    let copy = states[stem as usize].clone();
+                    states.push(copy);
+                }
+                Action::SpecialDivision => births.push(HingeBirth {
+                    stem,
+                    x_birth: hormones::axis(t, params.max_steps),
+                    state: states[stem as usize].clone(),
+                }),
+                _ => {}
             }
             actions.push(StemAction { stem, action });
         }
         steps.push(GrowthStep { t: t as u32, actions });
     }
-    (Growth { params, steps }, organism)
+    (
+        Growth {
+            params,
+            steps,
+            births,
+        },
+        organism,
+    )
 }
 
 impl Growth {
@@ -731,6 +751,7 @@ mod tests {
                     }],
                 },
             ],
+            births: Vec::new(),
         };
         let rows = growth.action_table().rows;
         assert_eq!(

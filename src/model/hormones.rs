@@ -34,7 +34,11 @@ pub fn axis(index: usize, count: usize) -> f64 {
 
 /// The surface of identifier `k` at `(x, y)`: a value in [-1, 1].
 pub fn surface_value(genome: &Genome, k: u8, wx: &[f64; ORDER + 1], wy: &[f64; ORDER + 1]) -> f64 {
-    let grid = genome.surface(k);
+    surface_of(genome.surface(k), wx, wy)
+}
+
+/// One surface's 11 x 11 checkpoints at the Bernstein weights `wx`, `wy`.
+pub fn surface_of(grid: &[f64], wx: &[f64; ORDER + 1], wy: &[f64; ORDER + 1]) -> f64 {
     let mut z = 0.0;
     for (i, bx) in wx.iter().enumerate() {
         let row = &grid[i * (ORDER + 1)..(i + 1) * (ORDER + 1)];

@@ -2,6 +2,7 @@
 //! is deterministic given its inputs; randomness enters only through a seeded RNG argument.
 
 pub mod body_plan;
+pub mod controller;
 pub mod diff;
 pub mod genome;
 pub mod grid;
@@ -15,6 +16,7 @@ pub mod segments;
 pub mod viability;
 
 pub use body_plan::{Block, BlockCounts, BlockKind, BodyPlan};
+pub use controller::Controller;
 pub use genome::{Genome, GenomeError, Protein, ProteinKind};
 pub use grid::Voxel;
 pub use growth::{Action, DevParams, Growth, Organism, Orientation, Turn, develop};

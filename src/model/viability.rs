@@ -5,6 +5,7 @@
 //! shift another's draws (though they decide which bodies a later slot must differ from).
 
 use super::body_plan::BodyPlan;
+use super::controller::{Controller, HingeDrive, moving};
 use super::genome::Genome;
 use super::growth::{DevParams, Growth, develop};
 use super::mutation::{MutationRate, mutate};
@@ -15,6 +16,16 @@ use serde::{Deserialize, Serialize};
 pub const GENERATION_SIZE: usize = 9;
 /// Draws per slot before the last one is kept and marked non-viable.
 pub const MAX_DRAWS: u32 = 200;
+/// The largest minimum a setting may ask for: the most blocks the largest parameters can
+/// grow (each of at most 200 stem cells adds at most two cells in each of at most 200 steps).
+pub const MAX_MINIMUM: usize = 1 + 2 * 200 * 200;
+
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{field} = {value} is outside 0..={MAX_MINIMUM}")]
+pub struct ViabilityError {
+    pub field: &'static str,
+    pub value: usize,
+}
 
 /// Minimums a robot must reach to be kept (0 turns a check off), and whether its body must
 /// differ from its parent's and its earlier siblings'.
@@ -25,10 +36,17 @@ pub struct Viability {
     pub min_hinges: usize,
     #[serde(default = "distinct_by_default")]
     pub distinct_bodies: bool,
+    /// Counted over actuated hinges whose target moves (SPEC 9.2).
+    #[serde(default = "one")]
+    pub min_moving_hinges: usize,
 }
 
 fn distinct_by_default() -> bool {
     true
+}
+
+fn one() -> usize {
+    1
 }
 
 impl Default for Viability {
@@ -37,6 +55,7 @@ impl Default for Viability {
             min_blocks: 4,
             min_hinges: 1,
             distinct_bodies: true,
+            min_moving_hinges: 1,
         }
     }
 }
@@ -46,11 +65,41 @@ impl Viability {
         min_blocks: 0,
         min_hinges: 0,
         distinct_bodies: false,
+        min_moving_hinges: 0,
     };
 
+    /// Every minimum within what a body can reach.
+    pub fn validate(&self) -> Result<(), ViabilityError> {
+        let minimums = [
+            ("min_blocks", self.min_blocks),
+            ("min_hinges", self.min_hinges),
+            ("min_moving_hinges", self.min_moving_hinges),
+        ];
+        match minimums.into_iter().find(|&(_, v)| v > MAX_MINIMUM) {
+            Some((field, value)) => Err(ViabilityError { field, value }),
+            None => Ok(()),
+        }
+    }
+
+    /// The body's own minimums (blocks, actuated hinges).
     pub fn accepts(&self, plan: &BodyPlan) -> bool {
         plan.blocks.len() >= self.min_blocks && plan.actuated_hinges() >= self.min_hinges
     }
+
+    /// The body's minimums and the moving hinges under `controller` (worked out from the
+    /// targets alone, and only when a minimum asks for them).
+    pub fn accepts_robot(&self, robot: &Individual, controller: Controller) -> bool {
+        self.accepts(&robot.body_plan)
+            && (self.min_moving_hinges == 0 || robot.moving_hinges(controller) >= self.min_moving_hinges)
+    }
+}
+
+/// How the robots of a generation are grown, driven and judged.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Nursery {
+    pub params: DevParams,
+    pub viability: Viability,
+    pub controller: Controller,
 }
 
 /// One robot of a generation: its genome, its growth and what it grew into.
@@ -87,6 +136,22 @@ impl Individual {
             viable: true,
             same_body_as: None,
         }
+    }
+
+    /// Actuated hinges whose target moves under `controller` (SPEC 9.2); under the oscillator
+    /// every actuated hinge moves.
+    pub fn moving_hinges(&self, controller: Controller) -> usize {
+        let actuated = self.body_plan.motors_per_hinge().into_iter().map(|m| m > 0);
+        if controller == Controller::Oscillator {
+            return actuated.filter(|&a| a).count();
+        }
+        let drives = HingeDrive::all(
+            controller,
+            &self.genome,
+            &self.growth.births,
+            self.growth.params.max_stem_cells,
+        );
+        actuated.zip(moving(drives)).filter(|&(a, m)| a && m).count()
     }
 }
 
@@ -126,10 +191,14 @@ impl Taken {
 /// `taken`) or [`MAX_DRAWS`] are spent; the kept robot's body joins `taken`.
 pub fn draw_until_viable(
     mut draw: impl FnMut() -> Genome,
-    params: DevParams,
-    viability: Viability,
+    nursery: Nursery,
     taken: &mut Taken,
 ) -> Individual {
+    let Nursery {
+        params,
+        viability,
+        controller,
+    } = nursery;
     let mut draws = 0;
     loop {
         draws += 1;
@@ -138,7 +207,8 @@ pub fn draw_until_viable(
         individual.same_body_as = taken
             .find(&individual.body_plan)
             .filter(|_| viability.distinct_bodies);
-        individual.viable = viability.accepts(&individual.body_plan) && individual.same_body_as.is_none();
+        individual.viable =
+            individual.same_body_as.is_none() && viability.accepts_robot(&individual, controller);
         if individual.viable || draws == MAX_DRAWS {
             taken.push(&individual.body_plan);
             return individual;
@@ -147,12 +217,12 @@ pub fn draw_until_viable(
 }
 
 /// Generation 0: nine random genomes, slot k drawn from stream k of `seed`.
-pub fn random_generation(seed: u64, params: DevParams, viability: Viability) -> Vec<Individual> {
+pub fn random_generation(seed: u64, nursery: Nursery) -> Vec<Individual> {
     let mut taken = Taken::default();
     (0..GENERATION_SIZE)
         .map(|slot| {
             let mut rng = slot_rng(seed, slot);
-            draw_until_viable(|| Genome::random(&mut rng), params, viability, &mut taken)
+            draw_until_viable(|| Genome::random(&mut rng), nursery, &mut taken)
         })
         .collect()
 }
@@ -163,11 +233,10 @@ pub fn offspring(
     (parent, parent_plan): (&Genome, &BodyPlan),
     rate: MutationRate,
     seed: u64,
-    params: DevParams,
-    viability: Viability,
+    nursery: Nursery,
 ) -> Vec<Individual> {
     let mut taken = Taken::with_parent(parent_plan);
-    mutants(parent, (rate, seed), params, viability, &mut taken, 0)
+    mutants(parent, (rate, seed), nursery, &mut taken, 0)
 }
 
 /// Viable mutants of `parent` for slots `first..9`, slot k drawn from stream k of `seed`,
@@ -175,15 +244,14 @@ pub fn offspring(
 pub fn mutants(
     parent: &Genome,
     (rate, seed): (MutationRate, u64),
-    params: DevParams,
-    viability: Viability,
+    nursery: Nursery,
     taken: &mut Taken,
     first: usize,
 ) -> Vec<Individual> {
     (first..GENERATION_SIZE)
         .map(|slot| {
             let mut rng = slot_rng(seed, slot);
-            draw_until_viable(|| mutate(parent, rate, &mut rng), params, viability, taken)
+            draw_until_viable(|| mutate(parent, rate, &mut rng), nursery, taken)
         })
         .collect()
 }
@@ -193,23 +261,72 @@ mod tests {
     use super::*;
     use crate::model::mutation::MutationRate;
 
+    fn with(viability: Viability) -> Nursery {
+        Nursery {
+            viability,
+            ..Nursery::default()
+        }
+    }
+
+    fn off() -> Nursery {
+        with(Viability::OFF)
+    }
+
+    #[test]
+    fn a_grn_generation_has_a_moving_hinge_in_every_robot_and_the_oscillator_draws_as_before() {
+        let grn = Nursery {
+            controller: Controller::Grn,
+            ..Nursery::default()
+        };
+        let g = random_generation(1, grn);
+        assert!(
+            g.iter()
+                .all(|r| r.viable && r.moving_hinges(Controller::Grn) >= 1)
+        );
+        let oscillator = random_generation(1, Nursery::default());
+        let no_moving_minimum = Nursery {
+            viability: Viability {
+                min_moving_hinges: 0,
+                ..Viability::default()
+            },
+            ..Nursery::default()
+        };
+        assert_eq!(oscillator, random_generation(1, no_moving_minimum));
+        assert!(g.iter().map(|r| r.draws).sum::<u32>() > oscillator.iter().map(|r| r.draws).sum::<u32>());
+    }
+
     #[test]
     fn generation_zero_is_viable_and_reproducible() {
         let params = DevParams::default();
-        let a = random_generation(1, params, Viability::default());
+        let a = random_generation(
+            1,
+            Nursery {
+                params,
+                ..Nursery::default()
+            },
+        );
         assert_eq!(a.len(), GENERATION_SIZE);
         for r in &a {
             assert!(r.viable);
             assert!(r.body_plan.blocks.len() >= 4 && r.body_plan.actuated_hinges() >= 1);
             assert!((1..=MAX_DRAWS).contains(&r.draws));
         }
-        assert_eq!(a, random_generation(1, params, Viability::default()));
+        assert_eq!(
+            a,
+            random_generation(
+                1,
+                Nursery {
+                    params,
+                    ..Nursery::default()
+                }
+            )
+        );
         assert_ne!(a[0].genome, a[1].genome, "slots draw from different streams");
     }
 
     #[test]
     fn with_the_filter_off_every_slot_takes_one_draw() {
-        let g = random_generation(3, DevParams::default(), Viability::OFF);
+        let g = random_generation(3, off());
         assert!(g.iter().all(|r| r.draws == 1 && r.viable));
     }
 
@@ -221,8 +338,7 @@ mod tests {
         };
         let r = draw_until_viable(
             || Genome::random(&mut crate::model::seeded_rng(5)),
-            DevParams::default(),
-            impossible,
+            with(impossible),
             &mut Taken::default(),
         );
         assert_eq!(r.draws, MAX_DRAWS);
@@ -231,14 +347,12 @@ mod tests {
 
     #[test]
     fn offspring_are_viable_mutants_of_the_parent() {
-        let params = DevParams::default();
-        let parent = random_generation(2, params, Viability::default()).remove(4);
+        let parent = random_generation(2, Nursery::default()).remove(4);
         let kids = offspring(
             (&parent.genome, &parent.body_plan),
             MutationRate::default(),
             77,
-            params,
-            Viability::default(),
+            Nursery::default(),
         );
         assert_eq!(kids.len(), GENERATION_SIZE);
         assert!(kids.iter().all(|k| k.genome != parent.genome && k.viable));
@@ -251,7 +365,7 @@ mod tests {
     #[test]
     fn generation_zero_of_seeds_1_to_4_has_nine_distinct_bodies() {
         for seed in 1..=4 {
-            let g = random_generation(seed, DevParams::default(), Viability::default());
+            let g = random_generation(seed, Nursery::default());
             for (i, a) in g.iter().enumerate() {
                 assert!(
                     a.viable && a.same_body_as.is_none(),
@@ -269,7 +383,7 @@ mod tests {
 
     #[test]
     fn repeats_are_named_by_slot_and_the_parent_first() {
-        let g = random_generation(1, DevParams::default(), Viability::default());
+        let g = random_generation(1, Nursery::default());
         let mut taken = Taken::with_parent(&g[0].body_plan);
         // An adopted generation: slot 0 is the parent itself, then slot 1.
         taken.push(&g[0].body_plan);
@@ -282,11 +396,11 @@ mod tests {
     #[test]
     fn a_repeat_kept_when_the_draws_run_out_says_whose_body_it_has() {
         // A genome that cannot change: every draw is the parent's body again.
-        let parent = random_generation(1, DevParams::default(), Viability::default()).remove(0);
+        let parent = random_generation(1, Nursery::default()).remove(0);
         let mut taken = Taken::with_parent(&parent.body_plan);
         let viability = Viability::default();
         let draw = |viability, taken: &mut Taken| {
-            draw_until_viable(|| parent.genome.clone(), DevParams::default(), viability, taken)
+            draw_until_viable(|| parent.genome.clone(), with(viability), taken)
         };
         let r = draw(viability, &mut taken);
         assert_eq!(

@@ -1,7 +1,8 @@
 //! Batch work on top of the sim, without a window: generations run by rule (`headless`),
-//! locomotion trials, the solver effort each robot needs, statistics of random genomes, and
-//! the rows they report.
+//! locomotion trials, the solver effort each robot needs, statistics of random genomes, the
+//! hinges' targets without physics, and the rows they report.
 
+pub mod control;
 pub mod effort;
 pub mod headless;
 pub mod rows;

@@ -75,10 +75,6 @@ pub struct Hinge {
     pub reversed: bool,
 }
 
-/// Marks every entity of a robot that the solver blew up: it no longer moves or is driven.
-#[derive(Component, Debug)]
-pub struct Frozen;
-
 /// Where the current generation stands.
 #[derive(Resource, Debug, Default)]
 pub struct Arena {
@@ -178,6 +174,7 @@ pub fn spawn_robot(
                 origin,
             },
             physics::world(solver.parameters()),
+            solver,
             Transform::default(),
         ))
         .id();

@@ -5,30 +5,30 @@
 pub mod arena;
 pub mod assembly;
 pub mod breed;
+pub mod clock;
+pub mod controller;
 pub mod monitor;
-pub mod oscillator;
 pub mod physics;
+pub mod stepper;
 
 use crate::breeding::Population;
 use bevy::app::{TaskPoolOptions, TaskPoolThreadAssignmentPolicy};
 use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
 
 /// Ordering across the sim's files. In `PreUpdate`, `Breed` (the breeder carries out
 /// [`breed::Breed`] requests and announces [`breed::GenerationStarted`]), then
 /// `Spawn` (the arena drops the new robots), then `Reset` (clock and measurements start
 /// over), so whatever reacts to a new generation later in the frame sees its robots. In
-/// `FixedUpdate`, `Guard` then `Control` come before Rapier's step and `Tick` then `Measure`
-/// after its writeback. Every set is ordered, so a run is the same on the single- and
+/// `PostUpdate`, between bevy_rapier's sync and its writeback, `Step` takes the steps the
+/// fixed loop counted. Every set is ordered, so a run is the same on the single- and
 /// multi-threaded executors.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SimSet {
     Breed,
     Spawn,
     Reset,
-    Guard,
-    Control,
-    Tick,
-    Measure,
+    Step,
 }
 
 /// Everything the window and the headless mode share. Needs `Time` and transforms from the
@@ -38,7 +38,9 @@ pub fn plugin(app: &mut App) {
         .add_plugins((
             breed::plugin,
             physics::plugin,
-            oscillator::plugin,
+            stepper::plugin,
+            clock::plugin,
+            controller::plugin,
             arena::plugin,
             monitor::plugin,
         ));
@@ -69,8 +71,8 @@ pub fn cores() -> usize {
 }
 
 /// A headless app: the sim plugins on `MinimalPlugins`, one fixed 60 Hz physics step per
-/// `update()` and no sleeping between them, so it runs as fast as the CPU allows, the worlds
-/// stepped on every core.
+/// `update()` (a block of them in [`run_steps`]) and no sleeping between them, so it runs as
+/// fast as the CPU allows, the worlds stepped on every core.
 pub fn headless_app(population: Population) -> App {
     headless_app_on(population, cores())
 }
@@ -83,12 +85,16 @@ pub fn headless_app_on(population: Population, threads: usize) -> App {
         MinimalPlugins.set(task_pools(threads)),
         bevy::transform::TransformPlugin,
     ))
-    .insert_resource(physics::StepThreads(threads))
-    .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
+    .insert_resource(stepper::StepThreads(threads))
+    .insert_resource(TimeUpdateStrategy::FixedTimesteps(1))
     .insert_resource(breed::Current(population))
     .add_plugins(plugin);
     app.finish();
     app.cleanup();
+    // A block of steps is one update: virtual time must not clip its delta.
+    app.world_mut()
+        .resource_mut::<Time<Virtual>>()
+        .set_max_delta(std::time::Duration::from_secs(3600));
     // The worlds step in parallel inside one system; around it the systems are tiny, and the
     // multi-threaded executor's hand-offs between them would cost more than they save.
     for (_, schedule) in app.world_mut().resource_mut::<Schedules>().iter_mut() {
@@ -102,10 +108,15 @@ pub fn run_steps(app: &mut App, steps: u64) {
     run_steps_with(app, steps, |_| {});
 }
 
-/// [`run_steps`], telling `each` the clock's step count after every update.
+/// [`run_steps`], telling `each` the clock's step count after every update. Each update takes
+/// a block of up to [`stepper::HEADLESS_BLOCK_STEPS`]; the app is left at one step an update.
 pub fn run_steps_with(app: &mut App, steps: u64, mut each: impl FnMut(u64)) {
-    while app.world().resource::<oscillator::SimClock>().steps() < steps {
+    let done = |app: &App| app.world().resource::<clock::SimClock>().steps();
+    while done(app) < steps {
+        let block = (steps - done(app)).min(stepper::HEADLESS_BLOCK_STEPS);
+        app.insert_resource(TimeUpdateStrategy::FixedTimesteps(block as u32));
         app.update();
-        each(app.world().resource::<oscillator::SimClock>().steps());
+        each(done(app));
     }
+    app.insert_resource(TimeUpdateStrategy::FixedTimesteps(1));
 }

@@ -2,17 +2,19 @@
 //! core block and centre of mass, how far it has travelled on the ground since the
 //! oscillation began, how far each hinge has swung (and so whether one went past its stop),
 //! and whether the solver blew it up (then it is frozen and flagged, and the run goes on).
+//! The stepper checks and records it after every step, on the world's own Rapier bodies.
 
 use super::SimSet;
-use super::arena::{Frozen, Hinge, Robot, RobotParts, Segment};
+use super::arena::Robot;
 use super::breed::GenerationStarted;
-use super::oscillator::{SETTLE_S, SimClock};
+use super::clock::SETTLE_S;
 use super::physics::{
     ABSURD_DISTANCE_M, ABSURD_SPEED_M_S, ABSURD_SPIN_RAD_S, ANCHOR_TOLERANCE_M, HINGE_LIMIT_RAD,
     STOP_TOLERANCE_RAD,
 };
 use bevy::prelude::*;
-use bevy_rapier3d::prelude::*;
+use bevy_rapier3d::rapier::dynamics::{RigidBody, RigidBodyHandle, RigidBodySet};
+use bevy_rapier3d::rapier::math::Pose;
 
 #[derive(Component, Clone, Debug, Default, PartialEq)]
 pub struct RobotMeasure {
@@ -25,6 +27,8 @@ pub struct RobotMeasure {
     pub displacement_m: f32,
     /// Largest |angle| each hinge reached, by hinge number; None for a locked hinge.
     pub max_abs_angle: Vec<Option<f32>>,
+    /// Each hinge's angle after the last step, by hinge number (0 for a locked hinge).
+    pub angle_rad: Vec<f32>,
     /// Widest a hinge came apart at its anchor (the two halves' anchor points), metres: how
     /// far the solver let a joint give way.
     pub widest_anchor_gap_m: f32,
@@ -79,6 +83,7 @@ impl RobotMeasure {
         RobotMeasure {
             core: robot.origin,
             centre_of_mass: centre_of_mass(robot, &dropped),
+            angle_rad: vec![0.0; max_abs_angle.len()],
             max_abs_angle,
             last_good: dropped,
             ..default()
@@ -106,14 +111,7 @@ fn centre_of_mass(robot: &Robot, poses: &[Transform]) -> Vec3 {
 }
 
 pub(super) fn plugin(app: &mut App) {
-    app.add_systems(PreUpdate, reset.in_set(SimSet::Reset))
-        // Before the step, so a bad velocity set from outside never reaches the solver; after
-        // it, so a blow-up inside the solver is caught at once.
-        .add_systems(FixedUpdate, freeze_unstable.in_set(SimSet::Guard))
-        .add_systems(
-            FixedUpdate,
-            (freeze_unstable, measure).chain().in_set(SimSet::Measure),
-        );
+    app.add_systems(PreUpdate, reset.in_set(SimSet::Reset));
 }
 
 /// Every robot of a new drop starts its measures afresh; it runs after the arena's spawn,
@@ -131,87 +129,73 @@ fn reset(
     }
 }
 
-fn healthy(t: &Transform, v: &Velocity) -> bool {
-    t.translation.is_finite()
-        && t.rotation.is_finite()
-        && v.linear.is_finite()
-        && v.angular.is_finite()
-        && t.translation.abs().max_element() < ABSURD_DISTANCE_M
-        && v.linear.length() < ABSURD_SPEED_M_S
-        && v.angular.length() < ABSURD_SPIN_RAD_S
+/// A body the solver has not blown up: its pose and velocity finite and within reason.
+pub(super) fn healthy(body: &RigidBody) -> bool {
+    let (pose, linvel, angvel) = (body.position(), body.linvel(), body.angvel());
+    pose.translation.is_finite()
+        && pose.rotation.is_finite()
+        && linvel.is_finite()
+        && angvel.is_finite()
+        && pose.translation.abs().max_element() < ABSURD_DISTANCE_M
+        && linvel.length() < ABSURD_SPEED_M_S
+        && angvel.length() < ABSURD_SPIN_RAD_S
 }
 
-fn freeze_unstable(
-    mut commands: Commands,
-    clock: Res<SimClock>,
-    mut robots: Query<(&RobotParts, &mut RobotMeasure)>,
-    mut segments: Query<(&Segment, &mut Transform, &mut Velocity, &Children), Without<Frozen>>,
-    hinges: Query<(), With<Hinge>>,
-) {
-    for (parts, mut m) in &mut robots {
-        let sick = parts
-            .iter()
-            .any(|e| segments.get(e).is_ok_and(|(_, t, v, _)| !healthy(t, v)));
-        if m.unstable() || !sick {
-            continue;
-        }
-        m.unstable_at_s = Some(clock.seconds());
-        for e in parts.iter() {
-            let Ok((segment, mut t, mut v, children)) = segments.get_mut(e) else {
-                continue;
-            };
-            *t = m.last_good[segment.index];
-            *v = Velocity::zero();
-            commands.entity(e).insert((RigidBody::Fixed, Frozen));
-            for child in children.iter().filter(|&c| hinges.contains(c)) {
-                commands.entity(child).insert(Frozen);
+/// The robot's segments' poses, by segment index.
+pub(super) fn poses(bodies: &RigidBodySet, segments: &[RigidBodyHandle]) -> Vec<Transform> {
+    segments
+        .iter()
+        .map(|&h| {
+            bodies.get(h).map_or(Transform::IDENTITY, |b| {
+                let pose = b.position();
+                Transform::from_translation(pose.translation).with_rotation(pose.rotation)
+            })
+        })
+        .collect()
+}
+
+impl RobotMeasure {
+    /// The solver blew the robot up at `t`: its segments go back to their last healthy poses,
+    /// at rest, and it is flagged; its world steps no more.
+    pub(super) fn freeze(&mut self, bodies: &mut RigidBodySet, segments: &[RigidBodyHandle], t: f64) {
+        self.unstable_at_s = Some(t);
+        for (&h, pose) in segments.iter().zip(&self.last_good) {
+            if let Some(body) = bodies.get_mut(h) {
+                body.set_position(Pose::from_parts(pose.translation, pose.rotation), false);
+                body.set_linvel(Vec3::ZERO, false);
+                body.set_angvel(Vec3::ZERO, false);
             }
         }
     }
-}
 
-fn measure(
-    clock: Res<SimClock>,
-    mut robots: Query<(&Robot, &RobotParts, &mut RobotMeasure)>,
-    segments: Query<(&Segment, &Transform), Without<Frozen>>,
-) {
-    let t = clock.seconds();
-    for (robot, parts, mut m) in &mut robots {
-        let Some(poses) = poses(robot, parts, &segments) else {
-            continue; // frozen, or not yet in the world
-        };
+    /// What the robot did in the step that ended at `t`, its segments now at `poses`: where
+    /// it is, how far it has come since the oscillation began, how far each hinge turned and
+    /// how far apart each joint's anchors came.
+    pub(super) fn record(&mut self, robot: &Robot, poses: Vec<Transform>, t: f64) {
+        if poses.is_empty() {
+            return; // an empty body plan
+        }
         let com = centre_of_mass(robot, &poses);
-        m.core = poses[0].translation;
-        m.centre_of_mass = com;
+        self.core = poses[0].translation;
+        self.centre_of_mass = com;
         if t >= SETTLE_S {
-            let start = *m.start.get_or_insert(com);
-            m.displacement_m = (com - start).with_y(0.0).length();
+            let start = *self.start.get_or_insert(com);
+            self.displacement_m = (com - start).with_y(0.0).length();
         }
         let a = &robot.assembly;
         for j in &a.joints {
-            let angle = hinge_angle(poses[j.base].rotation, poses[j.moving].rotation, j.axis).abs();
-            if let Some(Some(max)) = m.max_abs_angle.get_mut(j.hinge) {
-                *max = max.max(angle);
+            let angle = hinge_angle(poses[j.base].rotation, poses[j.moving].rotation, j.axis);
+            if let Some(Some(max)) = self.max_abs_angle.get_mut(j.hinge) {
+                *max = max.max(angle.abs());
+            }
+            if let Some(now) = self.angle_rad.get_mut(j.hinge) {
+                *now = angle;
             }
             let at = |s: usize| poses[s].transform_point(j.anchor - a.segments[s].origin());
-            m.widest_anchor_gap_m = m.widest_anchor_gap_m.max(at(j.base).distance(at(j.moving)));
+            self.widest_anchor_gap_m = self.widest_anchor_gap_m.max(at(j.base).distance(at(j.moving)));
         }
-        m.last_good = poses;
+        self.last_good = poses;
     }
-}
-
-/// The segments' poses by segment index; None while any is frozen or missing.
-fn poses(
-    robot: &Robot,
-    parts: &RobotParts,
-    segments: &Query<(&Segment, &Transform), Without<Frozen>>,
-) -> Option<Vec<Transform>> {
-    let mut poses = vec![None; robot.assembly.segments.len()];
-    for e in parts.iter() {
-        let (segment, t) = segments.get(e).ok()?;
-        *poses.get_mut(segment.index)? = Some(*t);
-    }
-    poses.into_iter().collect()
 }
 
 /// Rotation of the moving segment relative to the base one about the hinge axis (given in the

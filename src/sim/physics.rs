@@ -1,13 +1,11 @@
-//! Physics configuration (SPEC 5): every physical constant in one place, and Rapier stepping
-//! at a fixed 60 Hz inside `FixedUpdate`. The robots never touch, so each robot is its own
-//! Rapier world (a bevy_rapier context, with its own ground), and the nine worlds are
-//! stepped in parallel: each is deterministic on its own, so a run does not depend on the
-//! thread count, and a blow-up in one cannot reach the others.
+//! Physics configuration (SPEC 5): every physical constant in one place, how each robot's
+//! world is solved, and the joints and bodies it is built of. The robots never touch, so each
+//! robot is its own Rapier world (a bevy_rapier context, with its own ground): each is
+//! deterministic on its own, so a run does not depend on the thread count, and a blow-up in
+//! one cannot reach the others. `stepper.rs` steps them.
 
-use super::SimSet;
 use super::assembly::{Assembly, Joint, SegmentPlan};
 use bevy::prelude::*;
-use bevy::tasks::ComputeTaskPool;
 use bevy_rapier3d::prelude::*;
 use bevy_rapier3d::rapier::dynamics::{
     GenericJoint as RapierJoint, IntegrationParameters, MassProperties as RapierMassProperties,
@@ -16,8 +14,8 @@ use bevy_rapier3d::rapier::dynamics::{
 use bevy_rapier3d::rapier::math::Pose;
 use std::f32::consts::FRAC_PI_3;
 
-/// Physics steps per simulated second.
-pub const PHYSICS_HZ: f64 = 60.0;
+/// The physics rate: the controllers are defined on its steps (`model::controller`).
+pub const PHYSICS_HZ: f64 = crate::model::controller::PHYSICS_HZ;
 pub const STEP_S: f64 = 1.0 / PHYSICS_HZ;
 
 /// Physics steps in `seconds` of simulated time (at least one).
@@ -49,11 +47,6 @@ pub const MOTOR_DAMPING_NMS_PER_RAD: f32 = 0.5;
 pub const FREE_HINGE_DAMPING_NMS_PER_RAD: f32 = 0.002;
 /// Gap between a robot's lowest point and the ground when it is dropped.
 pub const DROP_HEIGHT_M: f32 = 0.01;
-/// Solver passes per step, and Gauss-Seidel sweeps inside each, for a robot of 8 to 20
-/// joints: enough to keep long hinge chains within their limits (`SolverEffort::needed`;
-/// tests/it/sim.rs checks it).
-pub const SOLVER_ITERATIONS: usize = 8;
-pub const INTERNAL_PGS_ITERATIONS: usize = 8;
 /// Half the side of the square ground slab.
 pub const GROUND_HALF_SIDE_M: f32 = 100.0;
 /// Half the ground slab's thickness: deeper than a block moves in a step below
@@ -72,13 +65,17 @@ pub const GROUND_GROUP: Group = Group::GROUP_32;
 #[derive(Component, Debug)]
 pub struct Ground;
 
-/// How one robot's world is solved: solver passes of Gauss-Seidel sweeps each, and its
-/// joints as impulse joints or as a multibody (reduced coordinates, held exactly).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How one robot's world is solved: solver passes of Gauss-Seidel sweeps each, its joints as
+/// impulse joints or as a multibody (reduced coordinates, held exactly), whether joint
+/// impulses carry over from one step to the next (warm start), and how many Rapier steps make
+/// one 1/60 s step. It is a component of the robot, which the stepper reads.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Solver {
     pub passes: usize,
     pub sweeps: usize,
     pub multibody: bool,
+    pub warmstart: bool,
+    pub substeps: usize,
 }
 
 impl Solver {
@@ -87,20 +84,48 @@ impl Solver {
             passes,
             sweeps,
             multibody: false,
+            warmstart: false,
+            substeps: 1,
         }
     }
 
     pub const fn multibody(passes: usize, sweeps: usize) -> Solver {
         Solver {
-            passes,
-            sweeps,
             multibody: true,
+            ..Solver::impulse(passes, sweeps)
+        }
+    }
+
+    /// The same, warm-starting its joints.
+    pub const fn warm(self) -> Solver {
+        Solver {
+            warmstart: true,
+            ..self
+        }
+    }
+
+    /// The same, in `substeps` Rapier steps per 1/60 s.
+    pub const fn substepped(self, substeps: usize) -> Solver {
+        Solver { substeps, ..self }
+    }
+
+    /// Gauss-Seidel sweeps per 1/60 s step in all: what the solver's cost grows with.
+    pub const fn work(self) -> usize {
+        self.passes * self.sweeps * self.substeps
+    }
+
+    /// How the stepper steps a world of this solver.
+    pub fn timestep(self) -> TimestepMode {
+        TimestepMode::Fixed {
+            dt: STEP_S as f32,
+            substeps: self.substeps.max(1),
         }
     }
 
     pub fn parameters(self) -> IntegrationParameters {
         IntegrationParameters {
             dt: STEP_S as f32,
+            warmstart_joints: self.warmstart,
             num_solver_iterations: self.passes.max(1),
             num_internal_pgs_iterations: self.sweeps.max(1),
             // CCD moves a fast body back to its impact after the solve, joints ignored, so
@@ -131,17 +156,16 @@ impl SolverEffort {
         }
     }
 
-    /// Passes x sweeps that keep a robot's hinges within 0.05 rad of their stops, by its
-    /// number of joints (the rows of the chains and loops the solver must hold), as
-    /// `watchmaker effort` measured them (README, "Solver effort"). A robot without joints
-    /// has only contacts to solve.
+    /// The solver that keeps a robot's hinges within 0.05 rad of their stops, by its number of
+    /// joints (the rows of the chains and loops the solver must hold), as `watchmaker effort`
+    /// measured it on bred robots that move and hit the ground (README, "Solver effort"). A
+    /// robot without joints has only contacts to solve.
     pub fn needed(assembly: &Assembly) -> Solver {
         match assembly.joints.len() {
             0 => Solver::impulse(4, 1),
-            1..=7 => Solver::impulse(8, 4),
-            8..=20 => Solver::impulse(SOLVER_ITERATIONS, INTERNAL_PGS_ITERATIONS),
-            21..=40 => Solver::impulse(12, 12),
-            _ => Solver::impulse(16, 16),
+            1..=7 => Solver::impulse(12, 12),
+            8..=20 => Solver::impulse(16, 16),
+            _ => Solver::impulse(16, 16).substepped(4),
         }
     }
 }
@@ -173,10 +197,14 @@ pub fn hinge_joint(assembly: &Assembly, j: &Joint, reversed: bool) -> RapierJoin
     revolute.build().into()
 }
 
-/// Points an actuated hinge's servo at `target` (radians); false when it already was, so the
-/// caller can leave the joint unchanged and Rapier's copy is not rebuilt.
+/// Where an actuated hinge's servo points now, radians.
+pub fn aimed_at(joint: &RapierJoint) -> Option<f32> {
+    joint.motor(JointAxis::AngX).map(|m| m.target_pos)
+}
+
+/// Points an actuated hinge's servo at `target` (radians); false when it already was.
 pub fn drive(joint: &mut RapierJoint, target: f32) -> bool {
-    if joint.motor(JointAxis::AngX).map(|m| m.target_pos) == Some(target) {
+    if aimed_at(joint) == Some(target) {
         return false;
     }
     joint.set_motor_position(
@@ -232,11 +260,11 @@ pub fn ground(world: Entity) -> impl Bundle {
 }
 
 pub(super) fn plugin(app: &mut App) {
-    // bevy_rapier steps its worlds one after another; `step_worlds` steps them in parallel.
+    // bevy_rapier syncs and writes back once a frame, in PostUpdate; the stepper steps the
+    // worlds in between, a block of steps each (`stepper.rs`).
     let sets = [PhysicsSet::SyncBackend, PhysicsSet::Writeback];
     app.insert_resource(Time::<Fixed>::from_hz(PHYSICS_HZ))
         .init_resource::<SolverEffort>()
-        .init_resource::<StepThreads>()
         .insert_resource(TimestepMode::Fixed {
             dt: STEP_S as f32,
             substeps: 1,
@@ -244,95 +272,6 @@ pub(super) fn plugin(app: &mut App) {
         .add_plugins(
             RapierPhysicsPlugin::<NoUserData>::default()
                 .with_custom_initialization(RapierContextInitialization::NoAutomaticRapierContext)
-                .with_physics_sets_systems(sets.into_iter().collect())
-                .in_fixed_schedule(),
-        )
-        .add_systems(FixedUpdate, step_worlds.in_set(PhysicsSet::StepSimulation))
-        .configure_sets(
-            FixedUpdate,
-            (
-                (SimSet::Guard, SimSet::Control)
-                    .chain()
-                    .before(PhysicsSet::SyncBackend),
-                (SimSet::Tick, SimSet::Measure)
-                    .chain()
-                    .after(PhysicsSet::Writeback),
-            ),
+                .with_physics_sets_systems(sets.into_iter().collect()),
         );
-}
-
-/// How many threads step the worlds; 1 steps them one after another on the schedule's own
-/// thread.
-#[derive(Resource, Clone, Copy, Debug, PartialEq, Eq)]
-pub struct StepThreads(pub usize);
-
-impl Default for StepThreads {
-    fn default() -> Self {
-        StepThreads(super::cores())
-    }
-}
-
-/// A world's parts, as `step_worlds` steps it.
-type WorldItem<'a> = (
-    Mut<'a, RapierContextSimulation>,
-    Mut<'a, RapierContextColliders>,
-    Mut<'a, RapierContextJoints>,
-    Mut<'a, RapierRigidBodySet>,
-    &'a RapierConfiguration,
-    Mut<'a, SimulationToRenderTime>,
-);
-
-/// One step of every world, one task each on the compute task pool, the costliest first
-/// (the worlds differ in cost by 50x; started last, a big one would keep the other threads
-/// waiting at the end of the step). No collision events and no hooks are asked for, so the
-/// worlds share nothing while they step.
-fn step_worlds(
-    mut worlds: Query<(
-        &mut RapierContextSimulation,
-        &mut RapierContextColliders,
-        &mut RapierContextJoints,
-        &mut RapierRigidBodySet,
-        &RapierConfiguration,
-        &mut SimulationToRenderTime,
-    )>,
-    timestep: Res<TimestepMode>,
-    time: Res<Time>,
-    threads: Res<StepThreads>,
-) {
-    let mut items: Vec<WorldItem> = worlds.iter_mut().collect();
-    items.sort_by_key(|(world, colliders, joints, ..)| {
-        let p = &world.integration_parameters;
-        let rows = colliders.colliders.len() + joints.impulse_joints.len();
-        std::cmp::Reverse(rows * p.num_solver_iterations * p.num_internal_pgs_iterations)
-    });
-    let (timestep, time) = (*timestep, &*time);
-    if threads.0 <= 1 {
-        items
-            .into_iter()
-            .for_each(|item| step_world(item, timestep, time));
-        return;
-    }
-    ComputeTaskPool::get().scope(|scope| {
-        for item in items {
-            scope.spawn(async move { step_world(item, timestep, time) });
-        }
-    });
-}
-
-fn step_world(item: WorldItem, timestep: TimestepMode, time: &Time) {
-    let (mut world, mut colliders, mut joints, mut bodies, config, mut lag) = item;
-    if config.physics_pipeline_active {
-        world.step_simulation(
-            &mut colliders,
-            &mut joints,
-            &mut bodies,
-            config.gravity,
-            timestep,
-            None,
-            &(),
-            time,
-            &mut lag,
-            None,
-        );
-    }
 }

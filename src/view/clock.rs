@@ -5,7 +5,8 @@
 
 use super::Mode;
 use super::actions::{ActionSet, BreedAction, ClockAction, UiAction};
-use crate::sim::oscillator::{CYCLE_S, MAX_SPEED, MIN_SPEED, Phase, SETTLE_S, SimClock};
+use crate::model::Controller;
+use crate::sim::clock::{CYCLE_S, MAX_SPEED, MIN_SPEED, Phase, SETTLE_S, SimClock};
 use bevy::prelude::*;
 use bevy_egui::egui;
 
@@ -70,16 +71,18 @@ fn control(mut actions: MessageReader<UiAction>, mut clock: ResMut<SimClock>) {
     }
 }
 
-/// "t = 6.2 s · oscillating, first half (1.2 of 6 s)".
-pub fn clock_line(clock: &SimClock) -> String {
+/// "t = 6.2 s · oscillating, first half (1.2 of 6 s)", or for the other controllers
+/// "t = 6.2 s · grn controller (1.2 of 6 s)".
+pub fn clock_line(clock: &SimClock, controller: Controller) -> String {
     let t = clock.seconds();
-    let phase = match clock.phase() {
-        Phase::Settling => format!("settling ({:.1} of {SETTLE_S:.0} s)", t),
-        Phase::Oscillating { first_half } => format!(
-            "oscillating, {} half ({:.1} of {CYCLE_S:.0} s)",
+    let in_cycle = (t - SETTLE_S).rem_euclid(CYCLE_S);
+    let phase = match (clock.phase(), controller) {
+        (Phase::Settling, _) => format!("settling ({:.1} of {SETTLE_S:.0} s)", t),
+        (Phase::Oscillating { first_half }, Controller::Oscillator) => format!(
+            "oscillating, {} half ({in_cycle:.1} of {CYCLE_S:.0} s)",
             if first_half { "first" } else { "second" },
-            (t - SETTLE_S).rem_euclid(CYCLE_S)
         ),
+        (Phase::Oscillating { .. }, c) => format!("{c} controller ({in_cycle:.1} of {CYCLE_S:.0} s)"),
     };
     let paused = if clock.paused() { " · paused" } else { "" };
     format!("t = {t:.1} s · {phase}{paused}")

@@ -7,6 +7,8 @@ use super::screenshot;
 use crate::breeding::{Grown, Population, Session, Settings};
 use crate::files::saved_genomes;
 use crate::files::{self, FileError};
+use crate::model::viability::ViabilityError;
+use crate::model::{Controller, Viability};
 use crate::sim::breed::{Breed, BreedRefused, Breeder};
 use std::path::PathBuf;
 use std::time::SystemTime;
@@ -25,6 +27,9 @@ pub struct GuiRequest {
     pub screenshot: Option<PathBuf>,
     pub after_frames: u32,
     pub saved_genomes: PathBuf,
+    /// Generation 0's controller, and New random's until the settings say otherwise.
+    pub controller: Controller,
+    pub min_moving_hinges: usize,
 }
 
 /// What the window starts with, checked.
@@ -79,6 +84,8 @@ pub enum GuiError {
     Stopped(u8),
     #[error("{0}: the screenshot was not written")]
     NoScreenshot(String),
+    #[error("--{}", .0.to_string().replace('_', "-"))]
+    Viability(#[from] ViabilityError),
 }
 
 impl GuiRequest {
@@ -114,8 +121,15 @@ impl GuiRequest {
     /// The first generation and its session: generation 0 of the seed, a genome adopted on
     /// top of it, or a reopened session (whose path is returned) regrown where it was.
     fn opening(&self) -> Result<(Population, Session, Option<PathBuf>), GuiError> {
+        let viability = Viability {
+            min_moving_hinges: self.min_moving_hinges,
+            ..Viability::default()
+        };
+        viability.validate()?;
         let mut population = Population::random(Settings {
             seed: self.seed,
+            controller: self.controller,
+            viability,
             ..Settings::default()
         });
         let mut session = Session::start(&population);

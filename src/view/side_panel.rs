@@ -6,7 +6,7 @@
 use crate::breeding::{Population, Session};
 use crate::runs::trial::TRIAL_RANGE_S;
 use crate::sim::breed::Current;
-use crate::sim::oscillator::SimClock;
+use crate::sim::clock::SimClock;
 use crate::view::Mode;
 use crate::view::actions::{
     BreedAction, FileAction, HistoryAction, PlotAction, Status, TrialAction, UiAction, ViewAction,
@@ -104,7 +104,10 @@ fn header(ui: &mut egui::Ui, frame: &Frame, actions: &mut MessageWriter<UiAction
     ui.heading(format!("Generation {}", frame.population.generation()));
     ui.label(RichText::new(lineage(&frame.population)).small());
     ui.add_space(4.0);
-    ui.label(clock::clock_line(&frame.clock));
+    ui.label(clock::clock_line(
+        &frame.clock,
+        frame.population.current().settings.controller,
+    ));
     if let Some(actual) = frame.running.falling_behind(frame.clock.speed()) {
         let text = format!(
             "×{} chosen, running at ×{actual:.2}: physics cannot keep up",

@@ -6,6 +6,7 @@ use std::fs;
 use watchmaker::breeding::session::{Origin, Session, SessionError, fingerprint};
 use watchmaker::breeding::{Population, Settings};
 use watchmaker::files::{load_session, save_session};
+use watchmaker::model::Controller;
 use watchmaker::view::history::window::{Row, rows};
 
 /// Evolves robot `robot` of the session's current generation, as the window does.
@@ -95,7 +96,7 @@ fn a_cut_or_tampered_session_file_is_refused_in_one_line_and_left_as_it_was() {
         ("empty.ron", String::new(), "empty"),
         (
             "newer.ron",
-            text.replacen("format_version: 1", "format_version: 7", 1),
+            text.replacen("format_version: 2", "format_version: 7", 1),
             "newer",
         ),
         (
@@ -114,6 +115,88 @@ fn a_cut_or_tampered_session_file_is_refused_in_one_line_and_left_as_it_was() {
     let mut forged = session.clone();
     forged.nodes[2].fingerprint ^= 1;
     assert_eq!(forged.regrow(3).unwrap_err(), SessionError::Regrown(2));
+}
+
+/// Every setting a node carries is held to the range a genome file or the command line has,
+/// and named, before anything is regrown: a session whose `max_steps` asked for minutes of
+/// development is refused at once.
+#[test]
+fn each_setting_of_a_session_file_is_checked_on_load_and_named() {
+    let dir = Scratch::new("session-settings");
+    let (_, _, path) = saved_branched(&dir);
+    let text = fs::read_to_string(&path).unwrap();
+    let cases = [
+        (
+            "max_steps: 20",
+            "max_steps: 999999",
+            "node 0's settings: max_steps = 999999 is outside 1..=200",
+        ),
+        (
+            "max_steps: 20",
+            "max_steps: 201",
+            "max_steps = 201 is outside 1..=200",
+        ),
+        (
+            "max_stem_cells: 10",
+            "max_stem_cells: 0",
+            "max_stem_cells = 0 is outside 1..=200",
+        ),
+        (
+            "rate: 0.1",
+            "rate: 1.5",
+            "settings.rate: mutation rate 1.5 is outside",
+        ),
+        (
+            "min_blocks: 4",
+            "min_blocks: 90000",
+            "min_blocks = 90000 is outside 0..=80001",
+        ),
+        (
+            "min_hinges: 1",
+            "min_hinges: 90000",
+            "min_hinges = 90000 is outside 0..=80001",
+        ),
+        (
+            "min_moving_hinges: 1",
+            "min_moving_hinges: 90000",
+            "min_moving_hinges = 90000 is outside 0..=80001",
+        ),
+        (
+            "controller: Oscillator",
+            "controller: Square",
+            "settings.controller",
+        ),
+    ];
+    for (from, to, says) in cases {
+        assert!(text.contains(from), "{from} is in the file");
+        let file = dir.path().join("bad.ron");
+        let bad = text.replacen(from, to, 1);
+        fs::write(&file, &bad).unwrap();
+        let e = load_session(&file).unwrap_err().to_string();
+        assert!(e.contains(says) && !e.contains('\n'), "{to}: {e}");
+        assert_eq!(
+            fs::read_to_string(&file).unwrap(),
+            bad,
+            "{to}: the file is not changed"
+        );
+    }
+    // A version-1 file (before the controller) reads as the oscillator with one moving hinge.
+    let v1 = text
+        .replacen("format_version: 2", "format_version: 1", 1)
+        .replace("                    controller: Oscillator,\n", "")
+        .replace("                        min_moving_hinges: 1,\n", "");
+    assert!(!v1.contains("controller") && !v1.contains("min_moving_hinges"));
+    let file = dir.path().join("v1.ron");
+    fs::write(&file, &v1).unwrap();
+    let session = load_session(&file).unwrap();
+    assert!(
+        session
+            .nodes
+            .iter()
+            .all(|n| n.settings.controller == Controller::Oscillator)
+    );
+    assert_eq!(session.regrow(3).unwrap().settings.viability.min_moving_hinges, 1);
+    assert_eq!(fs::read_to_string(&file).unwrap(), v1, "never rewritten");
 }
 
 #[test]

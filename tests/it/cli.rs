@@ -297,8 +297,8 @@ fn bad_files_give_one_line_naming_the_problem_and_no_panic() {
         ),
         (
             "newer.json",
-            edited(&|d| d["format_version"] = 2.into()),
-            "format_version 2 is newer than this Watchmaker reads (1)",
+            edited(&|d| d["format_version"] = 3.into()),
+            "format_version 3 is newer than this Watchmaker reads (2)",
         ),
         (
             "tag300.json",
@@ -309,6 +309,11 @@ fn bad_files_give_one_line_naming_the_problem_and_no_panic() {
             "garbage.ron",
             "\u{0}\u{1}not a genome".into(),
             "garbage.ron: line 1",
+        ),
+        (
+            "controller.json",
+            edited(&|d| d["controller"] = "Square".into()),
+            "controller: unknown variant `Square`",
         ),
     ];
     for (name, text, expected) in cases {
@@ -714,6 +719,7 @@ fn export_writes_the_build_bundle_of_robot_8_readable_by_csv_and_json_readers() 
         "gen0-robot8-steps.txt",
         "gen0-robot8.glb",
         "gen0-robot8.stl",
+        "gen0-robot8-targets.csv",
     ];
     for name in names {
         assert!(b.join(name).is_file(), "{name} missing: {listed}");
@@ -728,7 +734,9 @@ fn export_writes_the_build_bundle_of_robot_8_readable_by_csv_and_json_readers() 
     assert_eq!(lines.next(), Some("block,kind,x,y,z,axis,forward"));
     assert_eq!(lines.count(), blocks);
     let hinges = fs::read_to_string(b.join("gen0-robot8-hinges.csv")).unwrap();
-    assert!(hinges.starts_with("hinge,block,axis,base_segment,moving_segment,locked,motor_blocks\n"));
+    assert!(hinges.starts_with(
+        "hinge,block,axis,base_segment,moving_segment,locked,motor_blocks,amplitude_rad,phase_rad\n"
+    ));
     assert_eq!(hinges.lines().count(), 1 + 2);
     let steps = fs::read_to_string(b.join("gen0-robot8-steps.txt")).unwrap();
     assert!(steps.starts_with("18 blocks in 1 piece\n"), "{steps}");
@@ -742,4 +750,245 @@ fn export_writes_the_build_bundle_of_robot_8_readable_by_csv_and_json_readers() 
     let missing = watchmaker(&["export", "nope.ron", "--out", "build"], dir.path());
     assert_eq!(missing.status.code(), Some(1));
     assert_eq!(stderr(&missing).lines().count(), 1, "{}", stderr(&missing));
+}
+
+/// The genome of seed 1's farthest lineage whose multibody robot 4 Rapier once panicked on
+/// when it was frozen.
+const PANIC_GENOME: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/seed1-farthest-gen6.ron");
+
+#[test]
+fn the_robot_rapier_panicked_on_runs_through_effort_frozen_and_flagged() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let args = [
+        "effort",
+        PANIC_GENOME,
+        "--robot",
+        "1.4",
+        "--solver",
+        "mb4x1",
+        "--solver",
+        "mb8x4",
+        "--json",
+    ];
+    let rows: serde_json::Value = serde_json::from_str(&ok(&watchmaker(&args, dir.path()))).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    assert!(
+        rows.iter().any(|r| r["unstable"] == true),
+        "the blow-up that froze a multibody: {rows:?}"
+    );
+}
+
+#[test]
+fn the_genome_rapier_panicked_on_runs_through_headless() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let args = [
+        "headless",
+        "--genome",
+        PANIC_GENOME,
+        "--seconds",
+        "11",
+        "--out",
+        "o",
+        "--json",
+    ];
+    let run: serde_json::Value = serde_json::from_str(&ok(&watchmaker(&args, dir.path()))).unwrap();
+    assert_eq!(run["generations"][0]["robots"].as_array().unwrap().len(), 9);
+}
+
+#[test]
+fn grn_and_sine_runs_are_identical_on_any_number_of_threads_and_drive_their_own_targets() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    for controller in ["grn", "sine"] {
+        let run = |threads: &str| {
+            let out = format!("{controller}{threads}");
+            two_generations(
+                &["--controller", controller, "--threads", threads],
+                &out,
+                dir.path(),
+            )
+        };
+        let one = run("1");
+        assert!(one.contains(&format!("controller {controller}")), "{one}");
+        assert_eq!(run("2"), one, "{controller}: --threads 2 against --threads 1");
+        // What it saved is version 2, names its controller and reopens.
+        let folder = std::fs::read_dir(dir.path().join(format!("{controller}1"))).unwrap();
+        let picked = folder
+            .flatten()
+            .map(|e| e.path())
+            .find(|p| p.to_string_lossy().contains("gen0-"))
+            .unwrap();
+        let saved = watchmaker::files::load(&picked).unwrap();
+        assert_eq!((saved.format_version, saved.controller.name()), (2, controller));
+        let session =
+            watchmaker::files::load_session(&dir.path().join(format!("{controller}1/session.ron"))).unwrap();
+        let regrown = session.regrow(session.current).unwrap();
+        assert_eq!(regrown.current().settings.controller.name(), controller);
+        assert_ne!(
+            one.split_once('\n').unwrap().1,
+            two_generations(&[], &format!("{controller}-osc"), dir.path())
+                .split_once('\n')
+                .unwrap()
+                .1,
+            "{controller} moves the robots otherwise than the oscillator"
+        );
+    }
+}
+
+/// The oscillator's lineage keeps the numbers it had before the controllers came: the table
+/// of `headless --seed 1 --generations 3 --seconds 11 --pick farthest` below its first line.
+#[test]
+fn an_oscillator_lineage_runs_as_before_the_controllers() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let args = [
+        "headless",
+        "--seed",
+        "1",
+        "--generations",
+        "3",
+        "--seconds",
+        "11",
+        "--pick",
+        "farthest",
+        "--out",
+        "o",
+    ];
+    let table = ok(&watchmaker(&args, dir.path()));
+    let expected = include_str!("../data/headless-seed1-3x11s.txt");
+    assert_eq!(table, expected, "byte for byte");
+}
+
+#[test]
+fn control_prints_every_hinges_targets_at_20_hz_for_each_controller() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    ok(&watchmaker(
+        &["population", "--seed", "1", "--controller", "grn", "--out", "g"],
+        dir.path(),
+    ));
+    let genome = "g/gen0-robot2.ron";
+    let grown: serde_json::Value =
+        serde_json::from_str(&ok(&watchmaker(&["develop", genome, "--json"], dir.path()))).unwrap();
+    let hinge_blocks: Vec<u64> = grown["blocks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b["kind"] == "Hinge")
+        .map(|(i, _)| i as u64)
+        .collect();
+    for (controller, name) in [("oscillator", "Oscillator"), ("grn", "Grn"), ("sine", "Sine")] {
+        let args = [
+            "control",
+            genome,
+            "--controller",
+            controller,
+            "--seconds",
+            "6",
+            "--json",
+        ];
+        let d: serde_json::Value = serde_json::from_str(&ok(&watchmaker(&args, dir.path()))).unwrap();
+        assert_eq!(
+            (
+                d["controller"].as_str(),
+                d["tick_hz"].as_u64(),
+                d["start_s"].as_f64()
+            ),
+            (Some(name), Some(20), Some(5.0))
+        );
+        let hinges = d["hinges"].as_array().unwrap();
+        let blocks: Vec<u64> = hinges.iter().map(|h| h["block"].as_u64().unwrap()).collect();
+        assert_eq!(blocks, hinge_blocks, "{controller}: every hinge in birth order");
+        for (k, h) in hinges.iter().enumerate() {
+            assert_eq!(h["hinge"], k);
+            let targets = h["targets_rad"].as_array().unwrap();
+            assert_eq!(targets.len(), 120, "6 s at 20 Hz");
+            assert!(
+                targets
+                    .iter()
+                    .all(|t| t.as_f64().unwrap().abs() <= std::f64::consts::FRAC_PI_3 + 1e-12)
+            );
+        }
+        if controller == "oscillator" {
+            // SPEC 6: towards -pi/3 for 3 s, every third hinge inverted.
+            assert_eq!(
+                hinges[0]["targets_rad"][0].as_f64(),
+                Some(-std::f64::consts::FRAC_PI_3)
+            );
+            assert_eq!(
+                hinges[0]["targets_rad"][60].as_f64(),
+                Some(std::f64::consts::FRAC_PI_3)
+            );
+        }
+        let text = ok(&watchmaker(
+            &["control", genome, "--controller", controller],
+            dir.path(),
+        ));
+        assert_eq!(text.lines().count(), 2 + hinges.len(), "{text}");
+    }
+    let bad = watchmaker(&["control", genome, "--controller", "square"], dir.path());
+    assert_eq!(bad.status.code(), Some(2), "clap refuses it");
+    let missing = watchmaker(&["control", "nowhere.ron"], dir.path());
+    assert_eq!(
+        (missing.status.code(), stderr(&missing).lines().count()),
+        (Some(1), 1)
+    );
+}
+
+#[test]
+fn min_moving_hinges_redraws_robots_whose_targets_hold_still() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let args = [
+        "population",
+        "--seed",
+        "1",
+        "--controller",
+        "grn",
+        "--min-moving-hinges",
+        "2",
+        "--out",
+        "m",
+    ];
+    ok(&watchmaker(&args, dir.path()));
+    for k in 1..=9 {
+        let genome = format!("m/gen0-robot{k}.ron");
+        let d: serde_json::Value =
+            serde_json::from_str(&ok(&watchmaker(&["control", &genome, "--json"], dir.path()))).unwrap();
+        let moving = d["hinges"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|h| h["moving"] == true)
+            .count();
+        assert!(moving >= 2, "robot {k}: {moving} moving hinges");
+    }
+    let out = watchmaker(
+        &["population", "--seed", "1", "--min-moving-hinges", "99999999"],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        stderr(&out).contains("min_moving_hinges = 99999999 is outside"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+/// A version-1 genome file (before the controllers) opens as the oscillator everywhere and
+/// is never rewritten.
+#[test]
+fn a_version_1_genome_opens_as_the_oscillator_and_stays_as_it_was() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let before = std::fs::read(PANIC_GENOME).unwrap();
+    assert!(String::from_utf8_lossy(&before).contains("format_version: 1"));
+    let d: serde_json::Value =
+        serde_json::from_str(&ok(&watchmaker(&["control", PANIC_GENOME, "--json"], dir.path()))).unwrap();
+    assert_eq!(d["controller"], "Oscillator");
+    ok(&watchmaker(&["develop", PANIC_GENOME], dir.path()));
+    ok(&watchmaker(&["convert", PANIC_GENOME, "v2.json"], dir.path()));
+    let copy = watchmaker::files::load(&dir.path().join("v2.json")).unwrap();
+    assert_eq!(
+        (copy.format_version, copy.controller),
+        (2, watchmaker::model::Controller::Oscillator)
+    );
+    assert_eq!(std::fs::read(PANIC_GENOME).unwrap(), before, "unchanged on disk");
 }

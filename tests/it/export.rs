@@ -7,12 +7,14 @@ use std::collections::HashSet;
 use std::fs;
 use std::path::Path;
 use std::time::{Duration, SystemTime};
-use watchmaker::breeding::Population;
+use watchmaker::breeding::{Population, Settings};
 use watchmaker::export::blueprint::{Blueprint, steps};
 use watchmaker::export::mesh;
 use watchmaker::export::{ExportError, ExportFolder, export_chosen};
 use watchmaker::files::saved_genomes::{self, saved_genome};
 use watchmaker::files::{self, Development};
+use watchmaker::model::Controller;
+use watchmaker::model::controller::{HingeDrive, tick_targets};
 use watchmaker::model::{Block, BlockKind, BodyPlan, Voxel};
 use watchmaker::sim::assembly::Assembly;
 
@@ -55,6 +57,7 @@ fn export_writes_ron_json_and_the_body_plan_of_each_chosen_robot() {
             "-steps.txt",
             ".glb",
             ".stl",
+            "-targets.csv",
             "-body.json",
         ]
         .map(|end| format!("robot{k}{end}"))
@@ -95,7 +98,7 @@ fn an_export_of_mutants_says_what_mutated_in_each() {
         ["robot2-body.json", "robot2-diff.json"],
         "after the build bundle"
     );
-    assert_eq!(names.len(), 12);
+    assert_eq!(names.len(), 13);
     let diff: serde_json::Value =
         serde_json::from_str(&fs::read_to_string(export.files.last().unwrap()).unwrap()).unwrap();
     assert_eq!(diff["parent"], "generation 0 robot 5");
@@ -186,5 +189,81 @@ fn the_parts_list_weighs_what_the_simulation_weighs() {
         );
         let latches = Blueprint::of(&plan).latches.len();
         assert_eq!(parts.latches, latches);
+    }
+}
+
+/// What a builder programs: for the sine controller each hinge's amplitude and phase in the
+/// hinge rows; for the GRN (and the oscillator) every actuated hinge's target at 20 Hz for
+/// 60 s, the same targets `control` prints.
+#[test]
+fn the_bundle_carries_the_servo_program_of_each_controller() {
+    let dir = Scratch::new("export-controllers");
+    for controller in Controller::ALL {
+        let p = Population::random(Settings {
+            controller,
+            ..Settings::default()
+        });
+        let export = export_of(
+            &dir.path().join(controller.name()),
+            &p,
+            &[3],
+            SystemTime::UNIX_EPOCH,
+        )
+        .unwrap();
+        let file = |end: &str| {
+            export
+                .files
+                .iter()
+                .find(|f| f.to_string_lossy().ends_with(end))
+                .cloned()
+        };
+        let robot = &p.robots()[3];
+        let drives = || {
+            HingeDrive::all(
+                controller,
+                &robot.genome,
+                &robot.growth.births,
+                robot.growth.params.max_stem_cells,
+            )
+        };
+        let hinges = fs::read_to_string(file("-hinges.csv").unwrap()).unwrap();
+        let mut rows = hinges.lines();
+        assert!(rows.next().unwrap().ends_with(",amplitude_rad,phase_rad"));
+        if controller == Controller::Sine {
+            assert!(file("-targets.csv").is_none(), "the sinusoids say it all");
+            for (row, drive) in rows.zip(drives()) {
+                let HingeDrive::Sine(s) = drive else {
+                    panic!("a sine drive")
+                };
+                assert!(
+                    row.ends_with(&format!(",{},{}", s.amplitude_rad, s.phase_rad)),
+                    "{row}"
+                );
+            }
+            continue;
+        }
+        assert!(rows.all(|r| r.ends_with(",,")), "no sinusoid: empty columns");
+        let targets = fs::read_to_string(file("-targets.csv").unwrap()).unwrap();
+        let expected = tick_targets(drives(), 60.0);
+        let lines: Vec<&str> = targets.lines().collect();
+        assert_eq!(lines.len(), 1 + 1200, "a header and 60 s at 20 Hz");
+        let actuated: Vec<usize> = (0..expected.len())
+            .filter(|&k| robot.body_plan.motors_per_hinge()[k] > 0)
+            .collect();
+        let header: Vec<String> = std::iter::once("t_s".into())
+            .chain(actuated.iter().map(|k| format!("hinge_{k}")))
+            .collect();
+        assert_eq!(lines[0], header.join(","));
+        for n in [0, 1, 599, 1199] {
+            let cells: Vec<&str> = lines[1 + n].split(',').collect();
+            assert_eq!(cells[0], format!("{:.2}", 5.0 + n as f64 / 20.0));
+            for (cell, &k) in cells[1..].iter().zip(&actuated) {
+                assert_eq!(
+                    cell.parse::<f64>().unwrap().to_bits(),
+                    expected[k][n].to_bits(),
+                    "{controller} tick {n} hinge {k}"
+                );
+            }
+        }
     }
 }

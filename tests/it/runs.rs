@@ -1,7 +1,8 @@
 //! Batch runs: the flags a run raises, the rows it reports and the rule that picks by them.
 
 use std::f32::consts::FRAC_PI_3;
-use watchmaker::breeding::{Population, Settings};
+use watchmaker::breeding::{Pick, Population, Settings};
+use watchmaker::runs::headless::{self, Options};
 use watchmaker::sim::monitor::RobotMeasure;
 
 fn run_row(displacement_m: f32, worst_stop_excess_rad: f32) -> watchmaker::runs::rows::RunRow {
@@ -57,4 +58,43 @@ fn a_robot_whose_hinge_passed_its_stop_is_flagged_and_wins_farthest_only_when_al
     let mut apart = RobotMeasure::default();
     apart.widest_anchor_gap_m = 0.026;
     assert!(apart.joints_apart() && apart.joints_gave_way() && !apart.past_stops());
+}
+
+/// Seed 1's farthest lineage, 8 generations of 20 s, picked as `headless --pick farthest`
+/// picks: the robots selection for movement breeds must keep their joints (SPEC 5's stops,
+/// 0.05 rad; anchors, 1 cm). None of up to 40 joints may be flagged, and at most three in all.
+#[test]
+fn the_farthest_lineage_of_seed_1_keeps_its_joints() {
+    let dir = crate::Scratch::new("runs-farthest-lineage");
+    let options = Options {
+        settings: Settings::default(),
+        generations: 8,
+        seconds: 20.0,
+        pick: Pick::Farthest,
+        out: dir.path().join("o"),
+        genomes: Vec::new(),
+        threads: watchmaker::sim::cores(),
+        progress: false,
+    };
+    let run = headless::run(&options).unwrap();
+    let mut flagged = Vec::new();
+    for g in &run.generations {
+        for r in &g.robots {
+            let run = r.run.as_ref().unwrap();
+            if run.joints_gave_way() || run.unstable {
+                flagged.push((
+                    g.generation,
+                    r.robot,
+                    r.morphology.joints,
+                    run.worst_stop_excess_rad,
+                ));
+            }
+        }
+    }
+    eprintln!("flagged (generation, robot, joints, rad past): {flagged:?}");
+    assert!(
+        flagged.iter().all(|&(_, _, joints, _)| joints > 40),
+        "a robot of up to 40 joints gave way: {flagged:?}"
+    );
+    assert!(flagged.len() <= 3, "{} flagged: {flagged:?}", flagged.len());
 }

@@ -10,8 +10,8 @@ use watchmaker::model::{Block, BlockKind, BodyPlan, DevParams, Genome, Individua
 use watchmaker::sim::arena::{Hinge, PartOf, Robot, Segment};
 use watchmaker::sim::assembly::Assembly;
 use watchmaker::sim::breed::{Breed, Current};
+use watchmaker::sim::clock::SimClock;
 use watchmaker::sim::monitor::{RobotMeasure, hinge_angle, measured_robots};
-use watchmaker::sim::oscillator::SimClock;
 use watchmaker::sim::physics::{MOTOR_TORQUE_NM, Solver, SolverEffort};
 use watchmaker::sim::{headless_app, run_steps};
 
@@ -611,6 +611,60 @@ fn a_solver_blow_up_is_caught_after_the_step() {
     assert!(clock >= 1.0, "the run went on");
 }
 
+/// A harm done to a body entity.
+type Hurt = Box<dyn Fn(&mut EntityWorldMut)>;
+
+/// What a person or a bug can do to a body from outside the solver.
+fn hostile_values() -> Vec<(&'static str, Hurt)> {
+    vec![
+        (
+            "a NaN position",
+            Box::new(|e: &mut EntityWorldMut| {
+                e.get_mut::<Transform>().unwrap().translation = Vec3::NAN;
+            }),
+        ),
+        (
+            "an infinite spin",
+            Box::new(|e: &mut EntityWorldMut| {
+                e.get_mut::<Velocity>().unwrap().angular = Vec3::INFINITY;
+            }),
+        ),
+        (
+            "the largest impulse",
+            Box::new(|e: &mut EntityWorldMut| {
+                e.insert(ExternalImpulse {
+                    impulse: Vec3::splat(f32::MAX),
+                    torque_impulse: Vec3::splat(f32::MAX),
+                });
+            }),
+        ),
+        (
+            "a position a kilometre away",
+            Box::new(|e: &mut EntityWorldMut| {
+                e.get_mut::<Transform>().unwrap().translation = Vec3::splat(5e3);
+            }),
+        ),
+    ]
+}
+
+#[test]
+fn hostile_values_freeze_impulse_and_multibody_robots_without_a_panic() {
+    for solver in [Solver::impulse(8, 4), Solver::multibody(8, 4)] {
+        for (what, hurt) in hostile_values() {
+            let plans = vec![free_arm_from_its_motor(), line_with_one_hinge(), free_arm()];
+            let mut app = app_solved_by(plans, SolverEffort::Fixed(solver));
+            run_steps(&mut app, 30);
+            let body = spawned(&mut app)[0].segments[1];
+            hurt(&mut app.world_mut().entity_mut(body));
+            run_steps(&mut app, 120);
+            let m = measures(&mut app);
+            assert!(m[0].unstable(), "{what} ({solver:?}): not frozen");
+            assert!(!m[1].unstable() && !m[2].unstable(), "{what}: the others run on");
+            assert!(m[0].core.is_finite(), "{what}: frozen where it was");
+        }
+    }
+}
+
 #[test]
 fn the_clock_pauses_speeds_up_and_restarts_with_the_robots() {
     let mut app = app_with(vec![free_arm()]);
@@ -852,5 +906,51 @@ fn the_adopted_large_population_keeps_its_joints_within_their_stops_and_together
         assert!(!m.unstable(), "robot {k} blew up");
         assert!(excess <= 0.05, "robot {k} passed a stop by {excess} rad");
         assert!(gap < 0.01, "robot {k} came {gap} m apart at an anchor");
+    }
+}
+
+/// Each actuated hinge carries its own drive (the GRN's state in it), and the servo is pointed
+/// where the model's controller says, step by step.
+#[test]
+fn every_actuated_hinge_is_driven_by_its_lineages_controller() {
+    use watchmaker::model::Controller;
+    use watchmaker::model::controller::HingeDrive;
+    use watchmaker::sim::controller::HingeControl;
+    for controller in [Controller::Grn, Controller::Sine, Controller::Oscillator] {
+        let population = Population::random(Settings {
+            controller,
+            ..Settings::default()
+        });
+        let mut app = headless_app(population.clone());
+        app.update();
+        run_steps(&mut app, 420);
+        let mut q = app
+            .world_mut()
+            .query::<(&Hinge, &HingeControl, &RapierContextEntityLink)>();
+        let mut robots = app.world_mut().query::<&Robot>();
+        let mut checked = 0;
+        for (hinge, control, link) in q.iter(app.world()) {
+            let slot = robots.get(app.world(), link.0).unwrap().slot;
+            let r = &population.robots()[slot];
+            let mut drive = HingeDrive::all(
+                controller,
+                &r.genome,
+                &r.growth.births,
+                r.growth.params.max_stem_cells,
+            )
+            .remove(hinge.hinge);
+            // The last step taken was 419: its target is the one the servo holds.
+            let expected = (0..420).map(|s| drive.target(s)).last().unwrap() as f32;
+            if hinge.actuated {
+                assert_eq!(
+                    control.target_rad.to_bits(),
+                    expected.to_bits(),
+                    "{controller} robot {slot} hinge {}",
+                    hinge.hinge
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 20, "{controller}: {checked} hinges");
     }
 }

@@ -14,8 +14,8 @@ use watchmaker::files::saved_genomes;
 use watchmaker::model::MutationRate;
 use watchmaker::sim::arena::{Arena, Layout, Robot};
 use watchmaker::sim::breed::Current;
+use watchmaker::sim::clock::SimClock;
 use watchmaker::sim::monitor::measured_robots;
-use watchmaker::sim::oscillator::SimClock;
 use watchmaker::view::actions::{
     ActionSet, BreedAction, CardAction, ClockAction, FileAction, HistoryAction, PlotAction, ReplayControl,
     Status, TrialAction, UiAction, ViewAction,
@@ -486,6 +486,8 @@ fn gui_request(dir: &Path) -> GuiRequest {
         screenshot: None,
         after_frames: 1,
         saved_genomes: dir.to_path_buf(),
+        controller: watchmaker::model::Controller::Oscillator,
+        min_moving_hinges: 1,
     }
 }
 
@@ -640,4 +642,57 @@ fn a_trial_runs_off_the_frame_loop_and_ranks_as_headless_farthest_does() {
             row.slot + 1
         );
     }
+}
+
+/// Settings choose the next generation's controller: after Configure and Evolve the new
+/// generation runs it, its cards name it, its hinges carry its drives, and a saved robot's
+/// file records it.
+#[test]
+fn the_settings_choose_the_controller_of_the_next_generation() {
+    use watchmaker::model::Controller;
+    use watchmaker::model::controller::HingeDrive;
+    use watchmaker::sim::controller::HingeControl;
+    use watchmaker::view::cards::Cards;
+    let dir = Scratch::new("view-controller");
+    let mut app = controls_app(dir.path());
+    let settings = Settings {
+        controller: Controller::Sine,
+        ..Settings::default()
+    };
+    send(
+        &mut app,
+        UiAction::Breed(BreedAction::Configure {
+            settings,
+            next_seed: 2,
+        }),
+    );
+    send(&mut app, UiAction::View(ViewAction::Select(4)));
+    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    let population = app.world().resource::<Current<Population>>().0.clone();
+    assert_eq!(
+        (population.generation(), population.current().settings.controller),
+        (1, Controller::Sine)
+    );
+    let cards = app.world().resource::<Cards>();
+    assert!(
+        cards
+            .robots
+            .values()
+            .all(|c| c.controller == Controller::Sine && c.moving_hinges >= 1)
+    );
+    let mut q = app.world_mut().query::<&HingeControl>();
+    let drives: Vec<bool> = q
+        .iter(app.world())
+        .map(|c| matches!(c.drive, HingeDrive::Sine(_)))
+        .collect();
+    assert!(
+        !drives.is_empty() && drives.iter().all(|&sine| sine),
+        "every hinge driven by its sinusoid"
+    );
+    send(&mut app, UiAction::View(ViewAction::Select(4)));
+    send(&mut app, UiAction::File(FileAction::Save));
+    let saved = dir.path().join("gen1-robot5.ron");
+    let saved = watchmaker::files::load(&saved)
+        .unwrap_or_else(|e| panic!("{e}: {:?}", app.world().resource::<Status>().text));
+    assert_eq!((saved.format_version, saved.controller), (2, Controller::Sine));
 }

@@ -1,11 +1,11 @@
-//! The settings for the next generation, at the foot of the side panel: mutation rate,
-//! development limits, viability and the seed New random uses next.
+//! The settings for the next generation, at the foot of the side panel: the controller,
+//! mutation rate, development limits, viability and the seed New random uses next.
 
 use super::NextSeed;
 use crate::breeding::{Population, Settings};
 use crate::model::growth::{MAX_STEM_CELLS_LIMIT, MAX_STEPS_LIMIT};
 use crate::model::mutation::RATE_RANGE;
-use crate::model::{DevParams, MutationRate};
+use crate::model::{Controller, DevParams, MutationRate};
 use crate::sim::breed::Current;
 use crate::view::Mode;
 use crate::view::actions::{BreedAction, UiAction};
@@ -39,6 +39,17 @@ pub fn settings_ui(ui: &mut egui::Ui, view: &SettingsView, actions: &mut Message
 }
 
 fn settings_grid(ui: &mut egui::Ui, settings: &mut Settings, next_seed: &mut u64) {
+    ui.label("controller");
+    egui::ComboBox::from_id_salt("controller")
+        .selected_text(settings.controller.name())
+        .show_ui(ui, |ui| {
+            for c in Controller::ALL {
+                ui.selectable_value(&mut settings.controller, c, c.name());
+            }
+        })
+        .response
+        .on_hover_text("what drives the hinges of New random and Evolve's robots");
+    ui.end_row();
     let mut rate = settings.rate.get();
     ui.label("mutation rate");
     ui.add(
@@ -66,6 +77,10 @@ fn settings_grid(ui: &mut egui::Ui, settings: &mut Settings, next_seed: &mut u64
     ui.end_row();
     ui.label("min hinges");
     ui.add(egui::DragValue::new(&mut settings.viability.min_hinges).range(0..=1_000));
+    ui.end_row();
+    ui.label("min moving hinges");
+    ui.add(egui::DragValue::new(&mut settings.viability.min_moving_hinges).range(0..=1_000))
+        .on_hover_text("actuated hinges whose target spans more than 0.3 rad from 11 to 17 s");
     ui.end_row();
     ui.label("distinct bodies");
     ui.checkbox(&mut settings.viability.distinct_bodies, "")

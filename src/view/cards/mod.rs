@@ -7,6 +7,7 @@
 pub mod panel;
 
 use crate::breeding::{Population, Session};
+use crate::model::Controller;
 use crate::model::diff::Difference;
 use crate::model::measures::Morphology;
 use crate::sim::arena::Robot;
@@ -109,6 +110,18 @@ pub struct RobotCard {
     pub export: bool,
     /// (seconds, metres) of its displacement since the drop, for the plots.
     pub trace: Vec<[f64; 2]>,
+    /// What drives its hinges, and how many of its actuated hinges move under it.
+    pub controller: Controller,
+    pub moving_hinges: usize,
+    /// Each actuated hinge's (seconds, radians) of target and of measured angle, by hinge
+    /// number, for the plots.
+    pub hinges: BTreeMap<usize, HingeTrace>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct HingeTrace {
+    pub targets: Vec<[f64; 2]>,
+    pub angles: Vec<[f64; 2]>,
 }
 
 /// The current generation's cards by robot (0-based slot), and the list's order.
@@ -182,11 +195,15 @@ fn deal_cards(
         .enumerate()
         .map(|(slot, morphology)| {
             let mutation = population.difference(slot).as_ref().map(Mutation::of);
+            let controller = population.current().settings.controller;
             let card = RobotCard {
                 morphology,
                 mutation,
                 export: false,
                 trace: Vec::new(),
+                controller,
+                moving_hinges: population.robots()[slot].moving_hinges(controller),
+                hinges: BTreeMap::new(),
             };
             (slot, card)
         })

@@ -8,8 +8,8 @@ use crate::model::SameBodyAs;
 use crate::model::measures::{Morphology, Shape};
 use crate::sim::arena::Robot;
 use crate::sim::breed::Current;
+use crate::sim::clock::{SETTLE_S, SimClock};
 use crate::sim::monitor::RobotMeasure;
-use crate::sim::oscillator::{SETTLE_S, SimClock};
 use crate::view::actions::{CardAction, FileAction, UiAction, ViewAction};
 use crate::view::side_panel::{ERROR_COLOUR, SELECTED_MARK};
 use crate::view::{Mode, Selection};
@@ -69,7 +69,11 @@ fn robot_card(ui: &mut egui::Ui, view: &CardsView, slot: usize, actions: &mut Me
             }
         }
         let draws = if robot.draws == 1 { "draw" } else { "draws" };
-        ui.label(format!("· {} {draws}", robot.draws));
+        ui.label(format!("· {} {draws} · {}", robot.draws, card.controller))
+            .on_hover_text(format!(
+                "{} of its actuated hinges move under the {} controller",
+                card.moving_hinges, card.controller
+            ));
         export_box(ui, slot, card, actions);
     });
     measures_line(ui, &card.morphology);

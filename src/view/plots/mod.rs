@@ -1,14 +1,17 @@
 //! The plots window (L, drawn by `window.rs`): whether it is open, and each robot's
-//! displacement over time, sampled as the robots run into its card's trace.
+//! displacement and each of its actuated hinges' target and angle over time, sampled as the
+//! robots run into its card.
 
 pub mod window;
 
-use crate::sim::arena::Robot;
+use crate::sim::arena::{Hinge, Robot};
+use crate::sim::clock::{SETTLE_S, SimClock};
+use crate::sim::controller::HingeControl;
 use crate::sim::monitor::RobotMeasure;
-use crate::sim::oscillator::{SETTLE_S, SimClock};
 use crate::view::actions::{PlotAction, UiAction};
 use crate::view::cards::Cards;
 use bevy::prelude::*;
+use bevy_rapier3d::prelude::RapierContextEntityLink;
 
 /// Physics steps between two samples of the displacement trace (10 a second).
 const TRACE_EVERY_STEPS: u64 = 6;
@@ -33,10 +36,12 @@ fn toggle(mut actions: MessageReader<UiAction>, mut plots: ResMut<Plots>) {
     }
 }
 
-/// Samples each robot's displacement; a clock back at the drop starts the traces again.
+/// Samples each robot's displacement and hinges; a clock back at the drop starts the traces
+/// again.
 fn trace(
     clock: Res<SimClock>,
     robots: Query<(&Robot, &RobotMeasure)>,
+    hinges: Query<(&Hinge, &HingeControl, &RapierContextEntityLink)>,
     mut plots: ResMut<Plots>,
     mut cards: ResMut<Cards>,
 ) {
@@ -44,6 +49,7 @@ fn trace(
     if plots.sampled_at.is_some_and(|last| step < last) {
         for card in cards.robots.values_mut() {
             card.trace.clear();
+            card.hinges.clear();
         }
         plots.sampled_at = None;
     }
@@ -54,9 +60,22 @@ fn trace(
         return;
     }
     plots.sampled_at = Some(step);
+    let t = clock.seconds();
     for (robot, m) in &robots {
         if let Some(card) = cards.robots.get_mut(&robot.slot) {
-            card.trace.push([clock.seconds(), f64::from(m.displacement_m)]);
+            card.trace.push([t, f64::from(m.displacement_m)]);
         }
+    }
+    for (hinge, control, link) in hinges.iter().filter(|(h, ..)| h.actuated) {
+        let Ok((robot, m)) = robots.get(link.0) else {
+            continue;
+        };
+        let Some(card) = cards.robots.get_mut(&robot.slot) else {
+            continue;
+        };
+        let trace = card.hinges.entry(hinge.hinge).or_default();
+        trace.targets.push([t, f64::from(control.target_rad)]);
+        let angle = m.angle_rad.get(hinge.hinge).copied().unwrap_or_default();
+        trace.angles.push([t, f64::from(angle)]);
     }
 }

@@ -1,16 +1,18 @@
 //! The plots window (L, egui_plot): along the current branch of the lineage, the picked
 //! robot's size, symmetry and regularity and its trial displacement (where a trial was run)
-//! per generation; and for the live generation, each robot's displacement over time.
+//! per generation; and for the live generation, each robot's displacement over time, and the
+//! selected robot's hinge targets (dashed) and measured angles.
 
 use super::Plots;
 use crate::breeding::Session;
 use crate::sim::breed::Current;
 use crate::view::cards::Cards;
 use crate::view::side_panel::PanelSet;
+use crate::view::state::Selection;
 use crate::view::trial::Trials;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
-use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
+use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points};
 
 const PLOT_HEIGHT: f32 = 150.0;
 
@@ -59,6 +61,7 @@ fn window(
     session: Res<Current<Session>>,
     cards: Res<Cards>,
     trials: Res<Trials>,
+    selection: Res<Selection>,
 ) -> Result {
     if !plots.open {
         return Ok(());
@@ -73,6 +76,8 @@ fn window(
             lineage(ui, &points);
             ui.separator();
             live(ui, &cards);
+            ui.separator();
+            hinges(ui, &cards, selection.selected);
         });
     plots.open = open;
     Ok(())
@@ -132,6 +137,46 @@ fn live(ui: &mut egui::Ui, cards: &Cards) {
                     format!("robot {}", slot + 1),
                     PlotPoints::from(card.trace.clone()),
                 ));
+            }
+        });
+}
+
+/// Hinges drawn at most, so the legend stays readable.
+const HINGES_SHOWN: usize = 4;
+
+fn hinges(ui: &mut egui::Ui, cards: &Cards, selected: Option<usize>) {
+    let Some((slot, card)) = selected.and_then(|s| Some((s, cards.robots.get(&s)?))) else {
+        ui.label("Select a robot to see its hinges' targets and angles.");
+        return;
+    };
+    ui.label(format!(
+        "Robot {}, {} controller: each actuated hinge's target (dashed) and angle, rad{}",
+        slot + 1,
+        card.controller,
+        if card.hinges.len() > HINGES_SHOWN {
+            format!(" (the first {HINGES_SHOWN} of {})", card.hinges.len())
+        } else {
+            String::new()
+        }
+    ));
+    Plot::new("hinge targets")
+        .height(PLOT_HEIGHT)
+        .legend(Legend::default())
+        .x_axis_label("s")
+        .y_axis_label("rad")
+        .include_y(-1.1)
+        .include_y(1.1)
+        .show(ui, |plot| {
+            for (k, (hinge, trace)) in card.hinges.iter().take(HINGES_SHOWN).enumerate() {
+                let colour: egui::Color32 =
+                    egui::ecolor::Hsva::new((k as f32 * 0.618_034).fract(), 0.85, 0.9, 1.0).into();
+                let name = format!("hinge {hinge}");
+                plot.line(
+                    Line::new(name.clone(), PlotPoints::from(trace.targets.clone()))
+                        .color(colour)
+                        .style(LineStyle::dashed_loose()),
+                );
+                plot.line(Line::new(name, PlotPoints::from(trace.angles.clone())).color(colour));
             }
         });
 }

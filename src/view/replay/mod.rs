@@ -13,7 +13,7 @@ use crate::model::{BodyPlan, Growth, Voxel};
 use crate::sim::arena::{Arena, Segment};
 use crate::sim::assembly::grid_offset_m;
 use crate::sim::breed::Current;
-use crate::sim::oscillator::SimClock;
+use crate::sim::clock::SimClock;
 use crate::view::actions::{ActionSet, ReplayControl, Status, UiAction};
 use crate::view::input::camera::Aim;
 use crate::view::{Mode, Selection};

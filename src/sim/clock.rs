@@ -1,17 +1,12 @@
-//! The paper's controller (SPEC 6) and the clock it reads: 5 s holding every actuated hinge at
-//! 0, then a 6 s square wave between -pi/3 and +pi/3, every third hinge inverted.
+//! The clock the controllers read: physics steps since the drop, paused and sped up through
+//! Bevy's virtual time, restarted with every drop.
 
 use super::SimSet;
-use super::arena::{Frozen, Hinge};
 use super::breed::GenerationStarted;
-use super::physics::{HINGE_LIMIT_RAD, PHYSICS_HZ, drive};
+use super::physics::PHYSICS_HZ;
 use bevy::prelude::*;
-use bevy_rapier3d::prelude::*;
 
-/// Seconds after the drop during which the robots settle with their hinges held straight.
-pub const SETTLE_S: f64 = 5.0;
-/// Period of the oscillation; the first half drives towards -pi/3.
-pub const CYCLE_S: f64 = 6.0;
+pub use crate::model::controller::{CYCLE_S, SETTLE_S};
 pub const MIN_SPEED: f32 = 0.25;
 pub const MAX_SPEED: f32 = 8.0;
 
@@ -81,6 +76,11 @@ impl SimClock {
     pub fn restart(&mut self) {
         self.steps = 0;
     }
+
+    /// `steps` more physics steps have been taken.
+    pub(super) fn advance(&mut self, steps: u64) {
+        self.steps += steps;
+    }
 }
 
 pub fn phase_at(t: f64) -> Phase {
@@ -93,22 +93,10 @@ pub fn phase_at(t: f64) -> Phase {
     }
 }
 
-/// The angle hinge number `hinge` (birth order) is driven towards at time `t`.
-pub fn target_angle(t: f64, hinge: usize) -> f32 {
-    let target = match phase_at(t) {
-        Phase::Settling => return 0.0,
-        Phase::Oscillating { first_half: true } => -HINGE_LIMIT_RAD,
-        Phase::Oscillating { first_half: false } => HINGE_LIMIT_RAD,
-    };
-    if hinge % 3 == 2 { -target } else { target }
-}
-
 pub(super) fn plugin(app: &mut App) {
     app.init_resource::<SimClock>()
         .add_systems(PreUpdate, follow_clock_settings)
-        .add_systems(PreUpdate, restart_with_the_drop.in_set(SimSet::Reset))
-        .add_systems(FixedUpdate, drive_hinges.in_set(SimSet::Control))
-        .add_systems(FixedUpdate, tick.in_set(SimSet::Tick));
+        .add_systems(PreUpdate, restart_with_the_drop.in_set(SimSet::Reset));
 }
 
 /// The fixed loop runs on virtual time, so pausing and speeding up the clock is done there.
@@ -135,56 +123,12 @@ fn restart_with_the_drop(mut started: MessageReader<GenerationStarted>, mut cloc
     }
 }
 
-fn tick(mut clock: ResMut<SimClock>) {
-    clock.steps += 1;
-}
-
-/// Sets each actuated hinge's servo target for the coming step; a joint is marked changed
-/// only when its target moves, so Rapier's copy is not rebuilt every step.
-fn drive_hinges(
-    clock: Res<SimClock>,
-    hinges: Query<&Hinge, Without<Frozen>>,
-    mut impulse: Query<&mut ImpulseJoint>,
-    mut multibody: Query<&mut MultibodyJoint>,
-) {
-    let t = clock.seconds();
-    for hinge in hinges.iter().filter(|h| h.actuated) {
-        let target = target_angle(t, hinge.hinge);
-        let target = if hinge.reversed { -target } else { target };
-        if let Ok(mut joint) = impulse.get_mut(hinge.joint) {
-            if drive(&mut joint.bypass_change_detection().data.as_mut().raw, target) {
-                joint.set_changed();
-            }
-        } else if let Ok(mut joint) = multibody.get_mut(hinge.joint)
-            && drive(&mut joint.bypass_change_detection().data.as_mut().raw, target)
-        {
-            joint.set_changed();
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn the_square_wave_of_spec_6() {
-        let l = HINGE_LIMIT_RAD;
-        for (t, normal) in [
-            (0.0, 0.0),
-            (4.99, 0.0),
-            (5.0, -l),
-            (7.99, -l),
-            (8.0, l),
-            (10.99, l),
-            (11.0, -l),
-            (14.0, l),
-        ] {
-            assert_eq!(target_angle(t, 0), normal, "t = {t}");
-            assert_eq!(target_angle(t, 2), -normal, "hinge 2 is inverted at t = {t}");
-            assert_eq!(target_angle(t, 4), normal);
-            assert_eq!(target_angle(t, 5), -normal, "hinge 5 is inverted");
-        }
+    fn the_phases_of_the_clock() {
         let at = |steps| {
             SimClock {
                 steps,

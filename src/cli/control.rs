@@ -1,0 +1,80 @@
+//! `watchmaker control`: every hinge's target at every 20 Hz tick from t = 5 s, worked out from
+//! the genome alone (no physics), as JSON or as a row of bars per hinge.
+
+use super::CliError;
+use super::args::ControlCommandArgs;
+use crate::files::{self, Format, to_text};
+use crate::model::controller::TARGET_LIMIT_RAD;
+use crate::model::develop;
+use crate::runs::control::ControlDocument;
+use std::io::Write;
+
+pub fn control(args: &ControlCommandArgs, out: &mut impl Write) -> Result<(), CliError> {
+    let saved = files::load(&args.genome)?;
+    let controller = args.controller.unwrap_or(saved.controller);
+    let (growth, organism) = develop(&saved.genome, saved.params());
+    let document = ControlDocument::of(
+        controller,
+        &saved.genome,
+        &growth,
+        &organism.body_plan(),
+        args.seconds,
+    );
+    if args.json {
+        out.write_all(to_text(&document, Format::Json).as_bytes())?;
+    } else {
+        write_rows(out, &document)?;
+    }
+    Ok(())
+}
+
+/// Bars from -pi/3 (lowest) to +pi/3 (highest).
+const BARS: [char; 8] = ['▁', '▂', '▃', '▄', '▅', '▆', '▇', '█'];
+/// Columns of bars a row shows at most; longer runs show every k-th tick.
+const COLUMNS: usize = 60;
+
+fn write_rows(out: &mut impl Write, d: &ControlDocument) -> std::io::Result<()> {
+    let ticks = d.hinges.first().map_or(0, |h| h.targets_rad.len());
+    let every = ticks.div_ceil(COLUMNS).max(1);
+    writeln!(
+        out,
+        "controller {}: {} hinges, {} ticks at {} Hz from {} s; a bar every {:.2} s, ▁ = -60°, █ = +60°",
+        d.controller,
+        d.hinges.len(),
+        ticks,
+        d.tick_hz,
+        d.start_s,
+        every as f64 / d.tick_hz as f64
+    )?;
+    writeln!(out, "hinge block stem  driven   min°   max°  targets")?;
+    for h in &d.hinges {
+        let (lo, hi) = h
+            .targets_rad
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            });
+        let driven = match (h.actuated, h.moving) {
+            (false, _) => "free",
+            (true, false) => "still",
+            (true, true) => "moving",
+        };
+        let bars: String = h.targets_rad.iter().step_by(every).map(|&v| bar(v)).collect();
+        let (lo, hi) = if ticks == 0 {
+            (0.0, 0.0)
+        } else {
+            (lo.to_degrees(), hi.to_degrees())
+        };
+        writeln!(
+            out,
+            "{:>5} {:>5} {:>4}  {driven:<6} {lo:>6.1} {hi:>6.1}  {bars}",
+            h.hinge, h.block, h.stem
+        )?;
+    }
+    Ok(())
+}
+
+fn bar(target: f64) -> char {
+    let level = (target + TARGET_LIMIT_RAD) / (2.0 * TARGET_LIMIT_RAD) * BARS.len() as f64;
+    BARS[(level.floor().max(0.0) as usize).min(BARS.len() - 1)]
+}

@@ -1,0 +1,460 @@
+//! What drives the hinges once the robot has grown (SPEC 9): the paper's square wave, the
+//! robot's own GRN running on in each hinge from its birth state, or a sinusoid per hinge read
+//! from its birth state. Every target is a function of the genome, the hinge's birth and the
+//! physics step counted from the drop (the GRN's by running its ticks in order), so the sim,
+//! `control` and the viability filter agree to the bit.
+
+use super::genome::{Genome, OUTPUT_COUNT};
+use super::grn::{Grn, Scratch};
+use super::hormones::{self, ORDER};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{FRAC_PI_3, PI};
+use std::sync::Arc;
+
+/// Physics steps per second: every controller is evaluated at these.
+pub const PHYSICS_HZ: f64 = 60.0;
+/// Seconds after the drop during which every controller holds its hinges at 0.
+pub const SETTLE_S: f64 = 5.0;
+/// The physics step at which the controllers start.
+pub const SETTLE_STEPS: u64 = 300;
+/// The oscillator's period, the GRN clock's and the sinusoids'.
+pub const CYCLE_S: f64 = 6.0;
+/// The GRN controller's tick rate, and the rate `control` samples every controller at.
+pub const TICK_HZ: u64 = 20;
+/// Physics steps per GRN tick.
+pub const STEPS_PER_TICK: u64 = 3;
+/// GRN steps per tick (SPEC 9.2).
+pub const GRN_STEPS_PER_TICK: usize = 5;
+/// The largest target: the hinge's stop.
+pub const TARGET_LIMIT_RAD: f64 = FRAC_PI_3;
+/// A hinge is moving when its target ranges over more than this in the second cycle.
+pub const MOVING_RANGE_RAD: f64 = 0.3;
+/// The second cycle, `[11 s, 17 s)`, in physics steps.
+pub const MOVING_WINDOW_STEPS: std::ops::Range<u64> = 660..1020;
+
+/// A lineage's controller; files that name none mean the paper's.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Controller {
+    #[default]
+    Oscillator,
+    Grn,
+    Sine,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown controller {0:?} (oscillator, grn or sine)")]
+pub struct UnknownController(pub String);
+
+impl Controller {
+    pub const ALL: [Controller; 3] = [Controller::Oscillator, Controller::Grn, Controller::Sine];
+
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Controller::Oscillator => "oscillator",
+            Controller::Grn => "grn",
+            Controller::Sine => "sine",
+        }
+    }
+}
+
+impl std::fmt::Display for Controller {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Controller {
+    type Err = UnknownController;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Controller::ALL
+            .into_iter()
+            .find(|c| c.name().eq_ignore_ascii_case(s) || format!("{c:?}") == s)
+            .ok_or_else(|| UnknownController(s.to_string()))
+    }
+}
+
+/// What a hinge remembers of its birth (SPEC 9): the GRN state of the stem cell that made it,
+/// right after that cell's 25 steps of the development step, the cell's stem identifier and
+/// the step's hormone time `t / (T - 1)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HingeBirth {
+    pub stem: u32,
+    pub x_birth: f64,
+    pub state: Vec<f64>,
+}
+
+/// Seconds since the drop at physics step `step`.
+pub fn seconds(step: u64) -> f64 {
+    step as f64 / PHYSICS_HZ
+}
+
+/// The paper's square wave (SPEC 6) for hinge number `hinge` at `t` seconds.
+pub fn square_wave(t: f64, hinge: usize) -> f64 {
+    if t < SETTLE_S {
+        return 0.0;
+    }
+    let first_half = (t - SETTLE_S).rem_euclid(CYCLE_S) < CYCLE_S / 2.0;
+    let target = if first_half {
+        -TARGET_LIMIT_RAD
+    } else {
+        TARGET_LIMIT_RAD
+    };
+    if hinge % 3 == 2 { -target } else { target }
+}
+
+/// A hinge's sinusoid (SPEC 9.3).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Sinusoid {
+    pub amplitude_rad: f64,
+    pub phase_rad: f64,
+}
+
+impl Sinusoid {
+    pub fn of(birth: &HingeBirth) -> Sinusoid {
+        let o = &birth.state[..OUTPUT_COUNT];
+        let all: f64 = o.iter().sum();
+        let turns: f64 = o[5..9].iter().sum();
+        let share = if all > 0.0 { turns / all } else { 0.0 };
+        let strongest = o[..5].iter().fold(0.0_f64, |m, &c| m.max(c));
+        let amplitude_rad = if strongest > 0.0 {
+            TARGET_LIMIT_RAD * o[4] / strongest
+        } else {
+            0.0
+        };
+        Sinusoid {
+            amplitude_rad,
+            phase_rad: 2.0 * PI * (share + birth.x_birth),
+        }
+    }
+
+    pub fn target(&self, t: f64) -> f64 {
+        if t < SETTLE_S {
+            return 0.0;
+        }
+        self.amplitude_rad * (2.0 * PI * (t - SETTLE_S) / CYCLE_S + self.phase_rad).sin()
+    }
+}
+
+/// What the hinges of one robot share under the GRN controller: its network and the hormone
+/// surfaces of its input proteins.
+#[derive(Debug)]
+pub struct Network {
+    grn: Grn,
+    /// (chromosome index, the 11 x 11 checkpoints) of each input protein.
+    inputs: Vec<(usize, Vec<f64>)>,
+    max_stem_cells: usize,
+}
+
+impl Network {
+    pub fn new(genome: &Genome, max_stem_cells: usize) -> Arc<Network> {
+        let grn = Grn::new(genome);
+        let inputs = grn
+            .inputs()
+            .iter()
+            .map(|&(index, id)| (index, genome.surface(id).to_vec()))
+            .collect();
+        Arc::new(Network {
+            grn,
+            inputs,
+            max_stem_cells,
+        })
+    }
+}
+
+/// One hinge's copy of the robot's GRN (SPEC 9.2), ticking at 20 Hz from 5 s.
+#[derive(Clone, Debug)]
+pub struct GrnHinge {
+    net: Arc<Network>,
+    state: Vec<f64>,
+    x_birth: f64,
+    /// The Bernstein weights of the hinge's `y = s / (S - 1)`.
+    wy: [f64; ORDER + 1],
+    /// Ticks run so far.
+    ticks: u64,
+    target: f64,
+    scratch: Scratch,
+}
+
+impl GrnHinge {
+    pub fn new(net: Arc<Network>, birth: &HingeBirth) -> GrnHinge {
+        let wy = hormones::bernstein(hormones::axis(birth.stem as usize, net.max_stem_cells));
+        GrnHinge {
+            net,
+            state: birth.state.clone(),
+            x_birth: birth.x_birth,
+            wy,
+            ticks: 0,
+            target: 0.0,
+            scratch: Scratch::default(),
+        }
+    }
+
+    /// The target for physics step `step`: every tick due by then is run, in order, so a
+    /// caller may skip steps but never go back.
+    pub fn target(&mut self, step: u64) -> f64 {
+        if step < SETTLE_STEPS {
+            return 0.0;
+        }
+        let due = (step - SETTLE_STEPS) / STEPS_PER_TICK + 1;
+        while self.ticks < due {
+            self.tick();
+        }
+        self.target
+    }
+
+    fn tick(&mut self) {
+        let tau = self.ticks as f64 / TICK_HZ as f64;
+        let x = (1.0 - (2.0 * PI * (tau / CYCLE_S + self.x_birth)).cos()) / 2.0;
+        let wx = hormones::bernstein(x);
+        for (index, grid) in &self.net.inputs {
+            let z = hormones::surface_of(grid, &wx, &self.wy);
+            self.state[*index] = ((z + 1.0) / 2.0).clamp(0.0, 1.0);
+        }
+        self.net
+            .grn
+            .run(&mut self.state, GRN_STEPS_PER_TICK, &mut self.scratch);
+        let (right, left) = (self.state[5], self.state[6]);
+        self.target = if right + left > 0.0 {
+            TARGET_LIMIT_RAD * (right - left) / (right + left)
+        } else {
+            0.0
+        };
+        self.ticks += 1;
+    }
+}
+
+/// One hinge as its robot's controller drives it.
+#[derive(Clone, Debug)]
+pub enum HingeDrive {
+    Oscillator { hinge: usize },
+    Sine(Sinusoid),
+    Grn(Box<GrnHinge>),
+}
+
+impl HingeDrive {
+    /// The drive of every hinge of a robot, in birth order.
+    pub fn all(
+        controller: Controller,
+        genome: &Genome,
+        births: &[HingeBirth],
+        max_stem_cells: usize,
+    ) -> Vec<HingeDrive> {
+        match controller {
+            Controller::Oscillator => (0..births.len())
+                .map(|hinge| HingeDrive::Oscillator { hinge })
+                .collect(),
+            Controller::Sine => births.iter().map(|b| HingeDrive::Sine(Sinusoid::of(b))).collect(),
+            Controller::Grn => {
+                let net = Network::new(genome, max_stem_cells);
+                births
+                    .iter()
+                    .map(|b| HingeDrive::Grn(Box::new(GrnHinge::new(net.clone(), b))))
+                    .collect()
+            }
+        }
+    }
+
+    /// The target at physics step `step`; steps must not go back.
+    pub fn target(&mut self, step: u64) -> f64 {
+        match self {
+            HingeDrive::Oscillator { hinge } => square_wave(seconds(step), *hinge),
+            HingeDrive::Sine(s) => s.target(seconds(step)),
+            HingeDrive::Grn(g) => g.target(step),
+        }
+    }
+}
+
+/// Each hinge's target at each of `steps` (ascending), hinges in birth order.
+pub fn targets(drives: Vec<HingeDrive>, steps: impl Iterator<Item = u64> + Clone) -> Vec<Vec<f64>> {
+    drives
+        .into_iter()
+        .map(|mut d| steps.clone().map(|s| d.target(s)).collect())
+        .collect()
+}
+
+/// Each hinge's target at every 20 Hz tick of `seconds` from t = 5 s (what `control` prints
+/// and an export's targets table holds).
+pub fn tick_targets(drives: Vec<HingeDrive>, seconds: f64) -> Vec<Vec<f64>> {
+    let ticks = (seconds * TICK_HZ as f64).round() as u64;
+    targets(drives, (0..ticks).map(|n| SETTLE_STEPS + n * STEPS_PER_TICK))
+}
+
+/// Whether each hinge (birth order) is moving (SPEC 9.2): its target ranges over more than
+/// 0.3 rad in the second cycle. Whether it is actuated is the body plan's business.
+pub fn moving(drives: Vec<HingeDrive>) -> Vec<bool> {
+    targets(drives, MOVING_WINDOW_STEPS)
+        .iter()
+        .map(|t| {
+            let (lo, hi) = t.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            });
+            hi - lo > MOVING_RANGE_RAD
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::genome::{CHECKPOINTS_PER_SURFACE, PRECISION, Protein, ProteinKind};
+
+    /// Nine outputs and one input (identifier 10), every hormone checkpoint at 0.6, so the
+    /// input reads (0.6 + 1) / 2 = 0.8 at every tick. Output 5 is enhanced by the input
+    /// (A+ = 1), output 6 inhibited by it (A- = 1); every other affinity is e^-53 or equal on
+    /// both sides, so a GRN step adds 0.8 / 10 = 0.08 to c5 and takes it from c6, then
+    /// normalises.
+    fn two_hinge_genome() -> Genome {
+        let mut proteins: Vec<Protein> = (0..9)
+            .map(|id| Protein {
+                id,
+                enhancer: 63,
+                inhibitor: 63,
+                kind: ProteinKind::Output,
+            })
+            .collect();
+        proteins[5].enhancer = 10;
+        proteins[6].inhibitor = 10;
+        proteins.push(Protein {
+            id: 10,
+            enhancer: 63,
+            inhibitor: 63,
+            kind: ProteinKind::Input,
+        });
+        Genome {
+            proteins,
+            beta: 1.0,
+            delta: 1.0,
+            hormones: vec![0.6; PRECISION as usize * CHECKPOINTS_PER_SURFACE],
+        }
+    }
+
+    fn birth(outputs: [f64; 9], stem: u32, x_birth: f64) -> HingeBirth {
+        let mut state = outputs.to_vec();
+        state.push(0.0);
+        HingeBirth { stem, x_birth, state }
+    }
+
+    /// Hinge 0 starts with c5 = 0.3, c6 = 0.2; hinge 1 with c5 = 0.2, c6 = 0.6 (the other
+    /// outputs hold 0.5 and 0.2 in all).
+    fn births() -> Vec<HingeBirth> {
+        vec![
+            birth([0.1, 0.1, 0.1, 0.1, 0.1, 0.3, 0.2, 0.0, 0.0], 0, 0.0),
+            birth([0.1, 0.0, 0.0, 0.1, 0.0, 0.2, 0.6, 0.0, 0.0], 1, 0.5),
+        ]
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() < 1e-9
+    }
+
+    #[test]
+    fn the_grn_targets_of_a_hand_made_two_hinge_genome_follow_the_hand_worked_ticks() {
+        let drives = HingeDrive::all(Controller::Grn, &two_hinge_genome(), &births(), 10);
+        let steps = [0, 299, 300, 301, 302, 303, 306];
+        let t = targets(drives, steps.into_iter());
+        // Hinge 1, tick 0 (5 steps, the non-inputs summing to 1 throughout): c5 = 0.2 + 5 x
+        // 0.08 = 0.6, c6 = 0.6 - 0.4 = 0.2, so (pi/3)(0.4 / 0.8) = pi/6; held for 3 steps.
+        let pi6 = std::f64::consts::FRAC_PI_6;
+        let hinge1 = &t[1];
+        assert_eq!(&hinge1[..2], &[0.0, 0.0], "settling");
+        assert!(hinge1[2..5].iter().all(|&v| close(v, pi6)), "{hinge1:?}");
+        // Tick 1: c6 goes 0.12, 0.04, then below 0, clipped to 0: the target is pi/3.
+        assert!(
+            close(hinge1[5], FRAC_PI_3) && close(hinge1[6], FRAC_PI_3),
+            "{hinge1:?}"
+        );
+        // Hinge 0: c6 = 0.2 is gone after three steps of tick 0: pi/3 from the first tick.
+        assert!(t[0][2..].iter().all(|&v| close(v, FRAC_PI_3)), "{:?}", t[0]);
+    }
+
+    #[test]
+    fn a_grn_hinge_that_skips_steps_runs_the_same_ticks() {
+        let genome = Genome::random(&mut crate::model::seeded_rng(5));
+        let b = HingeBirth {
+            stem: 3,
+            x_birth: 0.25,
+            state: (0..genome.proteins.len()).map(|k| 1.0 / (1 + k) as f64).collect(),
+        };
+        let every: Vec<f64> = targets(
+            HingeDrive::all(Controller::Grn, &genome, std::slice::from_ref(&b), 10),
+            0..1200,
+        )
+        .remove(0);
+        let mut skipping = HingeDrive::all(Controller::Grn, &genome, &[b], 10).remove(0);
+        for step in (0..1200).step_by(37) {
+            assert_eq!(skipping.target(step).to_bits(), every[step as usize].to_bits());
+        }
+    }
+
+    #[test]
+    fn the_sinusoid_reads_its_birth_outputs() {
+        let a = Sinusoid::of(&birth([0.1, 0.2, 0.1, 0.1, 0.4, 0.05, 0.05, 0.0, 0.0], 0, 0.25));
+        // The turns' share is 0.1 of 1.0, plus the birth time 0.25; SpecialDivision is the
+        // strongest action output.
+        assert!(close(a.phase_rad, 2.0 * PI * 0.35) && close(a.amplitude_rad, FRAC_PI_3));
+        let b = Sinusoid::of(&birth([0.1, 0.4, 0.1, 0.1, 0.1, 0.0, 0.0, 0.0, 0.0], 0, 0.0));
+        assert!(close(b.phase_rad, 0.0) && close(b.amplitude_rad, FRAC_PI_3 / 4.0));
+        let dead = Sinusoid::of(&birth([0.0; 9], 0, 0.5));
+        assert_eq!((dead.amplitude_rad, dead.phase_rad), (0.0, PI));
+        assert_eq!(a.target(4.99), 0.0);
+        assert!(close(a.target(5.0), FRAC_PI_3 * (2.0 * PI * 0.35).sin()));
+        assert!(
+            close(a.target(6.5), FRAC_PI_3 * (2.0 * PI * 0.35).cos()),
+            "a quarter cycle on"
+        );
+    }
+
+    #[test]
+    fn the_oscillator_is_spec_6s_square_wave() {
+        for (t, expected) in [
+            (0.0, 0.0),
+            (4.99, 0.0),
+            (5.0, -1.0),
+            (7.99, -1.0),
+            (8.0, 1.0),
+            (10.99, 1.0),
+            (11.0, -1.0),
+        ] {
+            for hinge in 0..6 {
+                let inverted = if hinge % 3 == 2 { -1.0 } else { 1.0 };
+                assert_eq!(
+                    square_wave(t, hinge),
+                    expected * inverted * FRAC_PI_3,
+                    "t {t}, hinge {hinge}"
+                );
+            }
+        }
+        let mut d = HingeDrive::all(Controller::Oscillator, &two_hinge_genome(), &births(), 10);
+        assert_eq!(d[1].target(330), -FRAC_PI_3, "5.5 s");
+    }
+
+    #[test]
+    fn a_hinge_moves_when_its_target_spans_more_than_0_3_rad_in_the_second_cycle() {
+        let genome = two_hinge_genome();
+        let small = birth([0.1, 0.4, 0.1, 0.1, 0.0375, 0.0, 0.0, 0.0, 0.0], 0, 0.0);
+        let large = birth([0.1, 0.4, 0.1, 0.1, 0.0625, 0.0, 0.0, 0.0, 0.0], 0, 0.0);
+        // Amplitudes pi/3 x 0.09375 = 0.098 rad (a span of 0.196) and 0.164 rad (0.327).
+        let sine = HingeDrive::all(Controller::Sine, &genome, &[small, large], 10);
+        assert_eq!(moving(sine), vec![false, true]);
+        assert_eq!(
+            moving(HingeDrive::all(Controller::Oscillator, &genome, &births(), 10)),
+            vec![true, true]
+        );
+        assert_eq!(
+            moving(HingeDrive::all(Controller::Grn, &genome, &births(), 10)),
+            vec![false, false],
+            "held at pi/3"
+        );
+    }
+
+    #[test]
+    fn controllers_read_their_names() {
+        for c in Controller::ALL {
+            assert_eq!(c.name().parse::<Controller>(), Ok(c));
+            assert_eq!(format!("{c:?}").parse::<Controller>(), Ok(c));
+        }
+        assert!("square".parse::<Controller>().is_err());
+    }
+}

@@ -1,0 +1,64 @@
+//! Every hinge's target at every 20 Hz tick from t = 5 s, worked out from the genome alone (no
+//! physics): what `control` prints and what an export gives a builder to program.
+
+use crate::model::controller::{self, Controller, HingeDrive, TICK_HZ};
+use crate::model::{BodyPlan, Genome, Growth};
+use serde::Serialize;
+
+/// The `control --json` document.
+#[derive(Serialize)]
+pub struct ControlDocument {
+    pub controller: Controller,
+    pub tick_hz: u64,
+    pub start_s: f64,
+    pub hinges: Vec<HingeTargets>,
+}
+
+#[derive(Serialize)]
+pub struct HingeTargets {
+    /// Birth order.
+    pub hinge: usize,
+    /// Its block in the body plan.
+    pub block: usize,
+    /// The stem cell that made it.
+    pub stem: u32,
+    pub actuated: bool,
+    pub moving: bool,
+    pub targets_rad: Vec<f64>,
+}
+
+impl ControlDocument {
+    /// Every hinge of `growth`'s body at every tick of `seconds` from t = 5 s.
+    pub fn of(
+        controller: Controller,
+        genome: &Genome,
+        growth: &Growth,
+        plan: &BodyPlan,
+        seconds: f64,
+    ) -> Self {
+        let drives = || HingeDrive::all(controller, genome, &growth.births, growth.params.max_stem_cells);
+        let targets = controller::tick_targets(drives(), seconds);
+        let moving = controller::moving(drives());
+        let motors = plan.motors_per_hinge();
+        let hinges = plan
+            .hinges()
+            .into_iter()
+            .zip(targets)
+            .enumerate()
+            .map(|(hinge, (block, targets_rad))| HingeTargets {
+                hinge,
+                block,
+                stem: growth.births[hinge].stem,
+                actuated: motors[hinge] > 0,
+                moving: motors[hinge] > 0 && moving[hinge],
+                targets_rad,
+            })
+            .collect();
+        ControlDocument {
+            controller,
+            tick_hz: TICK_HZ,
+            start_s: controller::SETTLE_S,
+            hinges,
+        }
+    }
+}

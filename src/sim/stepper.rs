@@ -1,0 +1,268 @@
+//! The worlds stepped in blocks. Bevy's fixed loop only counts the steps that are due (one
+//! per 1/60 s of the sim clock's virtual time); then each robot's world takes all of them in
+//! one task on the compute pool: for every step the controller sets the servo targets, Rapier
+//! steps, and the monitor checks and measures, all on the world's own Rapier data. The threads
+//! wait for each other once a block, and bevy_rapier's sync and writeback and Bevy's transform
+//! propagation run once a block, not once a step.
+
+use super::SimSet;
+use super::arena::{Hinge, Robot, RobotParts, Segment};
+use super::clock::SimClock;
+use super::controller::HingeControl;
+use super::monitor::{self, RobotMeasure};
+use super::physics::{PHYSICS_HZ, Solver, aimed_at, drive};
+use bevy::prelude::*;
+use bevy::tasks::ComputeTaskPool;
+use bevy_rapier3d::prelude::*;
+use bevy_rapier3d::rapier::dynamics::{ImpulseJointHandle, MultibodyJointHandle, RigidBodyHandle};
+use std::collections::HashMap;
+use std::ops::Range;
+
+/// Physics steps a headless run takes per `App::update()` at most (the window takes what
+/// each frame's fixed loop counts).
+pub const HEADLESS_BLOCK_STEPS: u64 = 60;
+
+/// Steps counted by the fixed loop and not yet taken.
+#[derive(Resource, Debug, Default)]
+pub struct PendingSteps(pub u64);
+
+/// How many threads step the worlds; 1 steps them one after another on the schedule's own
+/// thread.
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StepThreads(pub usize);
+
+impl Default for StepThreads {
+    fn default() -> Self {
+        StepThreads(super::cores())
+    }
+}
+
+/// A robot's Rapier handles, read once its bodies and joints are in its world: its segments'
+/// bodies by segment index, and its actuated hinges' joints.
+#[derive(Component, Debug)]
+pub struct Links {
+    bodies: Vec<RigidBodyHandle>,
+    drives: Vec<Drive>,
+}
+
+/// An actuated hinge as the controller drives it.
+#[derive(Clone, Copy, Debug)]
+struct Drive {
+    hinge: usize,
+    /// The joint runs from the moving segment to the base one: its target is negated.
+    reversed: bool,
+    joint: JointHandle,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum JointHandle {
+    Impulse(ImpulseJointHandle),
+    Multibody(MultibodyJointHandle),
+}
+
+pub(super) fn plugin(app: &mut App) {
+    app.init_resource::<PendingSteps>()
+        .init_resource::<StepThreads>()
+        .add_systems(FixedUpdate, count_step)
+        .configure_sets(PostUpdate, SimSet::Step.in_set(PhysicsSet::StepSimulation))
+        .add_systems(PostUpdate, (link, step_worlds).chain().in_set(SimSet::Step));
+}
+
+fn count_step(mut pending: ResMut<PendingSteps>) {
+    pending.0 += 1;
+}
+
+/// The handles of every robot whose bodies and joints bevy_rapier has just put in its world.
+fn link(
+    robots: Query<(Entity, &Robot, Option<&RobotParts>), Without<Links>>,
+    segments: Query<(&Segment, &RapierRigidBodyHandle)>,
+    hinges: Query<(&Hinge, &ChildOf)>,
+    impulse: Query<&RapierImpulseJointHandle>,
+    multibody: Query<&RapierMultibodyJointHandle>,
+    mut commands: Commands,
+) {
+    for (entity, robot, parts) in &robots {
+        let parts: Vec<Entity> = parts.map(|p| p.iter().collect()).unwrap_or_default();
+        let mut bodies = vec![None; robot.assembly.segments.len()];
+        for (segment, handle) in segments.iter_many(&parts) {
+            bodies[segment.index] = Some(handle.0);
+        }
+        let drives: Option<Vec<Drive>> = hinges
+            .iter()
+            .filter(|(h, child_of)| h.actuated && parts.contains(&child_of.parent()))
+            .map(|(h, _)| {
+                let joint = match (impulse.get(h.joint), multibody.get(h.joint)) {
+                    (Ok(j), _) => JointHandle::Impulse(j.0),
+                    (_, Ok(j)) => JointHandle::Multibody(j.0),
+                    _ => return None,
+                };
+                Some(Drive {
+                    hinge: h.hinge,
+                    reversed: h.reversed,
+                    joint,
+                })
+            })
+            .collect();
+        let bodies: Option<Vec<RigidBodyHandle>> = bodies.into_iter().collect();
+        if let (Some(bodies), Some(mut drives)) = (bodies, drives) {
+            drives.sort_by_key(|d| d.hinge);
+            commands.entity(entity).insert(Links { bodies, drives });
+        }
+    }
+}
+
+/// A world's parts and its robot, as a task steps them.
+type WorldItem<'a> = (
+    Entity,
+    Mut<'a, RapierContextSimulation>,
+    Mut<'a, RapierContextColliders>,
+    Mut<'a, RapierContextJoints>,
+    Mut<'a, RapierRigidBodySet>,
+    Mut<'a, SimulationToRenderTime>,
+    &'a RapierConfiguration,
+    &'a Robot,
+    &'a Solver,
+    &'a Links,
+    Mut<'a, RobotMeasure>,
+);
+
+/// The steps due, every world in a task of its own, the costliest first (the worlds differ
+/// in cost by 50x; started last, a big one would keep the other threads waiting at the end of
+/// the block). No collision events and no hooks are asked for, so the worlds share nothing.
+fn step_worlds(
+    mut worlds: Query<WorldItem>,
+    mut controls: Query<(&RapierContextEntityLink, &Hinge, &mut HingeControl)>,
+    mut pending: ResMut<PendingSteps>,
+    mut clock: ResMut<SimClock>,
+    time: Res<Time>,
+    threads: Res<StepThreads>,
+) {
+    let steps = clock.steps()..clock.steps() + std::mem::take(&mut pending.0);
+    if steps.is_empty() {
+        return;
+    }
+    let mut items: Vec<WorldItem> = worlds.iter_mut().collect();
+    items.sort_by_key(|(_, _, colliders, joints, _, _, _, _, solver, ..)| {
+        let rows =
+            colliders.colliders.len() + joints.impulse_joints.len() + joints.multibody_joints.iter().count();
+        std::cmp::Reverse(rows * solver.work())
+    });
+    let mut drives = robot_drives(&mut controls);
+    let tasks: Vec<_> = items
+        .into_iter()
+        .map(|item| {
+            let hinges = drives.remove(&item.0).unwrap_or_default();
+            (item, hinges)
+        })
+        .collect();
+    let time = &*time;
+    clock.advance(steps.end - steps.start);
+    if threads.0 <= 1 {
+        for (item, hinges) in tasks {
+            step_world(item, hinges, steps.clone(), time);
+        }
+        return;
+    }
+    ComputeTaskPool::get().scope(|scope| {
+        for (item, hinges) in tasks {
+            let steps = steps.clone();
+            scope.spawn(async move { step_world(item, hinges, steps, time) });
+        }
+    });
+}
+
+/// Each robot's actuated hinges' controls, in hinge order (the order of `Links::drives`).
+fn robot_drives<'a>(
+    controls: &'a mut Query<(&RapierContextEntityLink, &Hinge, &mut HingeControl)>,
+) -> HashMap<Entity, Vec<Mut<'a, HingeControl>>> {
+    let mut by_robot: HashMap<Entity, Vec<(usize, Mut<HingeControl>)>> = HashMap::new();
+    for (link, hinge, control) in controls.iter_mut().filter(|(_, h, _)| h.actuated) {
+        by_robot.entry(link.0).or_default().push((hinge.hinge, control));
+    }
+    by_robot
+        .into_iter()
+        .map(|(robot, mut hinges)| {
+            hinges.sort_by_key(|(h, _)| *h);
+            (robot, hinges.into_iter().map(|(_, c)| c).collect())
+        })
+        .collect()
+}
+
+/// Steps `steps` (counted from the drop) of one robot's world: a frozen robot's world steps
+/// no more, and one that blows up is frozen before the step (a bad value set from outside)
+/// or after it (the solver's own).
+fn step_world(item: WorldItem, mut controls: Vec<Mut<HingeControl>>, steps: Range<u64>, time: &Time) {
+    let (_, mut world, mut colliders, mut joints, mut bodies, mut lag, config, robot, solver, links, mut m) =
+        item;
+    if !config.physics_pipeline_active || controls.len() != links.drives.len() {
+        return;
+    }
+    for step in steps {
+        let t = step as f64 / PHYSICS_HZ;
+        if m.unstable() {
+            return;
+        }
+        if !healthy(&bodies, links) {
+            return m.freeze(&mut bodies.bodies, &links.bodies, t);
+        }
+        drive_hinges(&mut joints, links, &mut controls, step);
+        world.step_simulation(
+            &mut colliders,
+            &mut joints,
+            &mut bodies,
+            config.gravity,
+            solver.timestep(),
+            None,
+            &(),
+            time,
+            &mut lag,
+            None,
+        );
+        let after = (step + 1) as f64 / PHYSICS_HZ;
+        if !healthy(&bodies, links) {
+            return m.freeze(&mut bodies.bodies, &links.bodies, after);
+        }
+        m.record(robot, monitor::poses(&bodies.bodies, &links.bodies), after);
+    }
+}
+
+fn healthy(bodies: &RapierRigidBodySet, links: &Links) -> bool {
+    links
+        .bodies
+        .iter()
+        .all(|&h| bodies.bodies.get(h).is_none_or(monitor::healthy))
+}
+
+/// Points each actuated hinge's servo at its controller's target for step `step`. An impulse
+/// joint is touched only when its target moves: Rapier rebuilds the joints' solver layout
+/// after any mutable access to one.
+fn drive_hinges(
+    joints: &mut RapierContextJoints,
+    links: &Links,
+    controls: &mut [Mut<HingeControl>],
+    step: u64,
+) {
+    for (d, control) in links.drives.iter().zip(controls.iter_mut()) {
+        let target = control.target(step);
+        let target = if d.reversed { -target } else { target };
+        match d.joint {
+            JointHandle::Impulse(h) => {
+                let aimed = joints.impulse_joints.get(h).map(|j| aimed_at(&j.data));
+                if aimed.is_some_and(|now| now != Some(target))
+                    && let Some(joint) = joints.impulse_joints.get_mut(h, false)
+                {
+                    drive(&mut joint.data, target);
+                }
+            }
+            JointHandle::Multibody(h) => {
+                if let Some(link) = joints
+                    .multibody_joints
+                    .get_mut(h)
+                    .and_then(|(body, id)| body.link_mut(id))
+                {
+                    drive(&mut link.joint.data, target);
+                }
+            }
+        }
+    }
+}
