@@ -215,6 +215,69 @@ pub struct GuiArgs {
 }
 
 #[derive(Args, Debug)]
+pub struct EvolveArgs {
+    /// Generation 0 is mutants of this genome (else random genomes of the run's seed).
+    #[arg(long)]
+    pub from: Option<PathBuf>,
+    /// Seed of the search; run k draws from a seed derived from it and k.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[command(flatten)]
+    pub control: ControlArgs,
+    /// mu = lambda: parents kept and children made each generation.
+    #[arg(long, default_value_t = 36, value_parser = clap::value_parser!(u64).range(2..=10_000))]
+    pub population: u64,
+    /// Generations of children after generation 0 (default 10).
+    #[arg(long, conflicts_with = "evaluations")]
+    pub generations: Option<u32>,
+    /// Evaluations in all, generation 0 included (rounded up to whole generations).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+    pub evaluations: Option<u64>,
+    /// Simulated seconds per evaluation (5 s settling, then the controller).
+    #[arg(long, default_value_t = 20.0, value_parser = parse_evaluation_seconds)]
+    pub seconds: f64,
+    /// distance (from t = 5 s to the end, 0 when the joints gave way) or novelty.
+    #[arg(long, default_value = "distance")]
+    pub fitness: crate::runs::evolution::Fitness,
+    /// Runs, each into DIR/run-<k>/.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    pub runs: u64,
+    /// The number of the first run (so twelve single runs equal one of twelve).
+    #[arg(long, default_value_t = 0)]
+    pub first_run: u64,
+    /// Threads the evaluations run on (default: every core); the results are the same.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=256))]
+    pub threads: Option<u64>,
+    /// Folder of the runs (default saved_genomes/evolve-<UTC timestamp>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub rate: RateArgs,
+    #[command(flatten)]
+    pub viability: ViabilityArgs,
+    #[command(flatten)]
+    pub dev: DevArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// A folder of runs (`run-<k>/evolution.csv`), as `evolve --out` writes it.
+    pub a: PathBuf,
+    pub b: PathBuf,
+    /// Checkpoints in evaluations (default 25%, 50% and 100% of the shortest run's).
+    #[arg(long = "at", value_name = "E")]
+    pub at: Vec<u64>,
+    #[arg(long)]
+    pub json: bool,
+    /// Also draw both groups' median best-so-far over evaluations with their interquartile
+    /// bands into this PNG (never replacing a file).
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
 pub struct ControlArgs {
     /// What drives the hinges: oscillator (the paper's square wave), grn (the robot's own
     /// GRN in each hinge) or sine (a sinusoid per hinge from its birth state).
@@ -312,6 +375,13 @@ impl ViabilityArgs {
 #[derive(Debug, thiserror::Error)]
 #[error("'{0}' is not a number of seconds in 0..=3600")]
 pub struct SecondsError(String);
+
+fn parse_evaluation_seconds(text: &str) -> Result<f64, SecondsError> {
+    text.parse::<f64>()
+        .ok()
+        .filter(|s| (0.1..=3600.0).contains(s))
+        .ok_or_else(|| SecondsError(text.to_string()))
+}
 
 fn parse_control_seconds(text: &str) -> Result<f64, SecondsError> {
     text.parse::<f64>()

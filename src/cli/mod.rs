@@ -4,6 +4,7 @@
 
 pub mod args;
 pub mod control;
+pub mod evolution;
 pub mod export;
 pub mod genomes;
 pub mod headless;
@@ -74,6 +75,13 @@ pub enum Command {
     /// Every hinge's target at every 20 Hz tick from t = 5 s, from the genome alone (no
     /// physics): the controller's schedule, as rows of bars or as JSON.
     Control(ControlCommandArgs),
+    /// Automated evolution (SPEC 10): a (mu + lambda) search for distance or novelty, every
+    /// evaluation the robot alone in its world, on every core; one folder per run with its
+    /// curve (evolution.csv), its best genome and a session of its best nine bodies.
+    Evolve(EvolveArgs),
+    /// Two folders of runs compared at checkpoints of evaluations: medians, quartiles, the
+    /// Mann-Whitney U test and the Vargha-Delaney A12.
+    Compare(CompareArgs),
 }
 
 /// Everything a command can fail with; each prints as one line.
@@ -99,6 +107,12 @@ pub enum CliError {
     Rate(#[from] RateError),
     #[error(transparent)]
     Viability(#[from] crate::model::viability::ViabilityError),
+    #[error(transparent)]
+    Evolve(#[from] crate::runs::evolution::EvolveError),
+    #[error(transparent)]
+    Compare(#[from] crate::runs::compare::CompareError),
+    #[error("--plot {0}: the figure is a PNG, its name must end in .png")]
+    NotPng(String),
     #[error("--json conflicts with an output file ending in .ron")]
     JsonToRon,
     #[error("{0}: the output needs a .ron or .json extension")]
@@ -144,6 +158,8 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
         Command::Render(args) => export::render(&args, out),
         Command::Stats(args) => surveys::stats(&args, out),
         Command::Control(args) => control::control(&args, out),
+        Command::Evolve(args) => evolution::evolve(&args, out),
+        Command::Compare(args) => evolution::compare(&args, out),
     }
 }
 

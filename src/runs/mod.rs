@@ -1,9 +1,12 @@
 //! Batch work on top of the sim, without a window: generations run by rule (`headless`),
 //! locomotion trials, the solver effort each robot needs, statistics of random genomes, the
-//! hinges' targets without physics, and the rows they report.
+//! hinges' targets without physics, automated evolution and the comparison of its runs, and
+//! the rows they report.
 
+pub mod compare;
 pub mod control;
 pub mod effort;
+pub mod evolution;
 pub mod headless;
 pub mod rows;
 pub mod stats;

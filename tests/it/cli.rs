@@ -992,3 +992,64 @@ fn a_version_1_genome_opens_as_the_oscillator_and_stays_as_it_was() {
     );
     assert_eq!(std::fs::read(PANIC_GENOME).unwrap(), before, "unchanged on disk");
 }
+
+/// `evolve` writes a folder per run, the same for `--runs 2` as for two single runs, and
+/// `compare` reads two such folders.
+#[test]
+fn evolve_writes_each_run_and_compare_reads_two_groups() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let base = [
+        "evolve",
+        "--seed",
+        "3",
+        "--population",
+        "3",
+        "--generations",
+        "1",
+        "--seconds",
+        "6",
+    ];
+    let with = |extra: &[&str]| {
+        let mut args = base.to_vec();
+        args.extend_from_slice(extra);
+        ok(&watchmaker(&args, dir.path()))
+    };
+    let both = with(&["--runs", "2", "--out", "a"]);
+    assert_eq!(both.lines().count(), 4, "two generations of two runs: {both}");
+    with(&["--first-run", "1", "--out", "b"]);
+    let csv = |path: &str| fs::read_to_string(dir.path().join(path)).unwrap();
+    assert_eq!(
+        csv("a/run-1/evolution.csv"),
+        csv("b/run-1/evolution.csv"),
+        "run 1 alone draws as run 1 of two"
+    );
+    assert!(
+        csv("a/run-0/evolution.csv")
+            .starts_with("generation,evaluations,best,median,mean,p25,p75,best_size,archive\n")
+    );
+    let best = watchmaker::files::load(&dir.path().join("a/run-0/best.ron")).unwrap();
+    assert!(best.provenance.parent.unwrap().starts_with("run-0: evolve"));
+    let session = watchmaker::files::load_session(&dir.path().join("a/run-0/session.ron")).unwrap();
+    assert_eq!(session.regrow(session.current).unwrap().robots().len(), 9);
+    let json: serde_json::Value =
+        serde_json::from_str(&ok(&watchmaker(&["compare", "a", "b", "--json"], dir.path()))).unwrap();
+    let checkpoints = json["checkpoints"].as_array().unwrap();
+    assert_eq!(checkpoints.len(), 3);
+    assert_eq!(
+        (
+            checkpoints[2]["a"]["n"].as_u64(),
+            checkpoints[2]["b"]["n"].as_u64()
+        ),
+        (Some(2), Some(1))
+    );
+    let e: Vec<u64> = checkpoints
+        .iter()
+        .map(|c| c["evaluations"].as_u64().unwrap())
+        .collect();
+    assert_eq!(e, [1, 3, 6], "25%, 50% and 100% of 6 evaluations");
+    let missing = watchmaker(&["compare", "a", "nowhere"], dir.path());
+    assert_eq!(
+        (missing.status.code(), stderr(&missing).lines().count()),
+        (Some(1), 1)
+    );
+}

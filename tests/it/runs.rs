@@ -98,3 +98,45 @@ fn the_farthest_lineage_of_seed_1_keeps_its_joints() {
     );
     assert!(flagged.len() <= 3, "{} flagged: {flagged:?}", flagged.len());
 }
+
+/// A robot's distance fitness is its displacement when run alone as `effort` runs it, bit for
+/// bit; a search gives the same curve and survivors on one thread and on two.
+#[test]
+fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim() {
+    use watchmaker::runs::evolution::{self, Fitness, Search};
+    let search = |threads| Search {
+        settings: Settings {
+            seed: 5,
+            ..Settings::default()
+        },
+        population: 4,
+        generations: 2,
+        seconds: 7.0,
+        fitness: Fitness::Distance,
+        from: None,
+        threads,
+    };
+    let one = evolution::run(&search(1), |_| {});
+    let two = evolution::run(&search(2), |_| {});
+    assert_eq!(one.lines, two.lines);
+    assert_eq!(
+        one.lines.iter().map(|l| l.evaluations).collect::<Vec<_>>(),
+        [4, 8, 12]
+    );
+    for (a, b) in one.survivors.iter().zip(&two.survivors) {
+        assert_eq!(
+            (a.individual.genome.fingerprint(), a.fitness.to_bits()),
+            (b.individual.genome.fingerprint(), b.fitness.to_bits())
+        );
+    }
+    let best = &one.survivors[0];
+    let alone = Population::from_individuals(search(1).settings, vec![best.individual.clone()]);
+    let mut app = watchmaker::sim::headless_app_on(alone, 1);
+    watchmaker::sim::run_steps(&mut app, watchmaker::sim::physics::steps_in(7.0));
+    let (_, m) = watchmaker::sim::monitor::measured_robots(app.world_mut())[0];
+    assert_eq!(best.distance_m.to_bits(), f64::from(m.displacement_m).to_bits());
+    assert!(
+        one.lines.windows(2).all(|w| w[1].best >= w[0].best),
+        "(mu + lambda) keeps the best"
+    );
+}

@@ -2,20 +2,18 @@
 //! body's size, drawn with ab_glyph in the Hack typeface that egui already carries.
 
 use super::PictureError;
+use super::lettering::{INK, Text, draw_text, width};
 use crate::export::blueprint::size_mm;
 use crate::model::BodyPlan;
-use ab_glyph::{Font, FontRef, GlyphId, PxScale, PxScaleFont, ScaleFont, point};
+use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
 use image::{Rgba, RgbaImage};
 use std::path::{Path, PathBuf};
 
 const PAPER: Rgba<u8> = Rgba([255, 255, 255, 255]);
-const INK: [f32; 3] = [40.0, 44.0, 52.0];
 /// Space round and between the label's lines, in text heights.
 const MARGIN: f32 = 0.3;
 /// Paper between tiles and round the sheet, in pixels.
 const GUTTER: u32 = 4;
-
-type Text<'f> = PxScaleFont<&'f FontRef<'static>>;
 
 /// One picture of a sheet and the two lines under it.
 pub struct Tile {
@@ -54,7 +52,7 @@ pub fn contact_sheet(tiles: &[Tile], columns: u32) -> Result<RgbaImage, PictureE
         let room = w as f32 - 2.0 * text.height() * MARGIN;
         for (n, words) in tile.label.iter().enumerate() {
             let top = (y + h) as f32 + text.height() * MARGIN + n as f32 * line;
-            draw_text(&mut sheet, &text, (left, top), &fit(&text, words, room));
+            draw_text(&mut sheet, &text, (left, top), &fit(&text, words, room), INK);
         }
     }
     Ok(sheet)
@@ -79,48 +77,6 @@ fn fit(text: &Text, words: &str, room: f32) -> String {
         shown = format!("…{kept}");
     }
     shown
-}
-
-fn width(text: &Text, words: &str) -> f32 {
-    let ids: Vec<GlyphId> = words.chars().map(|c| text.glyph_id(c)).collect();
-    let kerning: f32 = ids.windows(2).map(|p| text.kern(p[0], p[1])).sum();
-    ids.iter().map(|&id| text.h_advance(id)).sum::<f32>() + kerning
-}
-
-/// Draws `words` in ink with the top of their line at `at`.
-fn draw_text(sheet: &mut RgbaImage, text: &Text, at: (f32, f32), words: &str) {
-    let baseline = at.1 + text.ascent();
-    let mut x = at.0;
-    let mut previous: Option<GlyphId> = None;
-    for c in words.chars() {
-        let id = text.glyph_id(c);
-        x += previous.map_or(0.0, |p| text.kern(p, id));
-        let glyph = id.with_scale_and_position(text.scale(), point(x, baseline));
-        x += text.h_advance(id);
-        previous = Some(id);
-        let Some(outline) = text.font().outline_glyph(glyph) else {
-            continue;
-        };
-        let corner = outline.px_bounds().min;
-        outline.draw(|gx, gy, coverage| {
-            let (px, py) = (corner.x as i64 + i64::from(gx), corner.y as i64 + i64::from(gy));
-            blend(sheet, px, py, coverage);
-        });
-    }
-}
-
-/// Mixes ink into the pixel at (`x`, `y`) by `coverage`; pixels off the sheet are left.
-fn blend(sheet: &mut RgbaImage, x: i64, y: i64, coverage: f32) {
-    let (Ok(x), Ok(y)) = (u32::try_from(x), u32::try_from(y)) else {
-        return;
-    };
-    let Some(pixel) = sheet.get_pixel_mut_checked(x, y) else {
-        return;
-    };
-    let a = coverage.clamp(0.0, 1.0);
-    for (c, ink) in pixel.0.iter_mut().zip(INK) {
-        *c = (f32::from(*c) * (1.0 - a) + ink * a).round() as u8;
-    }
 }
 
 #[cfg(test)]

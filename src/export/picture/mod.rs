@@ -4,7 +4,9 @@
 //! labelled contact sheet.
 
 pub mod contact_sheet;
+pub mod figure;
 pub mod framing;
+pub mod lettering;
 
 use super::palette::Palette;
 use crate::files::FileError;

@@ -1,0 +1,410 @@
+//! Automated evolution beside the blind watchmaker (SPEC 10): a (mu + lambda) search whose
+//! every evaluation is the robot alone in its own world with its lineage's controller, the
+//! evaluations of a generation in parallel on a pool of its own; every draw comes from the
+//! run's seed, so the result does not depend on the number of threads.
+
+use crate::breeding::{Population, Settings};
+use crate::model::measures::Morphology;
+use crate::model::viability::{Individual, Taken, draw_until_viable};
+use crate::model::{Genome, mutate, slot_rng};
+use crate::sim::monitor::measured_robots;
+use crate::sim::physics::steps_in;
+use crate::sim::{headless_app_on, run_steps};
+use rand::RngExt;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Neighbours a robot's novelty is measured against.
+pub const NOVELTY_NEIGHBOURS: usize = 15;
+
+/// What a search selects for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Fitness {
+    /// Horizontal distance of the centre of mass from t = 5 s to the end; 0 when the robot
+    /// was unstable or its joints gave way.
+    Distance,
+    /// Mean distance to the 15 nearest in the space of the morphology measures.
+    Novelty,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown fitness {0:?} (distance or novelty)")]
+pub struct UnknownFitness(pub String);
+
+impl std::str::FromStr for Fitness {
+    type Err = UnknownFitness;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "distance" => Ok(Fitness::Distance),
+            "novelty" => Ok(Fitness::Novelty),
+            _ => Err(UnknownFitness(s.to_string())),
+        }
+    }
+}
+
+/// One search.
+#[derive(Clone, Debug)]
+pub struct Search {
+    /// Rate, limits, viability and controller of every draw; its seed is the run's.
+    pub settings: Settings,
+    /// mu = lambda.
+    pub population: usize,
+    pub generations: u32,
+    pub seconds: f64,
+    pub fitness: Fitness,
+    /// Generation 0 is mutants of this genome, else random genomes.
+    pub from: Option<Genome>,
+    pub threads: usize,
+}
+
+/// A robot of the search with what it scored.
+#[derive(Clone, Debug)]
+pub struct Evaluated {
+    pub individual: Individual,
+    /// Horizontal distance since t = 5 s (whatever the fitness), metres.
+    pub distance_m: f64,
+    /// The joints gave way or the robot was unstable.
+    pub flagged: bool,
+    pub fitness: f64,
+    /// The generation it was born in and its place among that generation's births.
+    pub born: u32,
+    pub slot: usize,
+}
+
+/// One line of `evolution.csv`: the survivors after a generation's selection.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GenerationLine {
+    pub generation: u32,
+    pub evaluations: u64,
+    pub best: f64,
+    pub median: f64,
+    pub mean: f64,
+    pub p25: f64,
+    pub p75: f64,
+    pub best_size: usize,
+    pub archive: usize,
+}
+
+/// A finished search: a line per generation, the survivors best first, the novelty archive.
+#[derive(Debug)]
+pub struct Evolution {
+    pub lines: Vec<GenerationLine>,
+    pub survivors: Vec<Evaluated>,
+    pub archive: Vec<[f64; 8]>,
+}
+
+/// Runs `search`, telling `each` every generation's line as it is done.
+pub fn run(search: &Search, mut each: impl FnMut(&GenerationLine)) -> Evolution {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(search.threads.max(1))
+        .build();
+    let evaluate_all = |robots: Vec<(Individual, u32, usize)>| -> Vec<Evaluated> {
+        let go = || {
+            robots
+                .into_par_iter()
+                .map(|(i, born, slot)| evaluate(search, i, born, slot))
+                .collect()
+        };
+        match &pool {
+            Ok(pool) => pool.install(go),
+            Err(_) => go(),
+        }
+    };
+    let mut archive = Vec::new();
+    let mut survivors = evaluate_all(first_generation(search));
+    let mut evaluations = survivors.len() as u64;
+    score(search.fitness, &mut survivors, &mut archive);
+    survivors.sort_by(ranking);
+    let mut lines = vec![line(0, evaluations, &survivors, archive.len())];
+    each(&lines[0]);
+    for generation in 1..=search.generations {
+        let children = evaluate_all(children(search, &survivors, generation));
+        evaluations += children.len() as u64;
+        survivors.extend(children);
+        score(search.fitness, &mut survivors, &mut archive);
+        survivors.sort_by(ranking);
+        survivors.truncate(search.population);
+        lines.push(line(generation, evaluations, &survivors, archive.len()));
+        each(lines.last().expect("just pushed"));
+    }
+    Evolution {
+        lines,
+        survivors,
+        archive,
+    }
+}
+
+/// The seed of generation `generation`'s draws.
+fn generation_seed(search: &Search, generation: u32) -> u64 {
+    crate::breeding::population::generation_seed(search.settings.seed, generation)
+}
+
+/// mu viable robots: random genomes, or mutants of `from`, each from its own stream.
+fn first_generation(search: &Search) -> Vec<(Individual, u32, usize)> {
+    let seed = generation_seed(search, 0);
+    let nursery = search.settings.nursery();
+    let mut taken = Taken::default();
+    (0..search.population)
+        .map(|slot| {
+            let mut rng = slot_rng(seed, slot);
+            let individual = match &search.from {
+                Some(g) => {
+                    draw_until_viable(|| mutate(g, search.settings.rate, &mut rng), nursery, &mut taken)
+                }
+                None => draw_until_viable(|| Genome::random(&mut rng), nursery, &mut taken),
+            };
+            (individual, 0, slot)
+        })
+        .collect()
+}
+
+/// lambda children, each a viable mutant of the winner of a binary tournament among the
+/// parents (ranked best first, so the lower index wins a tie).
+fn children(search: &Search, parents: &[Evaluated], generation: u32) -> Vec<(Individual, u32, usize)> {
+    let seed = generation_seed(search, generation);
+    (0..search.population)
+        .map(|slot| {
+            let mut rng = slot_rng(seed, slot);
+            let (a, b) = (
+                rng.random_range(0..parents.len()),
+                rng.random_range(0..parents.len()),
+            );
+            let parent = &parents[a.min(b)].individual;
+            let mut taken = Taken::with_parent(&parent.body_plan);
+            let draw = || mutate(&parent.genome, search.settings.rate, &mut rng);
+            (
+                draw_until_viable(draw, search.settings.nursery(), &mut taken),
+                generation,
+                slot,
+            )
+        })
+        .collect()
+}
+
+/// Best first; ties go to the older, then to the lower slot.
+fn ranking(a: &Evaluated, b: &Evaluated) -> std::cmp::Ordering {
+    b.fitness
+        .total_cmp(&a.fitness)
+        .then(a.born.cmp(&b.born))
+        .then(a.slot.cmp(&b.slot))
+}
+
+/// The robot alone in its own world for the search's seconds: the same app, plugins and pad
+/// as `effort` runs a robot alone.
+fn evaluate(search: &Search, individual: Individual, born: u32, slot: usize) -> Evaluated {
+    let alone = Population::from_individuals(search.settings, vec![individual.clone()]);
+    let mut app = headless_app_on(alone, 1);
+    run_steps(&mut app, steps_in(search.seconds));
+    let (_, m) = measured_robots(app.world_mut())[0];
+    let flagged = m.unstable() || m.joints_gave_way();
+    Evaluated {
+        individual,
+        distance_m: f64::from(m.displacement_m),
+        flagged,
+        fitness: 0.0,
+        born,
+        slot,
+    }
+}
+
+/// Every robot's fitness: its distance (0 when flagged), or its novelty against the others
+/// and the archive, the most novel of the newest generation joining the archive.
+fn score(fitness: Fitness, robots: &mut [Evaluated], archive: &mut Vec<[f64; 8]>) {
+    match fitness {
+        Fitness::Distance => {
+            for r in robots.iter_mut() {
+                r.fitness = if r.flagged { 0.0 } else { r.distance_m };
+            }
+        }
+        Fitness::Novelty => {
+            let points: Vec<[f64; 8]> = robots.iter().map(|r| behaviour(&r.individual)).collect();
+            for (k, r) in robots.iter_mut().enumerate() {
+                r.fitness = novelty(
+                    &points[k],
+                    points
+                        .iter()
+                        .enumerate()
+                        .filter(|&(j, _)| j != k)
+                        .map(|(_, p)| p)
+                        .chain(archive.iter()),
+                );
+            }
+            let newest = robots.iter().map(|r| r.born).max().unwrap_or(0);
+            let most_novel = robots
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| r.born == newest)
+                .max_by(|(_, a), (_, b)| a.fitness.total_cmp(&b.fitness).then(b.slot.cmp(&a.slot)));
+            if let Some((k, _)) = most_novel {
+                archive.push(points[k]);
+            }
+        }
+    }
+}
+
+/// SPEC 10's morphology space.
+fn behaviour(individual: &Individual) -> [f64; 8] {
+    let m = Morphology::of(&individual.body_plan);
+    let size = m.size.max(1) as f64;
+    [
+        m.size as f64 / 100.0,
+        m.symmetry,
+        m.regularity,
+        m.limbs as f64 / size,
+        m.limb_length,
+        m.branching,
+        m.coverage,
+        m.proportion,
+    ]
+}
+
+/// Mean Euclidean distance from `p` to its [`NOVELTY_NEIGHBOURS`] nearest among `others`.
+fn novelty<'a>(p: &[f64; 8], others: impl Iterator<Item = &'a [f64; 8]>) -> f64 {
+    let mut d: Vec<f64> = others
+        .map(|q| p.iter().zip(q).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt())
+        .collect();
+    d.sort_by(f64::total_cmp);
+    d.truncate(NOVELTY_NEIGHBOURS);
+    if d.is_empty() {
+        0.0
+    } else {
+        d.iter().sum::<f64>() / d.len() as f64
+    }
+}
+
+/// The survivors' statistics (quantiles by linear interpolation, as NumPy's default).
+fn line(generation: u32, evaluations: u64, survivors: &[Evaluated], archive: usize) -> GenerationLine {
+    let mut f: Vec<f64> = survivors.iter().map(|r| r.fitness).collect();
+    f.sort_by(f64::total_cmp);
+    GenerationLine {
+        generation,
+        evaluations,
+        best: f.last().copied().unwrap_or(0.0),
+        median: quantile(&f, 0.5),
+        mean: f.iter().sum::<f64>() / f.len().max(1) as f64,
+        p25: quantile(&f, 0.25),
+        p75: quantile(&f, 0.75),
+        best_size: survivors
+            .first()
+            .map_or(0, |r| r.individual.body_plan.blocks.len()),
+        archive,
+    }
+}
+
+/// The `q` quantile of sorted `v`, linearly interpolated (NumPy's default); 0 when empty.
+pub fn quantile(v: &[f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let at = q * (v.len() - 1) as f64;
+    let (lo, hi) = (at.floor() as usize, at.ceil() as usize);
+    v[lo] + (v[hi] - v[lo]) * (at - lo as f64)
+}
+
+/// The best `n` robots of distinct bodies, best first.
+pub fn best_distinct(survivors: &[Evaluated], n: usize) -> Vec<&Evaluated> {
+    let mut kept: Vec<&Evaluated> = Vec::new();
+    for r in survivors {
+        if kept.len() < n
+            && kept
+                .iter()
+                .all(|k| k.individual.body_plan != r.individual.body_plan)
+        {
+            kept.push(r);
+        }
+    }
+    kept
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum EvolveError {
+    #[error(transparent)]
+    File(#[from] crate::files::FileError),
+    #[error(transparent)]
+    Folder(#[from] crate::files::saved_genomes::SavedGenomesError),
+}
+
+/// The seed of run `run` of a search seeded `seed` (SplitMix64 of both), so `--runs 12` and
+/// twelve single runs with `--first-run 0..11` draw alike.
+pub fn run_seed(seed: u64, run: u64) -> u64 {
+    let mut z = seed ^ run.wrapping_add(1).wrapping_mul(0xD1B5_4A32_D192_ED03);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Writes a finished run into `folder` (created if missing): `evolution.csv`, `best.ron`
+/// (the best genome, its provenance naming the run) and `session.ron` (a session whose
+/// current generation is the run's best nine distinct bodies). Returns the paths written.
+pub fn save(
+    folder: &std::path::Path,
+    name: &str,
+    search: &Search,
+    evolution: &Evolution,
+) -> Result<Vec<std::path::PathBuf>, EvolveError> {
+    use crate::breeding::{Outsider, Session, session::Origin};
+    use crate::files::{self, Format, Provenance, SavedGenome, to_text};
+    crate::files::saved_genomes::create_dir(folder)?;
+    let mut csv = csv::Writer::from_writer(Vec::new());
+    for line in &evolution.lines {
+        // Numbers and words into memory: this cannot fail.
+        let _ = csv.serialize(line);
+    }
+    let mut written = vec![files::write_new(
+        &folder.join("evolution.csv"),
+        &csv.into_inner().unwrap_or_default(),
+    )?];
+    let best = best_distinct(&evolution.survivors, crate::model::viability::GENERATION_SIZE);
+    let s = &search.settings;
+    let saved = |r: &Evaluated| {
+        let provenance = Provenance {
+            seed: Some(s.seed),
+            generation: Some(r.born),
+            slot: Some(r.slot as u32),
+            parent: Some(format!(
+                "{name}: evolve, fitness {:?} {:.4}",
+                search.fitness, r.fitness
+            )),
+            mutation_rate: Some(s.rate.get()),
+            draws: Some(r.individual.draws),
+            ..Provenance::new()
+        };
+        SavedGenome::new(
+            r.individual.genome.clone(),
+            r.individual.growth.params,
+            s.controller,
+            provenance,
+        )
+    };
+    if let Some(first) = best.first() {
+        written.push(files::write_new(
+            &folder.join("best.ron"),
+            to_text(&saved(first), Format::Ron).as_bytes(),
+        )?);
+    }
+    let root = Population::random(*s);
+    let mut session = Session::start(&root);
+    let mut population = root;
+    let outsiders: Vec<Outsider> = best
+        .iter()
+        .enumerate()
+        .map(|(k, r)| Outsider {
+            source: format!("{name} best {}", k + 1),
+            genome: r.individual.genome.clone(),
+            params: r.individual.growth.params,
+            controller: s.controller,
+        })
+        .collect();
+    if population.adopt_all(outsiders.clone()).is_ok() {
+        session.record(
+            Origin::Loaded {
+                from: 0,
+                genomes: outsiders,
+            },
+            &population,
+        );
+    }
+    written.push(files::save_new_session(&folder.join("session.ron"), &session)?);
+    Ok(written)
+}
