@@ -335,9 +335,10 @@ pub struct ViabilityArgs {
     #[arg(long, default_value_t = Viability::default().min_hinges)]
     pub min_hinges: usize,
     /// Redraw robots with fewer moving hinges than this: actuated hinges whose target spans
-    /// more than 0.3 rad in the second cycle, 11 to 17 s (0: no minimum).
-    #[arg(long, default_value_t = Viability::default().min_moving_hinges)]
-    pub min_moving_hinges: usize,
+    /// more than 0.3 rad in the second cycle, 11 to 17 s (0: no minimum; default 1, or 0
+    /// with --min-hinges 0).
+    #[arg(long)]
+    pub min_moving_hinges: Option<usize>,
     /// Keep robots whose body repeats their parent's or an earlier robot's (distinct bodies
     /// off; by default such a draw is redrawn like a non-viable one).
     #[arg(long)]
@@ -365,7 +366,9 @@ impl ViabilityArgs {
             min_blocks: self.min_blocks,
             min_hinges: self.min_hinges,
             distinct_bodies: !self.allow_same_bodies,
-            min_moving_hinges: self.min_moving_hinges,
+            min_moving_hinges: self
+                .min_moving_hinges
+                .unwrap_or(Viability::moving_by_default(self.min_hinges)),
         };
         v.validate()?;
         Ok(v)

@@ -30,23 +30,47 @@ pub struct ViabilityError {
 /// Minimums a robot must reach to be kept (0 turns a check off), and whether its body must
 /// differ from its parent's and its earlier siblings'.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(from = "ViabilityFields")]
 pub struct Viability {
     pub min_blocks: usize,
     /// Counted over actuated hinges (a hinge that touches at least one motor).
     pub min_hinges: usize,
-    #[serde(default = "distinct_by_default")]
     pub distinct_bodies: bool,
     /// Counted over actuated hinges whose target moves (SPEC 9.2).
-    #[serde(default = "one")]
     pub min_moving_hinges: usize,
+}
+
+/// A viability as files spell it; fields added later may be missing.
+#[derive(Deserialize)]
+struct ViabilityFields {
+    min_blocks: usize,
+    min_hinges: usize,
+    #[serde(default = "distinct_by_default")]
+    distinct_bodies: bool,
+    #[serde(default, deserialize_with = "present")]
+    min_moving_hinges: Option<usize>,
+}
+
+/// A number that is there (RON would otherwise want `Some(1)` for an option).
+fn present<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<usize>, D::Error> {
+    usize::deserialize(d).map(Some)
 }
 
 fn distinct_by_default() -> bool {
     true
 }
 
-fn one() -> usize {
-    1
+impl From<ViabilityFields> for Viability {
+    fn from(f: ViabilityFields) -> Viability {
+        Viability {
+            min_blocks: f.min_blocks,
+            min_hinges: f.min_hinges,
+            distinct_bodies: f.distinct_bodies,
+            min_moving_hinges: f
+                .min_moving_hinges
+                .unwrap_or(Viability::moving_by_default(f.min_hinges)),
+        }
+    }
 }
 
 impl Default for Viability {
@@ -67,6 +91,13 @@ impl Viability {
         distinct_bodies: false,
         min_moving_hinges: 0,
     };
+
+    /// The moving-hinge minimum when none is given: 1, or 0 when actuated hinges are not
+    /// asked for either, so that under the oscillator (where every actuated hinge moves) a
+    /// lineage draws exactly as before the minimum existed.
+    pub fn moving_by_default(min_hinges: usize) -> usize {
+        min_hinges.min(1)
+    }
 
     /// Every minimum within what a body can reach.
     pub fn validate(&self) -> Result<(), ViabilityError> {
@@ -270,6 +301,28 @@ mod tests {
 
     fn off() -> Nursery {
         with(Viability::OFF)
+    }
+
+    #[test]
+    fn a_file_without_the_moving_minimum_draws_as_before_it() {
+        let read = |json: &str| serde_json::from_str::<Viability>(json).unwrap();
+        let v = read(r#"{"min_blocks": 4, "min_hinges": 0}"#);
+        assert_eq!(
+            (v.min_moving_hinges, v.distinct_bodies),
+            (0, true),
+            "hingeless robots stay allowed"
+        );
+        assert_eq!(read(r#"{"min_blocks": 4, "min_hinges": 3}"#).min_moving_hinges, 1);
+        assert_eq!(
+            read(r#"{"min_blocks": 4, "min_hinges": 0, "min_moving_hinges": 2}"#).min_moving_hinges,
+            2
+        );
+        let before = Viability {
+            min_hinges: 0,
+            min_moving_hinges: 0,
+            ..Viability::default()
+        };
+        assert_eq!(v, before);
     }
 
     #[test]
