@@ -117,14 +117,7 @@ pub fn write_bundle(
     saved: &SavedGenome,
     (growth, plan): (&Growth, &BodyPlan),
 ) -> Result<Vec<PathBuf>, ExportError> {
-    let drives = || {
-        HingeDrive::all(
-            saved.controller,
-            &saved.genome,
-            &growth.births,
-            growth.params.max_stem_cells,
-        )
-    };
+    let drives = || HingeDrive::grown(saved.controller, &saved.genome, growth);
     let b = Blueprint::of(plan).driven_by(saved.controller, &drives());
     let glb = mesh::glb(plan).map_err(|source| ExportError::Mesh {
         path: folder.join(format!("{name}.glb")).display().to_string(),

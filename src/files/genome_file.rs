@@ -266,8 +266,8 @@ mod tests {
         assert_eq!(saved["controller"], "Oscillator");
     }
 
-    #[test]
-    fn each_bad_file_is_refused_with_its_field_named() {
+    /// Bad genome files, each with its format and what its error must say.
+    fn bad_files() -> Vec<(String, Format, &'static str)> {
         let good = to_text(&saved(1), Format::Ron);
         let json = to_text(&saved(1), Format::Json);
         let swap_first = |text: &str, from: &str, to: &str| text.replacen(from, to, 1);
@@ -281,7 +281,7 @@ mod tests {
         beta.genome.beta = 7.0;
         let mut nan = saved(1);
         nan.genome.hormones[100] = f64::NAN;
-        let cases: Vec<(String, Format, &str)> = vec![
+        vec![
             (good[..good.len() / 2].to_string(), Format::Ron, "line "),
             (
                 to_text(&tag, Format::Ron),
@@ -327,8 +327,12 @@ mod tests {
             ),
             ("  \n".into(), Format::Json, "the file is empty"),
             ("[1, 2]".into(), Format::Json, "expected"),
-        ];
-        for (text, format, expected) in cases {
+        ]
+    }
+
+    #[test]
+    fn each_bad_file_is_refused_with_its_field_named() {
+        for (text, format, expected) in bad_files() {
             let err = parse_genome(&text, format).unwrap_err().to_string();
             assert!(err.contains(expected), "expected {expected:?} in {err:?}");
             assert!(!err.contains('\n'), "one line: {err:?}");

@@ -6,6 +6,7 @@
 
 use super::genome::{Genome, OUTPUT_COUNT};
 use super::grn::{Grn, Scratch};
+use super::growth::Growth;
 use super::hormones::{self, ORDER};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_3, PI};
@@ -254,6 +255,11 @@ impl HingeDrive {
                     .collect()
             }
         }
+    }
+
+    /// The drive of every hinge of a robot grown as `growth` records, in birth order.
+    pub fn grown(controller: Controller, genome: &Genome, growth: &Growth) -> Vec<HingeDrive> {
+        HingeDrive::all(controller, genome, &growth.births, growth.params.max_stem_cells)
     }
 
     /// The target at physics step `step`; steps must not go back.

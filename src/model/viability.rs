@@ -176,12 +176,7 @@ impl Individual {
         if controller == Controller::Oscillator {
             return actuated.filter(|&a| a).count();
         }
-        let drives = HingeDrive::all(
-            controller,
-            &self.genome,
-            &self.growth.births,
-            self.growth.params.max_stem_cells,
-        );
+        let drives = HingeDrive::grown(controller, &self.genome, &self.growth);
         actuated.zip(moving(drives)).filter(|&(a, m)| a && m).count()
     }
 }

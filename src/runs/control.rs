@@ -36,7 +36,7 @@ impl ControlDocument {
         plan: &BodyPlan,
         seconds: f64,
     ) -> Self {
-        let drives = || HingeDrive::all(controller, genome, &growth.births, growth.params.max_stem_cells);
+        let drives = || HingeDrive::grown(controller, genome, growth);
         let targets = controller::tick_targets(drives(), seconds);
         let moving = controller::moving(drives());
         let motors = plan.motors_per_hinge();

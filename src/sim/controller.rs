@@ -43,15 +43,9 @@ fn attach(
         let Some(individual) = population.robots().get(robot.slot) else {
             continue;
         };
-        let all = drives.entry(robot.slot).or_insert_with(|| {
-            let growth = &individual.growth;
-            HingeDrive::all(
-                controller,
-                &individual.genome,
-                &growth.births,
-                growth.params.max_stem_cells,
-            )
-        });
+        let all = drives
+            .entry(robot.slot)
+            .or_insert_with(|| HingeDrive::grown(controller, &individual.genome, &individual.growth));
         // A body built by hand, not grown from its genome, has hinges without births: they
         // keep the paper's oscillator.
         let drive = all
