@@ -270,5 +270,55 @@ fn simulation(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, simulation);
+/// Automated evolution's throughput: generation 0 of seed 1's nine robots, each evaluated
+/// alone for 20 s (1200 steps) as `evolve` does, nine at a time on every core; beside the
+/// same nine in bare Rapier worlds with the same effort on the same cores.
+fn evaluations(c: &mut Criterion) {
+    use rayon::prelude::*;
+    use watchmaker::breeding::SearchPlan;
+    use watchmaker::runs::evolution::{Search, evaluate};
+    let population = generation_zero();
+    let search = Search {
+        settings: population.settings,
+        plan: SearchPlan {
+            population: 9,
+            generations: 0,
+            seconds: 20.0,
+            fitness: watchmaker::breeding::Fitness::Distance,
+        },
+        from: None,
+        threads: cores(),
+    };
+    let mut group = c.benchmark_group("9 evaluations of gen0 seed1, 20 s each, every core");
+    group.sample_size(10);
+    group.bench_function("evolution::evaluate", |b| {
+        b.iter(|| {
+            let done: Vec<_> = population
+                .robots()
+                .par_iter()
+                .enumerate()
+                .map(|(slot, r)| evaluate(&search, r.clone(), 0, slot).distance_m)
+                .collect();
+            black_box(done)
+        })
+    });
+    let candidate = Candidate {
+        merged: true,
+        by_robot: true,
+        threads: cores(),
+    };
+    group.bench_function("bare, merged boxes, per-robot effort", |b| {
+        b.iter_batched(
+            || worlds(&population, candidate),
+            |mut worlds| {
+                run_all(&mut worlds, steps_in(20.0), candidate.threads);
+                black_box(worlds)
+            },
+            BatchSize::PerIteration,
+        )
+    });
+    group.finish();
+}
+
+criterion_group!(benches, simulation, evaluations);
 criterion_main!(benches);

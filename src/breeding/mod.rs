@@ -4,8 +4,10 @@
 
 pub mod pick;
 pub mod population;
+pub mod search;
 pub mod session;
 
 pub use pick::{Performance, Pick};
 pub use population::{Outsider, Population, Settings};
+pub use search::{Fitness, SearchPlan, SearchRecord};
 pub use session::{Grown, Origin, Session};

@@ -284,6 +284,34 @@ impl Population {
         Ok(())
     }
 
+    /// A new generation of an automated run's best (each unchanged in its slot, as
+    /// [`Population::adopt_all`] makes it). A run started from robot `robot` of this
+    /// generation is its parent: every robot's difference is then what changed from it.
+    pub fn adopt_search(&mut self, robot: Option<usize>, best: Vec<Outsider>) -> Result<(), PopulationError> {
+        let parent = match robot {
+            Some(slot) => Some(
+                self.robots
+                    .get(slot)
+                    .ok_or(PopulationError::NoSuchRobot(slot))?
+                    .clone(),
+            ),
+            None => None,
+        };
+        let from = self.generation;
+        self.adopt_all(best)?;
+        let record = self.lineage.last_mut().expect("just pushed");
+        record.source = Some("automated run".into());
+        if let (Some(parent), Some(slot)) = (parent, robot) {
+            self.parent = Some(parent);
+            record.parent = Some(RobotRef {
+                generation: from,
+                slot,
+            });
+            record.outsiders = 0;
+        }
+        Ok(())
+    }
+
     fn push_generation(&mut self, seed: u64, parent_slot: Option<usize>, source: Option<String>) {
         let parent = parent_slot.map(|slot| RobotRef {
             generation: self.generation,

@@ -1,12 +1,13 @@
 //! A breeding session: every generation made so far, as a tree. A node says how it was made
-//! (random from a seed, evolved from a robot of its parent node, or a loaded genome), the
-//! settings it was made with and which robot was picked in it; evolving from an older node
-//! starts a branch and keeps the old one.
+//! (random from a seed, evolved from a robot of its parent node, a loaded genome, or the
+//! best of an automated run, stored whole), the settings it was made with and which robot
+//! was picked in it; evolving from an older node starts a branch and keeps the old one.
 //! Generations are not stored but regrown from the root: the model is deterministic, and a
 //! fingerprint of each node's nine genomes proves the regrown ones bit-identical. The sim
 //! keeps the app's session and records every generation its `Breeder` makes.
 
 use super::population::{Outsider, Population, Settings, SettingsError};
+use super::search::{PlanError, SearchRecord};
 use crate::model::viability::GENERATION_SIZE;
 use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, VecDeque};
@@ -20,6 +21,13 @@ pub enum Origin {
     /// Genomes from outside (the first one's mutants in the slots left), on top of node
     /// `from`.
     Loaded { from: usize, genomes: Vec<Outsider> },
+    /// An automated run's best nine distinct bodies, on top of node `from`; `robot` is the
+    /// one it started from (none for a run from random genomes or a file).
+    Searched {
+        from: usize,
+        robot: Option<usize>,
+        run: SearchRecord,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -43,7 +51,9 @@ impl Origin {
     pub fn made_from(&self) -> Option<usize> {
         match self {
             Origin::Random => None,
-            Origin::Evolved { from, .. } | Origin::Loaded { from, .. } => Some(*from),
+            Origin::Evolved { from, .. } | Origin::Loaded { from, .. } | Origin::Searched { from, .. } => {
+                Some(*from)
+            }
         }
     }
 }
@@ -81,6 +91,8 @@ pub enum SessionError {
     Regrown(usize),
     #[error("generation node {node}'s settings: {source}")]
     Settings { node: usize, source: SettingsError },
+    #[error("generation node {node}'s automated run: {source}")]
+    Plan { node: usize, source: PlanError },
     #[error("generation node {node} loads a genome whose {source}")]
     LoadedParams {
         node: usize,
@@ -119,8 +131,14 @@ impl Session {
                 self.nodes.push(node.clone());
                 self.nodes.len() - 1
             });
-        if let Origin::Evolved { from, robot } = node.origin {
-            self.nodes[from].picked = Some(robot);
+        match node.origin {
+            Origin::Evolved { from, robot }
+            | Origin::Searched {
+                from,
+                robot: Some(robot),
+                ..
+            } => self.nodes[from].picked = Some(robot),
+            _ => {}
         }
         self.visit(id);
         id
@@ -203,6 +221,7 @@ impl Session {
             }
             let evolved = match node.origin {
                 Origin::Evolved { robot, .. } => Some(robot),
+                Origin::Searched { robot, .. } => robot,
                 _ => None,
             };
             if node
@@ -216,7 +235,17 @@ impl Session {
             if node.forward.is_some_and(|f| f <= id || f >= self.nodes.len()) {
                 return Err(SessionError::BadForward(id));
             }
-            if let Origin::Loaded { genomes, .. } = &node.origin {
+            let adopted = match &node.origin {
+                Origin::Loaded { genomes, .. } => Some(genomes),
+                Origin::Searched { run, .. } => {
+                    run.plan
+                        .validate()
+                        .map_err(|source| SessionError::Plan { node: id, source })?;
+                    Some(&run.genomes)
+                }
+                _ => None,
+            };
+            if let Some(genomes) = adopted {
                 if !(1..=GENERATION_SIZE).contains(&genomes.len()) {
                     return Err(SessionError::BadLoad(id));
                 }
@@ -258,6 +287,12 @@ impl Session {
                 (Origin::Loaded { genomes, .. }, Some(mut p)) => {
                     p.settings = n.settings;
                     p.adopt_all(genomes.clone())
+                        .map_err(|_| SessionError::NoSuchRobot(id))?;
+                    p
+                }
+                (Origin::Searched { robot, run, .. }, Some(mut p)) => {
+                    p.settings = n.settings;
+                    p.adopt_search(*robot, run.genomes.clone())
                         .map_err(|_| SessionError::NoSuchRobot(id))?;
                     p
                 }

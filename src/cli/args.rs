@@ -1,7 +1,7 @@
 //! The command line's arguments as clap parses them: each command's own, and the groups
 //! several commands share (development parameters, mutation rate, viability, output file).
 
-use crate::breeding::Pick;
+use crate::breeding::{Pick, SearchPlan};
 use crate::files::SAVED_GENOMES_DIR;
 use crate::model::growth::ParamsError;
 use crate::model::mutation::{DEFAULT_RATE, RateError};
@@ -212,6 +212,19 @@ pub struct GuiArgs {
     /// minimum).
     #[arg(long, default_value_t = Viability::default().min_moving_hinges)]
     pub min_moving_hinges: usize,
+    /// Evolve automatically (A): generations of children after the first, each of
+    /// --auto-population (all can be changed in the panel).
+    #[arg(long, default_value_t = SearchPlan::default().generations, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub auto_generations: u32,
+    /// Evolve automatically (A): mu = lambda.
+    #[arg(long, default_value_t = SearchPlan::default().population as u64, value_parser = clap::value_parser!(u64).range(2..=200))]
+    pub auto_population: u64,
+    /// Evolve automatically (A): simulated seconds per evaluation.
+    #[arg(long, default_value_t = SearchPlan::default().seconds, value_parser = parse_evaluation_seconds)]
+    pub auto_seconds: f64,
+    /// Evolve automatically (A): distance or novelty.
+    #[arg(long, default_value = "distance")]
+    pub auto_fitness: crate::breeding::Fitness,
 }
 
 #[derive(Args, Debug)]

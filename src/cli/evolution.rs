@@ -3,13 +3,14 @@
 
 use super::CliError;
 use super::args::{CompareArgs, EvolveArgs};
+use crate::breeding::SearchPlan;
 use crate::breeding::Settings;
 use crate::export::picture::figure::{self, Axes, Band};
 use crate::export::picture::write_png;
 use crate::files::{self, Format, SAVED_GENOMES_DIR, to_text, utc_timestamp};
 use crate::model::DevParams;
 use crate::runs::compare::{self, Checkpoint};
-use crate::runs::evolution::{self, GenerationLine, Search};
+use crate::runs::evolution::{self, EvolveError, GenerationLine, Search, Watch};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::io::Write;
@@ -58,33 +59,16 @@ pub fn evolve(args: &EvolveArgs, out: &mut impl Write) -> Result<(), CliError> {
                 seed: evolution::run_seed(args.seed, run),
                 ..settings
             },
-            population: mu,
-            generations,
-            seconds: args.seconds,
-            fitness: args.fitness,
+            plan: SearchPlan {
+                population: mu,
+                generations,
+                seconds: args.seconds,
+                fitness: args.fitness,
+            },
             from: from.as_ref().map(|f| f.genome.clone()),
             threads: args.threads.map_or_else(crate::sim::cores, |t| t as usize),
         };
-        let bar = progress(run, generations);
-        let mut lines = Vec::new();
-        let result = evolution::run(&search, |line| {
-            bar.inc(1);
-            if !args.json {
-                let _ = writeln!(out, "{}", line_text(run, line));
-            }
-            lines.push(line.clone());
-        });
-        bar.finish_and_clear();
-        let folder = dir.join(format!("run-{run}"));
-        for path in evolution::save(&folder, &format!("run-{run}"), &search, &result)? {
-            let _ = writeln!(std::io::stderr(), "wrote {}", path.display());
-        }
-        document.runs.push(RunDocument {
-            run,
-            seed: search.settings.seed,
-            folder,
-            generations: lines,
-        });
+        document.runs.push(one_run(args, run, &search, &dir, out)?);
     }
     if args.json {
         out.write_all(to_text(&document, Format::Json).as_bytes())?;
@@ -92,10 +76,41 @@ pub fn evolve(args: &EvolveArgs, out: &mut impl Write) -> Result<(), CliError> {
     Ok(())
 }
 
-fn progress(run: u64, generations: u32) -> ProgressBar {
-    let bar = ProgressBar::new(u64::from(generations) + 1);
+/// Run `run` of `evolve`, its lines printed as they come and its folder written.
+fn one_run(
+    args: &EvolveArgs,
+    run: u64,
+    search: &Search,
+    dir: &Path,
+    out: &mut impl Write,
+) -> Result<RunDocument, CliError> {
+    let bar = progress(run, search.plan.evaluations());
+    let mut lines = Vec::new();
+    let result = evolution::run(search, &Watch::default(), |line| {
+        bar.set_position(line.evaluations);
+        if !args.json {
+            let _ = writeln!(out, "{}", line_text(run, line));
+        }
+        lines.push(line.clone());
+    })
+    .map_err(EvolveError::from)?;
+    bar.finish_and_clear();
+    let folder = dir.join(format!("run-{run}"));
+    for path in evolution::save(&folder, &format!("run-{run}"), search, &result)? {
+        let _ = writeln!(std::io::stderr(), "wrote {}", path.display());
+    }
+    Ok(RunDocument {
+        run,
+        seed: search.settings.seed,
+        folder,
+        generations: lines,
+    })
+}
+
+fn progress(run: u64, evaluations: u64) -> ProgressBar {
+    let bar = ProgressBar::new(evaluations);
     bar.set_style(
-        ProgressStyle::with_template("run {msg} [{wide_bar}] {pos}/{len} generations, {eta} left")
+        ProgressStyle::with_template("run {msg} [{wide_bar}] {pos}/{len} evaluations, {eta} left")
             .expect("a valid template")
             .progress_chars("=> "),
     );

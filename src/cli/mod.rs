@@ -176,6 +176,12 @@ fn gui(args: GuiArgs, out: &mut impl Write) -> Result<(), CliError> {
         saved_genomes: args.saved_genomes,
         controller: args.control.controller,
         min_moving_hinges: args.min_moving_hinges,
+        search_plan: crate::breeding::SearchPlan {
+            population: args.auto_population as usize,
+            generations: args.auto_generations,
+            seconds: args.auto_seconds,
+            fitness: args.auto_fitness,
+        },
     };
     Ok(crate::view::run(request.check()?)?)
 }

@@ -8,9 +8,9 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Version of the session format this app writes and the newest it reads. Version 2 added
-/// the controller and the moving-hinge minimum to the settings; a version-1 file means the
-/// oscillator and a minimum of 1.
-pub const SESSION_FORMAT_VERSION: u32 = 2;
+/// the controller and the moving-hinge minimum to the settings (a version-1 file means the
+/// oscillator and a minimum of 1); version 3 the generations of automated runs.
+pub const SESSION_FORMAT_VERSION: u32 = 3;
 
 /// A session file: the breeding session's tree of generations (see `sim::session`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

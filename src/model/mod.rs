@@ -4,6 +4,7 @@
 pub mod body_plan;
 pub mod controller;
 pub mod diff;
+pub mod direct;
 pub mod genome;
 pub mod grid;
 pub mod grn;

@@ -3,7 +3,8 @@
 //! evaluations of a generation in parallel on a pool of its own; every draw comes from the
 //! run's seed, so the result does not depend on the number of threads.
 
-use crate::breeding::{Population, Settings};
+use crate::breeding::search::CurvePoint;
+use crate::breeding::{Outsider, Population, SearchPlan, SearchRecord, Settings};
 use crate::model::measures::Morphology;
 use crate::model::viability::{Individual, Taken, draw_until_viable};
 use crate::model::{Genome, mutate, slot_rng};
@@ -13,46 +14,19 @@ use crate::sim::{headless_app_on, run_steps};
 use rand::RngExt;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 /// Neighbours a robot's novelty is measured against.
 pub const NOVELTY_NEIGHBOURS: usize = 15;
 
-/// What a search selects for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub enum Fitness {
-    /// Horizontal distance of the centre of mass from t = 5 s to the end; 0 when the robot
-    /// was unstable or its joints gave way.
-    Distance,
-    /// Mean distance to the 15 nearest in the space of the morphology measures.
-    Novelty,
-}
-
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown fitness {0:?} (distance or novelty)")]
-pub struct UnknownFitness(pub String);
-
-impl std::str::FromStr for Fitness {
-    type Err = UnknownFitness;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "distance" => Ok(Fitness::Distance),
-            "novelty" => Ok(Fitness::Novelty),
-            _ => Err(UnknownFitness(s.to_string())),
-        }
-    }
-}
+pub use crate::breeding::search::{Fitness, UnknownFitness};
 
 /// One search.
 #[derive(Clone, Debug)]
 pub struct Search {
     /// Rate, limits, viability and controller of every draw; its seed is the run's.
     pub settings: Settings,
-    /// mu = lambda.
-    pub population: usize,
-    pub generations: u32,
-    pub seconds: f64,
-    pub fitness: Fitness,
+    pub plan: SearchPlan,
     /// Generation 0 is mutants of this genome, else random genomes.
     pub from: Option<Genome>,
     pub threads: usize,
@@ -86,6 +60,16 @@ pub struct GenerationLine {
     pub archive: usize,
 }
 
+impl From<&GenerationLine> for CurvePoint {
+    fn from(l: &GenerationLine) -> Self {
+        CurvePoint {
+            evaluations: l.evaluations,
+            best: l.best,
+            median: l.median,
+        }
+    }
+}
+
 /// A finished search: a line per generation, the survivors best first, the novelty archive.
 #[derive(Debug)]
 pub struct Evolution {
@@ -94,17 +78,44 @@ pub struct Evolution {
     pub archive: Vec<[f64; 8]>,
 }
 
-/// Runs `search`, telling `each` every generation's line as it is done.
-pub fn run(search: &Search, mut each: impl FnMut(&GenerationLine)) -> Evolution {
+/// How far a run has got, and whether it is asked to stop: shared with whoever watches it
+/// from another thread.
+#[derive(Debug, Default)]
+pub struct Watch {
+    /// Evaluations finished so far.
+    pub evaluated: AtomicU64,
+    /// Set to stop the run before its next evaluation.
+    pub cancel: AtomicBool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("the automated run was cancelled")]
+pub struct Cancelled;
+
+/// Runs `search`, counting its evaluations in `watch` and telling `each` every generation's
+/// line as it is done; stops (with [`Cancelled`]) as soon as `watch.cancel` is set.
+pub fn run(
+    search: &Search,
+    watch: &Watch,
+    mut each: impl FnMut(&GenerationLine),
+) -> Result<Evolution, Cancelled> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(search.threads.max(1))
         .build();
-    let evaluate_all = |robots: Vec<(Individual, u32, usize)>| -> Vec<Evaluated> {
+    let evaluate_all = |robots: Vec<(Individual, u32, usize)>| -> Result<Vec<Evaluated>, Cancelled> {
         let go = || {
             robots
                 .into_par_iter()
-                .map(|(i, born, slot)| evaluate(search, i, born, slot))
-                .collect()
+                .map(|(i, born, slot)| {
+                    if watch.cancel.load(Ordering::Relaxed) {
+                        return None;
+                    }
+                    let done = evaluate(search, i, born, slot);
+                    watch.evaluated.fetch_add(1, Ordering::Relaxed);
+                    Some(done)
+                })
+                .collect::<Option<Vec<_>>>()
+                .ok_or(Cancelled)
         };
         match &pool {
             Ok(pool) => pool.install(go),
@@ -112,27 +123,27 @@ pub fn run(search: &Search, mut each: impl FnMut(&GenerationLine)) -> Evolution 
         }
     };
     let mut archive = Vec::new();
-    let mut survivors = evaluate_all(first_generation(search));
+    let mut survivors = evaluate_all(first_generation(search))?;
     let mut evaluations = survivors.len() as u64;
-    score(search.fitness, &mut survivors, &mut archive);
+    score(search.plan.fitness, &mut survivors, &mut archive);
     survivors.sort_by(ranking);
     let mut lines = vec![line(0, evaluations, &survivors, archive.len())];
     each(&lines[0]);
-    for generation in 1..=search.generations {
-        let children = evaluate_all(children(search, &survivors, generation));
+    for generation in 1..=search.plan.generations {
+        let children = evaluate_all(children(search, &survivors, generation))?;
         evaluations += children.len() as u64;
         survivors.extend(children);
-        score(search.fitness, &mut survivors, &mut archive);
+        score(search.plan.fitness, &mut survivors, &mut archive);
         survivors.sort_by(ranking);
-        survivors.truncate(search.population);
+        survivors.truncate(search.plan.population);
         lines.push(line(generation, evaluations, &survivors, archive.len()));
         each(lines.last().expect("just pushed"));
     }
-    Evolution {
+    Ok(Evolution {
         lines,
         survivors,
         archive,
-    }
+    })
 }
 
 /// The seed of generation `generation`'s draws.
@@ -145,7 +156,7 @@ fn first_generation(search: &Search) -> Vec<(Individual, u32, usize)> {
     let seed = generation_seed(search, 0);
     let nursery = search.settings.nursery();
     let mut taken = Taken::default();
-    (0..search.population)
+    (0..search.plan.population)
         .map(|slot| {
             let mut rng = slot_rng(seed, slot);
             let individual = match &search.from {
@@ -163,7 +174,7 @@ fn first_generation(search: &Search) -> Vec<(Individual, u32, usize)> {
 /// parents (ranked best first, so the lower index wins a tie).
 fn children(search: &Search, parents: &[Evaluated], generation: u32) -> Vec<(Individual, u32, usize)> {
     let seed = generation_seed(search, generation);
-    (0..search.population)
+    (0..search.plan.population)
         .map(|slot| {
             let mut rng = slot_rng(seed, slot);
             let (a, b) = (
@@ -192,10 +203,10 @@ fn ranking(a: &Evaluated, b: &Evaluated) -> std::cmp::Ordering {
 
 /// The robot alone in its own world for the search's seconds: the same app, plugins and pad
 /// as `effort` runs a robot alone.
-fn evaluate(search: &Search, individual: Individual, born: u32, slot: usize) -> Evaluated {
+pub fn evaluate(search: &Search, individual: Individual, born: u32, slot: usize) -> Evaluated {
     let alone = Population::from_individuals(search.settings, vec![individual.clone()]);
     let mut app = headless_app_on(alone, 1);
-    run_steps(&mut app, steps_in(search.seconds));
+    run_steps(&mut app, steps_in(search.plan.seconds));
     let (_, m) = measured_robots(app.world_mut())[0];
     let flagged = m.unstable() || m.joints_gave_way();
     Evaluated {
@@ -292,6 +303,31 @@ fn line(generation: u32, evaluations: u64, survivors: &[Evaluated], archive: usi
     }
 }
 
+impl Evolution {
+    /// What a session keeps of the run: its curve and its best nine distinct bodies, whole,
+    /// named "`name` best k".
+    pub fn record(&self, search: &Search, name: &str) -> SearchRecord {
+        let s = &search.settings;
+        let genomes = best_distinct(&self.survivors, crate::model::viability::GENERATION_SIZE)
+            .iter()
+            .enumerate()
+            .map(|(k, r)| Outsider {
+                source: format!("{name} best {}", k + 1),
+                genome: r.individual.genome.clone(),
+                params: r.individual.growth.params,
+                controller: s.controller,
+            })
+            .collect();
+        let curve = self.lines.iter().map(CurvePoint::from).collect();
+        SearchRecord {
+            plan: search.plan,
+            seed: s.seed,
+            curve,
+            genomes,
+        }
+    }
+}
+
 /// The `q` quantile of sorted `v`, linearly interpolated (NumPy's default); 0 when empty.
 pub fn quantile(v: &[f64], q: f64) -> f64 {
     if v.is_empty() {
@@ -323,6 +359,8 @@ pub enum EvolveError {
     File(#[from] crate::files::FileError),
     #[error(transparent)]
     Folder(#[from] crate::files::saved_genomes::SavedGenomesError),
+    #[error(transparent)]
+    Cancelled(#[from] Cancelled),
 }
 
 /// The seed of run `run` of a search seeded `seed` (SplitMix64 of both), so `--runs 12` and
@@ -343,8 +381,7 @@ pub fn save(
     search: &Search,
     evolution: &Evolution,
 ) -> Result<Vec<std::path::PathBuf>, EvolveError> {
-    use crate::breeding::{Outsider, Session, session::Origin};
-    use crate::files::{self, Format, Provenance, SavedGenome, to_text};
+    use crate::files::{self, Format, to_text};
     crate::files::saved_genomes::create_dir(folder)?;
     let mut csv = csv::Writer::from_writer(Vec::new());
     for line in &evolution.lines {
@@ -355,56 +392,55 @@ pub fn save(
         &folder.join("evolution.csv"),
         &csv.into_inner().unwrap_or_default(),
     )?];
-    let best = best_distinct(&evolution.survivors, crate::model::viability::GENERATION_SIZE);
-    let s = &search.settings;
-    let saved = |r: &Evaluated| {
-        let provenance = Provenance {
-            seed: Some(s.seed),
-            generation: Some(r.born),
-            slot: Some(r.slot as u32),
-            parent: Some(format!(
-                "{name}: evolve, fitness {:?} {:.4}",
-                search.fitness, r.fitness
-            )),
-            mutation_rate: Some(s.rate.get()),
-            draws: Some(r.individual.draws),
-            ..Provenance::new()
-        };
-        SavedGenome::new(
-            r.individual.genome.clone(),
-            r.individual.growth.params,
-            s.controller,
-            provenance,
-        )
-    };
-    if let Some(first) = best.first() {
+    if let Some(first) = evolution.survivors.first() {
+        let best = best_genome(name, search, first);
         written.push(files::write_new(
             &folder.join("best.ron"),
-            to_text(&saved(first), Format::Ron).as_bytes(),
+            to_text(&best, Format::Ron).as_bytes(),
         )?);
     }
-    let root = Population::random(*s);
-    let mut session = Session::start(&root);
-    let mut population = root;
-    let outsiders: Vec<Outsider> = best
-        .iter()
-        .enumerate()
-        .map(|(k, r)| Outsider {
-            source: format!("{name} best {}", k + 1),
-            genome: r.individual.genome.clone(),
-            params: r.individual.growth.params,
-            controller: s.controller,
-        })
-        .collect();
-    if population.adopt_all(outsiders.clone()).is_ok() {
-        session.record(
-            Origin::Loaded {
-                from: 0,
-                genomes: outsiders,
-            },
-            &population,
-        );
-    }
+    let session = session_of(search, evolution.record(search, name));
     written.push(files::save_new_session(&folder.join("session.ron"), &session)?);
     Ok(written)
+}
+
+/// The genome file of robot `r`, its provenance naming run `name` and its fitness.
+fn best_genome(name: &str, search: &Search, r: &Evaluated) -> crate::files::SavedGenome {
+    let s = &search.settings;
+    let provenance = crate::files::Provenance {
+        seed: Some(s.seed),
+        generation: Some(r.born),
+        slot: Some(r.slot as u32),
+        parent: Some(format!(
+            "{name}: evolve, fitness {} {:.4}",
+            search.plan.fitness.name(),
+            r.fitness
+        )),
+        mutation_rate: Some(s.rate.get()),
+        draws: Some(r.individual.draws),
+        ..crate::files::Provenance::new()
+    };
+    crate::files::SavedGenome::new(
+        r.individual.genome.clone(),
+        r.individual.growth.params,
+        s.controller,
+        provenance,
+    )
+}
+
+/// A session whose root is generation 0 of the run's seed and whose current generation is
+/// the run's best, recorded as an automated run.
+fn session_of(search: &Search, run: SearchRecord) -> crate::breeding::Session {
+    use crate::breeding::{Session, session::Origin};
+    let mut population = Population::random(search.settings);
+    let mut session = Session::start(&population);
+    if population.adopt_search(None, run.genomes.clone()).is_ok() {
+        let origin = Origin::Searched {
+            from: 0,
+            robot: None,
+            run,
+        };
+        session.record(origin, &population);
+    }
+    session
 }

@@ -7,7 +7,7 @@
 use super::SimSet;
 use crate::breeding::population::PopulationError;
 use crate::breeding::session::SessionError;
-use crate::breeding::{Grown, Origin, Outsider, Population, Session, Settings};
+use crate::breeding::{Grown, Origin, Outsider, Population, SearchRecord, Session, Settings};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 
@@ -27,6 +27,12 @@ pub enum Breed {
     /// Genomes from outside (loaded files), each unchanged in its slot, and mutants of the
     /// first in the slots left.
     Adopt(Vec<Outsider>),
+    /// An automated run's best, each unchanged in its slot, made from robot `robot`
+    /// (0-based) when the run started from one.
+    Searched {
+        robot: Option<usize>,
+        run: Box<SearchRecord>,
+    },
     /// Drop the same robots again.
     Restart,
     /// The generation the current one was made from (the session's Back).
@@ -61,6 +67,11 @@ pub enum Cause {
     },
     Adopted {
         source: String,
+    },
+    /// The best of an automated run ([`SearchRecord::summary`]).
+    Searched {
+        robot: Option<usize>,
+        summary: String,
     },
     /// The same robots, dropped again.
     Restart,
@@ -182,6 +193,16 @@ impl Breeder<'_> {
                 self.population.adopt_all(genomes.clone())?;
                 let source = genomes[0].source.clone();
                 (Origin::Loaded { from, genomes }, Cause::Adopted { source })
+            }
+            Breed::Searched { robot, run } => {
+                self.population.adopt_search(robot, run.genomes.clone())?;
+                let summary = run.summary();
+                let origin = Origin::Searched {
+                    from,
+                    robot,
+                    run: *run,
+                };
+                (origin, Cause::Searched { robot, summary })
             }
             Breed::Restart => return Ok(Cause::Restart),
             Breed::Back => {

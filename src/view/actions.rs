@@ -4,7 +4,7 @@
 
 use super::Mode;
 use super::cards::SortBy;
-use crate::breeding::Settings;
+use crate::breeding::{SearchPlan, Settings};
 use bevy::prelude::*;
 use std::path::PathBuf;
 
@@ -24,6 +24,8 @@ pub enum UiAction {
     Cards(CardAction),
     /// Locomotion trials of the current nine (trial/, in Live).
     Trial(TrialAction),
+    /// Automated runs from the selected robot (search/, in Live).
+    Search(SearchAction),
     /// The plots window (plots/, in any mode).
     Plots(PlotAction),
     /// Open the selected robot's growth replay (replay/, in Live).
@@ -79,6 +81,13 @@ impl UiAction {
     pub fn trial(&self) -> Option<&TrialAction> {
         match self {
             UiAction::Trial(a) => Some(a),
+            _ => None,
+        }
+    }
+
+    pub fn search(&self) -> Option<&SearchAction> {
+        match self {
+            UiAction::Search(a) => Some(a),
             _ => None,
         }
     }
@@ -176,6 +185,16 @@ pub enum TrialAction {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SearchAction {
+    /// An automated run from the selected robot, off the frame loop (A).
+    Start,
+    /// Stop the run under way; nothing is recorded.
+    Cancel,
+    /// The plan of the next run.
+    Plan(SearchPlan),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ReplayControl {
     First,
     Back,
@@ -245,6 +264,7 @@ fn refuse_in_replay(mut actions: MessageReader<UiAction>, mut status: ResMut<Sta
             | UiAction::Clock(_)
             | UiAction::History(_)
             | UiAction::Trial(_)
+            | UiAction::Search(_)
             | UiAction::EnterReplay => {
                 status.fail("leave the replay first (Esc)");
             }

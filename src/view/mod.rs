@@ -16,6 +16,7 @@ pub mod plots;
 pub mod replay;
 pub mod scenery;
 pub mod screenshot;
+pub mod search;
 pub mod side_panel;
 pub mod state;
 pub mod trial;
@@ -52,6 +53,7 @@ pub fn controls(app: &mut App, saved_genomes: PathBuf, select: Option<usize>) {
             cards::plugin,
             replay::plugin,
             trial::plugin,
+            search::plugin,
             plots::plugin,
         ));
 }
@@ -81,6 +83,10 @@ pub fn app(options: GuiOptions) -> App {
     .insert_resource(Current(options.population))
     .insert_resource(Current(options.session))
     .insert_resource(options.session_file)
+    .insert_resource(search::Searches {
+        plan: options.search_plan,
+        running: None,
+    })
     .add_plugins(crate::sim::plugin);
     controls(&mut app, options.saved_genomes, options.select);
     app.add_plugins((

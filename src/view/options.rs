@@ -4,7 +4,8 @@
 use super::breeding::request;
 use super::history::SessionPath;
 use super::screenshot;
-use crate::breeding::{Grown, Population, Session, Settings};
+use crate::breeding::search::PlanError;
+use crate::breeding::{Grown, Population, SearchPlan, Session, Settings};
 use crate::files::saved_genomes;
 use crate::files::{self, FileError};
 use crate::model::viability::ViabilityError;
@@ -30,6 +31,8 @@ pub struct GuiRequest {
     /// Generation 0's controller, and New random's until the settings say otherwise.
     pub controller: Controller,
     pub min_moving_hinges: usize,
+    /// The first plan of Evolve automatically (A).
+    pub search_plan: SearchPlan,
 }
 
 /// What the window starts with, checked.
@@ -49,6 +52,8 @@ pub struct GuiOptions {
     pub select: Option<usize>,
     /// Open the growth replay of the selected robot at this step.
     pub replay_step: Option<usize>,
+    /// The first plan of Evolve automatically (A).
+    pub search_plan: SearchPlan,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -86,6 +91,8 @@ pub enum GuiError {
     NoScreenshot(String),
     #[error("--{}", .0.to_string().replace('_', "-"))]
     Viability(#[from] ViabilityError),
+    #[error(transparent)]
+    Plan(#[from] PlanError),
 }
 
 impl GuiRequest {
@@ -93,6 +100,7 @@ impl GuiRequest {
         if self.saved_genomes.exists() && !self.saved_genomes.is_dir() {
             return Err(GuiError::NotAFolder(self.saved_genomes.display().to_string()));
         }
+        self.search_plan.validate()?;
         let screenshot = self.screenshot()?;
         let (population, session, reopened) = self.opening()?;
         let select = match self.selected(&population)? {
@@ -115,6 +123,7 @@ impl GuiRequest {
             saved_genomes: self.saved_genomes,
             select,
             replay_step: self.replay_step,
+            search_plan: self.search_plan,
         })
     }
 

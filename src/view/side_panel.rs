@@ -17,6 +17,8 @@ use crate::view::cards::panel::{CardsView, robot_cards};
 use crate::view::clock::{self, RunningSpeed};
 use crate::view::files::load_list::{LoadView, load_list};
 use crate::view::input::camera::PanelArea;
+use crate::view::search::Searches;
+use crate::view::search::panel::search_row;
 use crate::view::state::Selection;
 use crate::view::trial::Trials;
 use bevy::ecs::system::SystemParam;
@@ -59,6 +61,7 @@ struct Frame<'w, 's> {
     mode: Res<'w, State<Mode>>,
     cards: Res<'w, Cards>,
     trials: Res<'w, Trials>,
+    searches: Res<'w, Searches>,
     card_view: CardsView<'w, 's>,
     load_view: LoadView<'w>,
     settings_view: SettingsView<'w>,
@@ -120,6 +123,8 @@ fn header(ui: &mut egui::Ui, frame: &Frame, actions: &mut MessageWriter<UiAction
         ui.add_space(4.0);
         action_buttons(ui, frame, actions);
         trial_row(ui, &frame.trials, actions);
+        let chosen = frame.selection.selected.is_some();
+        search_row(ui, &frame.searches, chosen, actions);
     });
 }
 

@@ -96,7 +96,7 @@ fn a_cut_or_tampered_session_file_is_refused_in_one_line_and_left_as_it_was() {
         ("empty.ron", String::new(), "empty"),
         (
             "newer.ron",
-            text.replacen("format_version: 2", "format_version: 7", 1),
+            text.replacen("format_version: 3", "format_version: 7", 1),
             "newer",
         ),
         (
@@ -182,7 +182,7 @@ fn each_setting_of_a_session_file_is_checked_on_load_and_named() {
     }
     // A version-1 file (before the controller) reads as the oscillator with one moving hinge.
     let v1 = text
-        .replacen("format_version: 2", "format_version: 1", 1)
+        .replacen("format_version: 3", "format_version: 1", 1)
         .replace("                    controller: Oscillator,\n", "")
         .replace("                        min_moving_hinges: 1,\n", "");
     assert!(!v1.contains("controller") && !v1.contains("min_moving_hinges"));

@@ -1029,8 +1029,26 @@ fn evolve_writes_each_run_and_compare_reads_two_groups() {
     );
     let best = watchmaker::files::load(&dir.path().join("a/run-0/best.ron")).unwrap();
     assert!(best.provenance.parent.unwrap().starts_with("run-0: evolve"));
-    let session = watchmaker::files::load_session(&dir.path().join("a/run-0/session.ron")).unwrap();
+    let session_file = dir.path().join("a/run-0/session.ron");
+    let session = watchmaker::files::load_session(&session_file).unwrap();
     assert_eq!(session.regrow(session.current).unwrap().robots().len(), 9);
+    let watchmaker::breeding::Origin::Searched { run, robot: None, .. } = &session.nodes[1].origin else {
+        panic!("the run's generation is recorded as an automated run");
+    };
+    assert_eq!(
+        (
+            run.plan.population,
+            run.curve.len(),
+            run.genomes[0].genome.fingerprint()
+        ),
+        (3, 2, best.genome.fingerprint())
+    );
+    // A tampered plan is refused on load, in one line.
+    let text = fs::read_to_string(&session_file).unwrap();
+    let bad = dir.path().join("bad.ron");
+    fs::write(&bad, text.replacen("population: 3", "population: 1", 1)).unwrap();
+    let e = watchmaker::files::load_session(&bad).unwrap_err().to_string();
+    assert!(e.contains("automated run") && !e.contains('\n'), "{e}");
     let json: serde_json::Value =
         serde_json::from_str(&ok(&watchmaker(&["compare", "a", "b", "--json"], dir.path()))).unwrap();
     let checkpoints = json["checkpoints"].as_array().unwrap();

@@ -155,6 +155,11 @@ struct Window {
 
 impl Window {
     fn open(dir: &Path) -> Window {
+        Window::open_with(dir, &[])
+    }
+
+    /// `watchmaker gui --seed 1` and `extra` in `dir`, on a display of its own.
+    fn open_with(dir: &Path, extra: &[&str]) -> Window {
         let display = format!(":{}", 90 + std::process::id() % 400);
         let size = format!("{}x{}x24", WINDOW_SIZE.0, WINDOW_SIZE.1);
         let xvfb = Command::new("Xvfb")
@@ -165,6 +170,7 @@ impl Window {
         std::thread::sleep(Duration::from_secs(2));
         let mut app = Command::new(env!("CARGO_BIN_EXE_watchmaker"))
             .args(["gui", "--seed", "1"])
+            .args(extra)
             .env("DISPLAY", &display)
             .env("NO_COLOR", "1")
             .current_dir(dir)
@@ -356,10 +362,10 @@ fn export_chosen_writes_each_ticked_robots_bundle_and_a_labelled_contact_sheet()
     let dir = Scratch::new("gui-export");
     let mut window = Window::open(dir.path());
     let id = window.rendering();
-    // The "export" boxes of robots 2 and 6, then "Export chosen", where the 1280 x 720
-    // window's panel puts them.
-    window.tick(&id, dir.path(), 1214, 379);
-    window.tick(&id, dir.path(), 1214, 655);
+    // The "export" boxes of robots 2 and 4, then "Export chosen", where the 1280 x 720
+    // window's panel puts them (with the red line that says llvmpipe's physics falls behind).
+    window.tick(&id, dir.path(), 1214, 434);
+    window.tick(&id, dir.path(), 1214, 598);
     window.click(&id, 1105, 171);
     assert!(
         window.wait_for("exported 2 robot(s)", Duration::from_secs(30)),
@@ -376,7 +382,7 @@ fn export_chosen_writes_each_ticked_robots_bundle_and_a_labelled_contact_sheet()
         .map(|e| e.unwrap().path())
         .collect();
     assert_eq!(exports.len(), 1, "{exports:?}");
-    for name in ["robot2.glb", "robot6.stl", "robot6-steps.txt", "sheet.png"] {
+    for name in ["robot2.glb", "robot4.stl", "robot4-steps.txt", "sheet.png"] {
         assert!(exports[0].join(name).is_file(), "no {name}");
     }
     assert!(!exports[0].join("robot1.ron").exists());
@@ -481,4 +487,58 @@ fn a_quick_ctrl_z_goes_back_to_the_previous_generation() {
     // Ctrl pressed and released between two frames at llvmpipe's few frames a second.
     window.press(&id, "ctrl+z", "generation 0 again");
     window.titled(&id, "Watchmaker - generation 0 (seed 1)");
+}
+
+/// Evolve automatically (A) from robot 5 runs while the window goes on, and its best nine
+/// become generation 1 made from robot 5; killed with SIGKILL right after, the autosaved
+/// session holds that generation whole and regrows it.
+#[test]
+fn evolve_automatically_makes_a_generation_that_a_kill_does_not_lose() {
+    if !display_available() {
+        return;
+    }
+    let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = Scratch::new("gui-search");
+    let plan = [
+        "--auto-generations",
+        "2",
+        "--auto-population",
+        "3",
+        "--auto-seconds",
+        "6",
+    ];
+    let mut window = Window::open_with(dir.path(), &plan);
+    let id = window.rendering();
+    window.press(&id, "5", "selected robot 5");
+    window.press(&id, "a", "automated run from robot 5 started: 9 evaluations");
+    assert!(
+        window.wait_for(
+            "the best of an automated run from robot 5",
+            Duration::from_secs(900)
+        ),
+        "the run never ended: {:?}",
+        window.seen
+    );
+    window.titled(&id, "Watchmaker - generation 1 (seed 1)");
+    // SIGKILL: nothing gets to run on the way out.
+    let _ = window.app.kill();
+    let _ = window.app.wait();
+    let sessions = dir.path().join("saved_genomes/sessions");
+    let file = std::fs::read_dir(&sessions)
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    let session = watchmaker::files::load_session(&file).unwrap();
+    let node = &session.nodes[session.current];
+    let watchmaker::breeding::Origin::Searched {
+        robot: Some(4), run, ..
+    } = &node.origin
+    else {
+        panic!("the current generation is not the run's: {:?}", node.origin);
+    };
+    assert_eq!((node.generation, run.curve.len()), (1, 3));
+    let regrown = session.regrow(session.current).unwrap();
+    assert_eq!(regrown.robots()[0].genome, run.genomes[0].genome);
 }

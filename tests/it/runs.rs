@@ -103,21 +103,24 @@ fn the_farthest_lineage_of_seed_1_keeps_its_joints() {
 /// bit; a search gives the same curve and survivors on one thread and on two.
 #[test]
 fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim() {
-    use watchmaker::runs::evolution::{self, Fitness, Search};
+    use watchmaker::breeding::SearchPlan;
+    use watchmaker::runs::evolution::{self, Fitness, Search, Watch};
     let search = |threads| Search {
         settings: Settings {
             seed: 5,
             ..Settings::default()
         },
-        population: 4,
-        generations: 2,
-        seconds: 7.0,
-        fitness: Fitness::Distance,
+        plan: SearchPlan {
+            population: 4,
+            generations: 2,
+            seconds: 7.0,
+            fitness: Fitness::Distance,
+        },
         from: None,
         threads,
     };
-    let one = evolution::run(&search(1), |_| {});
-    let two = evolution::run(&search(2), |_| {});
+    let one = evolution::run(&search(1), &Watch::default(), |_| {}).unwrap();
+    let two = evolution::run(&search(2), &Watch::default(), |_| {}).unwrap();
     assert_eq!(one.lines, two.lines);
     assert_eq!(
         one.lines.iter().map(|l| l.evaluations).collect::<Vec<_>>(),

@@ -9,7 +9,7 @@ use bevy_egui::EguiGlobalSettings;
 use bevy_panorbit_camera::PanOrbitCamera;
 use std::path::Path;
 use watchmaker::breeding::Session;
-use watchmaker::breeding::{Population, Settings};
+use watchmaker::breeding::{Fitness, Population, SearchPlan, Settings};
 use watchmaker::files::saved_genomes;
 use watchmaker::model::MutationRate;
 use watchmaker::sim::arena::{Arena, Layout, Robot};
@@ -18,7 +18,7 @@ use watchmaker::sim::clock::SimClock;
 use watchmaker::sim::monitor::measured_robots;
 use watchmaker::view::actions::{
     ActionSet, BreedAction, CardAction, ClockAction, FileAction, HistoryAction, PlotAction, ReplayControl,
-    Status, TrialAction, UiAction, ViewAction,
+    SearchAction, Status, TrialAction, UiAction, ViewAction,
 };
 use watchmaker::view::breeding::NextSeed;
 use watchmaker::view::cards::{Cards, SortBy};
@@ -27,6 +27,7 @@ use watchmaker::view::history::{HistoryWindow, SessionPath};
 use watchmaker::view::input::camera::Follow;
 use watchmaker::view::plots::Plots;
 use watchmaker::view::replay::Replay;
+use watchmaker::view::search::Searches;
 use watchmaker::view::trial::Trials;
 use watchmaker::view::{GuiRequest, Mode, Selection};
 
@@ -151,6 +152,8 @@ struct Seen {
     trial_seconds: f64,
     trial_running: bool,
     trial_shown: bool,
+    search_running: bool,
+    search_population: usize,
     plots_open: bool,
 }
 
@@ -197,6 +200,8 @@ fn seen(app: &App, dir: &Path) -> Seen {
         trial_seconds: w.resource::<Trials>().seconds,
         trial_running: w.resource::<Trials>().running.is_some(),
         trial_shown: w.resource::<Trials>().shown.is_some(),
+        search_running: w.resource::<Searches>().running.is_some(),
+        search_population: w.resource::<Searches>().plan.population,
         plots_open: w.resource::<Plots>().open,
     }
 }
@@ -213,7 +218,7 @@ fn walk(dir: &Path) -> usize {
 
 /// The name of each kind of action that can arrive in the live arena, and of the replay's
 /// own controls; `kind`'s match keeps the lists whole when a kind is added.
-const LIVE_KINDS: [&str; 24] = [
+const LIVE_KINDS: [&str; 27] = [
     "Select",
     "Focus",
     "Overview",
@@ -237,6 +242,9 @@ const LIVE_KINDS: [&str; 24] = [
     "RunTrial",
     "TrialSeconds",
     "CloseTrial",
+    "StartSearch",
+    "CancelSearch",
+    "SearchPlan",
     "TogglePlots",
 ];
 const REPLAY_CONTROLS: [&str; 8] = [
@@ -275,6 +283,9 @@ fn kind(action: &UiAction) -> &'static str {
         UiAction::Trial(TrialAction::Run) => "RunTrial",
         UiAction::Trial(TrialAction::SetSeconds(_)) => "TrialSeconds",
         UiAction::Trial(TrialAction::Close) => "CloseTrial",
+        UiAction::Search(SearchAction::Start) => "StartSearch",
+        UiAction::Search(SearchAction::Cancel) => "CancelSearch",
+        UiAction::Search(SearchAction::Plan(_)) => "SearchPlan",
         UiAction::Plots(PlotAction::Toggle) => "TogglePlots",
         UiAction::Replay(ReplayControl::First) => "First",
         UiAction::Replay(ReplayControl::Back) => "Back",
@@ -361,6 +372,17 @@ fn live_cases(genome: &Path) -> Vec<(UiAction, Check)> {
             a.trial_seconds == watchmaker::runs::trial::TRIAL_RANGE_S.1
         }),
         (UiAction::Trial(TrialAction::Close), |_, a| !a.trial_shown),
+        (UiAction::Search(SearchAction::Start), |_, a| a.search_running),
+        (UiAction::Search(SearchAction::Cancel), |_, a| {
+            a.status.error && a.status.text.contains("no automated run")
+        }),
+        (
+            UiAction::Search(SearchAction::Plan(SearchPlan {
+                population: 3,
+                ..SearchPlan::default()
+            })),
+            |_, a| a.search_population == 3,
+        ),
         (UiAction::Plots(PlotAction::Toggle), |b, a| {
             a.plots_open != b.plots_open
         }),
@@ -488,6 +510,7 @@ fn gui_request(dir: &Path) -> GuiRequest {
         saved_genomes: dir.to_path_buf(),
         controller: watchmaker::model::Controller::Oscillator,
         min_moving_hinges: 1,
+        search_plan: SearchPlan::default(),
     }
 }
 
@@ -695,4 +718,86 @@ fn the_settings_choose_the_controller_of_the_next_generation() {
     let saved = watchmaker::files::load(&saved)
         .unwrap_or_else(|e| panic!("{e}: {:?}", app.world().resource::<Status>().text));
     assert_eq!((saved.format_version, saved.controller), (2, Controller::Sine));
+}
+
+/// Evolve automatically runs off the frame loop from the selected robot, the arena running
+/// on; its best nine distinct bodies become a generation made from that robot, recorded
+/// whole in the session, autosaved, and reopened exactly. Cancel records nothing.
+#[test]
+fn an_automated_run_makes_a_generation_from_the_selected_robot() {
+    use watchmaker::breeding::session::Origin;
+    use watchmaker::view::history::window::row_text;
+    let dir = Scratch::new("view-search");
+    let file = dir.path().join("session.ron");
+    let mut app = controls_app_saving(dir.path(), SessionPath::new_file(file.clone()));
+    let plan = SearchPlan {
+        population: 3,
+        generations: 2,
+        seconds: 6.0,
+        fitness: Fitness::Distance,
+    };
+    send(&mut app, UiAction::Search(SearchAction::Plan(plan)));
+    send(&mut app, UiAction::View(ViewAction::Select(4)));
+    send(&mut app, UiAction::Search(SearchAction::Start));
+    assert!(app.world().resource::<Searches>().running.is_some());
+    send(&mut app, UiAction::Search(SearchAction::Cancel));
+    wait_for_search(&mut app);
+    assert!(app.world().resource::<Status>().text.contains("cancelled"));
+    assert_eq!(app.world().resource::<Current<Session>>().nodes.len(), 1);
+
+    send(&mut app, UiAction::View(ViewAction::Select(4)));
+    send(&mut app, UiAction::Search(SearchAction::Start));
+    let steps_before = app.world().resource::<SimClock>().steps();
+    let steps_during = wait_for_search(&mut app);
+    app.update();
+    assert!(steps_during > steps_before, "the arena ran on");
+    let session = app.world().resource::<Current<Session>>().0.clone();
+    assert_eq!((session.nodes.len(), session.current), (2, 1));
+    assert_eq!(session.nodes[0].picked, Some(4));
+    let Origin::Searched {
+        from: 0,
+        robot: Some(4),
+        run,
+    } = &session.nodes[1].origin
+    else {
+        panic!("not an automated run's generation: {:?}", session.nodes[1].origin);
+    };
+    assert_eq!((run.plan, run.curve.len()), (plan, 3));
+    assert!(run.curve.windows(2).all(|w| w[1].best >= w[0].best));
+    let population = app.world().resource::<Current<Population>>().0.clone();
+    assert_eq!(population.generation(), 1);
+    for (robot, outsider) in population.robots().iter().zip(&run.genomes) {
+        assert_eq!(robot.genome, outsider.genome, "{}", outsider.source);
+    }
+    let row = row_text(&session, 1);
+    assert!(
+        row.contains("automated from robot 5 of gen 0") && row.contains("best"),
+        "{row}"
+    );
+    assert!(app.world().resource::<Status>().text.contains("automated run"));
+    // The autosaved file holds it all: reopened, it regrows the same nine.
+    let saved = watchmaker::files::load_session(&file).unwrap();
+    assert_eq!(saved, session);
+    let regrown = saved.regrow(1).unwrap();
+    assert_eq!(
+        regrown.robots().iter().map(|r| &r.genome).collect::<Vec<_>>(),
+        population.robots().iter().map(|r| &r.genome).collect::<Vec<_>>()
+    );
+}
+
+/// Runs frames until the automated run is taken in; the most steps the arena's clock showed
+/// meanwhile.
+fn wait_for_search(app: &mut App) -> u64 {
+    let started = std::time::Instant::now();
+    let mut steps = 0;
+    while app.world().resource::<Searches>().running.is_some() {
+        assert!(
+            started.elapsed().as_secs() < 900,
+            "the automated run never finished"
+        );
+        steps = steps.max(app.world().resource::<SimClock>().steps());
+        app.update();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    steps
 }

@@ -121,6 +121,11 @@ fn announce(
                 "loaded {source}: generation {} is it (robot 1) and eight mutants",
                 g.generation
             ),
+            Cause::Searched { robot, summary } => format!(
+                "generation {}: the best of an automated run{} ({summary})",
+                g.generation,
+                robot.map_or(String::new(), |r| format!(" from robot {}", r + 1))
+            ),
             Cause::Revisited { .. } => format!("generation {} again", g.generation),
             Cause::Resumed { .. } => format!("session reopened at generation {}", g.generation),
         };

@@ -69,14 +69,16 @@ fn robot_card(ui: &mut egui::Ui, view: &CardsView, slot: usize, actions: &mut Me
             }
         }
         let draws = if robot.draws == 1 { "draw" } else { "draws" };
-        ui.label(format!("· {} {draws} · {}", robot.draws, card.controller))
-            .on_hover_text(format!(
-                "{} of its actuated hinges move under the {} controller",
-                card.moving_hinges, card.controller
-            ));
+        ui.label(format!("· {} {draws}", robot.draws));
         export_box(ui, slot, card, actions);
     });
     measures_line(ui, &card.morphology);
+    // A line of its own: beside the export box it ran under the box and took its clicks.
+    let controller = format!(
+        "{} controller · {} of {} actuated hinges move",
+        card.controller, card.moving_hinges, card.morphology.actuated_hinges
+    );
+    ui.label(RichText::new(controller).small());
     if let Some((_, m)) = spawned.filter(|(_, m)| m.joints_gave_way()) {
         joints_line(ui, m);
     }

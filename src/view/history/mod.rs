@@ -112,6 +112,7 @@ fn after_breeding(
             | Cause::Random { .. }
             | Cause::Evolved { .. }
             | Cause::Adopted { .. }
+            | Cause::Searched { .. }
             | Cause::Restart => {}
         }
     }

@@ -64,6 +64,15 @@ pub fn row_text(session: &Session, node: usize) -> String {
             [first, rest @ ..] => format!("loaded {} and {} more", first.source, rest.len()),
             [] => "loaded nothing".into(),
         },
+        Origin::Searched { from, robot, run } => match robot {
+            Some(r) => format!(
+                "automated from robot {} of gen {} ({})",
+                r + 1,
+                session.nodes[*from].generation,
+                run.summary()
+            ),
+            None => format!("automated run ({})", run.summary()),
+        },
     };
     let picked = match n.picked {
         Some(k) => format!(

@@ -3,8 +3,8 @@
 
 use crate::view::Mode;
 use crate::view::actions::{
-    ActionSet, BreedAction, ClockAction, FileAction, HistoryAction, PlotAction, ReplayControl, TrialAction,
-    UiAction, ViewAction,
+    ActionSet, BreedAction, ClockAction, FileAction, HistoryAction, PlotAction, ReplayControl, SearchAction,
+    TrialAction, UiAction, ViewAction,
 };
 use bevy::prelude::*;
 use bevy_egui::input::egui_wants_any_keyboard_input;
@@ -59,6 +59,7 @@ fn live(keys: Res<ButtonInput<KeyCode>>, mut actions: MessageWriter<UiAction>) {
         (KeyCode::KeyS, UiAction::File(FileAction::Save)),
         (KeyCode::KeyH, UiAction::History(HistoryAction::Toggle)),
         (KeyCode::KeyT, UiAction::Trial(TrialAction::Run)),
+        (KeyCode::KeyA, UiAction::Search(SearchAction::Start)),
         (KeyCode::KeyL, UiAction::Plots(PlotAction::Toggle)),
     ];
     for (key, action) in bindings {

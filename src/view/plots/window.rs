@@ -1,10 +1,12 @@
 //! The plots window (L, egui_plot): along the current branch of the lineage, the picked
 //! robot's size, symmetry and regularity and its trial displacement (where a trial was run)
-//! per generation; and for the live generation, each robot's displacement over time, and the
-//! selected robot's hinge targets (dashed) and measured angles.
+//! per generation, and the fitness curves of the automated runs that made generations of
+//! it; for the live generation, each robot's displacement over time, and the selected
+//! robot's hinge targets (dashed) and measured angles.
 
 use super::Plots;
-use crate::breeding::Session;
+use crate::breeding::search::CurvePoint;
+use crate::breeding::{Origin, SearchRecord, Session};
 use crate::sim::breed::Current;
 use crate::view::cards::Cards;
 use crate::view::side_panel::PanelSet;
@@ -71,13 +73,20 @@ fn window(
     egui::Window::new("Plots (L)")
         .open(&mut open)
         .default_width(460.0)
+        .default_height(640.0)
         .show(&ctx, |ui| {
-            let points = lineage_points(&session, &cards, &trials);
-            lineage(ui, &points);
-            ui.separator();
-            live(ui, &cards);
-            ui.separator();
-            hinges(ui, &cards, selection.selected);
+            egui::ScrollArea::vertical()
+                .auto_shrink([false, false])
+                .show(ui, |ui| {
+                    let points = lineage_points(&session, &cards, &trials);
+                    lineage(ui, &points);
+                    ui.separator();
+                    automated(ui, &session);
+                    ui.separator();
+                    live(ui, &cards);
+                    ui.separator();
+                    hinges(ui, &cards, selection.selected);
+                });
         });
     plots.open = open;
     Ok(())
@@ -141,6 +150,48 @@ fn live(ui: &mut egui::Ui, cards: &Cards) {
         });
 }
 
+/// The fitness curves of the automated runs that made generations of this branch.
+fn automated(ui: &mut egui::Ui, session: &Session) {
+    let runs: Vec<(u32, &SearchRecord)> = session
+        .path(session.current)
+        .into_iter()
+        .filter_map(|node| match &session.nodes[node].origin {
+            Origin::Searched { run, .. } => Some((session.nodes[node].generation, run)),
+            _ => None,
+        })
+        .collect();
+    if runs.is_empty() {
+        ui.label("No automated run (A) made a generation of this branch yet.");
+        return;
+    }
+    ui.label("Automated runs of this branch: the survivors' best (solid) and median (dashed) fitness");
+    Plot::new("automated runs")
+        .height(PLOT_HEIGHT)
+        .legend(Legend::default())
+        .x_axis_label("evaluations")
+        .include_y(0.0)
+        .show(ui, |plot| {
+            for (k, (generation, run)) in runs.iter().enumerate() {
+                let colour = hue(k);
+                let name = format!("gen {generation}: {}", run.plan.fitness.name());
+                let series = |f: fn(&CurvePoint) -> f64| -> PlotPoints {
+                    run.curve.iter().map(|p| [p.evaluations as f64, f(p)]).collect()
+                };
+                plot.line(Line::new(name.clone(), series(|p| p.best)).color(colour));
+                plot.line(
+                    Line::new(name, series(|p| p.median))
+                        .color(colour)
+                        .style(LineStyle::dashed_loose()),
+                );
+            }
+        });
+}
+
+/// The `k`th of a run of colours that stay apart (golden-ratio steps round the hue circle).
+fn hue(k: usize) -> egui::Color32 {
+    egui::ecolor::Hsva::new((k as f32 * 0.618_034).fract(), 0.85, 0.9, 1.0).into()
+}
+
 /// Hinges drawn at most, so the legend stays readable.
 const HINGES_SHOWN: usize = 4;
 
@@ -168,8 +219,7 @@ fn hinges(ui: &mut egui::Ui, cards: &Cards, selected: Option<usize>) {
         .include_y(1.1)
         .show(ui, |plot| {
             for (k, (hinge, trace)) in card.hinges.iter().take(HINGES_SHOWN).enumerate() {
-                let colour: egui::Color32 =
-                    egui::ecolor::Hsva::new((k as f32 * 0.618_034).fract(), 0.85, 0.9, 1.0).into();
+                let colour = hue(k);
                 let name = format!("hinge {hinge}");
                 plot.line(
                     Line::new(name.clone(), PlotPoints::from(trace.targets.clone()))

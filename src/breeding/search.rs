@@ -1,0 +1,143 @@
+//! An automated run (SPEC 10) as plain data: what it is asked for (its plan) and what the
+//! session keeps of it (the curve and the best nine distinct genomes, whole). The runs layer
+//! carries a plan out; the session records the result as a generation.
+
+use super::population::Outsider;
+use serde::{Deserialize, Serialize};
+
+/// What a search selects for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Fitness {
+    /// Horizontal distance of the centre of mass from t = 5 s to the end; 0 when the robot
+    /// was unstable or its joints gave way.
+    Distance,
+    /// Mean distance to the 15 nearest in the space of the morphology measures.
+    Novelty,
+}
+
+impl Fitness {
+    pub const ALL: [Fitness; 2] = [Fitness::Distance, Fitness::Novelty];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Fitness::Distance => "distance",
+            Fitness::Novelty => "novelty",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown fitness {0:?} (distance or novelty)")]
+pub struct UnknownFitness(pub String);
+
+impl std::str::FromStr for Fitness {
+    type Err = UnknownFitness;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Fitness::ALL
+            .into_iter()
+            .find(|f| f.name() == s)
+            .ok_or_else(|| UnknownFitness(s.to_string()))
+    }
+}
+
+/// The shape of a search: mu = lambda = `population`, `generations` generations of children
+/// after generation 0, `seconds` simulated per evaluation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SearchPlan {
+    pub population: usize,
+    pub generations: u32,
+    pub seconds: f64,
+    pub fitness: Fitness,
+}
+
+/// The ranges a plan is held to (the command line's and the window's).
+pub const POPULATION_RANGE: (usize, usize) = (2, 10_000);
+pub const GENERATIONS_MAX: u32 = 100_000;
+pub const SECONDS_RANGE: (f64, f64) = (0.1, 3600.0);
+
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PlanError {
+    #[error("a search's population must be {lo}..={hi}, not {0}", lo = POPULATION_RANGE.0, hi = POPULATION_RANGE.1)]
+    Population(usize),
+    #[error("a search makes at most {GENERATIONS_MAX} generations, not {0}")]
+    Generations(u32),
+    #[error("a search's evaluations last {lo}..={hi} s, not {0}", lo = SECONDS_RANGE.0, hi = SECONDS_RANGE.1)]
+    /// The seconds as given (a float is not `Eq`, and this error is).
+    Seconds(String),
+}
+
+impl SearchPlan {
+    /// Evaluations in all, generation 0 included.
+    pub fn evaluations(&self) -> u64 {
+        self.population as u64 * (u64::from(self.generations) + 1)
+    }
+
+    pub fn validate(&self) -> Result<(), PlanError> {
+        if !(POPULATION_RANGE.0..=POPULATION_RANGE.1).contains(&self.population) {
+            return Err(PlanError::Population(self.population));
+        }
+        if self.generations > GENERATIONS_MAX {
+            return Err(PlanError::Generations(self.generations));
+        }
+        if !(SECONDS_RANGE.0..=SECONDS_RANGE.1).contains(&self.seconds) {
+            return Err(PlanError::Seconds(self.seconds.to_string()));
+        }
+        Ok(())
+    }
+}
+
+/// The window's first plan: a few minutes in a dev build on two cores.
+impl Default for SearchPlan {
+    fn default() -> Self {
+        SearchPlan {
+            population: 9,
+            generations: 10,
+            seconds: 20.0,
+            fitness: Fitness::Distance,
+        }
+    }
+}
+
+/// The survivors' best and median fitness after a generation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CurvePoint {
+    pub evaluations: u64,
+    pub best: f64,
+    pub median: f64,
+}
+
+/// A finished automated run as a session keeps it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SearchRecord {
+    pub plan: SearchPlan,
+    /// The run's seed (every draw of the run comes from it).
+    pub seed: u64,
+    pub curve: Vec<CurvePoint>,
+    /// The best nine distinct bodies, best first.
+    pub genomes: Vec<Outsider>,
+}
+
+impl SearchRecord {
+    /// The best fitness found.
+    pub fn best(&self) -> f64 {
+        self.curve.last().map_or(0.0, |p| p.best)
+    }
+
+    /// "distance, 10 generations of 9, 20 s: best 0.412".
+    pub fn summary(&self) -> String {
+        let p = &self.plan;
+        let unit = match p.fitness {
+            Fitness::Distance => " m",
+            Fitness::Novelty => "",
+        };
+        format!(
+            "{}, {} generations of {}, {} s: best {:.3}{unit}",
+            p.fitness.name(),
+            p.generations,
+            p.population,
+            p.seconds,
+            self.best()
+        )
+    }
+}

@@ -1,0 +1,102 @@
+//! The side panel's part for automated runs: Evolve automatically with the next run's plan
+//! beside it, and while one runs its progress, a live plot of the survivors' best and
+//! median fitness, and Cancel.
+
+use super::{Running, Searches};
+use crate::breeding::search::{CurvePoint, Fitness, POPULATION_RANGE};
+use crate::view::actions::{SearchAction, UiAction};
+use bevy::prelude::*;
+use bevy_egui::egui;
+use egui_plot::{Legend, Line, Plot, PlotPoints};
+
+/// The window offers shorter ranges than the command line: a run here shares the machine
+/// with the live arena.
+const GENERATIONS_SHOWN: u32 = 1000;
+const POPULATION_SHOWN: usize = 200;
+const SECONDS_SHOWN: (f64, f64) = (6.0, 120.0);
+
+pub fn search_row(
+    ui: &mut egui::Ui,
+    searches: &Searches,
+    chosen: bool,
+    actions: &mut MessageWriter<UiAction>,
+) {
+    let idle = searches.running.is_none();
+    let mut plan = searches.plan;
+    ui.horizontal(|ui| {
+        let start = egui::Button::new("Evolve automatically (A)");
+        if ui.add_enabled(chosen && idle, start).clicked() {
+            actions.write(UiAction::Search(SearchAction::Start));
+        }
+        ui.add_enabled_ui(idle, |ui| {
+            egui::ComboBox::from_id_salt("fitness")
+                .selected_text(plan.fitness.name())
+                .show_ui(ui, |ui| {
+                    for f in Fitness::ALL {
+                        ui.selectable_value(&mut plan.fitness, f, f.name());
+                    }
+                });
+        });
+    });
+    ui.add_enabled_ui(idle, |ui| {
+        ui.horizontal(|ui| {
+            let generations = egui::DragValue::new(&mut plan.generations).range(1..=GENERATIONS_SHOWN);
+            ui.add(generations.suffix(" generations"));
+            let population =
+                egui::DragValue::new(&mut plan.population).range(POPULATION_RANGE.0..=POPULATION_SHOWN);
+            ui.add(population.prefix("of "));
+            let seconds = egui::DragValue::new(&mut plan.seconds)
+                .range(SECONDS_SHOWN.0..=SECONDS_SHOWN.1)
+                .speed(1.0);
+            ui.add(seconds.suffix(" s"));
+        });
+    });
+    if plan != searches.plan {
+        actions.write(UiAction::Search(SearchAction::Plan(plan)));
+    }
+    if let Some(running) = &searches.running {
+        progress(ui, running, actions);
+    }
+}
+
+/// The run under way: its progress bar, Cancel, and its curve so far.
+fn progress(ui: &mut egui::Ui, running: &Running, actions: &mut MessageWriter<UiAction>) {
+    let lines = running.lines();
+    let plan = &running.search.plan;
+    let text = format!(
+        "robot {}: gen {}/{}, {}/{} evaluated",
+        running.robot + 1,
+        lines.last().map_or(0, |l| l.generation),
+        plan.generations,
+        running.watch.evaluated.load(std::sync::atomic::Ordering::Relaxed),
+        plan.evaluations()
+    );
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::ProgressBar::new(running.fraction())
+                .text(text)
+                .desired_width(260.0),
+        );
+        if ui.button("Cancel").clicked() {
+            actions.write(UiAction::Search(SearchAction::Cancel));
+        }
+    });
+    let curve: Vec<CurvePoint> = lines.iter().map(CurvePoint::from).collect();
+    fitness_plot(ui, "live fitness", &curve, 110.0);
+}
+
+/// The survivors' best and median fitness over evaluations.
+fn fitness_plot(ui: &mut egui::Ui, id: &str, curve: &[CurvePoint], height: f32) {
+    let series = |f: fn(&CurvePoint) -> f64| -> PlotPoints {
+        curve.iter().map(|p| [p.evaluations as f64, f(p)]).collect()
+    };
+    Plot::new(id)
+        .height(height)
+        .legend(Legend::default())
+        .x_axis_label("evaluations")
+        .include_y(0.0)
+        .show(ui, |plot| {
+            plot.line(Line::new("best", series(|p| p.best)));
+            plot.line(Line::new("median", series(|p| p.median)));
+        });
+}
