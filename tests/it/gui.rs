@@ -145,6 +145,19 @@ fn the_replay_screenshot_shows_the_organism_and_the_table() {
 }
 
 /// The app under its own Xvfb display, its log read line by line.
+/// How far the panel's red "physics cannot keep up" line (under the clock line, in the
+/// panel's error colour) pushes what is below it down: its height, or 0 when it is not shown.
+fn red_line(w: u32, rgb: &[[u8; 3]]) -> u32 {
+    let red = (58..74)
+        .flat_map(|y| (940..1190).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            let [r, g, b] = rgb[(y * w + x) as usize];
+            r > 150 && g < 110 && b < 110
+        })
+        .count();
+    if red > 20 { 13 } else { 0 }
+}
+
 struct Window {
     xvfb: Child,
     app: Child,
@@ -247,34 +260,52 @@ impl Window {
     }
 
     /// Clicks the egui checkbox at (`x`, `y`) until a screenshot shows its tick: the first
-    /// frames, while the robots are spawned, can be too slow to catch a click.
+    /// frames, while the robots are spawned, can be too slow to catch a click. `y` is where
+    /// the box is without the panel's red "physics cannot keep up" line, which comes and
+    /// goes with the machine's load and pushes everything below it down a row.
     fn tick(&mut self, id: &str, dir: &Path, x: u32, y: u32) {
-        for _ in 0..5 {
-            self.click(id, x, y);
-            // Off the box, which egui draws lighter while it is hovered.
-            self.xdotool(&["mousemove", "--window", id, "1100", "705"]);
+        for _ in 0..12 {
             let Some(shot) = self.screenshot(id) else { continue };
             let (w, _, rgb) = pixels(&dir.join(shot));
+            let at = y + red_line(w, &rgb);
             // The tick is drawn light (about 100 to 170) on the box's grey of 60.
-            let light = (y - 5..y + 5)
+            let light = (at - 5..at + 5)
                 .flat_map(|py| (x - 5..x + 5).map(move |px| (px, py)))
                 .filter(|&(px, py)| rgb[(py * w + px) as usize].iter().all(|&c| c > 90))
                 .count();
             if light >= 10 {
                 return;
             }
+            self.click(id, x, at);
+            // Off the box, which egui draws lighter while it is hovered.
+            self.xdotool(&["mousemove", "--window", id, "1100", "705"]);
         }
         panic!("the box at ({x}, {y}) never ticked: {:?}", self.seen);
     }
 
-    /// A click held long enough for a frame at llvmpipe's few frames per second to see it.
+    /// Clicks the button at (`x`, `y`) (placed as [`Window::tick`] places it) until the log
+    /// says `done`.
+    fn click_until(&mut self, id: &str, dir: &Path, x: u32, y: u32, done: &str) -> bool {
+        for _ in 0..8 {
+            let Some(shot) = self.screenshot(id) else { continue };
+            let (w, _, rgb) = pixels(&dir.join(shot));
+            self.click(id, x, y + red_line(w, &rgb));
+            if self.wait_for(done, Duration::from_secs(10)) {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// A click on an egui widget: the pointer brought there and left for a few frames, then
+    /// pressed and released at once. egui counts a press as a click only if it is released
+    /// within 0.8 s of the frame that saw the press, and llvmpipe's frames under load are
+    /// slower than that: a held click was missed about one time in two.
     fn click(&self, id: &str, x: u32, y: u32) {
         self.xdotool(&["mousemove", "--window", id, &x.to_string(), &y.to_string()]);
-        std::thread::sleep(Duration::from_millis(500));
-        self.xdotool(&["mousedown", "1"]);
-        std::thread::sleep(Duration::from_millis(500));
-        self.xdotool(&["mouseup", "1"]);
-        std::thread::sleep(Duration::from_millis(500));
+        std::thread::sleep(Duration::from_millis(1000));
+        self.xdotool(&["click", "1"]);
+        std::thread::sleep(Duration::from_millis(1000));
     }
 
     /// Sends `keys` to the window and waits for the log line that says what they did.
@@ -363,12 +394,11 @@ fn export_chosen_writes_each_ticked_robots_bundle_and_a_labelled_contact_sheet()
     let mut window = Window::open(dir.path());
     let id = window.rendering();
     // The "export" boxes of robots 2 and 4, then "Export chosen", where the 1280 x 720
-    // window's panel puts them (with the red line that says llvmpipe's physics falls behind).
-    window.tick(&id, dir.path(), 1214, 434);
-    window.tick(&id, dir.path(), 1214, 598);
-    window.click(&id, 1105, 171);
+    // window's panel puts them.
+    window.tick(&id, dir.path(), 1214, 421);
+    window.tick(&id, dir.path(), 1214, 585);
     assert!(
-        window.wait_for("exported 2 robot(s)", Duration::from_secs(30)),
+        window.click_until(&id, dir.path(), 1105, 158, "exported 2 robot(s)"),
         "no export: {:?}",
         window.seen
     );
