@@ -268,9 +268,13 @@ mod tests {
 
     /// Bad genome files, each with its format and what its error must say.
     fn bad_files() -> Vec<(String, Format, &'static str)> {
-        let good = to_text(&saved(1), Format::Ron);
-        let json = to_text(&saved(1), Format::Json);
-        let swap_first = |text: &str, from: &str, to: &str| text.replacen(from, to, 1);
+        let mut files = bad_genomes();
+        files.extend(bad_texts());
+        files
+    }
+
+    /// Genomes out of range, written out whole.
+    fn bad_genomes() -> Vec<(String, Format, &'static str)> {
         let mut hormones_short = saved(1);
         hormones_short.genome.hormones.pop();
         let mut outputs_late = saved(1);
@@ -282,7 +286,6 @@ mod tests {
         let mut nan = saved(1);
         nan.genome.hormones[100] = f64::NAN;
         vec![
-            (good[..good.len() / 2].to_string(), Format::Ron, "line "),
             (
                 to_text(&tag, Format::Ron),
                 Format::Ron,
@@ -300,6 +303,16 @@ mod tests {
             ),
             (to_text(&nan, Format::Ron), Format::Ron, "hormones[100] = NaN"),
             (to_text(&outputs_late, Format::Ron), Format::Ron, "proteins[0] is"),
+        ]
+    }
+
+    /// A good file's text cut, emptied or edited by hand.
+    fn bad_texts() -> Vec<(String, Format, &'static str)> {
+        let good = to_text(&saved(1), Format::Ron);
+        let json = to_text(&saved(1), Format::Json);
+        let swap_first = |text: &str, from: &str, to: &str| text.replacen(from, to, 1);
+        vec![
+            (good[..good.len() / 2].to_string(), Format::Ron, "line "),
             (
                 swap_first(&good, "format_version: 2", "format_version: 3"),
                 Format::Ron,

@@ -363,16 +363,11 @@ fn move_leaf(genome: &mut DirectGenome, node: usize, max_modules: usize, rng: &m
     let mut without = genome.clone();
     let moved = genome.nodes[node - 1];
     remove_node(&mut without, node);
+    // A leaf's parent comes before it, so removing the leaf leaves the parent's number.
+    let before = (moved.parent, moved.block, moved.face);
     let free: Vec<(usize, usize, usize)> = free_faces(&without, max_modules)
         .into_iter()
-        .filter(|&(p, b, f)| {
-            let old_parent = if moved.parent > node {
-                moved.parent - 1
-            } else {
-                moved.parent
-            };
-            (p, b, f) != (old_parent, moved.block, moved.face)
-        })
+        .filter(|&place| place != before)
         .collect();
     if free.is_empty() {
         return;

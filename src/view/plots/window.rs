@@ -5,10 +5,10 @@
 //! robot's hinge targets (dashed) and measured angles.
 
 use super::Plots;
-use crate::breeding::search::CurvePoint;
 use crate::breeding::{Origin, SearchRecord, Session};
 use crate::sim::breed::Current;
 use crate::view::cards::Cards;
+use crate::view::search::panel::series;
 use crate::view::side_panel::PanelSet;
 use crate::view::state::Selection;
 use crate::view::trial::Trials;
@@ -174,9 +174,7 @@ fn automated(ui: &mut egui::Ui, session: &Session) {
             for (k, (generation, run)) in runs.iter().enumerate() {
                 let colour = hue(k);
                 let name = format!("gen {generation}: {}", run.plan.fitness.name());
-                let series = |f: fn(&CurvePoint) -> f64| -> PlotPoints {
-                    run.curve.iter().map(|p| [p.evaluations as f64, f(p)]).collect()
-                };
+                let series = |f| series(&run.curve, f);
                 plot.line(Line::new(name.clone(), series(|p| p.best)).color(colour));
                 plot.line(
                     Line::new(name, series(|p| p.median))

@@ -85,11 +85,14 @@ fn progress(ui: &mut egui::Ui, running: &Running, actions: &mut MessageWriter<Ui
     fitness_plot(ui, "live fitness", &curve, 110.0);
 }
 
+/// One of a curve's values over evaluations (also the plots window's).
+pub fn series(curve: &[CurvePoint], f: fn(&CurvePoint) -> f64) -> PlotPoints<'static> {
+    curve.iter().map(|p| [p.evaluations as f64, f(p)]).collect()
+}
+
 /// The survivors' best and median fitness over evaluations.
 fn fitness_plot(ui: &mut egui::Ui, id: &str, curve: &[CurvePoint], height: f32) {
-    let series = |f: fn(&CurvePoint) -> f64| -> PlotPoints {
-        curve.iter().map(|p| [p.evaluations as f64, f(p)]).collect()
-    };
+    let series = |f| series(curve, f);
     Plot::new(id)
         .height(height)
         .legend(Legend::default())
