@@ -5,7 +5,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use watchmaker::model::grn::{Grn, Scratch};
 use watchmaker::model::viability::{Nursery, random_generation};
-use watchmaker::model::{DevParams, Genome, MutationRate, Protein, develop, mutate, seeded_rng};
+use watchmaker::model::{DevParams, Genome, MutationRate, Protein, seeded_rng};
 
 fn genome_with(proteins: usize, seed: u64) -> Genome {
     let mut rng = seeded_rng(seed);
@@ -32,7 +32,7 @@ fn development(c: &mut Criterion) {
     let typical = random_generation(1, Nursery::default()).remove(0);
     let cells = typical.body_plan.blocks.len();
     c.bench_function(&format!("develop_seed1_robot1_{cells}_blocks"), |b| {
-        b.iter(|| develop(black_box(&typical.genome), DevParams::default()))
+        b.iter(|| black_box(&typical.genome).grow(DevParams::default()))
     });
     c.bench_function("generation0_of_9_with_viability", |b| {
         b.iter(|| random_generation(black_box(1), Nursery::default()))
@@ -40,7 +40,7 @@ fn development(c: &mut Criterion) {
     let parent = typical.genome;
     let mut rng = seeded_rng(2);
     c.bench_function("mutate_rate_0.1", |b| {
-        b.iter(|| mutate(black_box(&parent), MutationRate::default(), &mut rng))
+        b.iter(|| black_box(&parent).mutate(MutationRate::default(), DevParams::default(), &mut rng))
     });
 }
 

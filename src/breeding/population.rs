@@ -3,8 +3,9 @@
 //! sim's `Breed` messages (`sim::breed`), so every change is announced.
 
 use crate::model::diff::Difference;
+use crate::model::direct::DirectGenome;
 use crate::model::viability::{self, GENERATION_SIZE, Individual, Nursery};
-use crate::model::{Controller, DevParams, Genome, MutationRate, Viability};
+use crate::model::{Controller, DevParams, Encoding, Genome, Genotype, MutationRate, Viability};
 use serde::{Deserialize, Serialize};
 
 /// What the next generation is made with; the window's settings panel edits these.
@@ -19,6 +20,9 @@ pub struct Settings {
     /// paper's oscillator.
     #[serde(default)]
     pub controller: Controller,
+    /// What a random generation is drawn as (SPEC 11); files without one mean the GRN.
+    #[serde(default, skip_serializing_if = "Encoding::is_grn")]
+    pub encoding: Encoding,
 }
 
 /// A setting out of its range, as a file or the command line would be refused.
@@ -45,6 +49,7 @@ impl Settings {
             params: self.params,
             viability: self.viability,
             controller: self.controller,
+            encoding: self.encoding,
         }
     }
 }
@@ -57,6 +62,7 @@ impl Default for Settings {
             viability: Viability::default(),
             seed: 1,
             controller: Controller::Oscillator,
+            encoding: Encoding::Grn,
         }
     }
 }
@@ -91,12 +97,63 @@ fn is_zero(n: &usize) -> bool {
 /// A genome from outside the lineage (a loaded file): the file's name, the genome, the
 /// development parameters it grows with and the controller it ran with.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "OutsiderRepr", into = "OutsiderRepr")]
 pub struct Outsider {
     pub source: String,
-    pub genome: Genome,
+    pub genome: Genotype,
     pub params: DevParams,
-    #[serde(default)]
     pub controller: Controller,
+}
+
+/// An outsider on disk: a GRN genome under `genome` as before SPEC 11, a direct one under
+/// `direct`.
+#[derive(Serialize, Deserialize)]
+struct OutsiderRepr {
+    source: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    genome: Option<Genome>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    direct: Option<DirectGenome>,
+    params: DevParams,
+    #[serde(default)]
+    controller: Controller,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("outsider {0:?} must hold exactly one of genome and direct")]
+pub struct OutsiderError(String);
+
+impl TryFrom<OutsiderRepr> for Outsider {
+    type Error = OutsiderError;
+    fn try_from(r: OutsiderRepr) -> Result<Self, OutsiderError> {
+        let genome = match (r.genome, r.direct) {
+            (Some(g), None) => Genotype::Grn(g),
+            (None, Some(d)) => Genotype::Direct(d),
+            _ => return Err(OutsiderError(r.source)),
+        };
+        Ok(Outsider {
+            source: r.source,
+            genome,
+            params: r.params,
+            controller: r.controller,
+        })
+    }
+}
+
+impl From<Outsider> for OutsiderRepr {
+    fn from(o: Outsider) -> Self {
+        let (genome, direct) = match o.genome {
+            Genotype::Grn(g) => (Some(g), None),
+            Genotype::Direct(d) => (None, Some(d)),
+        };
+        OutsiderRepr {
+            source: o.source,
+            genome,
+            direct,
+            params: o.params,
+            controller: o.controller,
+        }
+    }
 }
 
 impl GenerationRecord {
@@ -234,7 +291,7 @@ impl Population {
     /// A new generation around a genome from outside (a loaded file, named by `source`),
     /// grown with the parameters it came with: slot 0 is `genome` unchanged, slots 1..9 are
     /// viable mutants of it.
-    pub fn adopt(&mut self, genome: Genome, params: DevParams, source: impl Into<String>) {
+    pub fn adopt(&mut self, genome: Genotype, params: DevParams, source: impl Into<String>) {
         let outsider = Outsider {
             source: source.into(),
             genome,
@@ -256,7 +313,8 @@ impl Population {
             return Err(PopulationError::TooManyToAdopt(outsiders.len()));
         }
         self.settings.params = first.params;
-        self.settings.controller = first.controller;
+        self.settings.controller = first.genome.controller(first.controller);
+        self.settings.encoding = first.genome.encoding();
         let generation = self.generation + 1;
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;

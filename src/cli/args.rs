@@ -6,7 +6,7 @@ use crate::files::SAVED_GENOMES_DIR;
 use crate::model::growth::ParamsError;
 use crate::model::mutation::{DEFAULT_RATE, RateError};
 use crate::model::viability::ViabilityError;
-use crate::model::{Controller, DevParams, MutationRate, Viability};
+use crate::model::{Controller, DevParams, Encoding, MutationRate, Viability};
 use crate::runs::effort::Candidate;
 use clap::Args;
 use std::path::PathBuf;
@@ -15,6 +15,9 @@ use std::path::PathBuf;
 pub struct RandomGenomeArgs {
     #[arg(long)]
     pub seed: u64,
+    /// grn (the paper's genome) or direct (SPEC 11's tree of modules).
+    #[arg(long, default_value_t = Encoding::Grn)]
+    pub encoding: Encoding,
     #[command(flatten)]
     pub output: OutputArgs,
     #[command(flatten)]
@@ -292,10 +295,30 @@ pub struct CompareArgs {
 
 #[derive(Args, Debug)]
 pub struct ControlArgs {
-    /// What drives the hinges: oscillator (the paper's square wave), grn (the robot's own
-    /// GRN in each hinge) or sine (a sinusoid per hinge from its birth state).
-    #[arg(long, default_value_t = Controller::Oscillator)]
-    pub controller: Controller,
+    /// What drives the hinges: oscillator (the paper's square wave, the default), grn (the
+    /// robot's own GRN in each hinge) or sine (a sinusoid per hinge from its birth state).
+    #[arg(long)]
+    pub controller: Option<Controller>,
+    /// The genomes: grn (the paper's, grown by development) or direct (SPEC 11's tree of
+    /// modules, whose servos are always sine-driven by their own parameters).
+    #[arg(long, default_value_t = Encoding::Grn)]
+    pub encoding: Encoding,
+}
+
+/// A direct genome's servos run their own sinusoids: no other controller drives them.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("--controller {0}: a direct genome's servos run the sine controller with their own parameters")]
+pub struct DirectController(pub Controller);
+
+impl ControlArgs {
+    /// The controller and the encoding asked for.
+    pub fn chosen(&self) -> Result<(Controller, Encoding), DirectController> {
+        match (self.encoding, self.controller) {
+            (Encoding::Direct, Some(c)) if c != Controller::Sine => Err(DirectController(c)),
+            (Encoding::Direct, _) => Ok((Controller::Sine, Encoding::Direct)),
+            (Encoding::Grn, c) => Ok((c.unwrap_or(Controller::Oscillator), Encoding::Grn)),
+        }
+    }
 }
 
 #[derive(Args, Debug)]
@@ -330,6 +353,9 @@ pub struct DevArgs {
     /// Stem cells S, the zygote included (default: the file's, else 10).
     #[arg(long)]
     pub stems: Option<usize>,
+    /// Modules a direct genome expresses at most (default: the file's, else 20).
+    #[arg(long)]
+    pub max_modules: Option<usize>,
 }
 
 #[derive(Args, Debug)]
@@ -356,14 +382,21 @@ pub struct ViabilityArgs {
     /// off; by default such a draw is redrawn like a non-viable one).
     #[arg(long)]
     pub allow_same_bodies: bool,
+    /// Redraw robots of more modules than this, a module being a noop block or a hinge (0: no
+    /// maximum): GRN bodies held to a direct genome's size.
+    #[arg(long, default_value_t = 0)]
+    pub max_body_modules: usize,
 }
 
 impl DevArgs {
     pub fn params(&self, base: DevParams) -> Result<DevParams, ParamsError> {
-        DevParams::new(
-            self.steps.unwrap_or(base.max_steps),
-            self.stems.unwrap_or(base.max_stem_cells),
-        )
+        let params = DevParams {
+            max_steps: self.steps.unwrap_or(base.max_steps),
+            max_stem_cells: self.stems.unwrap_or(base.max_stem_cells),
+            max_modules: self.max_modules.unwrap_or(base.max_modules),
+        };
+        params.validate()?;
+        Ok(params)
     }
 }
 
@@ -382,6 +415,7 @@ impl ViabilityArgs {
             min_moving_hinges: self
                 .min_moving_hinges
                 .unwrap_or(Viability::moving_by_default(self.min_hinges)),
+            max_modules: self.max_body_modules,
         };
         v.validate()?;
         Ok(v)

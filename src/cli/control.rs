@@ -5,21 +5,14 @@ use super::CliError;
 use super::args::ControlCommandArgs;
 use crate::files::{self, Format, to_text};
 use crate::model::controller::TARGET_LIMIT_RAD;
-use crate::model::develop;
 use crate::runs::control::ControlDocument;
 use std::io::Write;
 
 pub fn control(args: &ControlCommandArgs, out: &mut impl Write) -> Result<(), CliError> {
     let saved = files::load(&args.genome)?;
     let controller = args.controller.unwrap_or(saved.controller);
-    let (growth, organism) = develop(&saved.genome, saved.params());
-    let document = ControlDocument::of(
-        controller,
-        &saved.genome,
-        &growth,
-        &organism.body_plan(),
-        args.seconds,
-    );
+    let (grown, plan) = saved.genome.grow(saved.params());
+    let document = ControlDocument::of(controller, &saved.genome, &grown, &plan, args.seconds);
     if args.json {
         out.write_all(to_text(&document, Format::Json).as_bytes())?;
     } else {
@@ -68,7 +61,9 @@ fn write_rows(out: &mut impl Write, d: &ControlDocument) -> std::io::Result<()> 
         writeln!(
             out,
             "{:>5} {:>5} {:>4}  {driven:<6} {lo:>6.1} {hi:>6.1}  {bars}",
-            h.hinge, h.block, h.stem
+            h.hinge,
+            h.block,
+            h.stem.map_or("-".into(), |s| s.to_string())
         )?;
     }
     Ok(())

@@ -36,12 +36,19 @@ pub fn evolve(args: &EvolveArgs, out: &mut impl Write) -> Result<(), CliError> {
     let params = args
         .dev
         .params(from.as_ref().map_or(DevParams::default(), |f| f.params()))?;
+    let (controller, encoding) = args.control.chosen()?;
+    // Mutants of a file keep its encoding, and a direct genome its sine controller.
+    let (controller, encoding) = match &from {
+        Some(f) => (f.genome.controller(controller), f.genome.encoding()),
+        None => (controller, encoding),
+    };
     let settings = Settings {
         rate: args.rate.rate()?,
         params,
         viability: args.viability.viability()?,
         seed: args.seed,
-        controller: args.control.controller,
+        controller,
+        encoding,
     };
     let mu = args.population as usize;
     let generations = match (args.generations, args.evaluations) {

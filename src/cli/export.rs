@@ -17,8 +17,8 @@ pub fn export(args: &ExportArgs, out: &mut impl Write) -> Result<(), CliError> {
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("robot");
-    let (growth, organism) = crate::model::develop(&saved.genome, saved.params());
-    for path in write_bundle(&args.out, name, &saved, (&growth, &organism.body_plan()))? {
+    let (grown, plan) = saved.genome.grow(saved.params());
+    for path in write_bundle(&args.out, name, &saved, (&grown, &plan))? {
         writeln!(out, "{}", path.display())?;
     }
     Ok(())

@@ -5,15 +5,14 @@ use super::args::{ConvertArgs, DevelopArgs, DiffArgs, MutateArgs, OutputArgs, Ra
 use super::{CliError, note_written};
 use crate::files::{self, Development, Format, Provenance, SavedGenome, to_text};
 use crate::model::diff::Difference;
-use crate::model::{
-    BodyPlan, Controller, DevParams, Genome, Growth, develop as grow, mutate as mutant, seeded_rng,
-};
+use crate::model::direct::Module;
+use crate::model::{BodyPlan, Controller, DevParams, Genome, Genotype, Growth, GrowthLog, seeded_rng};
 use std::io::{self, Write};
 use std::path::Path;
 
 pub fn random_genome(args: &RandomGenomeArgs, out: &mut impl Write) -> Result<(), CliError> {
     let params = args.dev.params(DevParams::default())?;
-    let genome = Genome::random(&mut seeded_rng(args.seed));
+    let genome = Genotype::random(args.encoding, &mut seeded_rng(args.seed));
     let provenance = Provenance {
         seed: Some(args.seed),
         ..Provenance::new()
@@ -28,13 +27,32 @@ pub fn random_genome(args: &RandomGenomeArgs, out: &mut impl Write) -> Result<()
 pub fn develop(args: &DevelopArgs, out: &mut impl Write) -> Result<(), CliError> {
     let saved = files::load(&args.file)?;
     let params = args.dev.params(saved.params())?;
-    let (growth, organism) = grow(&saved.genome, params);
-    let plan = organism.body_plan();
+    let (grown, plan) = saved.genome.grow(params);
     if args.json {
-        let development = Development::new(&growth, &plan);
+        let development = Development::new(&grown, &plan);
         out.write_all(to_text(&development, Format::Json).as_bytes())?;
-    } else {
-        write_summary(out, &args.file, &saved.genome, &growth, &plan)?;
+        return Ok(());
+    }
+    match (&saved.genome, &grown) {
+        (Genotype::Grn(g), GrowthLog::Grn(growth)) => write_summary(out, &args.file, g, growth, &plan)?,
+        (Genotype::Direct(d), GrowthLog::Direct { laid, .. }) => {
+            let servos = d
+                .nodes
+                .iter()
+                .filter(|n| matches!(n.module, Module::Servo { .. }));
+            writeln!(
+                out,
+                "direct genome {}: {} nodes ({} servos), at most {} modules expressed",
+                args.file.display(),
+                d.nodes.len() + 1,
+                servos.count(),
+                params.max_modules
+            )?;
+            let expressed = laid.blocks.iter().filter(|b| !b.is_empty()).count();
+            writeln!(out, "modules laid: {expressed} of {}", laid.blocks.len())?;
+            write_body(out, &plan)?;
+        }
+        _ => unreachable!("a genotype grows its own kind"),
     }
     Ok(())
 }
@@ -42,7 +60,9 @@ pub fn develop(args: &DevelopArgs, out: &mut impl Write) -> Result<(), CliError>
 pub fn mutate(args: &MutateArgs, out: &mut impl Write) -> Result<(), CliError> {
     let rate = args.rate.rate()?;
     let parent = files::load(&args.file)?;
-    let child = mutant(&parent.genome, rate, &mut seeded_rng(args.seed));
+    let child = parent
+        .genome
+        .mutate(rate, parent.params(), &mut seeded_rng(args.seed));
     let provenance = Provenance {
         seed: Some(args.seed),
         generation: Some(parent.provenance.generation.unwrap_or(0) + 1),
@@ -119,9 +139,6 @@ fn write_summary(
     plan: &BodyPlan,
 ) -> io::Result<()> {
     use crate::model::ProteinKind::*;
-    let counts = plan.counts();
-    let (lo, hi) = plan.bounding_box();
-    let extent = plan.extent();
     let table = growth.action_table();
     let stems = table.rows.first().map_or(0, Vec::len);
     writeln!(
@@ -143,6 +160,19 @@ fn write_summary(
         stems,
         growth.params.max_stem_cells
     )?;
+    write_body(out, plan)?;
+    writeln!(
+        out,
+        "\nactions per step and stem cell (Figure 6: SyDn = symmetric division creating stem n, AsD, Diff, Turn R/L/T/B, SpD):"
+    )?;
+    write!(out, "{table}")
+}
+
+/// The body's block counts and bounding box.
+fn write_body(out: &mut impl Write, plan: &BodyPlan) -> io::Result<()> {
+    let counts = plan.counts();
+    let (lo, hi) = plan.bounding_box();
+    let extent = plan.extent();
     writeln!(
         out,
         "blocks: {} (noop {}, hinge {}, motor {}); actuated hinges: {}",
@@ -156,10 +186,5 @@ fn write_summary(
         out,
         "bounding box: x {}..{}, y {}..{}, z {}..{} ({} x {} x {} blocks)",
         lo.x, hi.x, lo.y, hi.y, lo.z, hi.z, extent.x, extent.y, extent.z
-    )?;
-    writeln!(
-        out,
-        "\nactions per step and stem cell (Figure 6: SyDn = symmetric division creating stem n, AsD, Diff, Turn R/L/T/B, SpD):"
-    )?;
-    write!(out, "{table}")
+    )
 }

@@ -18,7 +18,8 @@ pub fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError
         params: args.dev.params(DevParams::default())?,
         viability: args.viability.viability()?,
         seed: args.seed,
-        controller: args.control.controller,
+        controller: args.control.chosen()?.0,
+        encoding: args.control.chosen()?.1,
     };
     let out_dir = args.out.unwrap_or_else(|| {
         Path::new(SAVED_GENOMES_DIR).join(format!("headless-{}", utc_timestamp(SystemTime::now())))

@@ -113,6 +113,8 @@ pub enum CliError {
     Compare(#[from] crate::runs::compare::CompareError),
     #[error("--plot {0}: the figure is a PNG, its name must end in .png")]
     NotPng(String),
+    #[error(transparent)]
+    DirectController(#[from] args::DirectController),
     #[error("--json conflicts with an output file ending in .ron")]
     JsonToRon,
     #[error("{0}: the output needs a .ron or .json extension")]
@@ -165,6 +167,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
 
 fn gui(args: GuiArgs, out: &mut impl Write) -> Result<(), CliError> {
     out.flush()?;
+    let (controller, encoding) = args.control.chosen()?;
     let request = GuiRequest {
         open: args.file,
         session: args.session,
@@ -174,7 +177,8 @@ fn gui(args: GuiArgs, out: &mut impl Write) -> Result<(), CliError> {
         screenshot: args.screenshot,
         after_frames: args.after_frames,
         saved_genomes: args.saved_genomes,
-        controller: args.control.controller,
+        controller,
+        encoding,
         min_moving_hinges: args.min_moving_hinges,
         search_plan: crate::breeding::SearchPlan {
             population: args.auto_population as usize,

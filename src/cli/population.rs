@@ -5,7 +5,7 @@ use super::{CliError, note_written};
 use crate::breeding::{Population, Settings};
 use crate::files::saved_genomes;
 use crate::files::{Format, to_text};
-use crate::model::{Controller, DevParams, Viability};
+use crate::model::{Controller, DevParams, Encoding, Viability};
 use crate::runs::rows::RobotRow;
 use serde::Serialize;
 use std::io::{self, Write};
@@ -19,6 +19,8 @@ struct PopulationDocument {
     max_stem_cells: usize,
     viability: Viability,
     controller: Controller,
+    encoding: Encoding,
+    max_modules: usize,
     robots: Vec<RobotRow>,
 }
 
@@ -29,7 +31,8 @@ pub fn population(args: &PopulationArgs, out: &mut impl Write) -> Result<(), Cli
         seed: args.seed,
         params,
         viability,
-        controller: args.control.controller,
+        controller: args.control.chosen()?.0,
+        encoding: args.control.chosen()?.1,
         ..Settings::default()
     });
     if let Some(dir) = &args.out {
@@ -43,8 +46,10 @@ pub fn population(args: &PopulationArgs, out: &mut impl Write) -> Result<(), Cli
         generation: 0,
         max_steps: params.max_steps,
         max_stem_cells: params.max_stem_cells,
+        max_modules: params.max_modules,
         viability,
-        controller: args.control.controller,
+        controller: population.settings.controller,
+        encoding: population.settings.encoding,
         robots: population
             .robots()
             .iter()
@@ -58,11 +63,10 @@ pub fn population(args: &PopulationArgs, out: &mut impl Write) -> Result<(), Cli
     }
     writeln!(
         out,
-        "generation 0, seed {}{}: {} steps, {} stem cells; redraw below {} blocks, {} actuated hinges or {} moving hinges{}",
+        "generation 0, seed {}{}: {}; redraw below {} blocks, {} actuated hinges or {} moving hinges{}",
         document.seed,
         super::headless::controller_note(document.controller),
-        document.max_steps,
-        document.max_stem_cells,
+        limits(&params, document.encoding),
         viability.min_blocks,
         viability.min_hinges,
         viability.min_moving_hinges,
@@ -73,6 +77,14 @@ pub fn population(args: &PopulationArgs, out: &mut impl Write) -> Result<(), Cli
         }
     )?;
     Ok(write_bodies(out, &document.robots)?)
+}
+
+/// "20 steps, 10 stem cells", or for direct genomes "direct genomes, at most 20 modules".
+pub fn limits(params: &DevParams, encoding: Encoding) -> String {
+    match encoding {
+        Encoding::Grn => format!("{} steps, {} stem cells", params.max_steps, params.max_stem_cells),
+        Encoding::Direct => format!("direct genomes, at most {} modules", params.max_modules),
+    }
 }
 
 /// The grown robots, one line each.

@@ -7,7 +7,7 @@ use super::mesh;
 use crate::files::saved_genomes::{Chosen, SavedGenomesError, create_dir};
 use crate::files::{self, Development, FileError, Format, SavedGenome, to_text};
 use crate::model::controller::{self, HingeDrive};
-use crate::model::{BodyPlan, Controller, Growth, develop};
+use crate::model::{BodyPlan, Controller, GrowthLog};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
@@ -115,9 +115,9 @@ pub fn write_bundle(
     folder: &Path,
     name: &str,
     saved: &SavedGenome,
-    (growth, plan): (&Growth, &BodyPlan),
+    (grown, plan): (&GrowthLog, &BodyPlan),
 ) -> Result<Vec<PathBuf>, ExportError> {
-    let drives = || HingeDrive::grown(saved.controller, &saved.genome, growth);
+    let drives = || saved.genome.drives(saved.controller, grown);
     let b = Blueprint::of(plan).driven_by(saved.controller, &drives());
     let glb = mesh::glb(plan).map_err(|source| ExportError::Mesh {
         path: folder.join(format!("{name}.glb")).display().to_string(),
@@ -172,11 +172,10 @@ pub fn export_chosen(dir: &Path, robots: &[Chosen], now: SystemTime) -> Result<E
     let (mut written, mut genomes) = (Vec::new(), Vec::new());
     for robot in robots {
         let (k, saved) = (robot.slot + 1, &robot.saved);
-        let (growth, organism) = develop(&saved.genome, saved.params());
-        let plan = organism.body_plan();
-        let body = Development::new(&growth, &plan);
+        let (grown, plan) = saved.genome.grow(saved.params());
+        let body = Development::new(&grown, &plan);
         let write = |name: String, text: String| files::write_new(&folder.join(name), text.as_bytes());
-        let bundle = write_bundle(&folder, &format!("robot{k}"), saved, (&growth, &plan))?;
+        let bundle = write_bundle(&folder, &format!("robot{k}"), saved, (&grown, &plan))?;
         genomes.extend(bundle.first().cloned());
         written.extend(bundle);
         written.push(write(

@@ -4,15 +4,17 @@
 
 use super::disk::{FileError, write_new};
 use super::text::{Format, ParseError, Peek, load_with, parse, peek, to_text};
+use crate::model::direct::DirectGenome;
 use crate::model::growth::{DevParams, GrowthStep};
 use crate::model::measures::Morphology;
-use crate::model::{Block, BlockCounts, BodyPlan, Controller, Genome, Growth};
+use crate::model::{Block, BlockCounts, BodyPlan, Controller, Encoding, Genome, Genotype, GrowthLog};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Version of the genome format this app writes and the newest it reads. Version 2 added the
-/// controller; a version-1 file means the oscillator.
-pub const FORMAT_VERSION: u32 = 2;
+/// controller (a version-1 file means the oscillator), version 3 the encoding and the module
+/// limit (a file without them holds a GRN genome).
+pub const FORMAT_VERSION: u32 = 3;
 
 /// Where a genome came from, so a lineage can be traced and replayed.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -48,26 +50,85 @@ impl Provenance {
 }
 
 /// A genome file: the genome, the development parameters it is meant for, and its provenance.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// On disk it is a [`GenomeFile`] whose `encoding` says what `genome` holds.
+#[derive(Clone, Debug, PartialEq)]
 pub struct SavedGenome {
     pub format_version: u32,
     pub max_steps: usize,
     pub max_stem_cells: usize,
+    pub max_modules: usize,
     /// What drove its hinges (SPEC 9); absent in version 1, which means the oscillator.
-    #[serde(default)]
     pub controller: Controller,
     pub provenance: Provenance,
-    pub genome: Genome,
+    pub genome: Genotype,
+}
+
+/// A genome file's fields, `genome` being a GRN genome or a direct one.
+#[derive(Serialize, Deserialize)]
+struct GenomeFile<G> {
+    format_version: u32,
+    /// Absent before version 3, which means the GRN.
+    #[serde(default)]
+    encoding: Encoding,
+    max_steps: usize,
+    max_stem_cells: usize,
+    #[serde(default = "default_max_modules")]
+    max_modules: usize,
+    #[serde(default)]
+    controller: Controller,
+    provenance: Provenance,
+    genome: G,
+}
+
+fn default_max_modules() -> usize {
+    DevParams::default().max_modules
+}
+
+impl<G> GenomeFile<G> {
+    fn saved(self, wrap: fn(G) -> Genotype) -> SavedGenome {
+        SavedGenome {
+            format_version: self.format_version,
+            max_steps: self.max_steps,
+            max_stem_cells: self.max_stem_cells,
+            max_modules: self.max_modules,
+            controller: self.controller,
+            provenance: self.provenance,
+            genome: wrap(self.genome),
+        }
+    }
+}
+
+impl Serialize for SavedGenome {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match &self.genome {
+            Genotype::Grn(g) => self.file(g).serialize(s),
+            Genotype::Direct(d) => self.file(d).serialize(s),
+        }
+    }
 }
 
 impl SavedGenome {
-    pub fn new(genome: Genome, params: DevParams, controller: Controller, provenance: Provenance) -> Self {
+    pub fn new(genome: Genotype, params: DevParams, controller: Controller, provenance: Provenance) -> Self {
         SavedGenome {
             format_version: FORMAT_VERSION,
             max_steps: params.max_steps,
             max_stem_cells: params.max_stem_cells,
-            controller,
+            max_modules: params.max_modules,
+            controller: genome.controller(controller),
             provenance,
+            genome,
+        }
+    }
+
+    fn file<'a, G>(&'a self, genome: &'a G) -> GenomeFile<&'a G> {
+        GenomeFile {
+            format_version: self.format_version,
+            encoding: self.genome.encoding(),
+            max_steps: self.max_steps,
+            max_stem_cells: self.max_stem_cells,
+            max_modules: self.max_modules,
+            controller: self.controller,
+            provenance: self.provenance.clone(),
             genome,
         }
     }
@@ -76,20 +137,25 @@ impl SavedGenome {
         DevParams {
             max_steps: self.max_steps,
             max_stem_cells: self.max_stem_cells,
+            max_modules: self.max_modules,
         }
     }
 
     /// What the genome grows into with its own parameters.
     pub fn body_plan(&self) -> BodyPlan {
-        crate::model::develop(&self.genome, self.params()).1.body_plan()
+        self.genome.body_plan(self.params())
     }
 }
 
 /// The `develop --json` document and the body-plan JSON of an export (SPEC 8).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Development {
+    #[serde(default)]
+    pub encoding: Encoding,
     pub max_steps: usize,
     pub max_stem_cells: usize,
+    #[serde(default = "default_max_modules")]
+    pub max_modules: usize,
     pub counts: BlockCounts,
     pub actuated_hinges: usize,
     /// Smallest and largest voxel on each axis.
@@ -98,21 +164,34 @@ pub struct Development {
     pub morphology: Morphology,
     /// Birth order; block 0 is the zygote's own cell.
     pub blocks: Vec<Block>,
+    /// The GRN's growth log (empty for a direct genome).
     pub steps: Vec<GrowthStep>,
+    /// A direct genome's nodes: the blocks each laid (empty for one not expressed, and for a
+    /// GRN genome).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub modules: Vec<Vec<usize>>,
 }
 
 impl Development {
-    pub fn new(growth: &Growth, plan: &BodyPlan) -> Self {
+    pub fn new(grown: &GrowthLog, plan: &BodyPlan) -> Self {
         let (lo, hi) = plan.bounding_box();
+        let params = grown.params();
+        let (encoding, steps, modules) = match grown {
+            GrowthLog::Grn(g) => (Encoding::Grn, g.steps.clone(), Vec::new()),
+            GrowthLog::Direct { laid, .. } => (Encoding::Direct, Vec::new(), laid.blocks.clone()),
+        };
         Development {
-            max_steps: growth.params.max_steps,
-            max_stem_cells: growth.params.max_stem_cells,
+            encoding,
+            max_steps: params.max_steps,
+            max_stem_cells: params.max_stem_cells,
+            max_modules: params.max_modules,
             counts: plan.counts(),
             actuated_hinges: plan.actuated_hinges(),
             bounding_box: [lo.into(), hi.into()],
             morphology: Morphology::of(plan),
             blocks: plan.blocks.clone(),
-            steps: growth.steps.clone(),
+            steps,
+            modules,
         }
     }
 }
@@ -129,23 +208,26 @@ pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, ParseErro
             ..
         })
     );
-    let saved = if bare {
-        let genome: Genome = parse(text, format)?;
-        SavedGenome::new(
-            genome,
+    let saved = match peek {
+        _ if bare => SavedGenome::new(
+            Genotype::Grn(parse(text, format)?),
             DevParams::default(),
             Controller::Oscillator,
             Provenance::default(),
-        )
-    } else {
-        parse::<SavedGenome>(text, format)?
+        ),
+        Some(Peek {
+            encoding: Some(Encoding::Direct),
+            ..
+        }) => parse::<GenomeFile<DirectGenome>>(text, format)?.saved(Genotype::Direct),
+        _ => parse::<GenomeFile<Genome>>(text, format)?.saved(Genotype::Grn),
     };
     if saved.format_version == 0 {
         return Err(ParseError::VersionZero);
     }
     // The one place development parameters from outside are checked.
     saved.params().validate()?;
-    Ok(saved)
+    let controller = saved.genome.controller(saved.controller);
+    Ok(SavedGenome { controller, ..saved })
 }
 
 /// Loads a genome file; the format comes from the extension, or from the content.
@@ -165,13 +247,17 @@ mod tests {
     use crate::model::{develop, seeded_rng};
     use proptest::prelude::*;
 
+    fn grn(s: &mut SavedGenome) -> &mut Genome {
+        s.genome.grn_mut().expect("a GRN genome")
+    }
+
     fn saved(seed: u64) -> SavedGenome {
         let provenance = Provenance {
             seed: Some(seed),
             ..Provenance::new()
         };
         SavedGenome::new(
-            Genome::random(&mut seeded_rng(seed)),
+            Genotype::Grn(Genome::random(&mut seeded_rng(seed))),
             DevParams::default(),
             Controller::Oscillator,
             provenance,
@@ -187,7 +273,7 @@ mod tests {
                 let back = parse_genome(&to_text(&s, format), format).unwrap();
                 prop_assert_eq!(&back, &s);
                 // bit-exact floats, not just ==
-                for (a, b) in back.genome.hormones.iter().zip(&s.genome.hormones) {
+                for (a, b) in back.genome.grn().unwrap().hormones.iter().zip(&s.genome.grn().unwrap().hormones) {
                     prop_assert_eq!(a.to_bits(), b.to_bits());
                 }
             }
@@ -196,8 +282,8 @@ mod tests {
         #[test]
         fn growth_json_round_trips(seed in any::<u64>()) {
             let g = Genome::random(&mut seeded_rng(seed));
-            let (growth, organism) = develop(&g, DevParams::default());
-            let development = Development::new(&growth, &organism.body_plan());
+            let (grown, plan) = Genotype::Grn(g).grow(DevParams::default());
+            let development = Development::new(&grown, &plan);
             let back: Development = parse(&to_text(&development, Format::Json), Format::Json).unwrap();
             prop_assert_eq!(back, development);
         }
@@ -207,7 +293,7 @@ mod tests {
     fn a_bare_genome_is_accepted_with_default_parameters() {
         let g = saved(3).genome;
         for format in [Format::Ron, Format::Json] {
-            let back = parse_genome(&to_text(&g, format), format).unwrap();
+            let back = parse_genome(&to_text(g.grn().unwrap(), format), format).unwrap();
             assert_eq!(back.genome, g);
             assert_eq!(back.params(), DevParams::default());
         }
@@ -215,7 +301,7 @@ mod tests {
 
     #[test]
     fn a_version_1_file_reads_as_the_oscillator() {
-        let mut v1 = to_text(&saved(4), Format::Ron).replacen("format_version: 2", "format_version: 1", 1);
+        let mut v1 = to_text(&saved(4), Format::Ron).replacen("format_version: 3", "format_version: 1", 1);
         v1 = v1.replacen("    controller: Oscillator,\n", "", 1);
         assert!(!v1.contains("controller"), "{}", &v1[..200]);
         let back = parse_genome(&v1, Format::Ron).unwrap();
@@ -236,7 +322,7 @@ mod tests {
         let g = Genome::random(&mut seeded_rng(1));
         let (growth, organism) = develop(&g, DevParams::default());
         let json: serde_json::Value =
-            serde_json::to_value(Development::new(&growth, &organism.body_plan())).unwrap();
+            serde_json::to_value(Development::new(&GrowthLog::Grn(growth), &organism.body_plan())).unwrap();
         let hinge = json["blocks"]
             .as_array()
             .unwrap()
@@ -262,7 +348,7 @@ mod tests {
         let saved = serde_json::to_value(saved(1)).unwrap();
         assert_eq!(saved["genome"]["proteins"][0]["kind"], "Output");
         assert_eq!(saved["genome"]["hormones"].as_array().unwrap().len(), 7744);
-        assert_eq!(saved["format_version"], 2);
+        assert_eq!(saved["format_version"], 3);
         assert_eq!(saved["controller"], "Oscillator");
     }
 
@@ -276,15 +362,15 @@ mod tests {
     /// Genomes out of range, written out whole.
     fn bad_genomes() -> Vec<(String, Format, &'static str)> {
         let mut hormones_short = saved(1);
-        hormones_short.genome.hormones.pop();
+        grn(&mut hormones_short).hormones.pop();
         let mut outputs_late = saved(1);
-        outputs_late.genome.proteins.swap(0, 12);
+        grn(&mut outputs_late).proteins.swap(0, 12);
         let mut tag = saved(1);
-        tag.genome.proteins[12].enhancer = 64;
+        grn(&mut tag).proteins[12].enhancer = 64;
         let mut beta = saved(1);
-        beta.genome.beta = 7.0;
+        grn(&mut beta).beta = 7.0;
         let mut nan = saved(1);
-        nan.genome.hormones[100] = f64::NAN;
+        grn(&mut nan).hormones[100] = f64::NAN;
         vec![
             (
                 to_text(&tag, Format::Ron),
@@ -314,12 +400,12 @@ mod tests {
         vec![
             (good[..good.len() / 2].to_string(), Format::Ron, "line "),
             (
-                swap_first(&good, "format_version: 2", "format_version: 3"),
+                swap_first(&good, "format_version: 3", "format_version: 4"),
                 Format::Ron,
-                "format_version 3 is newer",
+                "format_version 4 is newer",
             ),
             (
-                swap_first(&json, "\"format_version\": 2", "\"format_version\": 9"),
+                swap_first(&json, "\"format_version\": 3", "\"format_version\": 9"),
                 Format::Json,
                 "format_version 9 is newer",
             ),
@@ -341,6 +427,97 @@ mod tests {
             ("  \n".into(), Format::Json, "the file is empty"),
             ("[1, 2]".into(), Format::Json, "expected"),
         ]
+    }
+
+    fn direct(seed: u64) -> SavedGenome {
+        let genome = Genotype::random(Encoding::Direct, &mut seeded_rng(seed));
+        SavedGenome::new(
+            genome,
+            DevParams::default(),
+            Controller::Oscillator,
+            Provenance::new(),
+        )
+    }
+
+    #[test]
+    fn a_direct_genome_file_round_trips_and_says_its_encoding() {
+        for seed in 0..16 {
+            let d = direct(seed);
+            assert_eq!(
+                d.controller,
+                Controller::Sine,
+                "a direct genome's servos are sine-driven"
+            );
+            for format in [Format::Ron, Format::Json] {
+                let text = to_text(&d, format);
+                assert!(text.contains("Direct") && text.contains("nodes"), "{text}");
+                assert_eq!(parse_genome(&text, format).unwrap(), d);
+            }
+        }
+        let json = serde_json::to_value(direct(1)).unwrap();
+        assert_eq!(json["encoding"], "Direct");
+        assert_eq!(json["max_modules"], 20);
+        assert!(json["genome"]["nodes"][0]["parent"].is_number());
+    }
+
+    /// Direct genome files edited by hand, each with what its error must say.
+    fn bad_direct_files() -> Vec<(String, Format, &'static str)> {
+        let good = to_text(&direct(1), Format::Ron);
+        let json = to_text(&direct(1), Format::Json);
+        let mut late = direct(1);
+        if let Genotype::Direct(d) = &mut late.genome {
+            d.nodes[0].parent = 3;
+        }
+        let mut face = direct(1);
+        if let Genotype::Direct(d) = &mut face.genome {
+            d.nodes[0].face = 6;
+        }
+        let mut many = direct(1);
+        if let Genotype::Direct(d) = &mut many.genome {
+            d.nodes = vec![d.nodes[0]; 1001];
+        }
+        vec![
+            (
+                to_text(&late, Format::Ron),
+                Format::Ron,
+                "node 1 names parent 3, which does not come before it",
+            ),
+            (
+                to_text(&face, Format::Json),
+                Format::Json,
+                "node 1 names face 6; faces are 0..=5",
+            ),
+            (
+                to_text(&many, Format::Json),
+                Format::Json,
+                "1001 nodes are more than a direct genome may hold (1000)",
+            ),
+            (
+                good.replacen("max_modules: 20", "max_modules: 5000", 1),
+                Format::Ron,
+                "max_modules = 5000 is outside 1..=1000",
+            ),
+            (
+                json.replacen("\"Direct\"", "\"LSystem\"", 1),
+                Format::Json,
+                "encoding",
+            ),
+            (
+                good.replacen("encoding: Direct", "encoding: Grn", 1),
+                Format::Ron,
+                "genome",
+            ),
+            (good[..good.len() * 2 / 3].to_string(), Format::Ron, "line "),
+        ]
+    }
+
+    #[test]
+    fn each_bad_direct_file_is_refused_in_one_line() {
+        for (text, format, expected) in bad_direct_files() {
+            let err = parse_genome(&text, format).unwrap_err().to_string();
+            assert!(err.contains(expected), "expected {expected:?} in {err:?}");
+            assert!(!err.contains('\n'), "one line: {err:?}");
+        }
     }
 
     #[test]

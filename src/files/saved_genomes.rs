@@ -96,7 +96,10 @@ impl Listing {
                     .generation
                     .map_or_else(|| "generation ?".into(), |g| format!("generation {g}"));
                 let parent = p.parent.as_deref().unwrap_or("none (random)");
-                format!("{generation}, parent {parent}")
+                match saved.genome.encoding() {
+                    crate::model::Encoding::Grn => format!("{generation}, parent {parent}"),
+                    e => format!("{e} genome, {generation}, parent {parent}"),
+                }
             }
         }
     }

@@ -4,6 +4,7 @@
 
 use super::disk::{FileError, read_text};
 use crate::breeding::session::SessionError;
+use crate::model::Encoding;
 use crate::model::growth::ParamsError;
 use serde::de::{DeserializeOwned, IgnoredAny};
 use serde::{Deserialize, Deserializer, Serialize};
@@ -63,6 +64,12 @@ pub(super) struct Peek {
     pub genome: bool,
     #[serde(default, deserialize_with = "present")]
     pub session: bool,
+    #[serde(default, deserialize_with = "some_encoding")]
+    pub encoding: Option<Encoding>,
+}
+
+fn some_encoding<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Encoding>, D::Error> {
+    Encoding::deserialize(d).map(Some)
 }
 
 // RON spells an Option as `Some(1)`; the file says `format_version: 1`.

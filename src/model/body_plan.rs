@@ -85,6 +85,13 @@ impl BodyPlan {
     }
 
     /// Smallest and largest voxel coordinate on each axis.
+    /// Modules as SPEC 11 counts them: a noop block is a cube, a hinge (with its motor) a
+    /// servo.
+    pub fn modules(&self) -> usize {
+        let c = self.counts();
+        c.noop + c.hinge
+    }
+
     pub fn bounding_box(&self) -> (Voxel, Voxel) {
         let first = self.blocks.first().map_or(Voxel::zeros(), |b| b.pos);
         self.blocks

@@ -6,7 +6,9 @@
 
 use super::body_plan::{BlockCounts, BlockKind, BodyPlan};
 use super::controller::Controller;
+use super::direct_diff::DirectDiff;
 use super::genome::{CHECKPOINTS_PER_SURFACE, Genome, Protein, ProteinKind};
+use super::genotype::{Encoding, Genotype};
 use serde::Serialize;
 use std::collections::HashSet;
 
@@ -16,7 +18,7 @@ use std::collections::HashSet;
 pub struct Difference {
     pub parent: String,
     pub child: String,
-    pub genome: GenomeDiff,
+    pub genome: GenotypeDiff,
     pub body: BodyDiff,
     /// (parent's, child's) controller, when they differ.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -26,13 +28,13 @@ pub struct Difference {
 impl Difference {
     /// From `parent` (its genome and body plan) to `child`.
     pub fn of(
-        (parent, parent_genome, parent_plan): (String, &Genome, &BodyPlan),
-        (child, child_genome, child_plan): (String, &Genome, &BodyPlan),
+        (parent, parent_genome, parent_plan): (String, &Genotype, &BodyPlan),
+        (child, child_genome, child_plan): (String, &Genotype, &BodyPlan),
     ) -> Difference {
         Difference {
             parent,
             child,
-            genome: genome_diff(parent_genome, child_genome),
+            genome: GenotypeDiff::of(parent_genome, child_genome),
             body: body_diff(parent_plan, child_plan),
             controller: None,
         }
@@ -56,40 +58,10 @@ impl Difference {
     /// Every change, a line each, as `watchmaker diff` prints them under its summary line
     /// and a card shows them.
     pub fn details(&self) -> Vec<String> {
-        let (g, b) = (&self.genome, &self.body);
-        let protein = |p: &Protein| {
-            format!(
-                "{:?} id {} enhancer {} inhibitor {}",
-                p.kind, p.id, p.enhancer, p.inhibitor
-            )
-        };
+        let b = &self.body;
         let mut lines: Vec<String> = Vec::new();
         lines.extend(self.controller.map(|(a, b)| format!("~ controller: {a} -> {b}")));
-        lines.extend(
-            g.added
-                .iter()
-                .map(|p| format!("+ protein {}: {}", p.index, protein(&p.protein))),
-        );
-        lines.extend(
-            g.removed
-                .iter()
-                .map(|p| format!("- protein {}: {}", p.index, protein(&p.protein))),
-        );
-        lines.extend(
-            g.changed
-                .iter()
-                .map(|c| format!("~ protein {} {}: {} -> {}", c.index, c.attribute, c.old, c.new)),
-        );
-        for (name, value) in [("beta", g.beta), ("delta", g.delta)] {
-            lines.extend(value.map(|(old, new)| format!("~ {name}: {old} -> {new}")));
-        }
-        let inputs: Vec<String> = g.input_surfaces_changed.iter().map(u8::to_string).collect();
-        lines.push(format!(
-            "checkpoints: {} changed on {} surfaces; surfaces of the child's inputs among them: [{}]",
-            g.checkpoints_changed,
-            g.surfaces_changed.len(),
-            inputs.join(" ")
-        ));
+        lines.extend(self.genome.details());
         let kinds = |c: &BlockCounts| format!("{} noop, {} hinge, {} motor", c.noop, c.hinge, c.motor);
         let size = |[x, y, z]: [i32; 3]| format!("{x}x{y}x{z}");
         lines.push(format!(
@@ -102,6 +74,48 @@ impl Difference {
             kinds(&b.lost)
         ));
         lines
+    }
+}
+
+/// What changed in the genome, for either encoding.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum GenotypeDiff {
+    Grn(GenomeDiff),
+    Direct(DirectDiff),
+    /// Genomes of two encodings have nothing to align.
+    Encoding {
+        parent: Encoding,
+        child: Encoding,
+    },
+}
+
+impl GenotypeDiff {
+    pub fn of(parent: &Genotype, child: &Genotype) -> GenotypeDiff {
+        match (parent, child) {
+            (Genotype::Grn(a), Genotype::Grn(b)) => GenotypeDiff::Grn(genome_diff(a, b)),
+            (Genotype::Direct(a), Genotype::Direct(b)) => GenotypeDiff::Direct(DirectDiff::of(a, b)),
+            (a, b) => GenotypeDiff::Encoding {
+                parent: a.encoding(),
+                child: b.encoding(),
+            },
+        }
+    }
+
+    pub fn summary(&self) -> String {
+        match self {
+            GenotypeDiff::Grn(g) => g.summary(),
+            GenotypeDiff::Direct(d) => d.summary(),
+            GenotypeDiff::Encoding { parent, child } => format!("encoding {parent} -> {child}"),
+        }
+    }
+
+    pub fn details(&self) -> Vec<String> {
+        match self {
+            GenotypeDiff::Grn(g) => g.details(),
+            GenotypeDiff::Direct(d) => d.details(),
+            GenotypeDiff::Encoding { .. } => vec![format!("~ {}", self.summary())],
+        }
     }
 }
 
@@ -152,6 +166,43 @@ pub struct BodyDiff {
 }
 
 impl GenomeDiff {
+    /// A line per protein added, removed and changed, beta, delta and the checkpoints.
+    pub fn details(&self) -> Vec<String> {
+        let protein = |p: &Protein| {
+            format!(
+                "{:?} id {} enhancer {} inhibitor {}",
+                p.kind, p.id, p.enhancer, p.inhibitor
+            )
+        };
+        let mut lines: Vec<String> = Vec::new();
+        lines.extend(
+            self.added
+                .iter()
+                .map(|p| format!("+ protein {}: {}", p.index, protein(&p.protein))),
+        );
+        lines.extend(
+            self.removed
+                .iter()
+                .map(|p| format!("- protein {}: {}", p.index, protein(&p.protein))),
+        );
+        lines.extend(
+            self.changed
+                .iter()
+                .map(|c| format!("~ protein {} {}: {} -> {}", c.index, c.attribute, c.old, c.new)),
+        );
+        for (name, value) in [("beta", self.beta), ("delta", self.delta)] {
+            lines.extend(value.map(|(old, new)| format!("~ {name}: {old} -> {new}")));
+        }
+        let inputs: Vec<String> = self.input_surfaces_changed.iter().map(u8::to_string).collect();
+        lines.push(format!(
+            "checkpoints: {} changed on {} surfaces; surfaces of the child's inputs among them: [{}]",
+            self.checkpoints_changed,
+            self.surfaces_changed.len(),
+            inputs.join(" ")
+        ));
+        lines
+    }
+
     /// "+1 -0 ~2 proteins, beta, 812 checkpoints on 64 surfaces (3 feed inputs)".
     pub fn summary(&self) -> String {
         let mut parts = vec![format!(

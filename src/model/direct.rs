@@ -40,10 +40,27 @@ pub struct Node {
     pub module: Module,
 }
 
-/// Node 0, the root cube at the origin, is implicit: `nodes[k]` is node k + 1.
+/// Node 0, the root cube at the origin, is implicit: `nodes[k]` is node k + 1. Deserialising
+/// goes through [`DirectGenome::validate`].
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "DirectRepr")]
 pub struct DirectGenome {
     pub nodes: Vec<Node>,
+}
+
+/// The unchecked shape of a direct genome on disk.
+#[derive(Deserialize)]
+struct DirectRepr {
+    nodes: Vec<Node>,
+}
+
+impl TryFrom<DirectRepr> for DirectGenome {
+    type Error = DirectError;
+    fn try_from(r: DirectRepr) -> Result<Self, DirectError> {
+        let g = DirectGenome { nodes: r.nodes };
+        g.validate()?;
+        Ok(g)
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -75,7 +92,7 @@ pub struct Laid {
 }
 
 impl Module {
-    fn blocks(&self) -> usize {
+    pub fn blocks(&self) -> usize {
         match self {
             Module::Cube => 1,
             Module::Servo { .. } => 2,
@@ -151,6 +168,28 @@ impl DirectGenome {
             laid.blocks.push((first..plan.blocks.len()).collect());
         }
         (plan, laid)
+    }
+
+    /// FNV-1a over every node's fields, as [`super::Genome::fingerprint`] does for a GRN.
+    pub fn fingerprint(&self) -> u64 {
+        let words = self.nodes.iter().flat_map(|n| {
+            let (kind, axis, a, p) = match n.module {
+                Module::Cube => (0, [0; 3], 0.0, 0.0),
+                Module::Servo {
+                    axis,
+                    amplitude,
+                    phase,
+                } => (1, axis, amplitude, phase),
+            };
+            let ints = [n.parent, n.block, n.face, kind].map(|x| x as u64);
+            let axis = axis.map(|x| x as u64);
+            ints.into_iter().chain(axis).chain([a.to_bits(), p.to_bits()])
+        });
+        words
+            .flat_map(u64::to_le_bytes)
+            .fold(0xcbf2_9ce4_8422_2325, |h, b| {
+                (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+            })
     }
 
     /// The expressed servos' (amplitude, phase), in node order: hinge k's sinusoid.
@@ -248,7 +287,8 @@ fn free_faces(genome: &DirectGenome, max_modules: usize) -> Vec<(usize, usize, u
     free
 }
 
-/// Adds a module at a uniformly chosen free face whose voxels it fits; false if none.
+/// Adds a module at a uniformly chosen free face of the laid body (a servo whose motor's
+/// voxel is taken, or a node past the module limit, is then not expressed); false if none.
 fn add_module(genome: &mut DirectGenome, max_modules: usize, rng: &mut impl Rng) -> bool {
     let free = free_faces(genome, max_modules);
     if free.is_empty() {

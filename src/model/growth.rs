@@ -5,6 +5,7 @@
 
 use super::body_plan::{Block, BlockKind, BodyPlan};
 use super::controller::HingeBirth;
+use super::direct::{DEFAULT_MAX_MODULES, MAX_NODES};
 use super::genome::{Genome, OUTPUT_COUNT};
 use super::grid::Voxel;
 use super::grn::{Grn, STEPS_PER_ACTION, Scratch};
@@ -21,11 +22,18 @@ pub const DEFAULT_MAX_STEM_CELLS: usize = 10;
 pub const MAX_STEPS_LIMIT: usize = 200;
 pub const MAX_STEM_CELLS_LIMIT: usize = 200;
 
-/// Development parameters: `T` and `S` of SPEC 4.
+/// Development parameters: `T` and `S` of SPEC 4, and the modules a direct genome may
+/// express (SPEC 11; files from before it mean the default).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct DevParams {
     pub max_steps: usize,
     pub max_stem_cells: usize,
+    #[serde(default = "default_max_modules")]
+    pub max_modules: usize,
+}
+
+fn default_max_modules() -> usize {
+    DEFAULT_MAX_MODULES
 }
 
 impl Default for DevParams {
@@ -33,6 +41,7 @@ impl Default for DevParams {
         DevParams {
             max_steps: DEFAULT_MAX_STEPS,
             max_stem_cells: DEFAULT_MAX_STEM_CELLS,
+            max_modules: DEFAULT_MAX_MODULES,
         }
     }
 }
@@ -43,6 +52,8 @@ pub enum ParamsError {
     Steps(usize),
     #[error("max_stem_cells = {0} is outside 1..={MAX_STEM_CELLS_LIMIT}")]
     Stems(usize),
+    #[error("max_modules = {0} is outside 1..={MAX_NODES}")]
+    Modules(usize),
 }
 
 impl DevParams {
@@ -50,6 +61,7 @@ impl DevParams {
         let p = DevParams {
             max_steps,
             max_stem_cells,
+            max_modules: DEFAULT_MAX_MODULES,
         };
         p.validate()?;
         Ok(p)
@@ -61,6 +73,9 @@ impl DevParams {
         }
         if !(1..=MAX_STEM_CELLS_LIMIT).contains(&self.max_stem_cells) {
             return Err(ParamsError::Stems(self.max_stem_cells));
+        }
+        if !(1..=MAX_NODES).contains(&self.max_modules) {
+            return Err(ParamsError::Modules(self.max_modules));
         }
         Ok(())
     }
@@ -355,6 +370,30 @@ impl Organism {
             }
         }
         Ok(())
+    }
+
+    /// The cells of a body laid block by block (a direct genome's, SPEC 11): no stem cells.
+    pub fn laid(blocks: impl IntoIterator<Item = Block>) -> Organism {
+        let cells: Vec<Cell> = blocks
+            .into_iter()
+            .map(|b| Cell {
+                pos: b.pos,
+                kind: match (b.kind, b.axis, b.forward) {
+                    (BlockKind::Hinge, Some(hinge_axis), Some(forward)) => {
+                        CellKind::H { hinge_axis, forward }
+                    }
+                    (BlockKind::Motor, ..) => CellKind::M,
+                    _ => CellKind::B,
+                },
+            })
+            .collect();
+        let occupied = cells.iter().enumerate().map(|(k, c)| (c.pos, k)).collect();
+        Organism {
+            cells,
+            occupied,
+            stems: Vec::new(),
+            max_stem_cells: 0,
+        }
     }
 
     /// The robot this organism becomes: stem and B-cells are noop blocks, H hinge, M motor.

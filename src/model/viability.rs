@@ -5,10 +5,10 @@
 //! shift another's draws (though they decide which bodies a later slot must differ from).
 
 use super::body_plan::BodyPlan;
-use super::controller::{Controller, HingeDrive, moving};
-use super::genome::Genome;
-use super::growth::{DevParams, Growth, develop};
-use super::mutation::{MutationRate, mutate};
+use super::controller::{Controller, moving};
+use super::genotype::{Encoding, Genotype, GrowthLog};
+use super::growth::DevParams;
+use super::mutation::MutationRate;
 use super::slot_rng;
 use serde::{Deserialize, Serialize};
 
@@ -38,6 +38,14 @@ pub struct Viability {
     pub distinct_bodies: bool,
     /// Counted over actuated hinges whose target moves (SPEC 9.2).
     pub min_moving_hinges: usize,
+    /// A maximum, not a minimum (0: none): the body's modules as SPEC 11 counts them, a noop
+    /// block or a hinge, so that GRN bodies can be held to a direct genome's size.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub max_modules: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// A viability as files spell it; fields added later may be missing.
@@ -49,6 +57,8 @@ struct ViabilityFields {
     distinct_bodies: bool,
     #[serde(default, deserialize_with = "present")]
     min_moving_hinges: Option<usize>,
+    #[serde(default)]
+    max_modules: usize,
 }
 
 /// A number that is there (RON would otherwise want `Some(1)` for an option).
@@ -69,6 +79,7 @@ impl From<ViabilityFields> for Viability {
             min_moving_hinges: f
                 .min_moving_hinges
                 .unwrap_or(Viability::moving_by_default(f.min_hinges)),
+            max_modules: f.max_modules,
         }
     }
 }
@@ -80,6 +91,7 @@ impl Default for Viability {
             min_hinges: 1,
             distinct_bodies: true,
             min_moving_hinges: 1,
+            max_modules: 0,
         }
     }
 }
@@ -90,6 +102,7 @@ impl Viability {
         min_hinges: 0,
         distinct_bodies: false,
         min_moving_hinges: 0,
+        max_modules: 0,
     };
 
     /// The moving-hinge minimum when none is given: 1, or 0 when actuated hinges are not
@@ -105,6 +118,7 @@ impl Viability {
             ("min_blocks", self.min_blocks),
             ("min_hinges", self.min_hinges),
             ("min_moving_hinges", self.min_moving_hinges),
+            ("max_modules", self.max_modules),
         ];
         match minimums.into_iter().find(|&(_, v)| v > MAX_MINIMUM) {
             Some((field, value)) => Err(ViabilityError { field, value }),
@@ -112,9 +126,11 @@ impl Viability {
         }
     }
 
-    /// The body's own minimums (blocks, actuated hinges).
+    /// The body's own minimums (blocks, actuated hinges) and its maximum of modules.
     pub fn accepts(&self, plan: &BodyPlan) -> bool {
-        plan.blocks.len() >= self.min_blocks && plan.actuated_hinges() >= self.min_hinges
+        plan.blocks.len() >= self.min_blocks
+            && plan.actuated_hinges() >= self.min_hinges
+            && (self.max_modules == 0 || plan.modules() <= self.max_modules)
     }
 
     /// The body's minimums and the moving hinges under `controller` (worked out from the
@@ -131,13 +147,15 @@ pub struct Nursery {
     pub params: DevParams,
     pub viability: Viability,
     pub controller: Controller,
+    /// What generation 0 is drawn as; mutants keep their parent's.
+    pub encoding: Encoding,
 }
 
 /// One robot of a generation: its genome, its growth and what it grew into.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Individual {
-    pub genome: Genome,
-    pub growth: Growth,
+    pub genome: Genotype,
+    pub growth: GrowthLog,
     pub body_plan: BodyPlan,
     /// How many genomes were drawn for this slot (1 when the first one was viable).
     pub draws: u32,
@@ -157,10 +175,10 @@ pub enum SameBodyAs {
 
 impl Individual {
     /// Develops a genome as it is, with no filter (a loaded genome, say).
-    pub fn grow(genome: Genome, params: DevParams) -> Self {
-        let (growth, organism) = develop(&genome, params);
+    pub fn grow(genome: Genotype, params: DevParams) -> Self {
+        let (growth, body_plan) = genome.grow(params);
         Individual {
-            body_plan: organism.body_plan(),
+            body_plan,
             genome,
             growth,
             draws: 1,
@@ -173,11 +191,18 @@ impl Individual {
     /// every actuated hinge moves.
     pub fn moving_hinges(&self, controller: Controller) -> usize {
         let actuated = self.body_plan.motors_per_hinge().into_iter().map(|m| m > 0);
-        if controller == Controller::Oscillator {
+        if self.genome.controller(controller) == Controller::Oscillator {
             return actuated.filter(|&a| a).count();
         }
-        let drives = HingeDrive::grown(controller, &self.genome, &self.growth);
-        actuated.zip(moving(drives)).filter(|&(a, m)| a && m).count()
+        actuated
+            .zip(moving(self.drives(controller)))
+            .filter(|&(a, m)| a && m)
+            .count()
+    }
+
+    /// The drive of each of its hinges (body-plan order) when `controller` is chosen.
+    pub fn drives(&self, controller: Controller) -> Vec<super::controller::HingeDrive> {
+        self.genome.drives(controller, &self.growth)
     }
 }
 
@@ -216,7 +241,7 @@ impl Taken {
 /// Draws genomes until one passes `viability` (and, with distinct bodies, repeats nobody in
 /// `taken`) or [`MAX_DRAWS`] are spent; the kept robot's body joins `taken`.
 pub fn draw_until_viable(
-    mut draw: impl FnMut() -> Genome,
+    mut draw: impl FnMut() -> Genotype,
     nursery: Nursery,
     taken: &mut Taken,
 ) -> Individual {
@@ -224,6 +249,7 @@ pub fn draw_until_viable(
         params,
         viability,
         controller,
+        ..
     } = nursery;
     let mut draws = 0;
     loop {
@@ -248,7 +274,8 @@ pub fn random_generation(seed: u64, nursery: Nursery) -> Vec<Individual> {
     (0..GENERATION_SIZE)
         .map(|slot| {
             let mut rng = slot_rng(seed, slot);
-            draw_until_viable(|| Genome::random(&mut rng), nursery, &mut taken)
+            let encoding = nursery.encoding;
+            draw_until_viable(|| Genotype::random(encoding, &mut rng), nursery, &mut taken)
         })
         .collect()
 }
@@ -256,7 +283,7 @@ pub fn random_generation(seed: u64, nursery: Nursery) -> Vec<Individual> {
 /// Nine viable mutants of `parent` (whose body is `parent_plan`), slot k drawn from stream k
 /// of `seed`.
 pub fn offspring(
-    (parent, parent_plan): (&Genome, &BodyPlan),
+    (parent, parent_plan): (&Genotype, &BodyPlan),
     rate: MutationRate,
     seed: u64,
     nursery: Nursery,
@@ -268,7 +295,7 @@ pub fn offspring(
 /// Viable mutants of `parent` for slots `first..9`, slot k drawn from stream k of `seed`,
 /// each differing (with distinct bodies on) from what `taken` holds and from each other.
 pub fn mutants(
-    parent: &Genome,
+    parent: &Genotype,
     (rate, seed): (MutationRate, u64),
     nursery: Nursery,
     taken: &mut Taken,
@@ -277,7 +304,7 @@ pub fn mutants(
     (first..GENERATION_SIZE)
         .map(|slot| {
             let mut rng = slot_rng(seed, slot);
-            draw_until_viable(|| mutate(parent, rate, &mut rng), nursery, taken)
+            draw_until_viable(|| parent.mutate(rate, nursery.params, &mut rng), nursery, taken)
         })
         .collect()
 }
@@ -385,7 +412,7 @@ mod tests {
             ..Viability::OFF
         };
         let r = draw_until_viable(
-            || Genome::random(&mut crate::model::seeded_rng(5)),
+            || Genotype::random(Encoding::Grn, &mut crate::model::seeded_rng(5)),
             with(impossible),
             &mut Taken::default(),
         );

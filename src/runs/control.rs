@@ -1,8 +1,8 @@
 //! Every hinge's target at every 20 Hz tick from t = 5 s, worked out from the genome alone (no
 //! physics): what `control` prints and what an export gives a builder to program.
 
-use crate::model::controller::{self, Controller, HingeDrive, TICK_HZ};
-use crate::model::{BodyPlan, Genome, Growth};
+use crate::model::controller::{self, Controller, TICK_HZ};
+use crate::model::{BodyPlan, Genotype, GrowthLog};
 use serde::Serialize;
 
 /// The `control --json` document.
@@ -20,8 +20,9 @@ pub struct HingeTargets {
     pub hinge: usize,
     /// Its block in the body plan.
     pub block: usize,
-    /// The stem cell that made it.
-    pub stem: u32,
+    /// The stem cell that made it (none for a direct genome's servo).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stem: Option<u32>,
     pub actuated: bool,
     pub moving: bool,
     pub targets_rad: Vec<f64>,
@@ -31,12 +32,13 @@ impl ControlDocument {
     /// Every hinge of `growth`'s body at every tick of `seconds` from t = 5 s.
     pub fn of(
         controller: Controller,
-        genome: &Genome,
-        growth: &Growth,
+        genome: &Genotype,
+        grown: &GrowthLog,
         plan: &BodyPlan,
         seconds: f64,
     ) -> Self {
-        let drives = || HingeDrive::grown(controller, genome, growth);
+        let controller = genome.controller(controller);
+        let drives = || genome.drives(controller, grown);
         let targets = controller::tick_targets(drives(), seconds);
         let moving = controller::moving(drives());
         let motors = plan.motors_per_hinge();
@@ -48,7 +50,7 @@ impl ControlDocument {
             .map(|(hinge, (block, targets_rad))| HingeTargets {
                 hinge,
                 block,
-                stem: growth.births[hinge].stem,
+                stem: grown.growth().map(|g| g.births[hinge].stem),
                 actuated: motors[hinge] > 0,
                 moving: motors[hinge] > 0 && moving[hinge],
                 targets_rad,

@@ -7,7 +7,7 @@ use crate::breeding::search::CurvePoint;
 use crate::breeding::{Outsider, Population, SearchPlan, SearchRecord, Settings};
 use crate::model::measures::Morphology;
 use crate::model::viability::{Individual, Taken, draw_until_viable};
-use crate::model::{Genome, mutate, slot_rng};
+use crate::model::{Genotype, slot_rng};
 use crate::sim::monitor::measured_robots;
 use crate::sim::physics::steps_in;
 use crate::sim::{headless_app_on, run_steps};
@@ -28,7 +28,7 @@ pub struct Search {
     pub settings: Settings,
     pub plan: SearchPlan,
     /// Generation 0 is mutants of this genome, else random genomes.
-    pub from: Option<Genome>,
+    pub from: Option<Genotype>,
     pub threads: usize,
 }
 
@@ -159,11 +159,10 @@ fn first_generation(search: &Search) -> Vec<(Individual, u32, usize)> {
     (0..search.plan.population)
         .map(|slot| {
             let mut rng = slot_rng(seed, slot);
+            let (rate, params, encoding) = (search.settings.rate, nursery.params, nursery.encoding);
             let individual = match &search.from {
-                Some(g) => {
-                    draw_until_viable(|| mutate(g, search.settings.rate, &mut rng), nursery, &mut taken)
-                }
-                None => draw_until_viable(|| Genome::random(&mut rng), nursery, &mut taken),
+                Some(g) => draw_until_viable(|| g.mutate(rate, params, &mut rng), nursery, &mut taken),
+                None => draw_until_viable(|| Genotype::random(encoding, &mut rng), nursery, &mut taken),
             };
             (individual, 0, slot)
         })
@@ -183,7 +182,8 @@ fn children(search: &Search, parents: &[Evaluated], generation: u32) -> Vec<(Ind
             );
             let parent = &parents[a.min(b)].individual;
             let mut taken = Taken::with_parent(&parent.body_plan);
-            let draw = || mutate(&parent.genome, search.settings.rate, &mut rng);
+            let params = search.settings.params;
+            let draw = || parent.genome.mutate(search.settings.rate, params, &mut rng);
             (
                 draw_until_viable(draw, search.settings.nursery(), &mut taken),
                 generation,
@@ -314,7 +314,7 @@ impl Evolution {
             .map(|(k, r)| Outsider {
                 source: format!("{name} best {}", k + 1),
                 genome: r.individual.genome.clone(),
-                params: r.individual.growth.params,
+                params: r.individual.growth.params(),
                 controller: s.controller,
             })
             .collect();
@@ -422,7 +422,7 @@ fn best_genome(name: &str, search: &Search, r: &Evaluated) -> crate::files::Save
     };
     crate::files::SavedGenome::new(
         r.individual.genome.clone(),
-        r.individual.growth.params,
+        r.individual.growth.params(),
         s.controller,
         provenance,
     )

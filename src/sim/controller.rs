@@ -45,7 +45,7 @@ fn attach(
         };
         let all = drives
             .entry(robot.slot)
-            .or_insert_with(|| HingeDrive::grown(controller, &individual.genome, &individual.growth));
+            .or_insert_with(|| individual.drives(controller));
         // A body built by hand, not grown from its genome, has hinges without births: they
         // keep the paper's oscillator.
         let drive = all

@@ -9,7 +9,7 @@ use crate::breeding::{Grown, Population, SearchPlan, Session, Settings};
 use crate::files::saved_genomes;
 use crate::files::{self, FileError};
 use crate::model::viability::ViabilityError;
-use crate::model::{Controller, Viability};
+use crate::model::{Controller, Encoding, Viability};
 use crate::sim::breed::{Breed, BreedRefused, Breeder};
 use std::path::PathBuf;
 use std::time::SystemTime;
@@ -30,6 +30,8 @@ pub struct GuiRequest {
     pub saved_genomes: PathBuf,
     /// Generation 0's controller, and New random's until the settings say otherwise.
     pub controller: Controller,
+    /// Generation 0's encoding, and New random's.
+    pub encoding: Encoding,
     pub min_moving_hinges: usize,
     /// The first plan of Evolve automatically (A).
     pub search_plan: SearchPlan,
@@ -138,6 +140,7 @@ impl GuiRequest {
         let mut population = Population::random(Settings {
             seed: self.seed,
             controller: self.controller,
+            encoding: self.encoding,
             viability,
             ..Settings::default()
         });
@@ -171,7 +174,7 @@ impl GuiRequest {
         if !(1..=robots).contains(&k) {
             return Err(GuiError::NoSuchRobot(k, robots));
         }
-        let last = population.robots()[k - 1].growth.steps.len();
+        let last = population.robots()[k - 1].growth.steps();
         match self.replay_step {
             Some(step) if step > last => Err(GuiError::NoSuchStep {
                 step,

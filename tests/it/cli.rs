@@ -6,7 +6,7 @@ use std::io::Write;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-fn watchmaker(args: &[&str], dir: &Path) -> Output {
+pub(crate) fn watchmaker(args: &[&str], dir: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_watchmaker"))
         .args(args)
         .current_dir(dir)
@@ -27,7 +27,7 @@ fn with_stdin(args: &[&str], dir: &Path, input: &[u8]) -> Output {
     child.wait_with_output().unwrap()
 }
 
-fn ok(out: &Output) -> String {
+pub(crate) fn ok(out: &Output) -> String {
     assert!(
         out.status.success(),
         "failed: {}",
@@ -36,7 +36,7 @@ fn ok(out: &Output) -> String {
     String::from_utf8(out.stdout.clone()).unwrap()
 }
 
-fn stderr(out: &Output) -> String {
+pub(crate) fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
@@ -297,8 +297,8 @@ fn bad_files_give_one_line_naming_the_problem_and_no_panic() {
         ),
         (
             "newer.json",
-            edited(&|d| d["format_version"] = 3.into()),
-            "format_version 3 is newer than this Watchmaker reads (2)",
+            edited(&|d| d["format_version"] = 4.into()),
+            "format_version 4 is newer than this Watchmaker reads (3)",
         ),
         (
             "tag300.json",
@@ -819,7 +819,7 @@ fn grn_and_sine_runs_are_identical_on_any_number_of_threads_and_drive_their_own_
             .find(|p| p.to_string_lossy().contains("gen0-"))
             .unwrap();
         let saved = watchmaker::files::load(&picked).unwrap();
-        assert_eq!((saved.format_version, saved.controller.name()), (2, controller));
+        assert_eq!((saved.format_version, saved.controller.name()), (3, controller));
         let session =
             watchmaker::files::load_session(&dir.path().join(format!("{controller}1/session.ron"))).unwrap();
         let regrown = session.regrow(session.current).unwrap();
@@ -988,7 +988,7 @@ fn a_version_1_genome_opens_as_the_oscillator_and_stays_as_it_was() {
     let copy = watchmaker::files::load(&dir.path().join("v2.json")).unwrap();
     assert_eq!(
         (copy.format_version, copy.controller),
-        (2, watchmaker::model::Controller::Oscillator)
+        (3, watchmaker::model::Controller::Oscillator)
     );
     assert_eq!(std::fs::read(PANIC_GENOME).unwrap(), before, "unchanged on disk");
 }

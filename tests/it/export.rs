@@ -15,6 +15,7 @@ use watchmaker::files::saved_genomes::{self, saved_genome};
 use watchmaker::files::{self, Development};
 use watchmaker::model::Controller;
 use watchmaker::model::controller::{HingeDrive, tick_targets};
+use watchmaker::model::diff::GenotypeDiff;
 use watchmaker::model::{Block, BlockKind, BodyPlan, Voxel};
 use watchmaker::sim::assembly::Assembly;
 
@@ -73,7 +74,7 @@ fn export_writes_ron_json_and_the_body_plan_of_each_chosen_robot() {
         let body: Development =
             serde_json::from_str(&fs::read_to_string(&files[per_robot - 1]).unwrap()).unwrap();
         assert_eq!(body.blocks, p.robots()[slot].body_plan.blocks);
-        assert_eq!(body.steps, p.robots()[slot].growth.steps);
+        assert_eq!(body.steps, p.robots()[slot].growth.growth().unwrap().steps);
     }
     let again = export_of(dir.path(), &p, &[1], t).unwrap();
     assert_eq!(
@@ -106,7 +107,10 @@ fn an_export_of_mutants_says_what_mutated_in_each() {
     let expected = p.difference(1).unwrap();
     assert_eq!(
         diff["genome"]["checkpoints_changed"],
-        expected.genome.checkpoints_changed
+        match &expected.genome {
+            GenotypeDiff::Grn(g) => g.checkpoints_changed,
+            other => panic!("a GRN lineage's diff: {other:?}"),
+        }
     );
     assert_eq!(diff["body"]["blocks_after"], p.robots()[1].body_plan.blocks.len());
     assert!(
@@ -218,14 +222,7 @@ fn the_bundle_carries_the_servo_program_of_each_controller() {
                 .cloned()
         };
         let robot = &p.robots()[3];
-        let drives = || {
-            HingeDrive::all(
-                controller,
-                &robot.genome,
-                &robot.growth.births,
-                robot.growth.params.max_stem_cells,
-            )
-        };
+        let drives = || robot.drives(controller);
         let hinges = fs::read_to_string(file("-hinges.csv").unwrap()).unwrap();
         let mut rows = hinges.lines();
         assert!(rows.next().unwrap().ends_with(",amplitude_rad,phase_rad"));

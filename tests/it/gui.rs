@@ -501,6 +501,56 @@ fn render_draws_each_body_offscreen_and_tiles_a_sheet_without_replacing_files() 
         dir.path().join("pics/sheet-1.png").is_file(),
         "the first sheet is kept"
     );
+    render_a_direct_genome(dir.path());
+}
+
+/// A direct genome's body (SPEC 11) pictured like any other: robot 2 of the direct seed 1
+/// is three servos, so orange hinges and blue motors.
+fn render_a_direct_genome(dir: &Path) {
+    let run = |args: &[&str]| {
+        let out = Command::new("xvfb-run")
+            .args([
+                "-a",
+                "-s",
+                "-screen 0 640x480x24",
+                env!("CARGO_BIN_EXE_watchmaker"),
+            ])
+            .args(args)
+            .current_dir(dir)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    };
+    run(&[
+        "population",
+        "--encoding",
+        "direct",
+        "--seed",
+        "1",
+        "--out",
+        "direct",
+    ]);
+    run(&[
+        "render",
+        "direct/gen0-robot2.ron",
+        "--out",
+        "direct-pics",
+        "--size",
+        "200x150",
+    ]);
+    let picture = image::open(dir.join("direct-pics/gen0-robot2.png"))
+        .unwrap()
+        .to_rgb8();
+    let rgb: Vec<[u8; 3]> = picture.pixels().map(|p| p.0).collect();
+    let orange = rgb
+        .iter()
+        .filter(|p| i32::from(p[0]) > i32::from(p[2]) + 60)
+        .count();
+    let blue = rgb
+        .iter()
+        .filter(|p| i32::from(p[2]) > i32::from(p[0]) + 60)
+        .count();
+    assert!(orange > 20 && blue > 20, "orange {orange}, blue {blue}");
 }
 
 #[test]

@@ -1,10 +1,12 @@
 //! One integration-test binary (it links once), a file per layer as `src/` has them:
 //! breeding (sessions), sim (the physics and the arena in a headless app), files (on disk),
 //! export, runs (headless runs, picks, trials), view (the window's handlers, headless), gui
-//! (the real window under Xvfb) and cli (the commands as a user runs them).
+//! (the real window under Xvfb), cli (the commands as a user runs them) and direct (the
+//! direct encoding through every layer).
 
 mod breeding;
 mod cli;
+mod direct;
 mod export;
 mod files;
 mod gui;

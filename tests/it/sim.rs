@@ -6,7 +6,9 @@ use bevy_rapier3d::prelude::*;
 use std::f32::consts::FRAC_PI_3;
 use watchmaker::breeding::{Population, Settings};
 use watchmaker::files::saved_genomes::saved_genome;
-use watchmaker::model::{Block, BlockKind, BodyPlan, DevParams, Genome, Individual, Voxel, seeded_rng};
+use watchmaker::model::{
+    Block, BlockKind, BodyPlan, DevParams, Genome, Genotype, Individual, Voxel, seeded_rng,
+};
 use watchmaker::sim::arena::{Hinge, PartOf, Robot, Segment};
 use watchmaker::sim::assembly::Assembly;
 use watchmaker::sim::breed::{Breed, Current};
@@ -49,7 +51,10 @@ fn app_solved_by(plans: Vec<BodyPlan>, effort: SolverEffort) -> App {
         .into_iter()
         .map(|body_plan| Individual {
             body_plan,
-            ..Individual::grow(Genome::random(&mut seeded_rng(0)), DevParams::default())
+            ..Individual::grow(
+                Genotype::Grn(Genome::random(&mut seeded_rng(0))),
+                DevParams::default(),
+            )
         })
         .collect();
     let mut app = headless_app(Population::from_individuals(settings, robots));
@@ -914,7 +919,6 @@ fn the_adopted_large_population_keeps_its_joints_within_their_stops_and_together
 #[test]
 fn every_actuated_hinge_is_driven_by_its_lineages_controller() {
     use watchmaker::model::Controller;
-    use watchmaker::model::controller::HingeDrive;
     use watchmaker::sim::controller::HingeControl;
     for controller in [Controller::Grn, Controller::Sine, Controller::Oscillator] {
         let population = Population::random(Settings {
@@ -932,13 +936,7 @@ fn every_actuated_hinge_is_driven_by_its_lineages_controller() {
         for (hinge, control, link) in q.iter(app.world()) {
             let slot = robots.get(app.world(), link.0).unwrap().slot;
             let r = &population.robots()[slot];
-            let mut drive = HingeDrive::all(
-                controller,
-                &r.genome,
-                &r.growth.births,
-                r.growth.params.max_stem_cells,
-            )
-            .remove(hinge.hinge);
+            let mut drive = r.drives(controller).remove(hinge.hinge);
             // The last step taken was 419: its target is the one the servo holds.
             let expected = (0..420).map(|s| drive.target(s)).last().unwrap() as f32;
             if hinge.actuated {

@@ -498,7 +498,7 @@ fn every_ui_action_is_handled_in_each_mode_it_can_arrive_in() {
 }
 
 /// `watchmaker gui --saved-genomes DIR`.
-fn gui_request(dir: &Path) -> GuiRequest {
+pub(crate) fn gui_request(dir: &Path) -> GuiRequest {
     GuiRequest {
         open: None,
         session: None,
@@ -509,6 +509,7 @@ fn gui_request(dir: &Path) -> GuiRequest {
         after_frames: 1,
         saved_genomes: dir.to_path_buf(),
         controller: watchmaker::model::Controller::Oscillator,
+        encoding: watchmaker::model::Encoding::Grn,
         min_moving_hinges: 1,
         search_plan: SearchPlan::default(),
     }
@@ -538,7 +539,7 @@ fn the_window_opened_on_a_genome_file_starts_from_it_as_load_does() {
     assert!(!path.exists(), "written at the first change, not before");
 }
 
-fn genomes(app: &App) -> Vec<watchmaker::model::Genome> {
+fn genomes(app: &App) -> Vec<watchmaker::model::Genotype> {
     let population = app.world().resource::<Current<Population>>();
     population.robots().iter().map(|r| r.genome.clone()).collect()
 }
@@ -717,7 +718,60 @@ fn the_settings_choose_the_controller_of_the_next_generation() {
     let saved = dir.path().join("gen1-robot5.ron");
     let saved = watchmaker::files::load(&saved)
         .unwrap_or_else(|e| panic!("{e}: {:?}", app.world().resource::<Status>().text));
-    assert_eq!((saved.format_version, saved.controller), (2, Controller::Sine));
+    assert_eq!((saved.format_version, saved.controller), (3, Controller::Sine));
+}
+
+/// New random with the direct encoding set draws direct genomes; a pick mutates them by
+/// SPEC 11, the cards say so, and Save then Load brings one back unchanged.
+#[test]
+fn the_settings_choose_the_direct_encoding_and_its_picks_mutate_by_spec_11() {
+    use watchmaker::model::diff::GenotypeDiff;
+    use watchmaker::model::{Controller, Encoding};
+    use watchmaker::view::cards::Cards;
+    let dir = Scratch::new("view-direct");
+    let mut app = controls_app(dir.path());
+    let settings = Settings {
+        encoding: Encoding::Direct,
+        controller: Controller::Sine,
+        ..Settings::default()
+    };
+    let configure = BreedAction::Configure {
+        settings,
+        next_seed: 3,
+    };
+    send(&mut app, UiAction::Breed(configure));
+    send(&mut app, UiAction::Breed(BreedAction::NewRandom));
+    let direct = |app: &App| genomes(app).iter().all(|g| g.encoding() == Encoding::Direct);
+    assert!(direct(&app), "New random draws direct genomes");
+    send(&mut app, UiAction::View(ViewAction::Select(4)));
+    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    let population = app.world().resource::<Current<Population>>().0.clone();
+    assert_eq!(population.generation(), 1);
+    assert!(direct(&app), "their mutants too");
+    let difference = population.difference(2).unwrap();
+    assert!(
+        matches!(difference.genome, GenotypeDiff::Direct(_)),
+        "{difference:?}"
+    );
+    let cards = app.world().resource::<Cards>();
+    assert!(
+        cards
+            .robots
+            .values()
+            .all(|c| c.encoding == Encoding::Direct && c.controller == Controller::Sine)
+    );
+    send(&mut app, UiAction::View(ViewAction::Select(3)));
+    send(&mut app, UiAction::File(FileAction::Save));
+    let file = dir.path().join("gen1-robot4.ron");
+    let saved = watchmaker::files::load(&file).unwrap();
+    assert_eq!(saved.genome, population.robots()[3].genome);
+    send(&mut app, UiAction::Breed(BreedAction::Load(file)));
+    let loaded = app.world().resource::<Current<Population>>().0.clone();
+    assert_eq!(
+        (loaded.generation(), &loaded.robots()[0].genome),
+        (2, &saved.genome)
+    );
+    assert!(direct(&app), "a loaded direct genome's mutants are direct");
 }
 
 /// Evolve automatically runs off the frame loop from the selected robot, the arena running

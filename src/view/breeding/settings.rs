@@ -1,11 +1,12 @@
-//! The settings for the next generation, at the foot of the side panel: the controller,
-//! mutation rate, development limits, viability and the seed New random uses next.
+//! The settings for the next generation, at the foot of the side panel: the encoding, the
+//! controller, mutation rate, development limits, viability and the seed New random uses next.
 
 use super::NextSeed;
 use crate::breeding::{Population, Settings};
+use crate::model::direct::MAX_NODES;
 use crate::model::growth::{MAX_STEM_CELLS_LIMIT, MAX_STEPS_LIMIT};
 use crate::model::mutation::RATE_RANGE;
-use crate::model::{Controller, DevParams, MutationRate};
+use crate::model::{Controller, DevParams, Encoding, MutationRate};
 use crate::sim::breed::Current;
 use crate::view::Mode;
 use crate::view::actions::{BreedAction, UiAction};
@@ -39,17 +40,7 @@ pub fn settings_ui(ui: &mut egui::Ui, view: &SettingsView, actions: &mut Message
 }
 
 fn settings_grid(ui: &mut egui::Ui, settings: &mut Settings, next_seed: &mut u64) {
-    ui.label("controller");
-    egui::ComboBox::from_id_salt("controller")
-        .selected_text(settings.controller.name())
-        .show_ui(ui, |ui| {
-            for c in Controller::ALL {
-                ui.selectable_value(&mut settings.controller, c, c.name());
-            }
-        })
-        .response
-        .on_hover_text("what drives the hinges of New random and Evolve's robots");
-    ui.end_row();
+    genome_rows(ui, settings);
     let mut rate = settings.rate.get();
     ui.label("mutation rate");
     ui.add(
@@ -62,16 +53,7 @@ fn settings_grid(ui: &mut egui::Ui, settings: &mut Settings, next_seed: &mut u64
     if let Ok(rate) = MutationRate::new(rate) {
         settings.rate = rate;
     }
-    let (mut steps, mut stems) = (settings.params.max_steps, settings.params.max_stem_cells);
-    ui.label("max steps");
-    ui.add(egui::DragValue::new(&mut steps).range(1..=MAX_STEPS_LIMIT));
-    ui.end_row();
-    ui.label("max stem cells");
-    ui.add(egui::DragValue::new(&mut stems).range(1..=MAX_STEM_CELLS_LIMIT));
-    ui.end_row();
-    if let Ok(params) = DevParams::new(steps, stems) {
-        settings.params = params;
-    }
+    limit_rows(ui, settings);
     ui.label("min blocks");
     ui.add(egui::DragValue::new(&mut settings.viability.min_blocks).range(0..=10_000));
     ui.end_row();
@@ -89,4 +71,57 @@ fn settings_grid(ui: &mut egui::Ui, settings: &mut Settings, next_seed: &mut u64
     ui.label("seed of New random");
     ui.add(egui::DragValue::new(next_seed));
     ui.end_row();
+}
+
+/// The encoding New random draws, and the controller (a direct genome's is always sine).
+fn genome_rows(ui: &mut egui::Ui, settings: &mut Settings) {
+    ui.label("genome");
+    egui::ComboBox::from_id_salt("encoding")
+        .selected_text(settings.encoding.name())
+        .show_ui(ui, |ui| {
+            for e in Encoding::ALL {
+                ui.selectable_value(&mut settings.encoding, e, e.name());
+            }
+        })
+        .response
+        .on_hover_text(
+            "grn: grown by the paper's development; direct: a tree of cubes and servos (New random)",
+        );
+    ui.end_row();
+    if settings.encoding == Encoding::Direct {
+        settings.controller = Controller::Sine;
+    }
+    ui.label("controller");
+    ui.add_enabled_ui(settings.encoding == Encoding::Grn, |ui| {
+        egui::ComboBox::from_id_salt("controller")
+            .selected_text(settings.controller.name())
+            .show_ui(ui, |ui| {
+                for c in Controller::ALL {
+                    ui.selectable_value(&mut settings.controller, c, c.name());
+                }
+            })
+            .response
+            .on_hover_text("what drives the hinges of New random and Evolve's robots");
+    });
+    ui.end_row();
+}
+
+/// Development's limits: steps and stem cells for a GRN, modules for a direct genome.
+fn limit_rows(ui: &mut egui::Ui, settings: &mut Settings) {
+    let mut p: DevParams = settings.params;
+    if settings.encoding == Encoding::Direct {
+        ui.label("max modules");
+        ui.add(egui::DragValue::new(&mut p.max_modules).range(1..=MAX_NODES));
+        ui.end_row();
+    } else {
+        ui.label("max steps");
+        ui.add(egui::DragValue::new(&mut p.max_steps).range(1..=MAX_STEPS_LIMIT));
+        ui.end_row();
+        ui.label("max stem cells");
+        ui.add(egui::DragValue::new(&mut p.max_stem_cells).range(1..=MAX_STEM_CELLS_LIMIT));
+        ui.end_row();
+    }
+    if p.validate().is_ok() {
+        settings.params = p;
+    }
 }

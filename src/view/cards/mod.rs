@@ -7,9 +7,9 @@
 pub mod panel;
 
 use crate::breeding::{Population, Session};
-use crate::model::Controller;
 use crate::model::diff::Difference;
 use crate::model::measures::Morphology;
+use crate::model::{Controller, Encoding};
 use crate::sim::arena::Robot;
 use crate::sim::breed::{Current, GenerationStarted};
 use crate::sim::monitor::RobotMeasure;
@@ -112,6 +112,8 @@ pub struct RobotCard {
     pub trace: Vec<[f64; 2]>,
     /// What drives its hinges, and how many of its actuated hinges move under it.
     pub controller: Controller,
+    /// Its kind of genome.
+    pub encoding: Encoding,
     pub moving_hinges: usize,
     /// Each actuated hinge's (seconds, radians) of target and of measured angle, by hinge
     /// number, for the plots.
@@ -195,14 +197,16 @@ fn deal_cards(
         .enumerate()
         .map(|(slot, morphology)| {
             let mutation = population.difference(slot).as_ref().map(Mutation::of);
-            let controller = population.current().settings.controller;
+            let robot = &population.robots()[slot];
+            let controller = robot.genome.controller(population.current().settings.controller);
             let card = RobotCard {
                 morphology,
                 mutation,
                 export: false,
                 trace: Vec::new(),
                 controller,
-                moving_hinges: population.robots()[slot].moving_hinges(controller),
+                encoding: robot.genome.encoding(),
+                moving_hinges: robot.moving_hinges(controller),
                 hinges: BTreeMap::new(),
             };
             (slot, card)

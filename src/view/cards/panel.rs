@@ -75,8 +75,8 @@ fn robot_card(ui: &mut egui::Ui, view: &CardsView, slot: usize, actions: &mut Me
     measures_line(ui, &card.morphology);
     // A line of its own: beside the export box it ran under the box and took its clicks.
     let controller = format!(
-        "{} controller · {} of {} actuated hinges move",
-        card.controller, card.moving_hinges, card.morphology.actuated_hinges
+        "{} genome · {} controller · {} of {} actuated hinges move",
+        card.encoding, card.controller, card.moving_hinges, card.morphology.actuated_hinges
     );
     ui.label(RichText::new(controller).small());
     if let Some((_, m)) = spawned.filter(|(_, m)| m.joints_gave_way()) {

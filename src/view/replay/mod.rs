@@ -9,7 +9,7 @@ pub mod panel;
 use crate::breeding::Population;
 use crate::model::body_plan::BLOCK_EDGE_M;
 use crate::model::growth::{ActionTable, Cell, Organism};
-use crate::model::{BodyPlan, Growth, Voxel};
+use crate::model::{BodyPlan, GrowthLog, Voxel};
 use crate::sim::arena::{Arena, Segment};
 use crate::sim::assembly::grid_offset_m;
 use crate::sim::breed::Current;
@@ -32,7 +32,9 @@ pub const STEPS_PER_S_RANGE: (f32, f32) = (0.25, 20.0);
 #[derive(Resource, Debug)]
 pub struct Replay {
     pub slot: usize,
-    growth: Growth,
+    growth: GrowthLog,
+    /// What `growth` grew; a direct genome's replay lays its blocks.
+    plan: BodyPlan,
     pub table: ActionTable,
     /// Shown: the organism after `step` development steps (row `step` of the table).
     pub step: usize,
@@ -47,16 +49,17 @@ pub struct Replay {
 
 impl Replay {
     /// The replay of robot `slot`'s growth, its grown organism (`plan`) standing on `pad`.
-    pub fn new(slot: usize, growth: Growth, plan: &BodyPlan, pad: Vec3, step: Option<usize>) -> Replay {
+    pub fn new(slot: usize, growth: GrowthLog, plan: &BodyPlan, pad: Vec3, step: Option<usize>) -> Replay {
         let (lo, hi) = plan.bounding_box();
         // Stand the grown organism on its pad; every earlier step fits inside its box.
         let centre = grid_offset_m(lo).midpoint(grid_offset_m(hi));
         let origin = Vec3::new(pad.x - centre.x, (0.5 - lo.y as f32) * EDGE_M, pad.z - centre.z);
-        let last = growth.steps.len();
+        let last = growth.steps();
         Replay {
             slot,
             table: growth.action_table(),
             growth,
+            plan: plan.clone(),
             step: step.map_or(0, |s| s.min(last)),
             // Opened at a chosen step it waits there; opened from the panel it plays.
             playing: step.is_none(),
@@ -67,9 +70,27 @@ impl Replay {
         }
     }
 
+    /// The action table's column names.
+    pub fn table_header(&self) -> Vec<String> {
+        self.growth
+            .table_header(self.table.rows.first().map_or(0, Vec::len))
+    }
+
+    /// What the scene's colours and marks mean.
+    pub fn legend(&self) -> &'static str {
+        match self.growth {
+            GrowthLog::Grn(_) => {
+                "green: stem cells, arrow: division plan d, tick: u · grey noop, orange hinge, blue motor"
+            }
+            GrowthLog::Direct { .. } => {
+                "one module a step, in node order · grey cube; a servo is its orange hinge and blue motor"
+            }
+        }
+    }
+
     /// The last step: the grown organism.
     pub fn last_step(&self) -> usize {
-        self.growth.steps.len()
+        self.growth.steps()
     }
 
     pub fn set_step(&mut self, step: usize) {
@@ -81,7 +102,7 @@ impl Replay {
         if self.shown.as_ref().is_some_and(|(step, _)| *step == self.step) {
             return None;
         }
-        self.growth.organism_at(self.step).ok()
+        self.growth.organism_at(&self.plan, self.step).ok()
     }
 
     /// Where the stem cells are, for their labels: world position and "s<id>".

@@ -107,12 +107,7 @@ fn controls(ui: &mut egui::Ui, replay: &Replay, actions: &mut MessageWriter<UiAc
             send(ReplayControl::Leave);
         }
     });
-    ui.label(
-        RichText::new(
-            "green: stem cells, arrow: division plan d, tick: u · grey noop, orange hinge, blue motor",
-        )
-        .small(),
-    );
+    ui.label(RichText::new(replay.legend()).small());
 }
 
 fn action_table(ui: &mut egui::Ui, replay: &Replay, scrolled_to: &mut Option<usize>) {
@@ -130,8 +125,8 @@ fn action_table(ui: &mut egui::Ui, replay: &Replay, scrolled_to: &mut Option<usi
         };
         grid("action-table-header").show(ui, |ui| {
             ui.label(RichText::new("step").strong());
-            for s in 0..columns {
-                ui.label(RichText::new(format!("s{s}")).strong());
+            for name in replay.table_header() {
+                ui.label(RichText::new(name).strong());
             }
             ui.end_row();
         });
