@@ -5,7 +5,7 @@ use super::args::{ConvertArgs, DevelopArgs, DiffArgs, MutateArgs, OutputArgs, Ra
 use super::{CliError, note_written};
 use crate::files::{self, Development, Format, Provenance, SavedGenome, to_text};
 use crate::model::diff::Difference;
-use crate::model::direct::Module;
+use crate::model::direct::{DirectGenome, Laid, Module};
 use crate::model::{BodyPlan, Controller, DevParams, Genome, Genotype, Growth, GrowthLog, seeded_rng};
 use std::io::{self, Write};
 use std::path::Path;
@@ -36,21 +36,7 @@ pub fn develop(args: &DevelopArgs, out: &mut impl Write) -> Result<(), CliError>
     match (&saved.genome, &grown) {
         (Genotype::Grn(g), GrowthLog::Grn(growth)) => write_summary(out, &args.file, g, growth, &plan)?,
         (Genotype::Direct(d), GrowthLog::Direct { laid, .. }) => {
-            let servos = d
-                .nodes
-                .iter()
-                .filter(|n| matches!(n.module, Module::Servo { .. }));
-            writeln!(
-                out,
-                "direct genome {}: {} nodes ({} servos), at most {} modules expressed",
-                args.file.display(),
-                d.nodes.len() + 1,
-                servos.count(),
-                params.max_modules
-            )?;
-            let expressed = laid.blocks.iter().filter(|b| !b.is_empty()).count();
-            writeln!(out, "modules laid: {expressed} of {}", laid.blocks.len())?;
-            write_body(out, &plan)?;
+            write_direct_summary(out, &args.file, (d, laid), params.max_modules, &plan)?
         }
         _ => unreachable!("a genotype grows its own kind"),
     }
@@ -166,6 +152,30 @@ fn write_summary(
         "\nactions per step and stem cell (Figure 6: SyDn = symmetric division creating stem n, AsD, Diff, Turn R/L/T/B, SpD):"
     )?;
     write!(out, "{table}")
+}
+
+/// `develop`'s text for a direct genome: its nodes, those laid, and the body.
+fn write_direct_summary(
+    out: &mut impl Write,
+    file: &Path,
+    (genome, laid): (&DirectGenome, &Laid),
+    max_modules: usize,
+    plan: &BodyPlan,
+) -> io::Result<()> {
+    let servos = genome
+        .nodes
+        .iter()
+        .filter(|n| matches!(n.module, Module::Servo { .. }));
+    writeln!(
+        out,
+        "direct genome {}: {} nodes ({} servos), at most {max_modules} modules expressed",
+        file.display(),
+        genome.nodes.len() + 1,
+        servos.count(),
+    )?;
+    let expressed = laid.blocks.iter().filter(|b| !b.is_empty()).count();
+    writeln!(out, "modules laid: {expressed} of {}", laid.blocks.len())?;
+    write_body(out, plan)
 }
 
 /// The body's block counts and bounding box.

@@ -13,13 +13,14 @@ use std::path::Path;
 use std::time::SystemTime;
 
 pub fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError> {
+    let (controller, encoding) = args.control.chosen()?;
     let settings = Settings {
         rate: args.rate.rate()?,
         params: args.dev.params(DevParams::default())?,
         viability: args.viability.viability()?,
         seed: args.seed,
-        controller: args.control.chosen()?.0,
-        encoding: args.control.chosen()?.1,
+        controller,
+        encoding,
     };
     let out_dir = args.out.unwrap_or_else(|| {
         Path::new(SAVED_GENOMES_DIR).join(format!("headless-{}", utc_timestamp(SystemTime::now())))

@@ -27,12 +27,13 @@ struct PopulationDocument {
 pub fn population(args: &PopulationArgs, out: &mut impl Write) -> Result<(), CliError> {
     let params = args.dev.params(DevParams::default())?;
     let viability = args.viability.viability()?;
+    let (controller, encoding) = args.control.chosen()?;
     let population = Population::random(Settings {
         seed: args.seed,
         params,
         viability,
-        controller: args.control.chosen()?.0,
-        encoding: args.control.chosen()?.1,
+        controller,
+        encoding,
         ..Settings::default()
     });
     if let Some(dir) = &args.out {

@@ -65,15 +65,9 @@ fn a_direct_generation_is_nine_distinct_viable_robots() {
 /// A scratch folder with `population --encoding direct --seed 1 --out gen` in it.
 fn direct_generation(line: u32) -> Scratch {
     let dir = Scratch::new(&format!("direct-{line}"));
-    let args = [
-        "population",
-        "--encoding",
-        "direct",
-        "--seed",
-        "1",
-        "--out",
-        "gen",
-    ];
+    let args: Vec<&str> = "population --encoding direct --seed 1 --out gen"
+        .split(' ')
+        .collect();
     ok(&watchmaker(&args, dir.path()));
     dir
 }
@@ -150,34 +144,19 @@ fn export_mutate_and_diff_take_a_direct_genome() {
 #[test]
 fn direct_arguments_out_of_place_are_refused_in_one_line() {
     let dir = Scratch::new(&format!("direct-{}", line!()));
-    let refused = |args: &[&str], expected: &str| {
-        let out = watchmaker(args, dir.path());
+    let refused = |line: &str, expected: &str| {
+        let args: Vec<&str> = line.split(' ').collect();
+        let out = watchmaker(&args, dir.path());
         let e = stderr(&out);
         assert!(!out.status.success() && e.contains(expected), "{args:?}: {e}");
         assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
     };
     refused(
-        &[
-            "population",
-            "--seed",
-            "1",
-            "--encoding",
-            "direct",
-            "--controller",
-            "grn",
-        ],
+        "population --seed 1 --encoding direct --controller grn",
         "a direct genome's servos run the sine controller",
     );
     refused(
-        &[
-            "population",
-            "--seed",
-            "1",
-            "--encoding",
-            "direct",
-            "--max-modules",
-            "0",
-        ],
+        "population --seed 1 --encoding direct --max-modules 0",
         "max_modules = 0 is outside 1..=1000",
     );
     let out = watchmaker(
