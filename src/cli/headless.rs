@@ -62,14 +62,13 @@ pub fn write_tables(out: &mut impl Write, run: &HeadlessRun) -> io::Result<()> {
     let s = &run.settings;
     writeln!(
         out,
-        "headless: seed {}{}, {:.2} s per generation, pick {}, mutation rate {}, {} steps, {} stem cells",
+        "headless: seed {}{}, {:.2} s per generation, pick {}, mutation rate {}, {}",
         run.seed,
         controller_note(s.controller),
         run.seconds,
         run.pick,
         s.rate.get(),
-        s.params.max_steps,
-        s.params.max_stem_cells
+        super::population::limits(&s.params, s.encoding)
     )?;
     for g in &run.generations {
         let origin = match (g.parent, &g.adopted) {
