@@ -85,13 +85,9 @@ pub struct GenerationRecord {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub source: Option<String>,
     /// How many of its first robots are genomes from outside, unchanged (0 unless adopted).
-    #[serde(skip_serializing_if = "is_zero")]
+    #[serde(skip_serializing_if = "viability::is_zero")]
     pub outsiders: usize,
     pub settings: Settings,
-}
-
-fn is_zero(n: &usize) -> bool {
-    *n == 0
 }
 
 /// A genome from outside the lineage (a loaded file): the file's name, the genome, the

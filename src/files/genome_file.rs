@@ -5,7 +5,7 @@
 use super::disk::{FileError, write_new};
 use super::text::{Format, ParseError, Peek, load_with, parse, peek, to_text};
 use crate::model::direct::DirectGenome;
-use crate::model::growth::{DevParams, GrowthStep};
+use crate::model::growth::{DevParams, GrowthStep, default_max_modules};
 use crate::model::measures::Morphology;
 use crate::model::{Block, BlockCounts, BodyPlan, Controller, Encoding, Genome, Genotype, GrowthLog};
 use serde::{Deserialize, Serialize};
@@ -80,20 +80,19 @@ struct GenomeFile<G> {
     genome: G,
 }
 
-fn default_max_modules() -> usize {
-    DevParams::default().max_modules
-}
-
 impl<G> GenomeFile<G> {
+    /// The file's genome wrapped as a genotype; a direct genome's controller is sine whatever
+    /// the file says.
     fn saved(self, wrap: fn(G) -> Genotype) -> SavedGenome {
+        let genome = wrap(self.genome);
         SavedGenome {
             format_version: self.format_version,
             max_steps: self.max_steps,
             max_stem_cells: self.max_stem_cells,
             max_modules: self.max_modules,
-            controller: self.controller,
+            controller: genome.controller(self.controller),
             provenance: self.provenance,
-            genome: wrap(self.genome),
+            genome,
         }
     }
 }
@@ -226,8 +225,7 @@ pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, ParseErro
     }
     // The one place development parameters from outside are checked.
     saved.params().validate()?;
-    let controller = saved.genome.controller(saved.controller);
-    Ok(SavedGenome { controller, ..saved })
+    Ok(saved)
 }
 
 /// Loads a genome file; the format comes from the extension, or from the content.
@@ -248,7 +246,10 @@ mod tests {
     use proptest::prelude::*;
 
     fn grn(s: &mut SavedGenome) -> &mut Genome {
-        s.genome.grn_mut().expect("a GRN genome")
+        match &mut s.genome {
+            Genotype::Grn(g) => g,
+            Genotype::Direct(_) => panic!("a GRN genome"),
+        }
     }
 
     fn saved(seed: u64) -> SavedGenome {

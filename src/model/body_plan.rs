@@ -84,7 +84,6 @@ impl BodyPlan {
         c
     }
 
-    /// Smallest and largest voxel coordinate on each axis.
     /// Modules as SPEC 11 counts them: a noop block is a cube, a hinge (with its motor) a
     /// servo.
     pub fn modules(&self) -> usize {
@@ -92,6 +91,7 @@ impl BodyPlan {
         c.noop + c.hinge
     }
 
+    /// Smallest and largest voxel coordinate on each axis.
     pub fn bounding_box(&self) -> (Voxel, Voxel) {
         let first = self.blocks.first().map_or(Voxel::zeros(), |b| b.pos);
         self.blocks

@@ -185,16 +185,12 @@ impl DirectGenome {
             let axis = axis.map(|x| x as u64);
             ints.into_iter().chain(axis).chain([a.to_bits(), p.to_bits()])
         });
-        words
-            .flat_map(u64::to_le_bytes)
-            .fold(0xcbf2_9ce4_8422_2325, |h, b| {
-                (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-            })
+        super::genome::fnv1a(words.flat_map(u64::to_le_bytes))
     }
 
-    /// The expressed servos' (amplitude, phase), in node order: hinge k's sinusoid.
-    pub fn sinusoids(&self, max_modules: usize) -> Vec<(f64, f64)> {
-        let (_, laid) = self.develop(max_modules);
+    /// The expressed servos' (amplitude, phase), in node order, of the body `laid` records
+    /// (from [`DirectGenome::develop`]): hinge k's sinusoid.
+    pub fn sinusoids(&self, laid: &Laid) -> Vec<(f64, f64)> {
         self.nodes
             .iter()
             .zip(&laid.blocks[1..])
@@ -552,7 +548,7 @@ mod tests {
             voxels.dedup();
             prop_assert_eq!(voxels.len(), plan.blocks.len(), "two blocks share a voxel");
             prop_assert!(laid.blocks.iter().filter(|b| !b.is_empty()).count() <= max);
-            prop_assert_eq!(genome.sinusoids(max).len(), plan.hinges().len());
+            prop_assert_eq!(genome.sinusoids(&laid).len(), plan.hinges().len());
             for &h in &plan.hinges() {
                 let b = plan.blocks[h];
                 let (axis, forward) = (b.axis.unwrap(), b.forward.unwrap());

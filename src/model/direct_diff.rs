@@ -102,25 +102,16 @@ impl DirectDiff {
             unexpressed: (u0, u1),
             ..DirectDiff::default()
         };
+        // What is left of the child's modules once each of the parent's found its own.
+        let mut added = after;
         let mut removed: Vec<Site> = Vec::new();
         for a in &before {
-            match after
-                .iter()
-                .find(|b| b.at == a.at && same_kind(&a.module, &b.module))
-            {
-                Some(b) => diff.changed.extend(servo_changes(a, b)),
+            let same = |b: &Site| b.at == a.at && same_kind(&a.module, &b.module);
+            match added.iter().position(same) {
+                Some(k) => diff.changed.extend(servo_changes(a, &added.remove(k))),
                 None => removed.push(*a),
             }
         }
-        let mut added: Vec<Site> = after
-            .iter()
-            .filter(|b| {
-                !before
-                    .iter()
-                    .any(|a| a.at == b.at && same_kind(&a.module, &b.module))
-            })
-            .copied()
-            .collect();
         for r in removed {
             match added.iter().position(|a| a.module == r.module) {
                 Some(k) => diff.moved.push((r, added.remove(k))),

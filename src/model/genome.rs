@@ -236,10 +236,15 @@ impl Genome {
             .into_iter()
             .chain(self.hormones.iter().copied())
             .flat_map(|x| x.to_bits().to_le_bytes());
-        proteins.chain(floats).fold(0xcbf2_9ce4_8422_2325, |h, b| {
-            (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-        })
+        fnv1a(proteins.chain(floats))
     }
+}
+
+/// FNV-1a over `bytes`: the same on every platform and version, unlike `std`'s hasher.
+pub(crate) fn fnv1a(bytes: impl IntoIterator<Item = u8>) -> u64 {
+    bytes.into_iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
 }
 
 pub(crate) fn random_dynamics(rng: &mut impl Rng) -> f64 {

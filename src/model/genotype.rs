@@ -97,13 +97,6 @@ impl Genotype {
         }
     }
 
-    pub fn grn_mut(&mut self) -> Option<&mut Genome> {
-        match self {
-            Genotype::Grn(g) => Some(g),
-            Genotype::Direct(_) => None,
-        }
-    }
-
     /// Its development with `params` and the body it grows.
     pub fn grow(&self, params: DevParams) -> (GrowthLog, BodyPlan) {
         match self {
@@ -152,8 +145,8 @@ impl Genotype {
     pub fn drives(&self, chosen: Controller, grown: &GrowthLog) -> Vec<HingeDrive> {
         match (self, grown) {
             (Genotype::Grn(g), GrowthLog::Grn(growth)) => HingeDrive::grown(chosen, g, growth),
-            (Genotype::Direct(d), GrowthLog::Direct { params, .. }) => d
-                .sinusoids(params.max_modules)
+            (Genotype::Direct(d), GrowthLog::Direct { laid, .. }) => d
+                .sinusoids(laid)
                 .into_iter()
                 .map(|(amplitude_rad, phase_rad)| {
                     HingeDrive::Sine(Sinusoid {

@@ -32,7 +32,7 @@ pub struct DevParams {
     pub max_modules: usize,
 }
 
-fn default_max_modules() -> usize {
+pub(crate) fn default_max_modules() -> usize {
     DEFAULT_MAX_MODULES
 }
 

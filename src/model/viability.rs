@@ -5,7 +5,7 @@
 //! shift another's draws (though they decide which bodies a later slot must differ from).
 
 use super::body_plan::BodyPlan;
-use super::controller::{Controller, moving};
+use super::controller::{Controller, HingeDrive, moving};
 use super::genotype::{Encoding, Genotype, GrowthLog};
 use super::growth::DevParams;
 use super::mutation::MutationRate;
@@ -44,7 +44,7 @@ pub struct Viability {
     pub max_modules: usize,
 }
 
-fn is_zero(n: &usize) -> bool {
+pub(crate) fn is_zero(n: &usize) -> bool {
     *n == 0
 }
 
@@ -201,7 +201,7 @@ impl Individual {
     }
 
     /// The drive of each of its hinges (body-plan order) when `controller` is chosen.
-    pub fn drives(&self, controller: Controller) -> Vec<super::controller::HingeDrive> {
+    pub fn drives(&self, controller: Controller) -> Vec<HingeDrive> {
         self.genome.drives(controller, &self.growth)
     }
 }

@@ -17,7 +17,7 @@ fn servos(dir: &Path, k: usize) -> (files::SavedGenome, Vec<(f64, f64)>) {
     let Genotype::Direct(d) = &saved.genome else {
         panic!("robot {k} has a direct genome");
     };
-    let sinusoids = d.sinusoids(saved.max_modules);
+    let sinusoids = d.sinusoids(&d.develop(saved.max_modules).1);
     (saved, sinusoids)
 }
 
