@@ -16,7 +16,9 @@ use watchmaker::breeding::{Population, Settings};
 use watchmaker::model::controller::square_wave;
 use watchmaker::sim::arena::Layout;
 use watchmaker::sim::assembly::Assembly;
+use watchmaker::sim::monitor::{Strain, poses};
 use watchmaker::sim::physics::*;
+use watchmaker::sim::stepper::Escalated;
 use watchmaker::sim::{cores, headless_app, run_steps};
 
 const STEPS: u64 = 660;
@@ -61,10 +63,22 @@ struct World {
     substeps: usize,
     /// Actuated joints and their hinge numbers.
     driven: Vec<(ImpulseJointHandle, usize)>,
+    /// What the escalation needs, as the app's stepper does it: the solver, the robot, its
+    /// segments' bodies, and the step before which the world takes the escalated effort.
+    solver: Solver,
+    assembly: Assembly,
+    segments: Vec<RigidBodyHandle>,
+    escalated: Escalated,
 }
 
 impl World {
     fn new(a: &Assembly, origin: Vector, c: Candidate) -> World {
+        let effort = if c.by_robot {
+            SolverEffort::ByRobot
+        } else {
+            SolverEffort::Fixed(Solver::impulse(8, 8))
+        };
+        let solver = effort.solver(a);
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         let ground = ColliderBuilder::cuboid(GROUND_HALF_SIDE_M, GROUND_HALF_THICKNESS_M, GROUND_HALF_SIDE_M)
@@ -77,7 +91,8 @@ impl World {
             .map(|s| {
                 let mut body = RigidBodyBuilder::dynamic()
                     .translation(origin + s.origin())
-                    .can_sleep(false);
+                    .can_sleep(false)
+                    .allow_fast_rotation(solver.fast_rotation);
                 if c.merged {
                     body = body.additional_mass_properties(segment_mass(s));
                 }
@@ -104,17 +119,16 @@ impl World {
         let mut joints = ImpulseJointSet::new();
         let mut driven = Vec::new();
         for j in &a.joints {
-            let handle = joints.insert(handles[j.base], handles[j.moving], hinge_joint(a, j, false), true);
+            let handle = joints.insert(
+                handles[j.base],
+                handles[j.moving],
+                hinge_joint(a, j, solver, false),
+                true,
+            );
             if j.actuated() {
                 driven.push((handle, j.hinge));
             }
         }
-        let effort = if c.by_robot {
-            SolverEffort::ByRobot
-        } else {
-            SolverEffort::Fixed(Solver::impulse(8, 8))
-        };
-        let solver = effort.solver(a);
         let mut params = solver.parameters();
         params.dt /= solver.substeps as f32;
         World {
@@ -130,6 +144,10 @@ impl World {
             multibody: MultibodyJointSet::new(),
             ccd: CCDSolver::new(),
             driven,
+            solver,
+            assembly: a.clone(),
+            segments: handles,
+            escalated: Escalated::default(),
         }
     }
 
@@ -143,6 +161,9 @@ impl World {
                 if self.joints.get(handle).map(|j| aimed_at(&j.data)) != Some(Some(target)) {
                     drive(&mut self.joints.get_mut(handle, false).unwrap().data, target);
                 }
+            }
+            if self.solver.escalation.is_some() {
+                self.solver.pace(&mut self.params, self.escalated.pace_at(step));
             }
             for _ in 0..self.substeps {
                 self.pipeline.step(
@@ -159,6 +180,10 @@ impl World {
                     &(),
                     &(),
                 );
+            }
+            if self.solver.escalation.is_some() {
+                let strain = Strain::of(&self.assembly, &poses(&self.bodies, &self.segments));
+                self.escalated.strained(step, strain);
             }
         }
     }

@@ -105,6 +105,9 @@ pub struct HeadlessArgs {
     /// the same for any count.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// How every world is solved, as `effort --solver` names it (default: rule).
+    #[arg(long, value_name = "SOLVER", default_value = "rule")]
+    pub solver: Candidate,
     #[command(flatten)]
     pub rate: RateArgs,
     #[command(flatten)]
@@ -129,8 +132,9 @@ pub struct EffortArgs {
     #[arg(long, default_value_t = 11.0)]
     pub seconds: f64,
     /// A candidate to try, repeatable (default: the standard list): PxS passes x sweeps,
-    /// mb before for a multibody, w after for warm-started joints, sN after for N substeps
-    /// (8x4, mb8x1, 12x12w, 8x4s2), or rule for the rule's choice.
+    /// mb before for a multibody; after it, in this order, w for warm-started joints, p for
+    /// speculative limits, f for fast rotation, cN for a corrective speed of N rad/s, sN for
+    /// N substeps (8x4, mb8x1, 12x12w, 8x8pfc30, 8x4s2); or rule for the rule's choice.
     #[arg(long = "solver", value_name = "SOLVER")]
     pub solvers: Vec<Candidate>,
     /// Only the robots of at least this many joints.

@@ -33,6 +33,7 @@ pub fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError
         out: out_dir,
         genomes: args.genomes,
         threads: args.threads.unwrap_or_else(crate::sim::cores),
+        effort: args.solver.effort(),
         progress: true,
     };
     let run = headless::run(&options)?;

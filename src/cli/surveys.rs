@@ -60,7 +60,7 @@ pub fn stats(args: &StatsArgs, out: &mut impl Write) -> Result<(), CliError> {
 pub fn write_table(out: &mut impl Write, rows: &[EffortRow], seconds: f64) -> io::Result<()> {
     writeln!(
         out,
-        "gen  robot  blocks  segments  boxes  joints  solver          wall ms  x real time  past stop rad  anchor gap mm  unstable"
+        "gen  robot  blocks  segments  boxes  joints  solver          wall ms  x real time  past stop rad  anchor gap mm  unstable  displacement"
     )?;
     for r in rows {
         let solver = if r.rule {
@@ -70,7 +70,7 @@ pub fn write_table(out: &mut impl Write, rows: &[EffortRow], seconds: f64) -> io
         };
         writeln!(
             out,
-            "{:>3}  {:>5}  {:>6}  {:>8}  {:>5}  {:>6}  {:<14}  {:>7.0}  {:>11.1}  {:>13.3}  {:>13.2}  {}",
+            "{:>3}  {:>5}  {:>6}  {:>8}  {:>5}  {:>6}  {:<14}  {:>7.0}  {:>11.1}  {:>13.3}  {:>13.2}  {:<8}  {:>10.4} m",
             r.generation,
             r.robot,
             r.blocks,
@@ -82,7 +82,8 @@ pub fn write_table(out: &mut impl Write, rows: &[EffortRow], seconds: f64) -> io
             seconds * 1e3 / r.wall_ms.max(1e-9),
             r.worst_stop_excess_rad,
             r.widest_anchor_gap_m * 1e3,
-            if r.unstable { "yes" } else { "no" }
+            if r.unstable { "yes" } else { "no" },
+            r.displacement_m,
         )?;
     }
     Ok(())

@@ -6,12 +6,13 @@
 //! session (a bred lineage, robots that move and hit the ground).
 
 use crate::breeding::{Population, Session, Settings};
-use crate::files::{self, FileError};
+use crate::files::{self, FileError, saved_genomes};
 use crate::model::Individual;
 use crate::model::segments::Segmentation;
 use crate::sim::arena::Robot;
 use crate::sim::monitor::{RobotMeasure, measured_robots};
 use crate::sim::physics::{Solver, SolverEffort, steps_in};
+use crate::sim::stepper::Escalated;
 use crate::sim::{headless_app_on, run_steps};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -46,7 +47,7 @@ pub enum Candidate {
 }
 
 impl Candidate {
-    fn effort(self) -> SolverEffort {
+    pub fn effort(self) -> SolverEffort {
         match self {
             Candidate::Fixed(solver) => SolverEffort::Fixed(solver),
             Candidate::Rule => SolverEffort::ByRobot,
@@ -56,11 +57,12 @@ impl Candidate {
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "'{0}' is not a solver: PxS with optional mb before, w (warm start) and sN (substeps) after, as 8x4, mb8x1, 12x12w or 8x4s2; or rule"
+    "'{0}' is not a solver: PxS with optional mb before and, after it, w (warm start), p (speculative limits), f (fast rotation), cN (corrective speed), sN (substeps) and aPxS (escalation) in that order, as 8x4, mb8x1, 12x12w, 8x8pc30, 8x4s2 or 8x4pc30a16x16; or rule"
 )]
 pub struct CandidateError(String);
 
-/// `rule`, or `[mb]PxS[w][sN]`: `8x4`, `mb8x1`, `12x12w`, `8x4ws2`.
+/// `rule`, or `[mb]PxS[w][p][f][cN][sN][aPxS]`: `8x4`, `mb8x1`, `12x12w`, `8x8pfc30`,
+/// `8x4ws2`, `8x4pc30a16x16`.
 impl FromStr for Candidate {
     type Err = CandidateError;
 
@@ -73,28 +75,58 @@ impl FromStr for Candidate {
             Some(rest) => (true, rest),
             None => (false, text),
         };
-        let (rest, substeps) = match rest.split_once('s') {
-            Some((rest, n)) => (rest, n.parse::<usize>().map_err(|_| bad())?),
-            None => (rest, 1),
-        };
-        let (rest, warmstart) = match rest.strip_suffix('w') {
-            Some(rest) => (rest, true),
-            None => (rest, false),
-        };
-        let (p, s) = rest.split_once('x').ok_or_else(bad)?;
+        let (p, rest) = rest.split_once('x').ok_or_else(bad)?;
+        let digits = rest.find(|c: char| !c.is_ascii_digit()).unwrap_or(rest.len());
+        let (s, mut rest) = rest.split_at(digits);
         let count = |n: &str| n.parse::<usize>().ok().filter(|n| (1..=64).contains(n));
         let (passes, sweeps) = count(p).zip(count(s)).ok_or_else(bad)?;
-        if !(1..=16).contains(&substeps) {
+        let mut solver = Solver::impulse(passes, sweeps);
+        solver.multibody = multibody;
+        solver.warmstart = take_flag(&mut rest, 'w');
+        solver.speculative = take_flag(&mut rest, 'p');
+        solver.fast_rotation = take_flag(&mut rest, 'f');
+        let corrective = take_number(&mut rest, 'c').map_err(|_| bad())?;
+        solver.corrective_rad_s = match corrective {
+            Some(c) => u16::try_from(c)
+                .ok()
+                .filter(|c| (1..=1000).contains(c))
+                .ok_or_else(bad)?,
+            None => Solver::RAPIER_CORRECTIVE_RAD_S,
+        };
+        solver.substeps = take_number(&mut rest, 's').map_err(|_| bad())?.unwrap_or(1);
+        if let Some(escalation) = rest.strip_prefix('a') {
+            let (p, s) = escalation.split_once('x').ok_or_else(bad)?;
+            let (passes, sweeps) = count(p).zip(count(s)).ok_or_else(bad)?;
+            solver = solver.escalating_to(passes, sweeps);
+            rest = "";
+        }
+        if !rest.is_empty() || !(1..=16).contains(&solver.substeps) {
             return Err(bad());
         }
-        Ok(Candidate::Fixed(Solver {
-            passes,
-            sweeps,
-            multibody,
-            warmstart,
-            substeps,
-        }))
+        Ok(Candidate::Fixed(solver))
     }
+}
+
+/// Takes `flag` off the front of `rest`, saying whether it was there.
+fn take_flag(rest: &mut &str, flag: char) -> bool {
+    match rest.strip_prefix(flag) {
+        Some(after) => {
+            *rest = after;
+            true
+        }
+        None => false,
+    }
+}
+
+/// Takes `letter` and the number after it off the front of `rest`, if it starts so.
+fn take_number(rest: &mut &str, letter: char) -> Result<Option<usize>, std::num::ParseIntError> {
+    let Some(after) = rest.strip_prefix(letter) else {
+        return Ok(None);
+    };
+    let digits = after.find(|c: char| !c.is_ascii_digit()).unwrap_or(after.len());
+    let (n, after) = after.split_at(digits);
+    *rest = after;
+    n.parse().map(Some)
 }
 
 impl fmt::Display for Candidate {
@@ -102,11 +134,23 @@ impl fmt::Display for Candidate {
         let Candidate::Fixed(s) = self else {
             return f.write_str("rule");
         };
-        let mb = if s.multibody { "mb" } else { "" };
-        let w = if s.warmstart { "w" } else { "" };
-        write!(f, "{mb}{}x{}{w}", s.passes, s.sweeps)?;
+        let flag = |on: bool, letter: &'static str| if on { letter } else { "" };
+        let mb = flag(s.multibody, "mb");
+        write!(f, "{mb}{}x{}", s.passes, s.sweeps)?;
+        let (w, p, fast) = (
+            flag(s.warmstart, "w"),
+            flag(s.speculative, "p"),
+            flag(s.fast_rotation, "f"),
+        );
+        write!(f, "{w}{p}{fast}")?;
+        if s.corrective_rad_s != Solver::RAPIER_CORRECTIVE_RAD_S {
+            write!(f, "c{}", s.corrective_rad_s)?;
+        }
         if s.substeps > 1 {
             write!(f, "s{}", s.substeps)?;
+        }
+        if let Some(e) = s.escalation {
+            write!(f, "a{}x{}", e.passes, e.sweeps)?;
         }
         Ok(())
     }
@@ -148,11 +192,22 @@ pub struct EffortRow {
     pub multibody: bool,
     pub warmstart: bool,
     pub substeps: usize,
+    pub speculative: bool,
+    pub corrective_rad_s: u16,
+    pub fast_rotation: bool,
+    /// The escalation's passes x sweeps, if any, and the shares of steps taken at it and at
+    /// twice it.
+    pub escalation: Option<String>,
+    pub escalated_share: f64,
+    pub doubled_share: f64,
     /// Wall time of the run, milliseconds (this build, this machine).
     pub wall_ms: f64,
     pub worst_stop_excess_rad: f32,
     pub widest_anchor_gap_m: f32,
     pub unstable: bool,
+    /// Horizontal distance of the centre of mass from t = 5 s to the end: a distance run's
+    /// fitness, as `evolve` scores it.
+    pub displacement_m: f32,
 }
 
 /// Generation 0 of `seed`, or with `genome` adopted as Load adopts it.
@@ -162,9 +217,11 @@ pub fn population(seed: u64, genome: Option<&Path>) -> Result<Population, FileEr
         ..Settings::default()
     });
     if let Some(path) = genome {
-        let saved = files::load(path)?;
-        let params = saved.params();
-        population.adopt(saved.genome, params, path.display().to_string());
+        // With the file's own parameters and controller, as Load adopts it.
+        let outsider = saved_genomes::outsider(files::load(path)?, path);
+        population
+            .adopt_all(vec![outsider])
+            .expect("one genome always fits a generation");
     }
     Ok(population)
 }
@@ -228,6 +285,14 @@ fn run(subject: &Subject, candidate: Candidate, seconds: f64) -> EffortRow {
     let start = Instant::now();
     run_steps(&mut app, steps_in(seconds));
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let escalated = app
+        .world_mut()
+        .query::<&Escalated>()
+        .iter(app.world())
+        .next()
+        .copied()
+        .unwrap_or_default();
+    let share = |n: u64| n as f64 / steps_in(seconds) as f64;
     let measured = measured_robots(app.world_mut());
     let (r, m): (&Robot, &RobotMeasure) = measured[0];
     let solver = candidate.effort().solver(&r.assembly);
@@ -250,9 +315,75 @@ fn run(subject: &Subject, candidate: Candidate, seconds: f64) -> EffortRow {
         multibody: solver.multibody,
         warmstart: solver.warmstart,
         substeps: solver.substeps,
+        speculative: solver.speculative,
+        corrective_rad_s: solver.corrective_rad_s,
+        fast_rotation: solver.fast_rotation,
+        escalation: solver.escalation.map(|e| format!("{}x{}", e.passes, e.sweeps)),
+        escalated_share: share(escalated.escalated_steps),
+        doubled_share: share(escalated.doubled_steps),
         wall_ms,
         worst_stop_excess_rad: m.worst_stop_excess_rad(),
         widest_anchor_gap_m: m.widest_anchor_gap_m,
         unstable: m.unstable(),
+        displacement_m: m.displacement_m,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_lever_reads_back_as_it_is_written() {
+        for text in [
+            "4x1",
+            "mb8x4",
+            "12x12w",
+            "8x8p",
+            "8x8f",
+            "8x8c30",
+            "8x6pc30a16x16",
+            "8x4ws2",
+            "16x16pfc100s4a32x16",
+        ] {
+            let candidate: Candidate = text.parse().unwrap();
+            assert_eq!(candidate.to_string(), text);
+        }
+        let Ok(Candidate::Fixed(s)) = "8x6pfc30s2a16x16".parse() else {
+            panic!("not a solver");
+        };
+        let expected = Solver::impulse(8, 6)
+            .speculative()
+            .spinning_fast()
+            .correcting_at(30)
+            .substepped(2)
+            .escalating_to(16, 16);
+        assert_eq!(s, expected);
+        assert_eq!("rule".parse(), Ok(Candidate::Rule));
+    }
+
+    #[test]
+    fn a_misspelt_solver_is_refused() {
+        for text in [
+            "",
+            "8",
+            "8x",
+            "x8",
+            "0x4",
+            "8x65",
+            "8x4q",
+            "8x4c",
+            "8x4c0",
+            "8x4cx",
+            "8x4s0",
+            "8x4s17",
+            "8x4a",
+            "8x4a16",
+            "8x4a16x16p",
+            "8x4fp",
+            "rules",
+        ] {
+            assert!(text.parse::<Candidate>().is_err(), "{text:?} was taken");
+        }
     }
 }

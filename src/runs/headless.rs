@@ -9,7 +9,7 @@ use crate::files::{self, FileError};
 use crate::model::viability::GENERATION_SIZE;
 use crate::sim::breed::{Breed, Current};
 use crate::sim::monitor::measured_robots;
-use crate::sim::physics::{PHYSICS_HZ, steps_in};
+use crate::sim::physics::{PHYSICS_HZ, SolverEffort, steps_in};
 use crate::sim::{headless_app_on, run_steps_with};
 use bevy::prelude::*;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -28,6 +28,9 @@ pub struct Options {
     pub genomes: Vec<PathBuf>,
     /// Threads that step the robots' worlds; the results do not depend on it.
     pub threads: usize,
+    /// How the worlds are solved: the rule, or one solver for every robot (to breed with a
+    /// candidate, as `effort` measures one).
+    pub effort: SolverEffort,
     pub progress: bool,
 }
 
@@ -123,6 +126,7 @@ pub fn run(options: &Options) -> Result<HeadlessRun, HeadlessError> {
     let bar = progress_bar(options, steps);
     let session_file = options.out.join(SESSION_FILE);
     let mut app = headless_app_on(Population::random(options.settings), options.threads);
+    app.insert_resource(options.effort);
     if !outsiders.is_empty() {
         // Adopted as Load adopts: generation 1, on top of the seed's generation 0.
         app.world_mut().write_message(Breed::Adopt(outsiders));

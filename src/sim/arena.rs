@@ -189,7 +189,7 @@ pub fn spawn_robot(
             )
         })
         .collect();
-    spawn_joints(commands, (slot, robot), (assembly, solver.multibody), &segments);
+    spawn_joints(commands, (slot, robot), (assembly, solver), &segments);
     robot
 }
 
@@ -263,14 +263,14 @@ fn spawn_segment(
 fn spawn_joints(
     commands: &mut Commands,
     (slot, robot): (usize, Entity),
-    (assembly, multibody): (&Assembly, bool),
+    (assembly, solver): (&Assembly, Solver),
     segments: &[Entity],
 ) {
     for (j, linkage) in assembly.joints.iter().zip(assembly.linkages()) {
-        let link = multibody && linkage != Linkage::ClosesLoop;
+        let link = solver.multibody && linkage != Linkage::ClosesLoop;
         let reversed = link && linkage == Linkage::Link { child_is_base: true };
         let joint = TypedJoint::GenericJoint(GenericJoint {
-            raw: hinge_joint(assembly, j, reversed),
+            raw: hinge_joint(assembly, j, solver, reversed),
         });
         let (first, second) = j.ends(reversed);
         let hinge = commands.spawn_empty().id();

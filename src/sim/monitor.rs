@@ -6,11 +6,13 @@
 
 use super::SimSet;
 use super::arena::Robot;
+use super::assembly::Assembly;
 use super::breed::GenerationStarted;
 use super::clock::SETTLE_S;
 use super::physics::{
     ABSURD_DISTANCE_M, ABSURD_SPEED_M_S, ABSURD_SPIN_RAD_S, ANCHOR_TOLERANCE_M, HINGE_LIMIT_RAD,
-    STOP_TOLERANCE_RAD,
+    OVERSTRAINED_ANCHOR_M, OVERSTRAINED_STOP_RAD, Pace, STOP_TOLERANCE_RAD, STRAINED_ANCHOR_M,
+    STRAINED_STOP_RAD,
 };
 use bevy::prelude::*;
 use bevy_rapier3d::rapier::dynamics::{RigidBody, RigidBodyHandle, RigidBodySet};
@@ -142,7 +144,7 @@ pub(super) fn healthy(body: &RigidBody) -> bool {
 }
 
 /// The robot's segments' poses, by segment index.
-pub(super) fn poses(bodies: &RigidBodySet, segments: &[RigidBodyHandle]) -> Vec<Transform> {
+pub fn poses(bodies: &RigidBodySet, segments: &[RigidBodyHandle]) -> Vec<Transform> {
     segments
         .iter()
         .map(|&h| {
@@ -171,9 +173,11 @@ impl RobotMeasure {
     /// What the robot did in the step that ended at `t`, its segments now at `poses`: where
     /// it is, how far it has come since the oscillation began, how far each hinge turned and
     /// how far apart each joint's anchors came.
-    pub(super) fn record(&mut self, robot: &Robot, poses: Vec<Transform>, t: f64) {
+    /// Records the poses after a step at time `t`, and says how hard the joints were strained
+    /// at that step.
+    pub(super) fn record(&mut self, robot: &Robot, poses: Vec<Transform>, t: f64) -> Strain {
         if poses.is_empty() {
-            return; // an empty body plan
+            return Strain::default(); // an empty body plan
         }
         let com = centre_of_mass(robot, &poses);
         self.core = poses[0].translation;
@@ -182,19 +186,80 @@ impl RobotMeasure {
             let start = *self.start.get_or_insert(com);
             self.displacement_m = (com - start).with_y(0.0).length();
         }
-        let a = &robot.assembly;
-        for j in &a.joints {
-            let angle = hinge_angle(poses[j.base].rotation, poses[j.moving].rotation, j.axis);
+        let mut strain = Strain::default();
+        for (j, held) in robot
+            .assembly
+            .joints
+            .iter()
+            .zip(joint_states(&robot.assembly, &poses))
+        {
             if let Some(Some(max)) = self.max_abs_angle.get_mut(j.hinge) {
-                *max = max.max(angle.abs());
+                *max = max.max(held.angle_rad.abs());
             }
             if let Some(now) = self.angle_rad.get_mut(j.hinge) {
-                *now = angle;
+                *now = held.angle_rad;
             }
-            let at = |s: usize| poses[s].transform_point(j.anchor - a.segments[s].origin());
-            self.widest_anchor_gap_m = self.widest_anchor_gap_m.max(at(j.base).distance(at(j.moving)));
+            strain = strain.with(held);
         }
+        self.widest_anchor_gap_m = self.widest_anchor_gap_m.max(strain.anchor_gap_m);
         self.last_good = poses;
+        strain
+    }
+}
+
+/// Where one joint stands: its hinge angle, and how far apart its two anchor points are.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointState {
+    pub angle_rad: f32,
+    pub anchor_gap_m: f32,
+}
+
+/// Each joint of `assembly` (in its order) with its segments at `poses`.
+pub fn joint_states<'a>(
+    assembly: &'a Assembly,
+    poses: &'a [Transform],
+) -> impl Iterator<Item = JointState> + 'a {
+    assembly.joints.iter().map(move |j| {
+        let at = |s: usize| poses[s].transform_point(j.anchor - assembly.segments[s].origin());
+        JointState {
+            angle_rad: hinge_angle(poses[j.base].rotation, poses[j.moving].rotation, j.axis),
+            anchor_gap_m: at(j.base).distance(at(j.moving)),
+        }
+    })
+}
+
+/// How far a robot's joints gave way at one step: its worst hinge past its stop (0 when all
+/// are inside), its widest anchor gap.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Strain {
+    pub stop_excess_rad: f32,
+    pub anchor_gap_m: f32,
+}
+
+impl Strain {
+    /// The joints of `assembly` with its segments at `poses`.
+    pub fn of(assembly: &Assembly, poses: &[Transform]) -> Strain {
+        joint_states(assembly, poses).fold(Strain::default(), Strain::with)
+    }
+
+    /// This strain, or `joint`'s where it is worse.
+    fn with(self, joint: JointState) -> Strain {
+        Strain {
+            stop_excess_rad: self.stop_excess_rad.max(joint.angle_rad.abs() - HINGE_LIMIT_RAD),
+            anchor_gap_m: self.anchor_gap_m.max(joint.anchor_gap_m),
+        }
+    }
+
+    /// The pace a solver's escalation (`physics::Escalation`) answers this strain with.
+    pub fn pace(self) -> Pace {
+        let beyond = |rad: f32, m: f32| self.stop_excess_rad > rad || self.anchor_gap_m > m;
+        if beyond(OVERSTRAINED_STOP_RAD, OVERSTRAINED_ANCHOR_M) {
+            Pace::Doubled
+        } else if beyond(STRAINED_STOP_RAD, STRAINED_ANCHOR_M) {
+            Pace::Escalated
+        } else {
+            Pace::Base
+        }
     }
 }
 

@@ -67,8 +67,11 @@ pub struct Ground;
 
 /// How one robot's world is solved: solver passes of Gauss-Seidel sweeps each, its joints as
 /// impulse joints or as a multibody (reduced coordinates, held exactly), whether joint
-/// impulses carry over from one step to the next (warm start), and how many Rapier steps make
-/// one 1/60 s step. It is a component of the robot, which the stepper reads.
+/// impulses carry over from one step to the next (warm start), how many Rapier steps make
+/// one 1/60 s step, and three levers on how a hinge's stop is held (README, "Solver
+/// effort"): speculative limits, the speed at which a hinge past its stop is brought back,
+/// and whether a body may spin faster than Rapier's CCD cap. It is a component of the robot,
+/// which the stepper reads.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Solver {
     pub passes: usize,
@@ -76,9 +79,53 @@ pub struct Solver {
     pub multibody: bool,
     pub warmstart: bool,
     pub substeps: usize,
+    /// The limit row acts before the stop is reached, not once it is crossed.
+    pub speculative: bool,
+    /// Fastest a joint past its limit (or apart) is corrected, rad/s (m/s for anchors):
+    /// Rapier's `normalized_max_corrective_velocity`, 3 by default.
+    pub corrective_rad_s: u16,
+    /// The bodies may turn more than pi/4 a step (Rapier caps it for CCD, off here).
+    pub fast_rotation: bool,
+    /// The passes and sweeps the world takes instead while its joints are strained.
+    pub escalation: Option<Escalation>,
 }
 
+/// More solving for a world whose joints were strained: from the step after a step that
+/// left a hinge more than [`STRAINED_STOP_RAD`] past its stop or an anchor more than
+/// [`STRAINED_ANCHOR_M`] apart, the world takes these passes and sweeps, and twice as many of
+/// each beyond [`OVERSTRAINED_STOP_RAD`] or [`OVERSTRAINED_ANCHOR_M`], until
+/// [`ESCALATION_HOLD_STEPS`] steps have passed without a strained one. It depends only on the
+/// world's own state, so a run stays deterministic.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Escalation {
+    pub passes: usize,
+    pub sweeps: usize,
+}
+
+/// How hard a world is solved at a step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Pace {
+    /// The solver's own passes and sweeps.
+    #[default]
+    Base,
+    /// Its escalation's.
+    Escalated,
+    /// Twice its escalation's passes and sweeps.
+    Doubled,
+}
+
+/// A fifth of the flag's tolerances ([`STOP_TOLERANCE_RAD`], [`ANCHOR_TOLERANCE_M`]), and half.
+pub const STRAINED_STOP_RAD: f32 = 0.01;
+pub const STRAINED_ANCHOR_M: f32 = 0.002;
+pub const OVERSTRAINED_STOP_RAD: f32 = 0.025;
+pub const OVERSTRAINED_ANCHOR_M: f32 = 0.005;
+/// One second.
+pub const ESCALATION_HOLD_STEPS: u64 = 60;
+
 impl Solver {
+    /// Rapier's own cap on the corrective speed.
+    pub const RAPIER_CORRECTIVE_RAD_S: u16 = 3;
+
     pub const fn impulse(passes: usize, sweeps: usize) -> Solver {
         Solver {
             passes,
@@ -86,6 +133,10 @@ impl Solver {
             multibody: false,
             warmstart: false,
             substeps: 1,
+            speculative: false,
+            corrective_rad_s: Solver::RAPIER_CORRECTIVE_RAD_S,
+            fast_rotation: false,
+            escalation: None,
         }
     }
 
@@ -109,6 +160,49 @@ impl Solver {
         Solver { substeps, ..self }
     }
 
+    /// The same with speculative limits.
+    pub const fn speculative(self) -> Solver {
+        Solver {
+            speculative: true,
+            ..self
+        }
+    }
+
+    /// The same, correcting at up to `rad_s`.
+    pub const fn correcting_at(self, rad_s: u16) -> Solver {
+        Solver {
+            corrective_rad_s: rad_s,
+            ..self
+        }
+    }
+
+    /// The same, its bodies free to spin fast.
+    pub const fn spinning_fast(self) -> Solver {
+        Solver {
+            fast_rotation: true,
+            ..self
+        }
+    }
+
+    /// The same, escalating to `passes` x `sweeps` while its joints are strained.
+    pub const fn escalating_to(self, passes: usize, sweeps: usize) -> Solver {
+        Solver {
+            escalation: Some(Escalation { passes, sweeps }),
+            ..self
+        }
+    }
+
+    /// Sets `parameters` to the passes and sweeps this solver takes at `pace`.
+    pub fn pace(self, parameters: &mut IntegrationParameters, pace: Pace) {
+        let (passes, sweeps) = match (self.escalation, pace) {
+            (None, _) | (_, Pace::Base) => (self.passes, self.sweeps),
+            (Some(e), Pace::Escalated) => (e.passes, e.sweeps),
+            (Some(e), Pace::Doubled) => (2 * e.passes, 2 * e.sweeps),
+        };
+        parameters.num_solver_iterations = passes.max(1);
+        parameters.num_internal_pgs_iterations = sweeps.max(1);
+    }
+
     /// Gauss-Seidel sweeps per 1/60 s step in all: what the solver's cost grows with.
     pub const fn work(self) -> usize {
         self.passes * self.sweeps * self.substeps
@@ -123,17 +217,18 @@ impl Solver {
     }
 
     pub fn parameters(self) -> IntegrationParameters {
-        IntegrationParameters {
+        let mut parameters = IntegrationParameters {
             dt: STEP_S as f32,
             warmstart_joints: self.warmstart,
-            num_solver_iterations: self.passes.max(1),
-            num_internal_pgs_iterations: self.sweeps.max(1),
+            normalized_max_corrective_velocity: f32::from(self.corrective_rad_s),
             // CCD moves a fast body back to its impact after the solve, joints ignored, so
             // joints come apart (README, "Simulation decisions"). Nothing here needs it: the
             // only fixed collider is the ground, too thick to pass through in one step.
             max_ccd_substeps: 0,
             ..default()
-        }
+        };
+        self.pace(&mut parameters, Pace::Base);
+        parameters
     }
 }
 
@@ -156,19 +251,29 @@ impl SolverEffort {
         }
     }
 
-    /// The solver that keeps a robot's hinges within 0.05 rad of their stops, by its number of
-    /// joints (the rows of the chains and loops the solver must hold), as `watchmaker effort`
-    /// measured it on bred robots that move and hit the ground (README, "Solver effort"). A
-    /// robot without joints has only contacts to solve.
+    /// The solver that keeps a robot's hinges within 0.05 rad of their stops and 1 cm of their
+    /// anchors, as `watchmaker effort` and bred lineages measured it on robots that move and
+    /// hit the ground (README, "Solver effort"): speculative limits and a corrective speed of
+    /// [`HELD_CORRECTIVE_RAD_S`] for every robot with joints; up to 40 joints, 12 passes of 12
+    /// sweeps escalating to 16 x 16 (and 32 x 32) while the joints are strained; more, 16 x 16
+    /// in four substeps. A robot without joints has only contacts to solve.
     pub fn needed(assembly: &Assembly) -> Solver {
+        let held = |passes, sweeps| {
+            Solver::impulse(passes, sweeps)
+                .speculative()
+                .correcting_at(HELD_CORRECTIVE_RAD_S)
+        };
         match assembly.joints.len() {
             0 => Solver::impulse(4, 1),
-            1..=7 => Solver::impulse(12, 12),
-            8..=20 => Solver::impulse(16, 16),
-            _ => Solver::impulse(16, 16).substepped(4),
+            1..=40 => held(12, 12).escalating_to(16, 16),
+            _ => held(16, 16).substepped(4),
         }
     }
 }
+
+/// The rule's corrective speed: ten times Rapier's 3, at which a hinge past its stop under a
+/// servo's full torque kept creeping further (README, "Solver effort").
+pub const HELD_CORRECTIVE_RAD_S: u16 = 30;
 
 /// The revolute joint of one hinge, in Rapier's own terms so the bare-Rapier benchmark builds
 /// the very same joint: anchor at the hinge block's centre, limits +-pi/3, contacts off (the
@@ -177,8 +282,9 @@ impl SolverEffort {
 /// max_force, so a hinge applies at most its motors' torque. An unactuated hinge gets a pure
 /// velocity damper.
 /// `reversed` builds it from the moving segment to the base one (a multibody link whose
-/// child is the base): its angle is then the negative of the hinge's.
-pub fn hinge_joint(assembly: &Assembly, j: &Joint, reversed: bool) -> RapierJoint {
+/// child is the base): its angle is then the negative of the hinge's. Its limits are
+/// speculative when `solver`'s are.
+pub fn hinge_joint(assembly: &Assembly, j: &Joint, solver: Solver, reversed: bool) -> RapierJoint {
     let (first, second) = j.ends(reversed);
     let (first, second) = (&assembly.segments[first], &assembly.segments[second]);
     let revolute = RapierRevolute::new(j.axis)
@@ -194,7 +300,9 @@ pub fn hinge_joint(assembly: &Assembly, j: &Joint, reversed: bool) -> RapierJoin
     } else {
         revolute.motor_velocity(0.0, FREE_HINGE_DAMPING_NMS_PER_RAD)
     };
-    revolute.build().into()
+    let mut joint: RapierJoint = revolute.build().into();
+    joint.speculative_limits = solver.speculative;
+    joint
 }
 
 /// Where an actuated hinge's servo points now, radians.

@@ -9,8 +9,8 @@ use super::SimSet;
 use super::arena::{Hinge, Robot, RobotParts, Segment};
 use super::clock::SimClock;
 use super::controller::HingeControl;
-use super::monitor::{self, RobotMeasure};
-use super::physics::{PHYSICS_HZ, Solver, aimed_at, drive};
+use super::monitor::{self, RobotMeasure, Strain};
+use super::physics::{ESCALATION_HOLD_STEPS, PHYSICS_HZ, Pace, Solver, aimed_at, drive};
 use bevy::prelude::*;
 use bevy::tasks::ComputeTaskPool;
 use bevy_rapier3d::prelude::*;
@@ -54,6 +54,40 @@ struct Drive {
     joint: JointHandle,
 }
 
+/// Where a world stands with its solver's escalation: its pace, the step from which it goes
+/// back to its base effort, and how many steps it has taken at each escalated pace.
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct Escalated {
+    pace: Pace,
+    until_step: u64,
+    pub escalated_steps: u64,
+    pub doubled_steps: u64,
+}
+
+impl Escalated {
+    /// The pace of step `step`.
+    pub fn pace_at(&mut self, step: u64) -> Pace {
+        if step >= self.until_step {
+            self.pace = Pace::Base;
+        }
+        match self.pace {
+            Pace::Base => {}
+            Pace::Escalated => self.escalated_steps += 1,
+            Pace::Doubled => self.doubled_steps += 1,
+        }
+        self.pace
+    }
+
+    /// Step `step` ended under `strain`.
+    pub fn strained(&mut self, step: u64, strain: Strain) {
+        let pace = strain.pace();
+        if pace > Pace::Base {
+            self.pace = self.pace.max(pace);
+            self.until_step = step + 1 + ESCALATION_HOLD_STEPS;
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug)]
 enum JointHandle {
     Impulse(ImpulseJointHandle),
@@ -74,14 +108,23 @@ fn count_step(mut pending: ResMut<PendingSteps>) {
 
 /// The handles of every robot whose bodies and joints bevy_rapier has just put in its world.
 fn link(
-    robots: Query<(Entity, &Robot, Option<&RobotParts>), Without<Links>>,
+    mut robots: Query<
+        (
+            Entity,
+            &Robot,
+            &Solver,
+            &mut RapierRigidBodySet,
+            Option<&RobotParts>,
+        ),
+        Without<Links>,
+    >,
     segments: Query<(&Segment, &RapierRigidBodyHandle)>,
     hinges: Query<(&Hinge, &ChildOf)>,
     impulse: Query<&RapierImpulseJointHandle>,
     multibody: Query<&RapierMultibodyJointHandle>,
     mut commands: Commands,
 ) {
-    for (entity, robot, parts) in &robots {
+    for (entity, robot, solver, mut world_bodies, parts) in &mut robots {
         let parts: Vec<Entity> = parts.map(|p| p.iter().collect()).unwrap_or_default();
         let mut bodies = vec![None; robot.assembly.segments.len()];
         for (segment, handle) in segments.iter_many(&parts) {
@@ -106,7 +149,14 @@ fn link(
         let bodies: Option<Vec<RigidBodyHandle>> = bodies.into_iter().collect();
         if let (Some(bodies), Some(mut drives)) = (bodies, drives) {
             drives.sort_by_key(|d| d.hinge);
-            commands.entity(entity).insert(Links { bodies, drives });
+            for &h in &bodies {
+                if let Some(body) = world_bodies.bodies.get_mut(h) {
+                    body.set_allow_fast_rotation(solver.fast_rotation);
+                }
+            }
+            commands
+                .entity(entity)
+                .insert((Links { bodies, drives }, Escalated::default()));
         }
     }
 }
@@ -124,6 +174,7 @@ type WorldItem<'a> = (
     &'a Solver,
     &'a Links,
     Mut<'a, RobotMeasure>,
+    Mut<'a, Escalated>,
 );
 
 /// The steps due, every world in a task of its own, the costliest first (the worlds differ
@@ -192,8 +243,20 @@ fn robot_drives<'a>(
 /// no more, and one that blows up is frozen before the step (a bad value set from outside)
 /// or after it (the solver's own).
 fn step_world(item: WorldItem, mut controls: Vec<Mut<HingeControl>>, steps: Range<u64>, time: &Time) {
-    let (_, mut world, mut colliders, mut joints, mut bodies, mut lag, config, robot, solver, links, mut m) =
-        item;
+    let (
+        _,
+        mut world,
+        mut colliders,
+        mut joints,
+        mut bodies,
+        mut lag,
+        config,
+        robot,
+        solver,
+        links,
+        mut m,
+        mut e,
+    ) = item;
     if !config.physics_pipeline_active || controls.len() != links.drives.len() {
         return;
     }
@@ -206,6 +269,9 @@ fn step_world(item: WorldItem, mut controls: Vec<Mut<HingeControl>>, steps: Rang
             return m.freeze(&mut bodies.bodies, &links.bodies, t);
         }
         drive_hinges(&mut joints, links, &mut controls, step);
+        if solver.escalation.is_some() {
+            solver.pace(&mut world.integration_parameters, e.pace_at(step));
+        }
         world.step_simulation(
             &mut colliders,
             &mut joints,
@@ -222,7 +288,8 @@ fn step_world(item: WorldItem, mut controls: Vec<Mut<HingeControl>>, steps: Rang
         if !healthy(&bodies, links) {
             return m.freeze(&mut bodies.bodies, &links.bodies, after);
         }
-        m.record(robot, monitor::poses(&bodies.bodies, &links.bodies), after);
+        let strain = m.record(robot, monitor::poses(&bodies.bodies, &links.bodies), after);
+        e.strained(step, strain);
     }
 }
 

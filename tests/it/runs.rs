@@ -2,8 +2,10 @@
 
 use std::f32::consts::FRAC_PI_3;
 use watchmaker::breeding::{Pick, Population, Settings};
+use watchmaker::model::Controller;
 use watchmaker::runs::headless::{self, Options};
 use watchmaker::sim::monitor::RobotMeasure;
+use watchmaker::sim::physics::SolverEffort;
 
 fn run_row(displacement_m: f32, worst_stop_excess_rad: f32) -> watchmaker::runs::rows::RunRow {
     watchmaker::runs::rows::RunRow {
@@ -60,20 +62,24 @@ fn a_robot_whose_hinge_passed_its_stop_is_flagged_and_wins_farthest_only_when_al
     assert!(apart.joints_apart() && apart.joints_gave_way() && !apart.past_stops());
 }
 
-/// Seed 1's farthest lineage, 8 generations of 20 s, picked as `headless --pick farthest`
-/// picks: the robots selection for movement breeds must keep their joints (SPEC 5's stops,
-/// 0.05 rad; anchors, 1 cm). None of up to 40 joints may be flagged, and at most three in all.
-#[test]
-fn the_farthest_lineage_of_seed_1_keeps_its_joints() {
-    let dir = crate::Scratch::new("runs-farthest-lineage");
+/// Seed 1's farthest lineage under `controller`, 8 generations of 20 s, picked as `headless
+/// --pick farthest` picks: the robots selection for movement breeds must keep their joints
+/// (SPEC 5's stops, 0.05 rad; anchors, 1 cm). None of up to 40 joints may be flagged, and at
+/// most three in all.
+fn the_farthest_lineage_of_seed_1_keeps_its_joints(controller: Controller) {
+    let dir = crate::Scratch::new(&format!("runs-farthest-lineage-{controller:?}"));
     let options = Options {
-        settings: Settings::default(),
+        settings: Settings {
+            controller,
+            ..Settings::default()
+        },
         generations: 8,
         seconds: 20.0,
         pick: Pick::Farthest,
         out: dir.path().join("o"),
         genomes: Vec::new(),
         threads: watchmaker::sim::cores(),
+        effort: SolverEffort::ByRobot,
         progress: false,
     };
     let run = headless::run(&options).unwrap();
@@ -91,12 +97,31 @@ fn the_farthest_lineage_of_seed_1_keeps_its_joints() {
             }
         }
     }
-    eprintln!("flagged (generation, robot, joints, rad past): {flagged:?}");
+    eprintln!("{controller:?}: flagged (generation, robot, joints, rad past): {flagged:?}");
     assert!(
         flagged.iter().all(|&(_, _, joints, _)| joints > 40),
-        "a robot of up to 40 joints gave way: {flagged:?}"
+        "{controller:?}: a robot of up to 40 joints gave way: {flagged:?}"
     );
-    assert!(flagged.len() <= 3, "{} flagged: {flagged:?}", flagged.len());
+    assert!(
+        flagged.len() <= 3,
+        "{controller:?}: {} flagged: {flagged:?}",
+        flagged.len()
+    );
+}
+
+#[test]
+fn the_farthest_oscillator_lineage_of_seed_1_keeps_its_joints() {
+    the_farthest_lineage_of_seed_1_keeps_its_joints(Controller::Oscillator);
+}
+
+#[test]
+fn the_farthest_sine_lineage_of_seed_1_keeps_its_joints() {
+    the_farthest_lineage_of_seed_1_keeps_its_joints(Controller::Sine);
+}
+
+#[test]
+fn the_farthest_grn_lineage_of_seed_1_keeps_its_joints() {
+    the_farthest_lineage_of_seed_1_keeps_its_joints(Controller::Grn);
 }
 
 /// A robot's distance fitness is its displacement when run alone as `effort` runs it, bit for

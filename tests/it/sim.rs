@@ -952,3 +952,39 @@ fn every_actuated_hinge_is_driven_by_its_lineages_controller() {
         assert!(checked > 20, "{controller}: {checked} hinges");
     }
 }
+
+/// The gantry's pillar with an unpowered hinge on top and an arm of `arm` noops along +x:
+/// nothing holds the arm up, so it falls onto a stop and swings there.
+fn falling_arm(arm: i32) -> BodyPlan {
+    let mut plan = gantry(arm, false);
+    let motor = plan
+        .blocks
+        .iter()
+        .position(|b| b.kind == BlockKind::Motor)
+        .unwrap();
+    plan.blocks[motor] = noop(1, 9, 0);
+    plan
+}
+
+/// Rapier's limit row acts only once a hinge has crossed its stop, so a hinge that reaches
+/// its stop at speed passes it by about its speed times the solver's substep; the speculative
+/// limit (vendor/rapier3d.patch) stops it at the stop. One pass of one sweep, so a substep is
+/// the whole 1/60 s step.
+#[test]
+fn a_speculative_limit_stops_a_falling_arm_at_its_stop() {
+    let cheap = Solver::impulse(1, 1);
+    let worst = |solver: Solver| {
+        let mut app = app_solved_by(vec![falling_arm(1)], SolverEffort::Fixed(solver));
+        run_steps(&mut app, SETTLED);
+        measures(&mut app)[0].worst_stop_excess_rad()
+    };
+    let (plain, speculative) = (worst(cheap), worst(cheap.speculative()));
+    assert!(
+        plain > 0.1,
+        "without speculation the arm passed its stop by only {plain} rad"
+    );
+    assert!(
+        speculative < 0.01,
+        "the speculative limit let it pass by {speculative} rad"
+    );
+}
