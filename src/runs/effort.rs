@@ -22,8 +22,9 @@ use std::str::FromStr;
 use std::time::Instant;
 
 /// The candidates tried unless others are named: passes x sweeps with impulse joints,
-/// cheapest first, then with the joints as a multibody.
-pub const CANDIDATES: [Candidate; 13] = [
+/// cheapest first, then with the joints as a multibody, then with the levers that hold the
+/// stops, and the rule.
+pub const CANDIDATES: [Candidate; 16] = [
     Candidate::Fixed(Solver::impulse(4, 1)),
     Candidate::Fixed(Solver::impulse(8, 1)),
     Candidate::Fixed(Solver::impulse(8, 2)),
@@ -37,6 +38,9 @@ pub const CANDIDATES: [Candidate; 13] = [
     Candidate::Fixed(Solver::multibody(4, 1)),
     Candidate::Fixed(Solver::multibody(8, 1)),
     Candidate::Fixed(Solver::multibody(8, 4)),
+    Candidate::Fixed(Solver::impulse(8, 8).speculative().correcting_at(30)),
+    Candidate::Fixed(Solver::impulse(8, 6).speculative().correcting_at(30).escalating_to(16, 16)),
+    Candidate::Rule,
 ];
 
 /// One way to solve a robot's world: a given solver, or the rule's choice for the robot.
