@@ -39,7 +39,12 @@ pub const CANDIDATES: [Candidate; 16] = [
     Candidate::Fixed(Solver::multibody(8, 1)),
     Candidate::Fixed(Solver::multibody(8, 4)),
     Candidate::Fixed(Solver::impulse(8, 8).speculative().correcting_at(30)),
-    Candidate::Fixed(Solver::impulse(8, 6).speculative().correcting_at(30).escalating_to(16, 16)),
+    Candidate::Fixed(
+        Solver::impulse(8, 6)
+            .speculative()
+            .correcting_at(30)
+            .escalating_to(16, 16),
+    ),
     Candidate::Rule,
 ];
 

@@ -106,7 +106,8 @@ fn count_step(mut pending: ResMut<PendingSteps>) {
     pending.0 += 1;
 }
 
-/// The handles of every robot whose bodies and joints bevy_rapier has just put in its world.
+/// The handles of every robot whose bodies and joints bevy_rapier has just put in its world;
+/// its bodies may spin fast if its solver says so.
 fn link(
     mut robots: Query<
         (
