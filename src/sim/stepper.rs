@@ -106,19 +106,19 @@ fn count_step(mut pending: ResMut<PendingSteps>) {
     pending.0 += 1;
 }
 
+/// A robot as `link` reads it: its solver, its world's bodies and its parts.
+type Unlinked = (
+    Entity,
+    &'static Robot,
+    &'static Solver,
+    &'static mut RapierRigidBodySet,
+    Option<&'static RobotParts>,
+);
+
 /// The handles of every robot whose bodies and joints bevy_rapier has just put in its world;
 /// its bodies may spin fast if its solver says so.
 fn link(
-    mut robots: Query<
-        (
-            Entity,
-            &Robot,
-            &Solver,
-            &mut RapierRigidBodySet,
-            Option<&RobotParts>,
-        ),
-        Without<Links>,
-    >,
+    mut robots: Query<Unlinked, Without<Links>>,
     segments: Query<(&Segment, &RapierRigidBodyHandle)>,
     hinges: Query<(&Hinge, &ChildOf)>,
     impulse: Query<&RapierImpulseJointHandle>,
