@@ -1,7 +1,7 @@
 //! Numbers for what the paper judged by eye ("regularity and symmetry"), and the
 //! modular-robot measures of Miras et al. 2018 (Revolve2's `MorphologicalMeasures`) adapted
 //! to this 3-D grid of cubes, all from the body plan alone. Each is defined in its doc
-//! comment; the README gives the worked examples.
+//! comment; docs/measures.md gives the worked examples.
 
 use super::BlockKind;
 use super::body_plan::{BlockCounts, BodyPlan};

@@ -33,7 +33,7 @@ pub const HINGE_LIMIT_RAD: f32 = FRAC_PI_3;
 /// solver let the limit give way, and what the robot did is not to be trusted.
 pub const STOP_TOLERANCE_RAD: f32 = 0.05;
 /// Likewise a robot one of whose hinges came apart at its anchor by more than this: the
-/// solver did not hold the joint together (README, "Solver effort").
+/// solver did not hold the joint together (docs/benchmarks.md, "Solver effort").
 pub const ANCHOR_TOLERANCE_M: f32 = 0.01;
 /// Servo gain of an actuated hinge. With Rapier's force-based motor model the servo torque is
 /// `stiffness x error - damping x angular velocity`, clamped to the hinge's maximum torque:
@@ -41,7 +41,7 @@ pub const ANCHOR_TOLERANCE_M: f32 = 0.01;
 pub const MOTOR_STIFFNESS_NM_PER_RAD: f32 = 10.0;
 /// With the stiffness, the servo aims at a speed of 20 rad/s per radian of error (a 50 ms time
 /// constant), so it brakes before a stop instead of slamming into it: Rapier's limits only act
-/// once crossed (README, "Simulation decisions").
+/// once crossed (docs/decisions.md, "Simulation decisions").
 pub const MOTOR_DAMPING_NMS_PER_RAD: f32 = 0.5;
 /// Viscous damping of a hinge no motor touches: it swings freely, losing a little energy.
 pub const FREE_HINGE_DAMPING_NMS_PER_RAD: f32 = 0.002;
@@ -68,7 +68,7 @@ pub struct Ground;
 /// How one robot's world is solved: solver passes of Gauss-Seidel sweeps each, its joints as
 /// impulse joints or as a multibody (reduced coordinates, held exactly), whether joint
 /// impulses carry over from one step to the next (warm start), how many Rapier steps make
-/// one 1/60 s step, and three levers on how a hinge's stop is held (README, "Solver
+/// one 1/60 s step, and three levers on how a hinge's stop is held (docs/benchmarks.md, "Solver
 /// effort"): speculative limits, the speed at which a hinge past its stop is brought back,
 /// and whether a body may spin faster than Rapier's CCD cap. It is a component of the robot,
 /// which the stepper reads.
@@ -222,7 +222,7 @@ impl Solver {
             warmstart_joints: self.warmstart,
             normalized_max_corrective_velocity: f32::from(self.corrective_rad_s),
             // CCD moves a fast body back to its impact after the solve, joints ignored, so
-            // joints come apart (README, "Simulation decisions"). Nothing here needs it: the
+            // joints come apart (docs/decisions.md, "Simulation decisions"). Nothing here needs it: the
             // only fixed collider is the ground, too thick to pass through in one step.
             max_ccd_substeps: 0,
             ..default()
@@ -253,7 +253,7 @@ impl SolverEffort {
 
     /// The solver that keeps a robot's hinges within 0.05 rad of their stops and 1 cm of their
     /// anchors, as `watchmaker effort` and bred lineages measured it on robots that move and
-    /// hit the ground (README, "Solver effort"): speculative limits and a corrective speed of
+    /// hit the ground (docs/benchmarks.md, "Solver effort"): speculative limits and a corrective speed of
     /// [`HELD_CORRECTIVE_RAD_S`] for every robot with joints; up to 40 joints, 12 passes of 12
     /// sweeps escalating to 16 x 16 (and 32 x 32) while the joints are strained; more, 16 x 16
     /// in four substeps. A robot without joints has only contacts to solve.
@@ -272,7 +272,7 @@ impl SolverEffort {
 }
 
 /// The rule's corrective speed: ten times Rapier's 3, at which a hinge past its stop under a
-/// servo's full torque kept creeping further (README, "Solver effort").
+/// servo's full torque kept creeping further (docs/benchmarks.md, "Solver effort").
 pub const HELD_CORRECTIVE_RAD_S: u16 = 30;
 
 /// The revolute joint of one hinge, in Rapier's own terms so the bare-Rapier benchmark builds
