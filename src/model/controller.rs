@@ -6,7 +6,7 @@
 
 use super::genome::{Genome, OUTPUT_COUNT};
 use super::grn::{Grn, Scratch};
-use super::growth::Growth;
+use super::growth::{Growth, HingeBirth};
 use super::hormones::{self, ORDER};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_3, PI};
@@ -74,16 +74,6 @@ impl std::str::FromStr for Controller {
             .find(|c| c.name().eq_ignore_ascii_case(s) || format!("{c:?}") == s)
             .ok_or_else(|| UnknownController(s.to_string()))
     }
-}
-
-/// What a hinge remembers of its birth (SPEC 9): the GRN state of the stem cell that made it,
-/// right after that cell's 25 steps of the development step, the cell's stem identifier and
-/// the step's hormone time `t / (T - 1)`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct HingeBirth {
-    pub stem: u32,
-    pub x_birth: f64,
-    pub state: Vec<f64>,
 }
 
 /// Seconds since the drop at physics step `step`.

@@ -4,7 +4,6 @@
 //! an organism, used by [`develop`] and by [`Growth::organism_at`] alike.
 
 use super::body_plan::{Block, BlockKind, BodyPlan};
-use super::controller::HingeBirth;
 use super::direct::{DEFAULT_MAX_MODULES, MAX_NODES};
 use super::genome::{Genome, OUTPUT_COUNT};
 use super::grid::Voxel;
@@ -13,6 +12,16 @@ use super::hormones;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::fmt;
+
+/// What a hinge remembers of its birth (SPEC 9): the GRN state of the stem cell that made it,
+/// right after that cell's 25 steps of the development step, the cell's stem identifier and
+/// the step's hormone time `t / (T - 1)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HingeBirth {
+    pub stem: u32,
+    pub x_birth: f64,
+    pub state: Vec<f64>,
+}
 
 /// The paper's limits for the blind watchmaker: 20 steps, 10 stem cells.
 pub const DEFAULT_MAX_STEPS: usize = 20;
