@@ -3,9 +3,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use watchmaker::model::grn::{Grn, Scratch};
-use watchmaker::model::viability::{Nursery, random_generation};
 use watchmaker::model::{DevParams, Genome, MutationRate, Protein, seeded_rng};
+use watchmaker::model::{Grn, Scratch};
+use watchmaker::model::{Nursery, random_generation};
 
 fn genome_with(proteins: usize, seed: u64) -> Genome {
     let mut rng = seeded_rng(seed);
@@ -31,8 +31,9 @@ fn development(c: &mut Criterion) {
     // Robot 1 of generation 0, seed 1: a genome the viability filter keeps.
     let typical = random_generation(1, Nursery::default()).remove(0);
     let cells = typical.body_plan.blocks.len();
+    let genome = typical.genome.genotype();
     c.bench_function(&format!("develop_seed1_robot1_{cells}_blocks"), |b| {
-        b.iter(|| black_box(&typical.genome).grow(DevParams::default()))
+        b.iter(|| black_box(&genome).grow(DevParams::default()))
     });
     c.bench_function("generation0_of_9_with_viability", |b| {
         b.iter(|| random_generation(black_box(1), Nursery::default()))

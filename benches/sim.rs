@@ -13,7 +13,7 @@ use bevy_rapier3d::rapier::prelude::*;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use watchmaker::breeding::{Population, Settings};
-use watchmaker::model::controller::square_wave;
+use watchmaker::model::square_wave;
 use watchmaker::sim::arena::Layout;
 use watchmaker::sim::assembly::Assembly;
 use watchmaker::sim::monitor::{Strain, poses};

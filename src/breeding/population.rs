@@ -2,9 +2,9 @@
 //! made them and the lineage so far, as plain data. In an app it changes only through the
 //! sim's `Breed` messages (`sim::breed`), so every change is announced.
 
-use crate::model::diff::Difference;
-use crate::model::direct::DirectGenome;
-use crate::model::viability::{self, GENERATION_SIZE, Individual, Nursery};
+use crate::model::Difference;
+use crate::model::DirectGenome;
+use crate::model::{self, GENERATION_SIZE, Individual, Nursery};
 use crate::model::{Controller, DevParams, Encoding, Genome, Genotype, MutationRate, Viability};
 use serde::{Deserialize, Serialize};
 
@@ -29,9 +29,9 @@ pub struct Settings {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum SettingsError {
     #[error(transparent)]
-    Params(#[from] crate::model::growth::ParamsError),
+    Params(#[from] crate::model::ParamsError),
     #[error(transparent)]
-    Viability(#[from] crate::model::viability::ViabilityError),
+    Viability(#[from] crate::model::ViabilityError),
 }
 
 impl Settings {
@@ -85,7 +85,7 @@ pub struct GenerationRecord {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub source: Option<String>,
     /// How many of its first robots are genomes from outside, unchanged (0 unless adopted).
-    #[serde(skip_serializing_if = "viability::is_zero")]
+    #[serde(skip_serializing_if = "model::is_zero")]
     pub outsiders: usize,
     pub settings: Settings,
 }
@@ -241,10 +241,10 @@ impl Population {
             None => record.settings.controller,
         };
         let difference = Difference::of(
-            (parent_name, &parent.genome, &parent.body_plan),
+            (parent_name, &parent.genome.genotype(), &parent.body_plan),
             (
                 format!("generation {} robot {}", self.generation, slot + 1),
-                &child.genome,
+                &child.genome.genotype(),
                 &child.body_plan,
             ),
         );
@@ -255,7 +255,7 @@ impl Population {
     pub fn new_random(&mut self, seed: u64) {
         self.settings.seed = seed;
         let s = self.settings;
-        self.robots = viability::random_generation(seed, s.nursery());
+        self.robots = model::random_generation(seed, s.nursery());
         self.generation = 0;
         self.parent = None;
         self.lineage = vec![GenerationRecord {
@@ -278,7 +278,12 @@ impl Population {
         let generation = self.generation + 1;
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;
-        self.robots = viability::offspring((&parent.genome, &parent.body_plan), s.rate, seed, s.nursery());
+        self.robots = model::offspring(
+            (&parent.genome.genotype(), &parent.body_plan),
+            s.rate,
+            seed,
+            s.nursery(),
+        );
         self.parent = Some(parent);
         self.push_generation(seed, Some(slot), None);
         Ok(())
@@ -319,12 +324,12 @@ impl Population {
             .map(|o| Individual::grow(o.genome.clone(), o.params))
             .collect();
         // Slot 0 is the parent itself, so a mutant repeating it is "same body as its parent".
-        let mut taken = viability::Taken::with_parent(&robots[0].body_plan);
+        let mut taken = model::Taken::with_parent(&robots[0].body_plan);
         for robot in &robots {
             taken.push(&robot.body_plan);
         }
         let n = robots.len();
-        robots.extend(viability::mutants(
+        robots.extend(model::mutants(
             &first.genome,
             (s.rate, seed),
             s.nursery(),

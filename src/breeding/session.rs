@@ -8,7 +8,7 @@
 
 use super::population::{Outsider, Population, Settings, SettingsError};
 use super::search::{PlanError, SearchRecord};
-use crate::model::viability::GENERATION_SIZE;
+use crate::model::GENERATION_SIZE;
 use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, VecDeque};
 
@@ -96,7 +96,7 @@ pub enum SessionError {
     #[error("generation node {node} loads a genome whose {source}")]
     LoadedParams {
         node: usize,
-        source: crate::model::growth::ParamsError,
+        source: crate::model::ParamsError,
     },
 }
 

@@ -3,10 +3,10 @@
 
 use crate::breeding::{Pick, SearchPlan};
 use crate::files::SAVED_GENOMES_DIR;
-use crate::model::growth::ParamsError;
-use crate::model::mutation::{DEFAULT_RATE, RateError};
-use crate::model::viability::ViabilityError;
+use crate::model::ParamsError;
+use crate::model::ViabilityError;
 use crate::model::{Controller, DevParams, Encoding, MutationRate, Viability};
+use crate::model::{DEFAULT_RATE, RateError};
 use crate::runs::effort::Candidate;
 use clap::Args;
 use std::path::PathBuf;

@@ -4,7 +4,7 @@
 use super::CliError;
 use super::args::ControlCommandArgs;
 use crate::files::{self, Format, to_text};
-use crate::model::controller::TARGET_LIMIT_RAD;
+use crate::model::TARGET_LIMIT_RAD;
 use crate::runs::control::ControlDocument;
 use std::io::Write;
 
@@ -12,7 +12,7 @@ pub fn control(args: &ControlCommandArgs, out: &mut impl Write) -> Result<(), Cl
     let saved = files::load(&args.genome)?;
     let controller = args.controller.unwrap_or(saved.controller);
     let (grown, plan) = saved.genome.grow(saved.params());
-    let document = ControlDocument::of(controller, &saved.genome, &grown, &plan, args.seconds);
+    let document = ControlDocument::of(controller, &grown, &plan, args.seconds);
     if args.json {
         out.write_all(to_text(&document, Format::Json).as_bytes())?;
     } else {

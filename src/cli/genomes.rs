@@ -4,9 +4,9 @@
 use super::args::{ConvertArgs, DevelopArgs, DiffArgs, MutateArgs, OutputArgs, RandomGenomeArgs};
 use super::{CliError, note_written};
 use crate::files::{self, Development, Format, Provenance, SavedGenome, to_text};
-use crate::model::diff::Difference;
-use crate::model::direct::{DirectGenome, Laid, Module};
-use crate::model::{BodyPlan, Controller, DevParams, Genome, Genotype, Growth, GrowthLog, seeded_rng};
+use crate::model::Difference;
+use crate::model::{BodyPlan, Controller, DevParams, Developed, Genome, Genotype, Growth, seeded_rng};
+use crate::model::{DirectGenome, Laid, Module};
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -33,12 +33,11 @@ pub fn develop(args: &DevelopArgs, out: &mut impl Write) -> Result<(), CliError>
         out.write_all(to_text(&development, Format::Json).as_bytes())?;
         return Ok(());
     }
-    match (&saved.genome, &grown) {
-        (Genotype::Grn(g), GrowthLog::Grn(growth)) => write_summary(out, &args.file, g, growth, &plan)?,
-        (Genotype::Direct(d), GrowthLog::Direct { laid, .. }) => {
-            write_direct_summary(out, &args.file, (d, laid), params.max_modules, &plan)?
+    match &grown {
+        Developed::Grn { genome, growth } => write_summary(out, &args.file, genome, growth, &plan)?,
+        Developed::Direct { genome, laid, .. } => {
+            write_direct_summary(out, &args.file, (genome, laid), params.max_modules, &plan)?
         }
-        _ => unreachable!("a genotype grows its own kind"),
     }
     Ok(())
 }

@@ -17,8 +17,8 @@ use crate::export::ExportError;
 use crate::export::picture::PictureError;
 use crate::files::FileError;
 use crate::files::saved_genomes::SavedGenomesError;
-use crate::model::growth::{DEFAULT_MAX_STEM_CELLS, DEFAULT_MAX_STEPS, ParamsError};
-use crate::model::mutation::RateError;
+use crate::model::RateError;
+use crate::model::{DEFAULT_MAX_STEM_CELLS, DEFAULT_MAX_STEPS, ParamsError};
 use crate::runs::headless::HeadlessError;
 use crate::view::{GuiError, GuiRequest};
 use clap::{Parser, Subcommand};
@@ -106,7 +106,7 @@ pub enum CliError {
     #[error(transparent)]
     Rate(#[from] RateError),
     #[error(transparent)]
-    Viability(#[from] crate::model::viability::ViabilityError),
+    Viability(#[from] crate::model::ViabilityError),
     #[error(transparent)]
     Evolve(#[from] crate::runs::evolution::EvolveError),
     #[error(transparent)]

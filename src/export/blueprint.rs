@@ -2,16 +2,16 @@
 //! tables, the parts list, an order to latch the blocks in, and what drives the hinges.
 
 use crate::model::Controller;
-use crate::model::body_plan::{HINGE_MASS_KG, MOTOR_MASS_KG, NOOP_MASS_KG};
-use crate::model::controller::HingeDrive;
-use crate::model::grid::{axis_of, face_neighbours};
-use crate::model::segments::Segmentation;
+use crate::model::HingeDrive;
+use crate::model::Segmentation;
 use crate::model::{BlockKind, BodyPlan, Voxel};
+use crate::model::{HINGE_MASS_KG, MOTOR_MASS_KG, NOOP_MASS_KG};
+use crate::model::{axis_of, face_neighbours};
 use serde::Serialize;
 use std::collections::BTreeSet;
 
 /// Block edge in millimetres.
-const EDGE_MM: f64 = crate::model::body_plan::BLOCK_EDGE_M * 1000.0;
+const EDGE_MM: f64 = crate::model::BLOCK_EDGE_M * 1000.0;
 
 pub fn kind_name(kind: BlockKind) -> &'static str {
     match kind {

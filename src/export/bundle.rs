@@ -6,8 +6,8 @@ use super::blueprint::{self, Blueprint, HingeRow};
 use super::mesh;
 use crate::files::saved_genomes::{Chosen, SavedGenomesError, create_dir};
 use crate::files::{self, Development, FileError, Format, SavedGenome, to_text};
-use crate::model::controller::{self, HingeDrive};
-use crate::model::{BodyPlan, Controller, GrowthLog};
+use crate::model::{self, HingeDrive};
+use crate::model::{BodyPlan, Controller, Developed};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
@@ -91,14 +91,14 @@ pub const TARGETS_S: f64 = 60.0;
 /// `t_s`, then one `hinge_<k>` column per actuated hinge, radians.
 fn targets_csv(plan: &BodyPlan, drives: Vec<HingeDrive>) -> Vec<u8> {
     let actuated: Vec<bool> = plan.motors_per_hinge().into_iter().map(|m| m > 0).collect();
-    let targets = controller::tick_targets(drives, TARGETS_S);
+    let targets = model::tick_targets(drives, TARGETS_S);
     let columns: Vec<(usize, &Vec<f64>)> = targets.iter().enumerate().filter(|(k, _)| actuated[*k]).collect();
     let mut writer = csv::Writer::from_writer(Vec::new());
     let header = std::iter::once("t_s".to_string()).chain(columns.iter().map(|(k, _)| format!("hinge_{k}")));
     let _ = writer.write_record(header);
     let ticks = targets.first().map_or(0, Vec::len);
     for n in 0..ticks {
-        let t = controller::seconds(controller::SETTLE_STEPS + n as u64 * controller::STEPS_PER_TICK);
+        let t = model::seconds(model::SETTLE_STEPS + n as u64 * model::STEPS_PER_TICK);
         let row = std::iter::once(format!("{t:.2}")).chain(columns.iter().map(|(_, c)| c[n].to_string()));
         let _ = writer.write_record(row);
     }
@@ -115,9 +115,9 @@ pub fn write_bundle(
     folder: &Path,
     name: &str,
     saved: &SavedGenome,
-    (grown, plan): (&GrowthLog, &BodyPlan),
+    (grown, plan): (&Developed, &BodyPlan),
 ) -> Result<Vec<PathBuf>, ExportError> {
-    let drives = || saved.genome.drives(saved.controller, grown);
+    let drives = || grown.drives(saved.controller);
     let b = Blueprint::of(plan).driven_by(saved.controller, &drives());
     let glb = mesh::glb(plan).map_err(|source| ExportError::Mesh {
         path: folder.join(format!("{name}.glb")).display().to_string(),

@@ -4,10 +4,10 @@
 
 use super::disk::{FileError, write_new};
 use super::text::{Format, ParseError, Peek, load_with, parse, peek, to_text};
-use crate::model::direct::DirectGenome;
-use crate::model::growth::{DevParams, GrowthStep, default_max_modules};
-use crate::model::measures::Morphology;
-use crate::model::{Block, BlockCounts, BodyPlan, Controller, Encoding, Genome, Genotype, GrowthLog};
+use crate::model::DirectGenome;
+use crate::model::Morphology;
+use crate::model::{Block, BlockCounts, BodyPlan, Controller, Developed, Encoding, Genome, Genotype};
+use crate::model::{DevParams, GrowthStep, default_max_modules};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -172,12 +172,12 @@ pub struct Development {
 }
 
 impl Development {
-    pub fn new(grown: &GrowthLog, plan: &BodyPlan) -> Self {
+    pub fn new(grown: &Developed, plan: &BodyPlan) -> Self {
         let (lo, hi) = plan.bounding_box();
         let params = grown.params();
         let (encoding, steps, modules) = match grown {
-            GrowthLog::Grn(g) => (Encoding::Grn, g.steps.clone(), Vec::new()),
-            GrowthLog::Direct { laid, .. } => (Encoding::Direct, Vec::new(), laid.blocks.clone()),
+            Developed::Grn { growth, .. } => (Encoding::Grn, growth.steps.clone(), Vec::new()),
+            Developed::Direct { laid, .. } => (Encoding::Direct, Vec::new(), laid.blocks.clone()),
         };
         Development {
             encoding,
@@ -242,7 +242,7 @@ pub fn save_new(path: &Path, saved: &SavedGenome, format: Format) -> Result<Path
 mod tests {
     use super::*;
     use crate::files::text::parse;
-    use crate::model::{develop, seeded_rng};
+    use crate::model::seeded_rng;
     use proptest::prelude::*;
 
     fn grn(s: &mut SavedGenome) -> &mut Genome {
@@ -320,10 +320,9 @@ mod tests {
 
     #[test]
     fn json_field_names_are_the_spec_ones() {
-        let g = Genome::random(&mut seeded_rng(1));
-        let (growth, organism) = develop(&g, DevParams::default());
-        let json: serde_json::Value =
-            serde_json::to_value(Development::new(&GrowthLog::Grn(growth), &organism.body_plan())).unwrap();
+        let g = Genotype::Grn(Genome::random(&mut seeded_rng(1)));
+        let (grown, plan) = g.develop(DevParams::default());
+        let json: serde_json::Value = serde_json::to_value(Development::new(&grown, &plan)).unwrap();
         let hinge = json["blocks"]
             .as_array()
             .unwrap()
@@ -333,6 +332,7 @@ mod tests {
             assert_eq!(h["axis"].as_array().unwrap().len(), 3);
             assert_eq!(h["forward"].as_array().unwrap().len(), 3);
         }
+        let organism = grown.organism_at(&plan, grown.steps()).unwrap();
         let zygote: [i32; 3] = organism.cells()[0].pos.into();
         assert_eq!(json["blocks"][0]["pos"], serde_json::json!(zygote));
         let noop = json["blocks"]

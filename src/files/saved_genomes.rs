@@ -8,7 +8,7 @@ use super::genome_file::{self, Provenance, SavedGenome};
 use super::session_file;
 use super::text::Format;
 use crate::breeding::{Outsider, Population, Session};
-use crate::model::diff::Difference;
+use crate::model::Difference;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
@@ -53,7 +53,7 @@ pub fn saved_genome(population: &Population, slot: usize) -> Option<SavedGenome>
         ..Provenance::new()
     };
     Some(SavedGenome::new(
-        robot.genome.clone(),
+        robot.genome.genotype(),
         record.settings.params,
         record.settings.controller,
         provenance,

@@ -5,7 +5,7 @@
 use super::disk::{FileError, read_text};
 use crate::breeding::session::SessionError;
 use crate::model::Encoding;
-use crate::model::growth::ParamsError;
+use crate::model::ParamsError;
 use serde::de::{DeserializeOwned, IgnoredAny};
 use serde::{Deserialize, Deserializer, Serialize};
 use std::path::Path;

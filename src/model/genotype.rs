@@ -2,12 +2,11 @@
 //! tree of modules seeds/003 compares it with. Breeding, the sim and the files hold a
 //! [`Genotype`] and ask it to grow, mutate and drive its hinges.
 
-use super::body_plan::BodyPlan;
-use super::controller::{Controller, HingeDrive, Sinusoid};
+use super::body::BodyPlan;
+use super::control::{Controller, HingeDrive, Sinusoid};
 use super::direct::{DirectGenome, Laid, mutate_direct};
-use super::genome::Genome;
-use super::growth::{ActionTable, DevParams, Growth, GrowthError, Organism, develop};
-use super::mutation::{MutationRate, mutate};
+use super::grn::{ActionTable, Genome, Growth, GrowthError, Organism, develop, mutate};
+use super::params::{DevParams, MutationRate};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -65,12 +64,20 @@ pub enum Genotype {
     Direct(DirectGenome),
 }
 
-/// What a genotype's development recorded: the GRN's growth log, or the blocks each node of a
-/// direct genome laid. Growth replay steps through either.
+/// A genome of either encoding with the record of its own development: the GRN's growth
+/// log, or the blocks each node of a direct genome laid. One variant per encoding, so a genome
+/// never sits with another encoding's growth. Growth replay steps through either.
 #[derive(Clone, Debug, PartialEq)]
-pub enum GrowthLog {
-    Grn(Growth),
-    Direct { params: DevParams, laid: Laid },
+pub enum Developed {
+    Grn {
+        genome: Genome,
+        growth: Growth,
+    },
+    Direct {
+        genome: DirectGenome,
+        params: DevParams,
+        laid: Laid,
+    },
 }
 
 impl Genotype {
@@ -97,23 +104,31 @@ impl Genotype {
         }
     }
 
-    /// Its development with `params` and the body it grows.
-    pub fn grow(&self, params: DevParams) -> (GrowthLog, BodyPlan) {
+    /// Its development with `params`, and the body it grows.
+    pub fn develop(self, params: DevParams) -> (Developed, BodyPlan) {
         match self {
-            Genotype::Grn(g) => {
-                let (growth, organism) = develop(g, params);
-                (GrowthLog::Grn(growth), organism.body_plan())
+            Genotype::Grn(genome) => {
+                let (growth, organism) = develop(&genome, params);
+                (Developed::Grn { genome, growth }, organism.body_plan())
             }
-            Genotype::Direct(d) => {
-                let (plan, laid) = d.develop(params.max_modules);
-                (GrowthLog::Direct { params, laid }, plan)
+            Genotype::Direct(genome) => {
+                let (plan, laid) = genome.develop(params.max_modules);
+                (Developed::Direct { genome, params, laid }, plan)
             }
         }
     }
 
+    /// [`Genotype::develop`] of a copy.
+    pub fn grow(&self, params: DevParams) -> (Developed, BodyPlan) {
+        self.clone().develop(params)
+    }
+
     /// The body plan alone.
     pub fn body_plan(&self, params: DevParams) -> BodyPlan {
-        self.grow(params).1
+        match self {
+            Genotype::Grn(g) => develop(g, params).1.body_plan(),
+            Genotype::Direct(d) => d.develop(params.max_modules).0,
+        }
     }
 
     /// A mutant at `rate`, never identical to it (SPEC 5 or SPEC 11).
@@ -127,10 +142,7 @@ impl Genotype {
     /// The controller its hinges run when `chosen` is asked for: a direct robot's is always the
     /// sine controller, with its parameters in the genome.
     pub fn controller(&self, chosen: Controller) -> Controller {
-        match self {
-            Genotype::Grn(_) => chosen,
-            Genotype::Direct(_) => Controller::Sine,
-        }
+        self.encoding().controller(chosen)
     }
 
     /// FNV-1a over every gene's bits (see [`Genome::fingerprint`]).
@@ -140,12 +152,88 @@ impl Genotype {
             Genotype::Direct(d) => d.fingerprint(),
         }
     }
+}
 
-    /// The drive of every hinge, in body-plan order, of the robot grown as `grown`.
-    pub fn drives(&self, chosen: Controller, grown: &GrowthLog) -> Vec<HingeDrive> {
-        match (self, grown) {
-            (Genotype::Grn(g), GrowthLog::Grn(growth)) => HingeDrive::grown(chosen, g, growth),
-            (Genotype::Direct(d), GrowthLog::Direct { laid, .. }) => d
+impl Encoding {
+    /// The controller a robot of this encoding runs when `chosen` is asked for.
+    pub fn controller(self, chosen: Controller) -> Controller {
+        match self {
+            Encoding::Grn => chosen,
+            Encoding::Direct => Controller::Sine,
+        }
+    }
+}
+
+/// A developed genome equals the genome it grew from.
+impl PartialEq<Genotype> for Developed {
+    fn eq(&self, other: &Genotype) -> bool {
+        match (self, other) {
+            (Developed::Grn { genome, .. }, Genotype::Grn(g)) => genome == g,
+            (Developed::Direct { genome, .. }, Genotype::Direct(d)) => genome == d,
+            (Developed::Grn { .. } | Developed::Direct { .. }, Genotype::Grn(_) | Genotype::Direct(_)) => {
+                false
+            }
+        }
+    }
+}
+
+impl PartialEq<Developed> for Genotype {
+    fn eq(&self, other: &Developed) -> bool {
+        other == self
+    }
+}
+
+impl Developed {
+    pub fn encoding(&self) -> Encoding {
+        match self {
+            Developed::Grn { .. } => Encoding::Grn,
+            Developed::Direct { .. } => Encoding::Direct,
+        }
+    }
+
+    /// A copy of the genome alone.
+    pub fn genotype(&self) -> Genotype {
+        match self {
+            Developed::Grn { genome, .. } => Genotype::Grn(genome.clone()),
+            Developed::Direct { genome, .. } => Genotype::Direct(genome.clone()),
+        }
+    }
+
+    pub fn into_genotype(self) -> Genotype {
+        match self {
+            Developed::Grn { genome, .. } => Genotype::Grn(genome),
+            Developed::Direct { genome, .. } => Genotype::Direct(genome),
+        }
+    }
+
+    /// See [`Genotype::controller`].
+    pub fn controller(&self, chosen: Controller) -> Controller {
+        self.encoding().controller(chosen)
+    }
+
+    /// See [`Genotype::fingerprint`].
+    pub fn fingerprint(&self) -> u64 {
+        match self {
+            Developed::Grn { genome, .. } => genome.fingerprint(),
+            Developed::Direct { genome, .. } => genome.fingerprint(),
+        }
+    }
+
+    /// A mutant of its genome (see [`Genotype::mutate`]).
+    pub fn mutate(&self, rate: MutationRate, params: DevParams, rng: &mut impl Rng) -> Genotype {
+        match self {
+            Developed::Grn { genome, .. } => Genotype::Grn(mutate(genome, rate, rng)),
+            Developed::Direct { genome, .. } => {
+                Genotype::Direct(mutate_direct(genome, rate, params.max_modules, rng))
+            }
+        }
+    }
+
+    /// The drive of every hinge, in body-plan order.
+    pub fn drives(&self, chosen: Controller) -> Vec<HingeDrive> {
+        match self {
+            Developed::Grn { genome, growth } => HingeDrive::grown(chosen, genome, growth),
+            Developed::Direct { genome, laid, .. } => genome
                 .sinusoids(laid)
                 .into_iter()
                 .map(|(amplitude_rad, phase_rad)| {
@@ -155,16 +243,13 @@ impl Genotype {
                     })
                 })
                 .collect(),
-            _ => panic!("a growth of another genotype"),
         }
     }
-}
 
-impl GrowthLog {
     pub fn params(&self) -> DevParams {
         match self {
-            GrowthLog::Grn(g) => g.params,
-            GrowthLog::Direct { params, .. } => *params,
+            Developed::Grn { growth, .. } => growth.params,
+            Developed::Direct { params, .. } => *params,
         }
     }
 
@@ -172,8 +257,8 @@ impl GrowthLog {
     /// root.
     pub fn steps(&self) -> usize {
         match self {
-            GrowthLog::Grn(g) => g.steps.len(),
-            GrowthLog::Direct { laid, .. } => laid.blocks.iter().skip(1).filter(|b| !b.is_empty()).count(),
+            Developed::Grn { growth, .. } => growth.steps.len(),
+            Developed::Direct { laid, .. } => laid.blocks.iter().skip(1).filter(|b| !b.is_empty()).count(),
         }
     }
 
@@ -181,8 +266,8 @@ impl GrowthLog {
     /// replayed, or the root and the first `k` expressed modules.
     pub fn organism_at(&self, plan: &BodyPlan, k: usize) -> Result<Organism, GrowthError> {
         match self {
-            GrowthLog::Grn(g) => g.organism_at(k),
-            GrowthLog::Direct { laid, .. } => {
+            Developed::Grn { growth, .. } => growth.organism_at(k),
+            Developed::Direct { laid, .. } => {
                 let modules = laid.blocks.iter().filter(|b| !b.is_empty()).take(k + 1);
                 let blocks = modules.flatten().filter_map(|&i| plan.blocks.get(i).copied());
                 Ok(Organism::laid(blocks))
@@ -194,8 +279,8 @@ impl GrowthLog {
     /// laid (row 0 the root) of its node and its kind.
     pub fn action_table(&self) -> ActionTable {
         match self {
-            GrowthLog::Grn(g) => g.action_table(),
-            GrowthLog::Direct { laid, .. } => {
+            Developed::Grn { growth, .. } => growth.action_table(),
+            Developed::Direct { laid, .. } => {
                 let expressed = laid.blocks.iter().enumerate().filter(|(_, b)| !b.is_empty());
                 let rows = expressed
                     .map(|(node, b)| {
@@ -211,16 +296,16 @@ impl GrowthLog {
     /// The replay table's column names.
     pub fn table_header(&self, columns: usize) -> Vec<String> {
         match self {
-            GrowthLog::Grn(_) => (0..columns).map(|s| format!("s{s}")).collect(),
-            GrowthLog::Direct { .. } => vec!["node".into(), "module".into()],
+            Developed::Grn { .. } => (0..columns).map(|s| format!("s{s}")).collect(),
+            Developed::Direct { .. } => vec!["node".into(), "module".into()],
         }
     }
 
     /// The GRN's growth log, if that is what this is.
     pub fn growth(&self) -> Option<&Growth> {
         match self {
-            GrowthLog::Grn(g) => Some(g),
-            GrowthLog::Direct { .. } => None,
+            Developed::Grn { growth, .. } => Some(growth),
+            Developed::Direct { .. } => None,
         }
     }
 }
@@ -228,13 +313,13 @@ impl GrowthLog {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::seeded_rng;
+    use crate::model::rng::seeded_rng;
 
     #[test]
     fn a_direct_robot_drives_each_expressed_servo_with_its_own_sinusoid() {
         let g = Genotype::random(Encoding::Direct, &mut seeded_rng(3));
         let (grown, plan) = g.grow(DevParams::default());
-        let drives = g.drives(Controller::Oscillator, &grown);
+        let drives = grown.drives(Controller::Oscillator);
         assert_eq!(drives.len(), plan.hinges().len());
         assert!(drives.iter().all(|d| matches!(d, HingeDrive::Sine(_))));
         assert_eq!(g.controller(Controller::Grn), Controller::Sine);
@@ -242,9 +327,8 @@ mod tests {
 
     #[test]
     fn a_direct_replay_lays_one_module_a_step() {
-        let g = Genotype::random(Encoding::Direct, &mut seeded_rng(8));
-        let Genotype::Direct(d) = &g else { unreachable!() };
-        let (grown, plan) = g.grow(DevParams::default());
+        let d = DirectGenome::random(&mut seeded_rng(8));
+        let (grown, plan) = Genotype::Direct(d.clone()).develop(DevParams::default());
         assert_eq!(
             grown.steps(),
             d.nodes.len(),

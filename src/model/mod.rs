@@ -1,45 +1,36 @@
 //! The model of the paper, as plain Rust: no Bevy types, no I/O, no global state. Everything
 //! is deterministic given its inputs; randomness enters only through a seeded RNG argument.
+//!
+//! The folders are the model's parts, each importing only those before it: the clock, the
+//! RNG and the parameters both encodings take; `body` (the grid and what a body plan is made
+//! of); the two encodings side by side, `grn` (the paper's) and `direct` (SPEC 11's), neither
+//! importing the other; `control` (what drives grown hinges); then `genotype`, which joins
+//! the encodings, `difference` and `viability` (the nursery that draws a generation). Every
+//! name other layers use is re-exported here, so their paths survive moves inside.
 
-pub mod body_plan;
-pub mod controller;
-pub mod diff;
-pub mod direct;
-pub mod direct_diff;
-pub mod genome;
-pub mod genotype;
-pub mod grid;
-pub mod grn;
-pub mod growth;
-pub mod hormones;
-pub mod measures;
-pub mod mobility;
-pub mod mutation;
-pub mod segments;
-pub mod viability;
+mod body;
+mod control;
+mod difference;
+mod direct;
+mod fingerprint;
+mod genotype;
+mod grn;
+mod params;
+mod rng;
+mod timing;
+mod viability;
 
-pub use body_plan::{Block, BlockCounts, BlockKind, BodyPlan};
-pub use controller::Controller;
-pub use genome::{Genome, GenomeError, Protein, ProteinKind};
-pub use genotype::{Encoding, Genotype, GrowthLog};
-pub use grid::Voxel;
-pub use growth::{Action, DevParams, Growth, Organism, Orientation, Turn, develop};
-pub use mutation::{MutationRate, mutate};
-pub use viability::{Individual, SameBodyAs, Viability};
-
-use rand::SeedableRng;
-
-/// The one generator behind everything that must replay: ChaCha8, named explicitly so a
-/// seed means the same genome on every platform and every version of this app.
-pub type SeededRng = rand_chacha::ChaCha8Rng;
-
-pub fn seeded_rng(seed: u64) -> SeededRng {
-    SeededRng::seed_from_u64(seed)
-}
-
-/// An independent stream of `seed` for slot `slot` of a generation.
-pub fn slot_rng(seed: u64, slot: usize) -> SeededRng {
-    let mut rng = seeded_rng(seed);
-    rng.set_stream(slot as u64);
-    rng
-}
+pub use body::*;
+pub use control::*;
+pub use difference::{Difference, GenotypeDiff};
+pub use direct::*;
+pub use genotype::{Developed, Encoding, Genotype, UnknownEncoding};
+pub use grn::*;
+pub use params::*;
+pub use rng::{SeededRng, seeded_rng, slot_rng};
+pub use timing::{CYCLE_S, PHYSICS_HZ, SETTLE_S, SETTLE_STEPS, STEPS_PER_TICK, TICK_HZ, seconds};
+pub(crate) use viability::is_zero;
+pub use viability::{
+    GENERATION_SIZE, Individual, MAX_DRAWS, MAX_MINIMUM, Nursery, SameBodyAs, Taken, Viability,
+    ViabilityError, draw_until_viable, mutants, offspring, random_generation,
+};

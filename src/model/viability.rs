@@ -4,12 +4,11 @@
 //! nine slots has its own ChaCha stream of the generation's seed, so one slot's redraws never
 //! shift another's draws (though they decide which bodies a later slot must differ from).
 
-use super::body_plan::BodyPlan;
-use super::controller::{Controller, HingeDrive, moving};
-use super::genotype::{Encoding, Genotype, GrowthLog};
-use super::growth::DevParams;
-use super::mutation::MutationRate;
-use super::slot_rng;
+use super::body::BodyPlan;
+use super::control::{Controller, HingeDrive, moving};
+use super::genotype::{Developed, Encoding, Genotype};
+use super::params::{DevParams, MutationRate};
+use super::rng::slot_rng;
 use serde::{Deserialize, Serialize};
 
 /// Robots in one generation: the 3 x 3 grid of the paper.
@@ -151,11 +150,10 @@ pub struct Nursery {
     pub encoding: Encoding,
 }
 
-/// One robot of a generation: its genome, its growth and what it grew into.
+/// One robot of a generation: its genome with its development, and what it grew into.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Individual {
-    pub genome: Genotype,
-    pub growth: GrowthLog,
+    pub genome: Developed,
     pub body_plan: BodyPlan,
     /// How many genomes were drawn for this slot (1 when the first one was viable).
     pub draws: u32,
@@ -176,11 +174,10 @@ pub enum SameBodyAs {
 impl Individual {
     /// Develops a genome as it is, with no filter (a loaded genome, say).
     pub fn grow(genome: Genotype, params: DevParams) -> Self {
-        let (growth, body_plan) = genome.grow(params);
+        let (genome, body_plan) = genome.develop(params);
         Individual {
             body_plan,
             genome,
-            growth,
             draws: 1,
             viable: true,
             same_body_as: None,
@@ -202,7 +199,7 @@ impl Individual {
 
     /// The drive of each of its hinges (body-plan order) when `controller` is chosen.
     pub fn drives(&self, controller: Controller) -> Vec<HingeDrive> {
-        self.genome.drives(controller, &self.growth)
+        self.genome.drives(controller)
     }
 }
 
@@ -312,7 +309,7 @@ pub fn mutants(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::mutation::MutationRate;
+    use crate::model::params::MutationRate;
 
     fn with(viability: Viability) -> Nursery {
         Nursery {
@@ -412,7 +409,7 @@ mod tests {
             ..Viability::OFF
         };
         let r = draw_until_viable(
-            || Genotype::random(Encoding::Grn, &mut crate::model::seeded_rng(5)),
+            || Genotype::random(Encoding::Grn, &mut crate::model::rng::seeded_rng(5)),
             with(impossible),
             &mut Taken::default(),
         );
@@ -424,7 +421,7 @@ mod tests {
     fn offspring_are_viable_mutants_of_the_parent() {
         let parent = random_generation(2, Nursery::default()).remove(4);
         let kids = offspring(
-            (&parent.genome, &parent.body_plan),
+            (&parent.genome.genotype(), &parent.body_plan),
             MutationRate::default(),
             77,
             Nursery::default(),
@@ -475,7 +472,7 @@ mod tests {
         let mut taken = Taken::with_parent(&parent.body_plan);
         let viability = Viability::default();
         let draw = |viability, taken: &mut Taken| {
-            draw_until_viable(|| parent.genome.clone(), with(viability), taken)
+            draw_until_viable(|| parent.genome.genotype(), with(viability), taken)
         };
         let r = draw(viability, &mut taken);
         assert_eq!(

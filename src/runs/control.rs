@@ -1,8 +1,8 @@
 //! Every hinge's target at every 20 Hz tick from t = 5 s, worked out from the genome alone (no
 //! physics): what `control` prints and what an export gives a builder to program.
 
-use crate::model::controller::{self, Controller, TICK_HZ};
-use crate::model::{BodyPlan, Genotype, GrowthLog};
+use crate::model::{self, Controller, TICK_HZ};
+use crate::model::{BodyPlan, Developed};
 use serde::Serialize;
 
 /// The `control --json` document.
@@ -30,17 +30,11 @@ pub struct HingeTargets {
 
 impl ControlDocument {
     /// Every hinge of `growth`'s body at every tick of `seconds` from t = 5 s.
-    pub fn of(
-        controller: Controller,
-        genome: &Genotype,
-        grown: &GrowthLog,
-        plan: &BodyPlan,
-        seconds: f64,
-    ) -> Self {
-        let controller = genome.controller(controller);
-        let drives = || genome.drives(controller, grown);
-        let targets = controller::tick_targets(drives(), seconds);
-        let moving = controller::moving(drives());
+    pub fn of(controller: Controller, grown: &Developed, plan: &BodyPlan, seconds: f64) -> Self {
+        let controller = grown.controller(controller);
+        let drives = || grown.drives(controller);
+        let targets = model::tick_targets(drives(), seconds);
+        let moving = model::moving(drives());
         let motors = plan.motors_per_hinge();
         let hinges = plan
             .hinges()
@@ -59,7 +53,7 @@ impl ControlDocument {
         ControlDocument {
             controller,
             tick_hz: TICK_HZ,
-            start_s: controller::SETTLE_S,
+            start_s: model::SETTLE_S,
             hinges,
         }
     }

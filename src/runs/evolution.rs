@@ -5,9 +5,9 @@
 
 use crate::breeding::search::CurvePoint;
 use crate::breeding::{Outsider, Population, SearchPlan, SearchRecord, Settings};
-use crate::model::measures::Morphology;
-use crate::model::viability::{Individual, Taken, draw_until_viable};
+use crate::model::Morphology;
 use crate::model::{Genotype, slot_rng};
+use crate::model::{Individual, Taken, draw_until_viable};
 use crate::sim::monitor::measured_robots;
 use crate::sim::physics::steps_in;
 use crate::sim::{headless_app_on, run_steps};
@@ -308,13 +308,13 @@ impl Evolution {
     /// named "`name` best k".
     pub fn record(&self, search: &Search, name: &str) -> SearchRecord {
         let s = &search.settings;
-        let genomes = best_distinct(&self.survivors, crate::model::viability::GENERATION_SIZE)
+        let genomes = best_distinct(&self.survivors, crate::model::GENERATION_SIZE)
             .iter()
             .enumerate()
             .map(|(k, r)| Outsider {
                 source: format!("{name} best {}", k + 1),
-                genome: r.individual.genome.clone(),
-                params: r.individual.growth.params(),
+                genome: r.individual.genome.genotype(),
+                params: r.individual.genome.params(),
                 controller: s.controller,
             })
             .collect();
@@ -421,8 +421,8 @@ fn best_genome(name: &str, search: &Search, r: &Evaluated) -> crate::files::Save
         ..crate::files::Provenance::new()
     };
     crate::files::SavedGenome::new(
-        r.individual.genome.clone(),
-        r.individual.growth.params(),
+        r.individual.genome.genotype(),
+        r.individual.genome.params(),
         s.controller,
         provenance,
     )

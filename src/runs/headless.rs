@@ -6,7 +6,7 @@ use crate::breeding::pick::pick;
 use crate::breeding::{Outsider, Pick, Population, Session, Settings};
 use crate::files::saved_genomes::{self, SavedGenomesError};
 use crate::files::{self, FileError};
-use crate::model::viability::GENERATION_SIZE;
+use crate::model::GENERATION_SIZE;
 use crate::sim::breed::{Breed, Current};
 use crate::sim::monitor::measured_robots;
 use crate::sim::physics::{PHYSICS_HZ, SolverEffort, steps_in};

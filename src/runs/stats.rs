@@ -2,8 +2,8 @@
 //! the seed (as generation 0's slots are), so a run is reproducible and its genomes do not
 //! depend on the thread count; they are developed on every core (rayon).
 
-use crate::model::measures::{Morphology, Shape};
 use crate::model::{DevParams, Genome, Viability, develop, slot_rng};
+use crate::model::{Morphology, Shape};
 use rayon::prelude::*;
 use serde::Serialize;
 

@@ -3,10 +3,10 @@
 //! The Bevy spawning in `arena.rs` and the bare-Rapier benchmark both build from this.
 
 use super::physics::MOTOR_TORQUE_NM;
-use crate::model::body_plan::{BLOCK_EDGE_M, HINGE_MASS_KG};
-use crate::model::grid::to_f32;
-use crate::model::mobility;
-use crate::model::segments::Segmentation;
+use crate::model::Segmentation;
+use crate::model::spanning_tree;
+use crate::model::to_f32;
+use crate::model::{BLOCK_EDGE_M, HINGE_MASS_KG};
 use crate::model::{BlockKind, BodyPlan, Voxel};
 use bevy::math::Vec3;
 use std::collections::BTreeSet;
@@ -201,7 +201,7 @@ impl Assembly {
     /// core as its child; the rest close loops.
     pub fn linkages(&self) -> Vec<Linkage> {
         let ends: Vec<(usize, usize)> = self.joints.iter().map(|j| (j.base, j.moving)).collect();
-        mobility::spanning_tree(&ends, self.segments.len())
+        spanning_tree(&ends, self.segments.len())
             .into_iter()
             .zip(&self.joints)
             .map(|(child, j)| match child {

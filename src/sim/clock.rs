@@ -6,7 +6,7 @@ use super::breed::GenerationStarted;
 use super::physics::PHYSICS_HZ;
 use bevy::prelude::*;
 
-pub use crate::model::controller::{CYCLE_S, SETTLE_S};
+pub use crate::model::{CYCLE_S, SETTLE_S};
 pub const MIN_SPEED: f32 = 0.25;
 pub const MAX_SPEED: f32 = 8.0;
 

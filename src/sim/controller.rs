@@ -7,7 +7,7 @@ use super::SimSet;
 use super::arena::{Hinge, Robot};
 use super::breed::Current;
 use crate::breeding::Population;
-use crate::model::controller::HingeDrive;
+use crate::model::HingeDrive;
 use bevy::prelude::*;
 
 /// A hinge's controller and its state, and the target it set last (for the plots).

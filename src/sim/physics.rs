@@ -15,7 +15,7 @@ use bevy_rapier3d::rapier::math::Pose;
 use std::f32::consts::FRAC_PI_3;
 
 /// The physics rate: the controllers are defined on its steps (`model::controller`).
-pub const PHYSICS_HZ: f64 = crate::model::controller::PHYSICS_HZ;
+pub const PHYSICS_HZ: f64 = crate::model::PHYSICS_HZ;
 pub const STEP_S: f64 = 1.0 / PHYSICS_HZ;
 
 /// Physics steps in `seconds` of simulated time (at least one).

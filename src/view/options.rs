@@ -8,7 +8,7 @@ use crate::breeding::search::PlanError;
 use crate::breeding::{Grown, Population, SearchPlan, Session, Settings};
 use crate::files::saved_genomes;
 use crate::files::{self, FileError};
-use crate::model::viability::ViabilityError;
+use crate::model::ViabilityError;
 use crate::model::{Controller, Encoding, Viability};
 use crate::sim::breed::{Breed, BreedRefused, Breeder};
 use std::path::PathBuf;
@@ -174,7 +174,7 @@ impl GuiRequest {
         if !(1..=robots).contains(&k) {
             return Err(GuiError::NoSuchRobot(k, robots));
         }
-        let last = population.robots()[k - 1].growth.steps();
+        let last = population.robots()[k - 1].genome.steps();
         match self.replay_step {
             Some(step) if step > last => Err(GuiError::NoSuchStep {
                 step,

@@ -14,9 +14,9 @@ use watchmaker::export::{ExportError, ExportFolder, export_chosen};
 use watchmaker::files::saved_genomes::{self, saved_genome};
 use watchmaker::files::{self, Development};
 use watchmaker::model::Controller;
-use watchmaker::model::controller::{HingeDrive, tick_targets};
-use watchmaker::model::diff::GenotypeDiff;
+use watchmaker::model::GenotypeDiff;
 use watchmaker::model::{Block, BlockKind, BodyPlan, Voxel};
+use watchmaker::model::{HingeDrive, tick_targets};
 use watchmaker::sim::assembly::Assembly;
 
 /// What Export chosen writes for robots `slots` of `p`.
@@ -74,7 +74,7 @@ fn export_writes_ron_json_and_the_body_plan_of_each_chosen_robot() {
         let body: Development =
             serde_json::from_str(&fs::read_to_string(&files[per_robot - 1]).unwrap()).unwrap();
         assert_eq!(body.blocks, p.robots()[slot].body_plan.blocks);
-        assert_eq!(body.steps, p.robots()[slot].growth.growth().unwrap().steps);
+        assert_eq!(body.steps, p.robots()[slot].genome.growth().unwrap().steps);
     }
     let again = export_of(dir.path(), &p, &[1], t).unwrap();
     assert_eq!(

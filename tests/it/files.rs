@@ -100,7 +100,7 @@ fn load_makes_the_file_the_parent_of_a_new_generation_grown_with_its_parameters(
         "eight mutants"
     );
     assert_eq!(p.settings.params, DevParams::new(12, 6).unwrap());
-    assert!(p.robots().iter().all(|r| r.growth.params() == p.settings.params));
+    assert!(p.robots().iter().all(|r| r.genome.params() == p.settings.params));
     assert_eq!(p.current().source.as_deref(), Some("small.ron"));
 }
 

@@ -738,7 +738,7 @@ fn the_population_records_its_lineage() {
     assert_eq!(saved.provenance.generation, Some(1));
     assert_eq!(saved.provenance.parent.as_deref(), Some("generation 0 robot 5"));
 
-    p.adopt(parent.clone(), DevParams::default(), "parent.ron");
+    p.adopt(parent.genotype(), DevParams::default(), "parent.ron");
     assert_eq!(
         p.robots()[0].genome,
         parent,
@@ -778,7 +778,7 @@ fn gantry(arm: i32, extra_motor: bool) -> BodyPlan {
 
 #[test]
 fn a_hinge_holds_up_to_its_motors_torque_and_no_more() {
-    use watchmaker::model::body_plan::{HINGE_MASS_KG, MOTOR_MASS_KG, NOOP_MASS_KG};
+    use watchmaker::model::{HINGE_MASS_KG, MOTOR_MASS_KG, NOOP_MASS_KG};
     use watchmaker::sim::physics::{GRAVITY_M_S2, MOTOR_STIFFNESS_NM_PER_RAD};
     // Gravity torque about the hinge of an arm held straight out: half the hinge at 1.25 cm,
     // the motor at 5 cm, then noops at 10, 15, ... cm.

@@ -541,7 +541,7 @@ fn the_window_opened_on_a_genome_file_starts_from_it_as_load_does() {
 
 fn genomes(app: &App) -> Vec<watchmaker::model::Genotype> {
     let population = app.world().resource::<Current<Population>>();
-    population.robots().iter().map(|r| r.genome.clone()).collect()
+    population.robots().iter().map(|r| r.genome.genotype()).collect()
 }
 
 fn parents(session: &Session) -> Vec<Option<usize>> {
@@ -674,7 +674,7 @@ fn a_trial_runs_off_the_frame_loop_and_ranks_as_headless_farthest_does() {
 #[test]
 fn the_settings_choose_the_controller_of_the_next_generation() {
     use watchmaker::model::Controller;
-    use watchmaker::model::controller::HingeDrive;
+    use watchmaker::model::HingeDrive;
     use watchmaker::sim::controller::HingeControl;
     use watchmaker::view::cards::Cards;
     let dir = Scratch::new("view-controller");
@@ -725,7 +725,7 @@ fn the_settings_choose_the_controller_of_the_next_generation() {
 /// SPEC 11, the cards say so, and Save then Load brings one back unchanged.
 #[test]
 fn the_settings_choose_the_direct_encoding_and_its_picks_mutate_by_spec_11() {
-    use watchmaker::model::diff::GenotypeDiff;
+    use watchmaker::model::GenotypeDiff;
     use watchmaker::model::{Controller, Encoding};
     use watchmaker::view::cards::Cards;
     let dir = Scratch::new("view-direct");
@@ -768,7 +768,7 @@ fn the_settings_choose_the_direct_encoding_and_its_picks_mutate_by_spec_11() {
     send(&mut app, UiAction::Breed(BreedAction::Load(file)));
     let loaded = app.world().resource::<Current<Population>>().0.clone();
     assert_eq!(
-        (loaded.generation(), &loaded.robots()[0].genome),
+        (loaded.generation(), &loaded.robots()[0].genome.genotype()),
         (2, &saved.genome)
     );
     assert!(direct(&app), "a loaded direct genome's mutants are direct");

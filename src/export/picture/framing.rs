@@ -3,8 +3,8 @@
 //! view.
 
 use crate::export::palette::{Palette, Shape};
-use crate::model::body_plan::BLOCK_EDGE_M;
-use crate::model::grid::to_f32;
+use crate::model::BLOCK_EDGE_M;
+use crate::model::to_f32;
 use crate::model::{BlockKind, BodyPlan};
 use bevy::asset::RenderAssetUsages;
 use bevy::prelude::*;

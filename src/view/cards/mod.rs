@@ -7,8 +7,8 @@
 pub mod panel;
 
 use crate::breeding::{Population, Session};
-use crate::model::diff::Difference;
-use crate::model::measures::Morphology;
+use crate::model::Difference;
+use crate::model::Morphology;
 use crate::model::{Controller, Encoding};
 use crate::sim::arena::Robot;
 use crate::sim::breed::{Current, GenerationStarted};

@@ -7,7 +7,7 @@ use super::SheetWanted;
 use crate::export::palette::Palette;
 use crate::export::picture::contact_sheet::{self as contact, Tile};
 use crate::export::picture::{self, PictureError, framing};
-use crate::model::viability::GENERATION_SIZE;
+use crate::model::GENERATION_SIZE;
 use crate::view::actions::{ActionSet, Status};
 use bevy::camera::RenderTarget;
 use bevy::camera::visibility::RenderLayers;

@@ -4,9 +4,9 @@
 
 use super::Replay;
 use crate::export::palette::Palette;
+use crate::model::BLOCK_EDGE_M;
 use crate::model::BlockKind;
-use crate::model::body_plan::BLOCK_EDGE_M;
-use crate::model::growth::CellKind;
+use crate::model::CellKind;
 use crate::sim::assembly::{grid_offset_m, to_vec3};
 use crate::view::Mode;
 use crate::view::actions::ActionSet;

@@ -7,9 +7,9 @@ pub mod cells;
 pub mod panel;
 
 use crate::breeding::Population;
-use crate::model::body_plan::BLOCK_EDGE_M;
-use crate::model::growth::{ActionTable, Cell, Organism};
-use crate::model::{BodyPlan, GrowthLog, Voxel};
+use crate::model::BLOCK_EDGE_M;
+use crate::model::{ActionTable, Cell, Organism};
+use crate::model::{BodyPlan, Developed, Voxel};
 use crate::sim::arena::{Arena, Segment};
 use crate::sim::assembly::grid_offset_m;
 use crate::sim::breed::Current;
@@ -32,7 +32,7 @@ pub const STEPS_PER_S_RANGE: (f32, f32) = (0.25, 20.0);
 #[derive(Resource, Debug)]
 pub struct Replay {
     pub slot: usize,
-    growth: GrowthLog,
+    growth: Developed,
     /// What `growth` grew; a direct genome's replay lays its blocks.
     plan: BodyPlan,
     pub table: ActionTable,
@@ -49,7 +49,7 @@ pub struct Replay {
 
 impl Replay {
     /// The replay of robot `slot`'s growth, its grown organism (`plan`) standing on `pad`.
-    pub fn new(slot: usize, growth: GrowthLog, plan: &BodyPlan, pad: Vec3, step: Option<usize>) -> Replay {
+    pub fn new(slot: usize, growth: Developed, plan: &BodyPlan, pad: Vec3, step: Option<usize>) -> Replay {
         let (lo, hi) = plan.bounding_box();
         // Stand the grown organism on its pad; every earlier step fits inside its box.
         let centre = grid_offset_m(lo).midpoint(grid_offset_m(hi));
@@ -79,10 +79,10 @@ impl Replay {
     /// What the scene's colours and marks mean.
     pub fn legend(&self) -> &'static str {
         match self.growth {
-            GrowthLog::Grn(_) => {
+            Developed::Grn { .. } => {
                 "green: stem cells, arrow: division plan d, tick: u · grey noop, orange hinge, blue motor"
             }
-            GrowthLog::Direct { .. } => {
+            Developed::Direct { .. } => {
                 "one module a step, in node order · grey cube; a servo is its orange hinge and blue motor"
             }
         }
@@ -268,7 +268,7 @@ fn enter(
         }
         .apply(&mut camera);
     }
-    let replay = Replay::new(slot, robot.growth.clone(), &robot.body_plan, pad, start.0.take());
+    let replay = Replay::new(slot, robot.genome.clone(), &robot.body_plan, pad, start.0.take());
     commands.insert_resource(replay);
 }
 

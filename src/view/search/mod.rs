@@ -116,7 +116,7 @@ fn start(s: &mut Start, robot: usize) {
             ..current.settings
         },
         plan: s.searches.plan,
-        from: Some(individual.genome.clone()),
+        from: Some(individual.genome.genotype()),
         // A core is left to the live arena.
         threads: crate::sim::cores().saturating_sub(1).max(1),
     };

@@ -3,12 +3,11 @@
 //! the final organism and growth replay: [`Organism::apply`] is the one function that changes
 //! an organism, used by [`develop`] and by [`Growth::organism_at`] alike.
 
-use super::body_plan::{Block, BlockKind, BodyPlan};
-use super::direct::{DEFAULT_MAX_MODULES, MAX_NODES};
 use super::genome::{Genome, OUTPUT_COUNT};
-use super::grid::Voxel;
-use super::grn::{Grn, STEPS_PER_ACTION, Scratch};
 use super::hormones;
+use super::network::{Grn, STEPS_PER_ACTION, Scratch};
+use crate::model::body::{Block, BlockKind, BodyPlan, Voxel};
+use crate::model::params::DevParams;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::fmt;
@@ -21,73 +20,6 @@ pub struct HingeBirth {
     pub stem: u32,
     pub x_birth: f64,
     pub state: Vec<f64>,
-}
-
-/// The paper's limits for the blind watchmaker: 20 steps, 10 stem cells.
-pub const DEFAULT_MAX_STEPS: usize = 20;
-pub const DEFAULT_MAX_STEM_CELLS: usize = 10;
-/// Upper bounds a user may set. Each stem adds at most two cells a step, so an organism stays
-/// below 1 + 2 * S * T cells (80 001 here).
-pub const MAX_STEPS_LIMIT: usize = 200;
-pub const MAX_STEM_CELLS_LIMIT: usize = 200;
-
-/// Development parameters: `T` and `S` of SPEC 4, and the modules a direct genome may
-/// express (SPEC 11; files from before it mean the default).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct DevParams {
-    pub max_steps: usize,
-    pub max_stem_cells: usize,
-    #[serde(default = "default_max_modules")]
-    pub max_modules: usize,
-}
-
-pub(crate) fn default_max_modules() -> usize {
-    DEFAULT_MAX_MODULES
-}
-
-impl Default for DevParams {
-    fn default() -> Self {
-        DevParams {
-            max_steps: DEFAULT_MAX_STEPS,
-            max_stem_cells: DEFAULT_MAX_STEM_CELLS,
-            max_modules: DEFAULT_MAX_MODULES,
-        }
-    }
-}
-
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum ParamsError {
-    #[error("max_steps = {0} is outside 1..={MAX_STEPS_LIMIT}")]
-    Steps(usize),
-    #[error("max_stem_cells = {0} is outside 1..={MAX_STEM_CELLS_LIMIT}")]
-    Stems(usize),
-    #[error("max_modules = {0} is outside 1..={MAX_NODES}")]
-    Modules(usize),
-}
-
-impl DevParams {
-    pub fn new(max_steps: usize, max_stem_cells: usize) -> Result<Self, ParamsError> {
-        let p = DevParams {
-            max_steps,
-            max_stem_cells,
-            max_modules: DEFAULT_MAX_MODULES,
-        };
-        p.validate()?;
-        Ok(p)
-    }
-
-    pub fn validate(&self) -> Result<(), ParamsError> {
-        if !(1..=MAX_STEPS_LIMIT).contains(&self.max_steps) {
-            return Err(ParamsError::Steps(self.max_steps));
-        }
-        if !(1..=MAX_STEM_CELLS_LIMIT).contains(&self.max_stem_cells) {
-            return Err(ParamsError::Stems(self.max_stem_cells));
-        }
-        if !(1..=MAX_NODES).contains(&self.max_modules) {
-            return Err(ParamsError::Modules(self.max_modules));
-        }
-        Ok(())
-    }
 }
 
 /// The four rotations of a division plan, named as the output proteins.
@@ -600,7 +532,7 @@ impl fmt::Display for ActionTable {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::seeded_rng;
+    use crate::model::rng::seeded_rng;
     use proptest::prelude::*;
 
     fn v(x: i32, y: i32, z: i32) -> Voxel {

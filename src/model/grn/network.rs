@@ -148,8 +148,8 @@ pub struct Scratch {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::genome::{OUTPUT_COUNT, ProteinKind::*};
-    use crate::model::seeded_rng;
+    use crate::model::grn::{OUTPUT_COUNT, ProteinKind::*};
+    use crate::model::rng::seeded_rng;
     use rand::{RngExt, seq::SliceRandom};
 
     fn protein(id: u8, enhancer: u8, inhibitor: u8, kind: ProteinKind) -> Protein {

@@ -1,220 +1,15 @@
-//! What drives the hinges once the robot has grown (SPEC 9): the paper's square wave, the
+//! What drives each hinge once the robot has grown (SPEC 9): the paper's square wave, the
 //! robot's own GRN running on in each hinge from its birth state, or a sinusoid per hinge read
 //! from its birth state. Every target is a function of the genome, the hinge's birth and the
 //! physics step counted from the drop (the GRN's by running its ticks in order), so the sim,
 //! `control` and the viability filter agree to the bit.
 
-use super::genome::{Genome, OUTPUT_COUNT};
-use super::grn::{Grn, Scratch};
-use super::growth::{Growth, HingeBirth};
-use super::hormones::{self, ORDER};
-use serde::{Deserialize, Serialize};
-use std::f64::consts::{FRAC_PI_3, PI};
-use std::sync::Arc;
-
-/// Physics steps per second: every controller is evaluated at these.
-pub const PHYSICS_HZ: f64 = 60.0;
-/// Seconds after the drop during which every controller holds its hinges at 0.
-pub const SETTLE_S: f64 = 5.0;
-/// The physics step at which the controllers start.
-pub const SETTLE_STEPS: u64 = 300;
-/// The oscillator's period, the GRN clock's and the sinusoids'.
-pub const CYCLE_S: f64 = 6.0;
-/// The GRN controller's tick rate, and the rate `control` samples every controller at.
-pub const TICK_HZ: u64 = 20;
-/// Physics steps per GRN tick.
-pub const STEPS_PER_TICK: u64 = 3;
-/// GRN steps per tick (SPEC 9.2).
-pub const GRN_STEPS_PER_TICK: usize = 5;
-/// The largest target: the hinge's stop.
-pub const TARGET_LIMIT_RAD: f64 = FRAC_PI_3;
-/// A hinge is moving when its target ranges over more than this in the second cycle.
-pub const MOVING_RANGE_RAD: f64 = 0.3;
-/// The second cycle, `[11 s, 17 s)`, in physics steps.
-pub const MOVING_WINDOW_STEPS: std::ops::Range<u64> = 660..1020;
-
-/// A lineage's controller; files that name none mean the paper's.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Controller {
-    #[default]
-    Oscillator,
-    Grn,
-    Sine,
-}
-
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown controller {0:?} (oscillator, grn or sine)")]
-pub struct UnknownController(pub String);
-
-impl Controller {
-    pub const ALL: [Controller; 3] = [Controller::Oscillator, Controller::Grn, Controller::Sine];
-
-    /// The name on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Controller::Oscillator => "oscillator",
-            Controller::Grn => "grn",
-            Controller::Sine => "sine",
-        }
-    }
-}
-
-impl std::fmt::Display for Controller {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for Controller {
-    type Err = UnknownController;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Controller::ALL
-            .into_iter()
-            .find(|c| c.name().eq_ignore_ascii_case(s) || format!("{c:?}") == s)
-            .ok_or_else(|| UnknownController(s.to_string()))
-    }
-}
-
-/// Seconds since the drop at physics step `step`.
-pub fn seconds(step: u64) -> f64 {
-    step as f64 / PHYSICS_HZ
-}
-
-/// The paper's square wave (SPEC 6) for hinge number `hinge` at `t` seconds.
-pub fn square_wave(t: f64, hinge: usize) -> f64 {
-    if t < SETTLE_S {
-        return 0.0;
-    }
-    let first_half = (t - SETTLE_S).rem_euclid(CYCLE_S) < CYCLE_S / 2.0;
-    let target = if first_half {
-        -TARGET_LIMIT_RAD
-    } else {
-        TARGET_LIMIT_RAD
-    };
-    if hinge % 3 == 2 { -target } else { target }
-}
-
-/// A hinge's sinusoid (SPEC 9.3).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Sinusoid {
-    pub amplitude_rad: f64,
-    pub phase_rad: f64,
-}
-
-impl Sinusoid {
-    pub fn of(birth: &HingeBirth) -> Sinusoid {
-        let o = &birth.state[..OUTPUT_COUNT];
-        let all: f64 = o.iter().sum();
-        let turns: f64 = o[5..9].iter().sum();
-        let share = if all > 0.0 { turns / all } else { 0.0 };
-        let strongest = o[..5].iter().fold(0.0_f64, |m, &c| m.max(c));
-        let amplitude_rad = if strongest > 0.0 {
-            TARGET_LIMIT_RAD * o[4] / strongest
-        } else {
-            0.0
-        };
-        Sinusoid {
-            amplitude_rad,
-            phase_rad: 2.0 * PI * (share + birth.x_birth),
-        }
-    }
-
-    pub fn target(&self, t: f64) -> f64 {
-        if t < SETTLE_S {
-            return 0.0;
-        }
-        self.amplitude_rad * (2.0 * PI * (t - SETTLE_S) / CYCLE_S + self.phase_rad).sin()
-    }
-}
-
-/// What the hinges of one robot share under the GRN controller: its network and the hormone
-/// surfaces of its input proteins.
-#[derive(Debug)]
-pub struct Network {
-    grn: Grn,
-    /// (chromosome index, the 11 x 11 checkpoints) of each input protein.
-    inputs: Vec<(usize, Vec<f64>)>,
-    max_stem_cells: usize,
-}
-
-impl Network {
-    pub fn new(genome: &Genome, max_stem_cells: usize) -> Arc<Network> {
-        let grn = Grn::new(genome);
-        let inputs = grn
-            .inputs()
-            .iter()
-            .map(|&(index, id)| (index, genome.surface(id).to_vec()))
-            .collect();
-        Arc::new(Network {
-            grn,
-            inputs,
-            max_stem_cells,
-        })
-    }
-}
-
-/// One hinge's copy of the robot's GRN (SPEC 9.2), ticking at 20 Hz from 5 s.
-#[derive(Clone, Debug)]
-pub struct GrnHinge {
-    net: Arc<Network>,
-    state: Vec<f64>,
-    x_birth: f64,
-    /// The Bernstein weights of the hinge's `y = s / (S - 1)`.
-    wy: [f64; ORDER + 1],
-    /// Ticks run so far.
-    ticks: u64,
-    target: f64,
-    scratch: Scratch,
-}
-
-impl GrnHinge {
-    pub fn new(net: Arc<Network>, birth: &HingeBirth) -> GrnHinge {
-        let wy = hormones::bernstein(hormones::axis(birth.stem as usize, net.max_stem_cells));
-        GrnHinge {
-            net,
-            state: birth.state.clone(),
-            x_birth: birth.x_birth,
-            wy,
-            ticks: 0,
-            target: 0.0,
-            scratch: Scratch::default(),
-        }
-    }
-
-    /// The target for physics step `step`: every tick due by then is run, in order, so a
-    /// caller may skip steps but never go back.
-    pub fn target(&mut self, step: u64) -> f64 {
-        if step < SETTLE_STEPS {
-            return 0.0;
-        }
-        let due = (step - SETTLE_STEPS) / STEPS_PER_TICK + 1;
-        while self.ticks < due {
-            self.tick();
-        }
-        self.target
-    }
-
-    fn tick(&mut self) {
-        let tau = self.ticks as f64 / TICK_HZ as f64;
-        let x = (1.0 - (2.0 * PI * (tau / CYCLE_S + self.x_birth)).cos()) / 2.0;
-        let wx = hormones::bernstein(x);
-        for (index, grid) in &self.net.inputs {
-            let z = hormones::surface_of(grid, &wx, &self.wy);
-            self.state[*index] = ((z + 1.0) / 2.0).clamp(0.0, 1.0);
-        }
-        self.net
-            .grn
-            .run(&mut self.state, GRN_STEPS_PER_TICK, &mut self.scratch);
-        let (right, left) = (self.state[5], self.state[6]);
-        self.target = if right + left > 0.0 {
-            TARGET_LIMIT_RAD * (right - left) / (right + left)
-        } else {
-            0.0
-        };
-        self.ticks += 1;
-    }
-}
+use super::controller::{Controller, MOVING_RANGE_RAD, MOVING_WINDOW_STEPS};
+use super::grn_hinge::{GrnHinge, Network};
+use super::oscillator::square_wave;
+use super::sine::Sinusoid;
+use crate::model::grn::{Genome, Growth, HingeBirth};
+use crate::model::timing::{SETTLE_STEPS, STEPS_PER_TICK, TICK_HZ, seconds};
 
 /// One hinge as its robot's controller drives it.
 #[derive(Clone, Debug)]
@@ -294,7 +89,8 @@ pub fn moving(drives: Vec<HingeDrive>) -> Vec<bool> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::genome::{CHECKPOINTS_PER_SURFACE, PRECISION, Protein, ProteinKind};
+    use crate::model::grn::{CHECKPOINTS_PER_SURFACE, PRECISION, Protein, ProteinKind};
+    use std::f64::consts::{FRAC_PI_3, PI};
 
     /// Nine outputs and one input (identifier 10), every hormone checkpoint at 0.6, so the
     /// input reads (0.6 + 1) / 2 = 0.8 at every tick. Output 5 is enhanced by the input
@@ -367,7 +163,7 @@ mod tests {
 
     #[test]
     fn a_grn_hinge_that_skips_steps_runs_the_same_ticks() {
-        let genome = Genome::random(&mut crate::model::seeded_rng(5));
+        let genome = Genome::random(&mut crate::model::rng::seeded_rng(5));
         let b = HingeBirth {
             stem: 3,
             x_birth: 0.25,
@@ -443,14 +239,5 @@ mod tests {
             vec![false, false],
             "held at pi/3"
         );
-    }
-
-    #[test]
-    fn controllers_read_their_names() {
-        for c in Controller::ALL {
-            assert_eq!(c.name().parse::<Controller>(), Ok(c));
-            assert_eq!(format!("{c:?}").parse::<Controller>(), Ok(c));
-        }
-        assert!("square".parse::<Controller>().is_err());
     }
 }

@@ -3,9 +3,8 @@
 //! to this 3-D grid of cubes, all from the body plan alone. Each is defined in its doc
 //! comment; docs/measures.md gives the worked examples.
 
-use super::BlockKind;
-use super::body_plan::{BlockCounts, BodyPlan};
 use super::grid::{Voxel, face_neighbours};
+use super::plan::{BlockCounts, BlockKind, BodyPlan};
 use super::segments::Segmentation;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -227,7 +226,7 @@ fn determinant(r: &Rotation) -> i32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Block;
+    use crate::model::body::Block;
 
     fn plan(blocks: &[([i32; 3], BlockKind)]) -> BodyPlan {
         BodyPlan {

@@ -6,10 +6,10 @@
 //! moving half (part `2i + 1`, the `+forward` side). Parts touching across a face are rigidly
 //! joined; a hinge whose halves end in different segments is a joint, the others are locked.
 
-use super::BlockKind;
-use super::body_plan::BodyPlan;
 use super::grid::{Voxel, face_neighbours};
 use super::mobility::{self, HingeLink};
+use super::plan::{BlockKind, BodyPlan};
+use super::union_find::UnionFind;
 use std::collections::HashMap;
 
 /// A hinge whose halves are in different segments.
@@ -144,32 +144,10 @@ fn joints_between(plan: &BodyPlan, segment_of_part: &[Option<usize>]) -> (Vec<Hi
     (joints, locked_hinges)
 }
 
-struct UnionFind(Vec<usize>);
-
-impl UnionFind {
-    fn new(n: usize) -> Self {
-        UnionFind((0..n).collect())
-    }
-
-    fn find(&mut self, mut x: usize) -> usize {
-        while self.0[x] != x {
-            self.0[x] = self.0[self.0[x]];
-            x = self.0[x];
-        }
-        x
-    }
-
-    fn union(&mut self, a: usize, b: usize) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        // The smaller root wins, so a segment's root never depends on union order.
-        self.0[ra.max(rb)] = ra.min(rb);
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Block;
+    use crate::model::body::Block;
 
     fn hinge(x: i32, axis: Option<Voxel>) -> Block {
         Block {

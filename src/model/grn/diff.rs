@@ -1,123 +1,12 @@
-//! What changed from a parent to a child: the proteins added, removed and changed, beta and
-//! delta, the hormone checkpoints by surface (and which of those surfaces feed the child's
-//! inputs, since only those can change its growth), and the body plan's blocks gained and
-//! lost. Proteins are aligned by a longest common subsequence, so an insertion or a deletion
-//! reads as one, not as every later protein changed.
+//! What changed from a parent GRN genome to a child: the proteins added, removed and changed,
+//! beta and delta, the hormone checkpoints by surface (and which of those surfaces feed the
+//! child's inputs, since only those can change its growth). Proteins are aligned by a longest
+//! common subsequence, so an insertion or a deletion reads as one, not as every later protein
+//! changed.
 
-use super::body_plan::{BlockCounts, BlockKind, BodyPlan};
-use super::controller::Controller;
-use super::direct_diff::DirectDiff;
 use super::genome::{CHECKPOINTS_PER_SURFACE, Genome, Protein, ProteinKind};
-use super::genotype::{Encoding, Genotype};
 use serde::Serialize;
 use std::collections::HashSet;
-
-/// What changed from the genome named `parent` to the one named `child`, and in the bodies
-/// they grow: what `watchmaker diff` prints and an export writes next to each mutant.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Difference {
-    pub parent: String,
-    pub child: String,
-    pub genome: GenotypeDiff,
-    pub body: BodyDiff,
-    /// (parent's, child's) controller, when they differ.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub controller: Option<(Controller, Controller)>,
-}
-
-impl Difference {
-    /// From `parent` (its genome and body plan) to `child`.
-    pub fn of(
-        (parent, parent_genome, parent_plan): (String, &Genotype, &BodyPlan),
-        (child, child_genome, child_plan): (String, &Genotype, &BodyPlan),
-    ) -> Difference {
-        Difference {
-            parent,
-            child,
-            genome: GenotypeDiff::of(parent_genome, child_genome),
-            body: body_diff(parent_plan, child_plan),
-            controller: None,
-        }
-    }
-
-    /// The parent ran `parent`'s controller and the child runs `child`'s.
-    pub fn with_controllers(mut self, parent: Controller, child: Controller) -> Difference {
-        self.controller = (parent != child).then_some((parent, child));
-        self
-    }
-
-    /// One line: "+0 -0 ~2 proteins, 769 checkpoints on 64 surfaces (4 feed inputs); same body".
-    pub fn summary(&self) -> String {
-        let controller = self
-            .controller
-            .map(|(a, b)| format!("; controller {a} -> {b}"))
-            .unwrap_or_default();
-        format!("{}; {}{controller}", self.genome.summary(), self.body.summary())
-    }
-
-    /// Every change, a line each, as `watchmaker diff` prints them under its summary line
-    /// and a card shows them.
-    pub fn details(&self) -> Vec<String> {
-        let b = &self.body;
-        let mut lines: Vec<String> = Vec::new();
-        lines.extend(self.controller.map(|(a, b)| format!("~ controller: {a} -> {b}")));
-        lines.extend(self.genome.details());
-        let kinds = |c: &BlockCounts| format!("{} noop, {} hinge, {} motor", c.noop, c.hinge, c.motor);
-        let size = |[x, y, z]: [i32; 3]| format!("{x}x{y}x{z}");
-        lines.push(format!(
-            "body: {} -> {} blocks, size {} -> {}; gained {}; lost {}",
-            b.blocks_before,
-            b.blocks_after,
-            size(b.size_before),
-            size(b.size_after),
-            kinds(&b.gained),
-            kinds(&b.lost)
-        ));
-        lines
-    }
-}
-
-/// What changed in the genome, for either encoding.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(untagged)]
-pub enum GenotypeDiff {
-    Grn(GenomeDiff),
-    Direct(DirectDiff),
-    /// Genomes of two encodings have nothing to align.
-    Encoding {
-        parent: Encoding,
-        child: Encoding,
-    },
-}
-
-impl GenotypeDiff {
-    pub fn of(parent: &Genotype, child: &Genotype) -> GenotypeDiff {
-        match (parent, child) {
-            (Genotype::Grn(a), Genotype::Grn(b)) => GenotypeDiff::Grn(genome_diff(a, b)),
-            (Genotype::Direct(a), Genotype::Direct(b)) => GenotypeDiff::Direct(DirectDiff::of(a, b)),
-            (a, b) => GenotypeDiff::Encoding {
-                parent: a.encoding(),
-                child: b.encoding(),
-            },
-        }
-    }
-
-    pub fn summary(&self) -> String {
-        match self {
-            GenotypeDiff::Grn(g) => g.summary(),
-            GenotypeDiff::Direct(d) => d.summary(),
-            GenotypeDiff::Encoding { parent, child } => format!("encoding {parent} -> {child}"),
-        }
-    }
-
-    pub fn details(&self) -> Vec<String> {
-        match self {
-            GenotypeDiff::Grn(g) => g.details(),
-            GenotypeDiff::Direct(d) => d.details(),
-            GenotypeDiff::Encoding { .. } => vec![format!("~ {}", self.summary())],
-        }
-    }
-}
 
 /// One attribute of a protein that differs, old and new.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -150,19 +39,6 @@ pub struct GenomeDiff {
     pub surfaces_changed: Vec<u8>,
     /// Those of them that belong to one of the child's input proteins.
     pub input_surfaces_changed: Vec<u8>,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct BodyDiff {
-    /// Blocks at a voxel the parent had empty (or held a block of another kind), by kind.
-    pub gained: BlockCounts,
-    /// Blocks of the parent's the child no longer has at that voxel, by kind.
-    pub lost: BlockCounts,
-    pub blocks_before: usize,
-    pub blocks_after: usize,
-    /// Bounding box in blocks, x y z.
-    pub size_before: [i32; 3],
-    pub size_after: [i32; 3],
 }
 
 impl GenomeDiff {
@@ -222,26 +98,6 @@ impl GenomeDiff {
             ));
         }
         parts.join(", ")
-    }
-}
-
-impl BodyDiff {
-    pub fn same_body(&self) -> bool {
-        self.gained.total() == 0 && self.lost.total() == 0
-    }
-
-    /// "body 41 -> 38 blocks, +2 -5" or "same body".
-    pub fn summary(&self) -> String {
-        if self.same_body() {
-            return "same body".into();
-        }
-        format!(
-            "body {} -> {} blocks, +{} -{}",
-            self.blocks_before,
-            self.blocks_after,
-            self.gained.total(),
-            self.lost.total()
-        )
     }
 }
 
@@ -354,46 +210,10 @@ fn common_subsequence(a: &[Protein], b: &[Protein]) -> Vec<(usize, usize)> {
     pairs
 }
 
-/// Blocks gained and lost, voxel by voxel (both plans grow from the zygote at the origin).
-pub fn body_diff(parent: &BodyPlan, child: &BodyPlan) -> BodyDiff {
-    let cells = |plan: &BodyPlan| -> HashSet<([i32; 3], BlockKind)> {
-        plan.blocks.iter().map(|b| (b.pos.into(), b.kind)).collect()
-    };
-    let (before, after) = (cells(parent), cells(child));
-    BodyDiff {
-        gained: counts(after.difference(&before)),
-        lost: counts(before.difference(&after)),
-        blocks_before: parent.blocks.len(),
-        blocks_after: child.blocks.len(),
-        size_before: extent(parent),
-        size_after: extent(child),
-    }
-}
-
-fn counts<'a>(cells: impl Iterator<Item = &'a ([i32; 3], BlockKind)>) -> BlockCounts {
-    let mut c = BlockCounts::default();
-    for (_, kind) in cells {
-        match kind {
-            BlockKind::Noop => c.noop += 1,
-            BlockKind::Hinge => c.hinge += 1,
-            BlockKind::Motor => c.motor += 1,
-        }
-    }
-    c
-}
-
-fn extent(plan: &BodyPlan) -> [i32; 3] {
-    if plan.blocks.is_empty() {
-        [0, 0, 0]
-    } else {
-        plan.extent().into()
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{DevParams, MutationRate, develop, mutate, seeded_rng};
+    use crate::model::rng::seeded_rng;
 
     #[test]
     fn a_genome_differs_from_itself_in_nothing() {
@@ -442,28 +262,5 @@ mod tests {
             .iter()
             .any(|p| p.kind == ProteinKind::Input && p.id == 5);
         assert_eq!(d.input_surfaces_changed == vec![5], feeds_an_input);
-    }
-
-    #[test]
-    fn a_mutant_body_counts_what_it_gained_and_lost() {
-        let params = DevParams::default();
-        let parent = Genome::random(&mut seeded_rng(1));
-        let plan = |g: &Genome| develop(g, params).1.body_plan();
-        let same = body_diff(&plan(&parent), &plan(&parent));
-        assert!(same.same_body());
-        let mut rng = seeded_rng(2);
-        let child = (0..50)
-            .map(|_| mutate(&parent, MutationRate::default(), &mut rng))
-            .find(|c| plan(c) != plan(&parent))
-            .expect("some mutant grows another body");
-        let (a, b) = (plan(&parent), plan(&child));
-        let d = body_diff(&a, &b);
-        assert!(!d.same_body());
-        let net = d.gained.total() as i64 - d.lost.total() as i64;
-        assert_eq!(net, b.blocks.len() as i64 - a.blocks.len() as i64);
-        assert_eq!(
-            (d.blocks_before, d.blocks_after),
-            (a.blocks.len(), b.blocks.len())
-        );
     }
 }

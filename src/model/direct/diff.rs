@@ -3,8 +3,9 @@
 //! modules are matched by the voxel their first block lands on, with no module limit (the
 //! genome's own differences; the body diff beside it shows what the limit lets grow).
 
-use super::direct::{DirectGenome, MAX_NODES, Module};
-use super::grid::Voxel;
+use super::tree::{DirectGenome, Module};
+use crate::model::body::Voxel;
+use crate::model::params::MAX_NODES;
 use serde::Serialize;
 
 /// A module where it landed: its first block's voxel and what it is.
@@ -164,7 +165,8 @@ impl DirectDiff {
 mod tests {
     use super::*;
     use crate::model::direct::mutate_direct;
-    use crate::model::{MutationRate, seeded_rng};
+    use crate::model::params::MutationRate;
+    use crate::model::rng::seeded_rng;
 
     #[test]
     fn a_genome_differs_from_itself_in_nothing() {

@@ -5,61 +5,13 @@
 use super::genome::{
     Genome, MAX_PROTEINS, OUTPUT_COUNT, PRECISION, Protein, ProteinKind, random_checkpoint, random_dynamics,
 };
+use crate::model::params::MutationRate;
 use rand::{Rng, RngExt};
-use serde::{Deserialize, Serialize};
-
-/// The paper's "10% of the genome".
-pub const DEFAULT_RATE: f64 = 0.10;
-/// Allowed rates. The floor keeps "mutate again until it differs" quick: at 1e-4 a whole
-/// genome of ~7800 genes is left untouched with probability e^-0.78 ~ 0.46.
-pub const RATE_RANGE: (f64, f64) = (1e-4, 1.0);
-
-/// A mutation rate known to be in [`RATE_RANGE`].
-#[derive(Clone, Copy, Debug, PartialEq, PartialOrd, Serialize, Deserialize)]
-#[serde(try_from = "f64", into = "f64")]
-pub struct MutationRate(f64);
-
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("mutation rate {0:?} is outside [{lo}, {hi:?}]", lo = RATE_RANGE.0, hi = RATE_RANGE.1)]
-pub struct RateError(pub f64);
-
-impl MutationRate {
-    pub fn new(rate: f64) -> Result<Self, RateError> {
-        if (RATE_RANGE.0..=RATE_RANGE.1).contains(&rate) {
-            Ok(MutationRate(rate))
-        } else {
-            Err(RateError(rate))
-        }
-    }
-
-    pub fn get(self) -> f64 {
-        self.0
-    }
-}
-
-impl Default for MutationRate {
-    fn default() -> Self {
-        MutationRate(DEFAULT_RATE)
-    }
-}
-
-impl TryFrom<f64> for MutationRate {
-    type Error = RateError;
-    fn try_from(v: f64) -> Result<Self, RateError> {
-        MutationRate::new(v)
-    }
-}
-
-impl From<MutationRate> for f64 {
-    fn from(r: MutationRate) -> f64 {
-        r.0
-    }
-}
 
 /// A mutant of `parent`, never identical to it: an unchanged draw is mutated again.
 pub fn mutate(parent: &Genome, rate: MutationRate, rng: &mut impl Rng) -> Genome {
     loop {
-        let child = mutate_once(parent, rate.0, rng);
+        let child = mutate_once(parent, rate.get(), rng);
         if child != *parent {
             return child;
         }
@@ -135,8 +87,9 @@ fn changed(mut p: Protein, is_output: bool, rng: &mut impl Rng) -> Protein {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::genome::HORMONE_LEN;
-    use crate::model::seeded_rng;
+    use crate::model::grn::HORMONE_LEN;
+    use crate::model::params::RATE_RANGE;
+    use crate::model::rng::seeded_rng;
     use proptest::prelude::*;
 
     #[test]

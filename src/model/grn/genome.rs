@@ -2,6 +2,7 @@
 //! dynamics, and the Bézier checkpoints of the hormonal system. Validation lives here so that
 //! every way a genome enters the program (a file, a mutation, a test) meets the same rules.
 
+use crate::model::fingerprint::fnv1a;
 use rand::{Rng, RngExt, seq::SliceRandom};
 use serde::{Deserialize, Serialize};
 
@@ -240,13 +241,6 @@ impl Genome {
     }
 }
 
-/// FNV-1a over `bytes`: the same on every platform and version, unlike `std`'s hasher.
-pub(crate) fn fnv1a(bytes: impl IntoIterator<Item = u8>) -> u64 {
-    bytes.into_iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
 pub(crate) fn random_dynamics(rng: &mut impl Rng) -> f64 {
     rng.random_range(DYNAMICS_RANGE.0..=DYNAMICS_RANGE.1)
 }
@@ -258,7 +252,7 @@ pub(crate) fn random_checkpoint(rng: &mut impl Rng) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::seeded_rng;
+    use crate::model::rng::seeded_rng;
 
     #[test]
     fn random_genome_has_the_spec_shape() {

@@ -72,8 +72,8 @@ pub fn set_inputs(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::genome::{CHECKPOINTS_PER_SURFACE, PRECISION};
-    use crate::model::seeded_rng;
+    use crate::model::grn::{CHECKPOINTS_PER_SURFACE, PRECISION};
+    use crate::model::rng::seeded_rng;
     use rand::RngExt;
 
     #[test]
