@@ -3,13 +3,13 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use watchmaker::model::{DevParams, Genome, MutationRate, Protein, seeded_rng};
+use watchmaker::model::{DevParams, GrnGenome, MutationRate, Protein, seeded_rng};
 use watchmaker::model::{Grn, Scratch};
 use watchmaker::model::{Nursery, random_generation};
 
-fn genome_with(proteins: usize, seed: u64) -> Genome {
+fn genome_with(proteins: usize, seed: u64) -> GrnGenome {
     let mut rng = seeded_rng(seed);
-    let mut g = Genome::random(&mut rng);
+    let mut g = GrnGenome::random(&mut rng);
     while g.proteins.len() < proteins {
         g.proteins.push(Protein::random_non_output(&mut rng));
     }

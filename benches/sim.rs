@@ -301,7 +301,7 @@ fn simulation(c: &mut Criterion) {
 fn evaluations(c: &mut Criterion) {
     use rayon::prelude::*;
     use watchmaker::breeding::SearchPlan;
-    use watchmaker::runs::evolution::{Search, evaluate};
+    use watchmaker::runs::search::{Search, evaluate};
     let population = generation_zero();
     let search = Search {
         settings: population.settings,
@@ -316,7 +316,7 @@ fn evaluations(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("9 evaluations of gen0 seed1, 20 s each, every core");
     group.sample_size(10);
-    group.bench_function("evolution::evaluate", |b| {
+    group.bench_function("search::evaluate", |b| {
         b.iter(|| {
             let done: Vec<_> = population
                 .robots()

@@ -2,12 +2,12 @@
 //! lineage, the session's tree of generations, and the rules that pick a parent without a
 //! person.
 
-pub mod pick;
-pub mod population;
-pub mod search;
-pub mod session;
+mod pick;
+mod population;
+mod search;
+mod session;
 
-pub use pick::{Performance, Pick};
-pub use population::{Outsider, Population, Settings};
-pub use search::{Fitness, SearchPlan, SearchRecord};
-pub use session::{Grown, Origin, Session};
+pub use pick::{Performance, Pick, farthest_first, pick};
+pub use population::{Outsider, Population, PopulationError, Settings, generation_seed};
+pub use search::{CurvePoint, Fitness, POPULATION_RANGE, PlanError, SearchPlan, SearchRecord, UnknownFitness};
+pub use session::{Grown, Origin, Session, SessionError, fingerprint};

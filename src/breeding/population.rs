@@ -5,7 +5,7 @@
 use crate::model::Difference;
 use crate::model::DirectGenome;
 use crate::model::{self, GENERATION_SIZE, Individual, Nursery};
-use crate::model::{Controller, DevParams, Encoding, Genome, Genotype, MutationRate, Viability};
+use crate::model::{Controller, DevParams, Encoding, Genotype, GrnGenome, MutationRate, Viability};
 use serde::{Deserialize, Serialize};
 
 /// What the next generation is made with; the window's settings panel edits these.
@@ -107,7 +107,7 @@ pub struct Outsider {
 struct OutsiderRepr {
     source: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    genome: Option<Genome>,
+    genome: Option<GrnGenome>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     direct: Option<DirectGenome>,
     params: DevParams,

@@ -160,25 +160,25 @@ impl Session {
     }
 
     /// The generation Back goes to: the one the current one was made from.
-    pub fn before(&self) -> Option<usize> {
+    pub fn back_node(&self) -> Option<usize> {
         self.nodes[self.current].parent()
     }
 
     /// The generation Forward goes to: down the branch, to the child made or visited last.
-    pub fn after(&self) -> Option<usize> {
+    pub fn forward_node(&self) -> Option<usize> {
         self.nodes[self.current].forward
     }
 
     /// Back up the branch; none at a root.
     pub fn back(&mut self) -> Option<usize> {
-        let node = self.before()?;
+        let node = self.back_node()?;
         self.visit(node);
         Some(node)
     }
 
     /// Down the branch again; none at its end.
     pub fn forward(&mut self) -> Option<usize> {
-        let node = self.after()?;
+        let node = self.forward_node()?;
         self.visit(node);
         Some(node)
     }

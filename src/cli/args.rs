@@ -258,7 +258,7 @@ pub struct EvolveArgs {
     pub seconds: f64,
     /// distance (from t = 5 s to the end, 0 when the joints gave way) or novelty.
     #[arg(long, default_value = "distance")]
-    pub fitness: crate::runs::evolution::Fitness,
+    pub fitness: crate::runs::search::Fitness,
     /// Runs, each into DIR/run-<k>/.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1000))]
     pub runs: u64,

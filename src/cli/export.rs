@@ -3,7 +3,7 @@
 
 use super::CliError;
 use super::args::{ExportArgs, RenderArgs};
-use crate::export::picture::{self, Subject};
+use crate::export::picture::{self, DrawnBody};
 use crate::export::write_bundle;
 use crate::files::saved_genomes::create_dir;
 use crate::files::{self, FileError};
@@ -25,12 +25,12 @@ pub fn export(args: &ExportArgs, out: &mut impl Write) -> Result<(), CliError> {
 }
 
 pub fn render(args: &RenderArgs, out: &mut impl Write) -> Result<(), CliError> {
-    let subjects: Vec<Subject> = args
+    let subjects: Vec<DrawnBody> = args
         .genomes
         .iter()
         .map(|g| {
             let saved = files::load(g)?;
-            Ok(Subject {
+            Ok(DrawnBody {
                 file: g.clone(),
                 plan: saved.body_plan(),
             })

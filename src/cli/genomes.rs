@@ -5,7 +5,7 @@ use super::args::{ConvertArgs, DevelopArgs, DiffArgs, MutateArgs, OutputArgs, Ra
 use super::{CliError, note_written};
 use crate::files::{self, Development, Format, Provenance, SavedGenome, to_text};
 use crate::model::Difference;
-use crate::model::{BodyPlan, Controller, DevParams, Developed, Genome, Genotype, Growth, seeded_rng};
+use crate::model::{BodyPlan, Controller, DevParams, Developed, Genotype, GrnGenome, Growth, seeded_rng};
 use crate::model::{DirectGenome, Laid, Module};
 use std::io::{self, Write};
 use std::path::Path;
@@ -119,7 +119,7 @@ fn write_difference(out: &mut impl Write, d: &Difference) -> io::Result<()> {
 fn write_summary(
     out: &mut impl Write,
     file: &Path,
-    genome: &Genome,
+    genome: &GrnGenome,
     growth: &Growth,
     plan: &BodyPlan,
 ) -> io::Result<()> {

@@ -4,11 +4,11 @@
 
 pub mod args;
 pub mod control;
-pub mod evolution;
 pub mod export;
 pub mod genomes;
 pub mod headless;
 pub mod population;
+pub mod search;
 pub mod surveys;
 
 pub use args::*;
@@ -108,7 +108,7 @@ pub enum CliError {
     #[error(transparent)]
     Viability(#[from] crate::model::ViabilityError),
     #[error(transparent)]
-    Evolve(#[from] crate::runs::evolution::EvolveError),
+    Evolve(#[from] crate::runs::search::SearchError),
     #[error(transparent)]
     Compare(#[from] crate::runs::compare::CompareError),
     #[error("--plot {0}: the figure is a PNG, its name must end in .png")]
@@ -160,8 +160,8 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
         Command::Render(args) => export::render(&args, out),
         Command::Stats(args) => surveys::stats(&args, out),
         Command::Control(args) => control::control(&args, out),
-        Command::Evolve(args) => evolution::evolve(&args, out),
-        Command::Compare(args) => evolution::compare(&args, out),
+        Command::Evolve(args) => search::evolve(&args, out),
+        Command::Compare(args) => search::compare(&args, out),
     }
 }
 

@@ -42,7 +42,7 @@ pub enum Highlight {
 }
 
 /// One shape to spawn: a block, or a hinge's axis rod.
-pub type Shape = (Mesh3d, MeshMaterial3d<StandardMaterial>, Transform);
+pub type MeshPiece = (Mesh3d, MeshMaterial3d<StandardMaterial>, Transform);
 
 /// The meshes and materials of the look, made once.
 #[derive(Resource)]
@@ -97,7 +97,7 @@ impl Palette {
     }
 
     /// A block (or a hinge half) of `half_extents` at `at`, drawn `BLOCK_GAP` of its size.
-    pub fn cuboid(&self, kind: BlockKind, at: Vec3, half_extents: Vec3) -> Shape {
+    pub fn cuboid(&self, kind: BlockKind, at: Vec3, half_extents: Vec3) -> MeshPiece {
         let transform = Transform::from_translation(at).with_scale(2.0 * half_extents * BLOCK_GAP);
         (
             Mesh3d(self.cube.clone()),
@@ -107,7 +107,7 @@ impl Palette {
     }
 
     /// A hinge's axis rod along `axis` through `at`.
-    pub fn axis_rod(&self, axis: Vec3, at: Vec3) -> Shape {
+    pub fn axis_rod(&self, axis: Vec3, at: Vec3) -> MeshPiece {
         let edge = BLOCK_EDGE_M as f32;
         let transform = Transform {
             translation: at,

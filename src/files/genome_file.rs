@@ -6,7 +6,7 @@ use super::disk::{FileError, write_new};
 use super::text::{Format, ParseError, Peek, load_with, parse, peek, to_text};
 use crate::model::DirectGenome;
 use crate::model::Morphology;
-use crate::model::{Block, BlockCounts, BodyPlan, Controller, Developed, Encoding, Genome, Genotype};
+use crate::model::{Block, BlockCounts, BodyPlan, Controller, Developed, Encoding, Genotype, GrnGenome};
 use crate::model::{DevParams, GrowthStep, default_max_modules};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -159,7 +159,7 @@ pub struct Development {
     pub actuated_hinges: usize,
     /// Smallest and largest voxel on each axis.
     pub bounding_box: [[i32; 3]; 2],
-    /// Every measure of the body (`model::measures`).
+    /// Every measure of the body (`model/body/measures.rs`).
     pub morphology: Morphology,
     /// Birth order; block 0 is the zygote's own cell.
     pub blocks: Vec<Block>,
@@ -218,7 +218,7 @@ pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, ParseErro
             encoding: Some(Encoding::Direct),
             ..
         }) => parse::<GenomeFile<DirectGenome>>(text, format)?.saved(Genotype::Direct),
-        _ => parse::<GenomeFile<Genome>>(text, format)?.saved(Genotype::Grn),
+        _ => parse::<GenomeFile<GrnGenome>>(text, format)?.saved(Genotype::Grn),
     };
     if saved.format_version == 0 {
         return Err(ParseError::VersionZero);
@@ -245,7 +245,7 @@ mod tests {
     use crate::model::seeded_rng;
     use proptest::prelude::*;
 
-    fn grn(s: &mut SavedGenome) -> &mut Genome {
+    fn grn(s: &mut SavedGenome) -> &mut GrnGenome {
         match &mut s.genome {
             Genotype::Grn(g) => g,
             Genotype::Direct(_) => panic!("a GRN genome"),
@@ -258,7 +258,7 @@ mod tests {
             ..Provenance::new()
         };
         SavedGenome::new(
-            Genotype::Grn(Genome::random(&mut seeded_rng(seed))),
+            Genotype::Grn(GrnGenome::random(&mut seeded_rng(seed))),
             DevParams::default(),
             Controller::Oscillator,
             provenance,
@@ -282,7 +282,7 @@ mod tests {
 
         #[test]
         fn growth_json_round_trips(seed in any::<u64>()) {
-            let g = Genome::random(&mut seeded_rng(seed));
+            let g = GrnGenome::random(&mut seeded_rng(seed));
             let (grown, plan) = Genotype::Grn(g).grow(DevParams::default());
             let development = Development::new(&grown, &plan);
             let back: Development = parse(&to_text(&development, Format::Json), Format::Json).unwrap();
@@ -320,7 +320,7 @@ mod tests {
 
     #[test]
     fn json_field_names_are_the_spec_ones() {
-        let g = Genotype::Grn(Genome::random(&mut seeded_rng(1)));
+        let g = Genotype::Grn(GrnGenome::random(&mut seeded_rng(1)));
         let (grown, plan) = g.develop(DevParams::default());
         let json: serde_json::Value = serde_json::to_value(Development::new(&grown, &plan)).unwrap();
         let hinge = json["blocks"]

@@ -149,7 +149,7 @@ pub fn new_session_path(dir: &Path, now: SystemTime) -> PathBuf {
 
 /// Writes `session` as a new file at `path` (or a free variant of it), creating its folder
 /// when needed; returns the path written.
-pub fn save_new_session(path: &Path, session: &Session) -> Result<PathBuf, SavedGenomesError> {
+pub fn save_new_session_in_folder(path: &Path, session: &Session) -> Result<PathBuf, SavedGenomesError> {
     if let Some(folder) = path.parent() {
         create_dir(folder)?;
     }

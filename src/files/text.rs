@@ -3,7 +3,7 @@
 //! column in RON, the field's path in JSON.
 
 use super::disk::{FileError, read_text};
-use crate::breeding::session::SessionError;
+use crate::breeding::SessionError;
 use crate::model::Encoding;
 use crate::model::ParamsError;
 use serde::de::{DeserializeOwned, IgnoredAny};

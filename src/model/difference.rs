@@ -118,13 +118,13 @@ impl GenotypeDiff {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{DevParams, Genome, MutationRate, develop, mutate, seeded_rng};
+    use crate::model::{DevParams, GrnGenome, MutationRate, develop, mutate, seeded_rng};
 
     #[test]
     fn a_mutant_body_counts_what_it_gained_and_lost() {
         let params = DevParams::default();
-        let parent = Genome::random(&mut seeded_rng(1));
-        let plan = |g: &Genome| develop(g, params).1.body_plan();
+        let parent = GrnGenome::random(&mut seeded_rng(1));
+        let plan = |g: &GrnGenome| develop(g, params).1.body_plan();
         let same = body_diff(&plan(&parent), &plan(&parent));
         assert!(same.same_body());
         let mut rng = seeded_rng(2);

@@ -5,7 +5,7 @@
 use super::body::BodyPlan;
 use super::control::{Controller, HingeDrive, Sinusoid};
 use super::direct::{DirectGenome, Laid, mutate_direct};
-use super::grn::{ActionTable, Genome, Growth, GrowthError, Organism, develop, mutate};
+use super::grn::{ActionTable, GrnGenome, Growth, GrowthError, Organism, develop, mutate};
 use super::params::{DevParams, MutationRate};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -60,7 +60,7 @@ impl std::str::FromStr for Encoding {
 /// A genome of either encoding.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Genotype {
-    Grn(Genome),
+    Grn(GrnGenome),
     Direct(DirectGenome),
 }
 
@@ -70,7 +70,7 @@ pub enum Genotype {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Developed {
     Grn {
-        genome: Genome,
+        genome: GrnGenome,
         growth: Growth,
     },
     Direct {
@@ -84,7 +84,7 @@ impl Genotype {
     /// A random genome of `encoding` (SPEC 3 or SPEC 11).
     pub fn random(encoding: Encoding, rng: &mut impl Rng) -> Genotype {
         match encoding {
-            Encoding::Grn => Genotype::Grn(Genome::random(rng)),
+            Encoding::Grn => Genotype::Grn(GrnGenome::random(rng)),
             Encoding::Direct => Genotype::Direct(DirectGenome::random(rng)),
         }
     }
@@ -97,7 +97,7 @@ impl Genotype {
     }
 
     /// The GRN genome, if that is what this is.
-    pub fn grn(&self) -> Option<&Genome> {
+    pub fn grn(&self) -> Option<&GrnGenome> {
         match self {
             Genotype::Grn(g) => Some(g),
             Genotype::Direct(_) => None,
@@ -145,7 +145,7 @@ impl Genotype {
         self.encoding().controller(chosen)
     }
 
-    /// FNV-1a over every gene's bits (see [`Genome::fingerprint`]).
+    /// FNV-1a over every gene's bits (see [`GrnGenome::fingerprint`]).
     pub fn fingerprint(&self) -> u64 {
         match self {
             Genotype::Grn(g) => g.fingerprint(),

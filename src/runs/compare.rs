@@ -3,7 +3,7 @@
 //! quartiles; the two-sided Mann-Whitney U test as SciPy's `mannwhitneyu(method="auto")`
 //! computes it, and the Vargha-Delaney A12.
 
-use super::evolution::quantile;
+use super::search::quantile;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 

@@ -268,7 +268,7 @@ pub enum EffortError {
     #[error(transparent)]
     File(#[from] FileError),
     #[error("{0}: {1}")]
-    Regrow(String, crate::breeding::session::SessionError),
+    Regrow(String, crate::breeding::SessionError),
 }
 
 /// Runs every subject alone for `seconds` with each candidate, `jobs` runs at a time (each

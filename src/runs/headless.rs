@@ -2,7 +2,7 @@
 //! generation with a robot picked by rule instead of by eye, as fast as the CPU allows.
 
 use super::rows::{RobotRow, RunRow};
-use crate::breeding::pick::pick;
+use crate::breeding::pick;
 use crate::breeding::{Outsider, Pick, Population, Session, Settings};
 use crate::files::saved_genomes::{self, SavedGenomesError};
 use crate::files::{self, FileError};

@@ -6,8 +6,8 @@
 pub mod compare;
 pub mod control;
 pub mod effort;
-pub mod evolution;
 pub mod headless;
 pub mod rows;
+pub mod search;
 pub mod stats;
 pub mod trial;

@@ -17,7 +17,7 @@ pub struct RobotRow {
     pub actuated_hinges: usize,
     /// Bounding box in blocks, x y z.
     pub extent: [i32; 3],
-    /// Every measure of the body (`model::measures`).
+    /// Every measure of the body (`model/body/measures.rs`).
     pub morphology: Morphology,
     pub draws: u32,
     pub viable: bool,

@@ -2,7 +2,7 @@
 //! the seed (as generation 0's slots are), so a run is reproducible and its genomes do not
 //! depend on the thread count; they are developed on every core (rayon).
 
-use crate::model::{DevParams, Genome, Viability, develop, slot_rng};
+use crate::model::{DevParams, GrnGenome, Viability, develop, slot_rng};
 use crate::model::{Morphology, Shape};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -25,7 +25,7 @@ pub fn sample(seed: u64, genomes: usize, params: DevParams) -> Vec<Sampled> {
     (0..genomes)
         .into_par_iter()
         .map(|i| {
-            let genome = Genome::random(&mut slot_rng(seed, i));
+            let genome = GrnGenome::random(&mut slot_rng(seed, i));
             let plan = develop(&genome, params).1.body_plan();
             Sampled {
                 morphology: Morphology::of(&plan),

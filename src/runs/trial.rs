@@ -5,7 +5,7 @@
 
 use super::rows::RunRow;
 use crate::breeding::Population;
-use crate::breeding::pick::farthest_first;
+use crate::breeding::farthest_first;
 use crate::sim::monitor::measured_robots;
 use crate::sim::physics::{PHYSICS_HZ, steps_in};
 use crate::sim::{headless_app, run_steps_with};

@@ -166,7 +166,7 @@ pub struct Assembly {
 }
 
 impl Assembly {
-    /// The segments, joints and locked hinges of `model::segments`, with the parts' sizes,
+    /// The segments, joints and locked hinges of `model/body/segments.rs`, with the parts' sizes,
     /// masses and places in metres.
     pub fn of(plan: &BodyPlan) -> Assembly {
         let cut = Segmentation::of(plan);

@@ -5,8 +5,8 @@
 //! read in that order, or says why not with a [`BreedRefused`].
 
 use super::SimSet;
-use crate::breeding::population::PopulationError;
-use crate::breeding::session::SessionError;
+use crate::breeding::PopulationError;
+use crate::breeding::SessionError;
 use crate::breeding::{Grown, Origin, Outsider, Population, SearchRecord, Session, Settings};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
@@ -206,11 +206,11 @@ impl Breeder<'_> {
             }
             Breed::Restart => return Ok(Cause::Restart),
             Breed::Back => {
-                let node = self.session.before().ok_or(BreedRefused::NoBack)?;
+                let node = self.session.back_node().ok_or(BreedRefused::NoBack)?;
                 return self.revisit(node);
             }
             Breed::Forward => {
-                let node = self.session.after().ok_or(BreedRefused::NoForward)?;
+                let node = self.session.forward_node().ok_or(BreedRefused::NoForward)?;
                 return self.revisit(node);
             }
             Breed::Revisit(node) => return self.revisit(node),

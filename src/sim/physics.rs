@@ -14,7 +14,7 @@ use bevy_rapier3d::rapier::dynamics::{
 use bevy_rapier3d::rapier::math::Pose;
 use std::f32::consts::FRAC_PI_3;
 
-/// The physics rate: the controllers are defined on its steps (`model::controller`).
+/// The physics rate: the controllers are defined on its steps (`model/timing.rs`).
 pub const PHYSICS_HZ: f64 = crate::model::PHYSICS_HZ;
 pub const STEP_S: f64 = 1.0 / PHYSICS_HZ;
 

@@ -3,7 +3,6 @@
 //! mode it works in; what arrives in the wrong mode is answered here.
 
 use super::Mode;
-use super::cards::SortBy;
 use crate::breeding::{SearchPlan, Settings};
 use bevy::prelude::*;
 use std::path::PathBuf;
@@ -228,6 +227,64 @@ impl Status {
     }
 }
 
+/// What the list can be sorted by: the robot's number, or any measure, largest first.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SortBy {
+    #[default]
+    Number,
+    Size,
+    Symmetry,
+    Regularity,
+    Joints,
+    Limbs,
+    LimbLength,
+    Branching,
+    Coverage,
+    Proportion,
+    /// How far it has moved since t = 5 s (live).
+    Displacement,
+}
+
+impl SortBy {
+    pub const ALL: [SortBy; 11] = [
+        SortBy::Number,
+        SortBy::Size,
+        SortBy::Symmetry,
+        SortBy::Regularity,
+        SortBy::Joints,
+        SortBy::Limbs,
+        SortBy::LimbLength,
+        SortBy::Branching,
+        SortBy::Coverage,
+        SortBy::Proportion,
+        SortBy::Displacement,
+    ];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            SortBy::Number => "number",
+            SortBy::Size => "size",
+            SortBy::Symmetry => "symmetry",
+            SortBy::Regularity => "regularity",
+            SortBy::Joints => "joints",
+            SortBy::Limbs => "limbs",
+            SortBy::LimbLength => "limb length",
+            SortBy::Branching => "branching",
+            SortBy::Coverage => "coverage",
+            SortBy::Proportion => "proportion",
+            SortBy::Displacement => "displacement",
+        }
+    }
+}
+
+/// Within [`ActionSet::CarryOut`], the handlers another folder's follow: the files' handler
+/// before the cards' new deal of a generation.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum CarryOutOrder {
+    Files,
+    Cards,
+}
+
 /// In `Update`, the keys ask before the handlers carry out, so a key acts in its own frame.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ActionSet {
@@ -239,6 +296,7 @@ pub(in crate::view) fn plugin(app: &mut App) {
     app.add_message::<UiAction>()
         .init_resource::<Status>()
         .configure_sets(Update, (ActionSet::Ask, ActionSet::CarryOut).chain())
+        .configure_sets(Update, (CarryOutOrder::Files, CarryOutOrder::Cards).chain())
         .add_systems(OnExit(Mode::Live), drop_pending)
         .add_systems(OnExit(Mode::Replay), drop_pending)
         .add_systems(

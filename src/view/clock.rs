@@ -7,6 +7,7 @@ use super::Mode;
 use super::actions::{ActionSet, BreedAction, ClockAction, UiAction};
 use crate::model::Controller;
 use crate::sim::clock::{CYCLE_S, MAX_SPEED, MIN_SPEED, Phase, SETTLE_S, SimClock};
+use crate::view::theme::action_button;
 use bevy::prelude::*;
 use bevy_egui::egui;
 
@@ -92,12 +93,20 @@ pub fn clock_line(clock: &SimClock, controller: Controller) -> String {
 pub fn clock_buttons(ui: &mut egui::Ui, clock: &SimClock, actions: &mut MessageWriter<UiAction>) {
     ui.horizontal(|ui| {
         let pause = if clock.paused() { "Resume (P)" } else { "Pause (P)" };
-        if ui.button(pause).clicked() {
-            actions.write(UiAction::Clock(ClockAction::TogglePause));
-        }
-        if ui.button("Restart (Space)").clicked() {
-            actions.write(UiAction::Breed(BreedAction::Restart));
-        }
+        action_button(
+            ui,
+            true,
+            pause,
+            UiAction::Clock(ClockAction::TogglePause),
+            actions,
+        );
+        action_button(
+            ui,
+            true,
+            "Restart (Space)",
+            UiAction::Breed(BreedAction::Restart),
+            actions,
+        );
     });
     ui.horizontal(|ui| {
         ui.label("speed");

@@ -4,7 +4,8 @@
 use super::input::camera::PanelArea;
 use super::replay::Replay;
 use super::scenery::PAD_FRACTION;
-use super::side_panel::{PanelSet, SELECTED_MARK};
+use super::side_panel::PanelSet;
+use super::theme::SELECTED_MARK;
 use super::{Mode, Selection};
 use crate::sim::arena::Arena;
 use bevy::prelude::*;

@@ -19,6 +19,7 @@ pub mod screenshot;
 pub mod search;
 pub mod side_panel;
 pub mod state;
+pub mod theme;
 pub mod trial;
 
 pub use options::{GuiError, GuiOptions, GuiRequest};
@@ -27,7 +28,6 @@ pub use state::{Mode, SavedGenomesDir, Selection};
 use crate::sim::breed::Current;
 use bevy::prelude::*;
 use bevy::window::WindowResolution;
-use input::{camera, keys, picking};
 use std::path::PathBuf;
 
 /// The window's size in logical pixels; screenshots have this size at scale factor 1.
@@ -49,7 +49,7 @@ pub fn controls(app: &mut App, saved_genomes: PathBuf, select: Option<usize>) {
             clock::plugin,
             files::plugin,
             history::plugin,
-            camera::plugin,
+            input::plugin,
             cards::plugin,
             replay::plugin,
             trial::plugin,
@@ -90,17 +90,15 @@ pub fn app(options: GuiOptions) -> App {
     .add_plugins(crate::sim::plugin);
     controls(&mut app, options.saved_genomes, options.select);
     app.add_plugins((
-        keys::plugin,
+        input::window_plugin,
         scenery::plugin,
-        picking::plugin,
         side_panel::plugin,
-        history::window::plugin,
-        replay::panel::plugin,
-        replay::cells::plugin,
+        history::window_plugin,
+        replay::window_plugin,
         labels::plugin,
-        trial::ranking::plugin,
-        plots::window::plugin,
-        files::export_sheet::plugin,
+        trial::window_plugin,
+        plots::window_plugin,
+        files::window_plugin,
     ));
     screenshot::add(&mut app, options.select, options.replay_step, options.screenshot);
     app

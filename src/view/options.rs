@@ -4,7 +4,7 @@
 use super::breeding::request;
 use super::history::SessionPath;
 use super::screenshot;
-use crate::breeding::search::PlanError;
+use crate::breeding::PlanError;
 use crate::breeding::{Grown, Population, SearchPlan, Session, Settings};
 use crate::files::saved_genomes;
 use crate::files::{self, FileError};

@@ -20,17 +20,16 @@ use crate::view::input::camera::PanelArea;
 use crate::view::search::Searches;
 use crate::view::search::panel::search_row;
 use crate::view::state::Selection;
+use crate::view::theme::{ERROR_COLOUR, action_button};
 use crate::view::trial::Trials;
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
-use egui::{Color32, RichText};
+use egui::RichText;
 
 /// The right panel's width in logical pixels: wide enough for a card, narrow enough to leave
 /// most of a 1280-pixel window to the robots.
 const PANEL_WIDTH: f32 = 350.0;
-pub const ERROR_COLOUR: Color32 = Color32::from_rgb(220, 60, 50);
-pub const SELECTED_MARK: Color32 = Color32::from_rgb(240, 190, 40);
 
 /// The panels are drawn in this order each pass: the side panel takes its strip first, the
 /// replay panel the bottom of what is left, and the labels go over the rest.
@@ -128,34 +127,21 @@ fn header(ui: &mut egui::Ui, frame: &Frame, actions: &mut MessageWriter<UiAction
     });
 }
 
-/// A button that writes `action` when clicked.
-fn button(
-    ui: &mut egui::Ui,
-    enabled: bool,
-    text: &str,
-    action: UiAction,
-    actions: &mut MessageWriter<UiAction>,
-) {
-    if ui.add_enabled(enabled, egui::Button::new(text)).clicked() {
-        actions.write(action);
-    }
-}
-
 fn action_buttons(ui: &mut egui::Ui, frame: &Frame, actions: &mut MessageWriter<UiAction>) {
     let chosen = frame.selection.selected.is_some();
     ui.horizontal(|ui| {
         let evolve = UiAction::Breed(BreedAction::Evolve);
-        button(ui, chosen, "Evolve from selected (E)", evolve, actions);
+        action_button(ui, chosen, "Evolve from selected (E)", evolve, actions);
         let random = UiAction::Breed(BreedAction::NewRandom);
-        button(ui, true, "New random (R)", random, actions);
+        action_button(ui, true, "New random (R)", random, actions);
     });
     ui.horizontal(|ui| {
-        button(ui, chosen, "Replay growth (G)", UiAction::EnterReplay, actions);
+        action_button(ui, chosen, "Replay growth (G)", UiAction::EnterReplay, actions);
         let overview = UiAction::View(ViewAction::Overview);
-        button(ui, true, "Overview (Home)", overview, actions);
+        action_button(ui, true, "Overview (Home)", overview, actions);
     });
     ui.horizontal(|ui| {
-        button(
+        action_button(
             ui,
             chosen,
             "Save selected (S)",
@@ -164,7 +150,7 @@ fn action_buttons(ui: &mut egui::Ui, frame: &Frame, actions: &mut MessageWriter<
         );
         let ticked = frame.cards.ticked().len();
         let export = format!("Export chosen ({ticked})");
-        button(
+        action_button(
             ui,
             ticked > 0,
             &export,
@@ -173,18 +159,21 @@ fn action_buttons(ui: &mut egui::Ui, frame: &Frame, actions: &mut MessageWriter<
         );
     });
     ui.horizontal(|ui| {
-        let (back, forward) = (frame.session.before().is_some(), frame.session.after().is_some());
+        let (back, forward) = (
+            frame.session.back_node().is_some(),
+            frame.session.forward_node().is_some(),
+        );
         let history = |step| UiAction::History(step);
-        button(ui, back, "Back (Ctrl+Z)", history(HistoryAction::Back), actions);
+        action_button(ui, back, "Back (Ctrl+Z)", history(HistoryAction::Back), actions);
         let forward_text = "Forward (Ctrl+Shift+Z)";
-        button(
+        action_button(
             ui,
             forward,
             forward_text,
             history(HistoryAction::Forward),
             actions,
         );
-        button(ui, true, "History (H)", history(HistoryAction::Toggle), actions);
+        action_button(ui, true, "History (H)", history(HistoryAction::Toggle), actions);
     });
 }
 
@@ -193,7 +182,7 @@ fn trial_row(ui: &mut egui::Ui, trials: &Trials, actions: &mut MessageWriter<UiA
     let mut seconds = trials.seconds;
     ui.horizontal(|ui| {
         let idle = trials.running.is_none();
-        button(
+        action_button(
             ui,
             idle,
             "Run trial (T)",
@@ -205,7 +194,7 @@ fn trial_row(ui: &mut egui::Ui, trials: &Trials, actions: &mut MessageWriter<UiA
             .speed(1.0)
             .suffix(" s");
         ui.add_enabled(idle, field);
-        button(
+        action_button(
             ui,
             true,
             "Plots (L)",

@@ -3,7 +3,7 @@
 
 use crate::Scratch;
 use std::fs;
-use watchmaker::breeding::session::{Origin, Session, SessionError, fingerprint};
+use watchmaker::breeding::{Origin, Session, SessionError, fingerprint};
 use watchmaker::breeding::{Population, Settings};
 use watchmaker::files::{load_session, save_session};
 use watchmaker::model::Controller;

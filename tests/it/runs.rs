@@ -37,7 +37,7 @@ fn a_robot_whose_hinge_passed_its_stop_is_flagged_and_wins_farthest_only_when_al
     assert!((past.worst_stop_excess_rad() - 0.3).abs() < 1e-6);
     assert_eq!(RobotMeasure::default().worst_stop_excess_rad(), 0.0);
 
-    use watchmaker::breeding::pick::{Pick, pick};
+    use watchmaker::breeding::{Pick, pick};
     let rows = [run_row(0.5, 0.3), run_row(0.2, 0.0), run_row(0.3, 0.01)];
     assert_eq!(pick(Pick::Farthest, &rows, 1), 2, "the farthest honest robot");
     let all_past = [run_row(0.5, 0.3), run_row(0.7, 0.2)];
@@ -129,7 +129,7 @@ fn the_farthest_grn_lineage_of_seed_1_keeps_its_joints() {
 #[test]
 fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim() {
     use watchmaker::breeding::SearchPlan;
-    use watchmaker::runs::evolution::{self, Fitness, Search, Watch};
+    use watchmaker::runs::search::{self, Fitness, Search, Watch};
     let search = |threads| Search {
         settings: Settings {
             seed: 5,
@@ -144,8 +144,8 @@ fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim
         from: None,
         threads,
     };
-    let one = evolution::run(&search(1), &Watch::default(), |_| {}).unwrap();
-    let two = evolution::run(&search(2), &Watch::default(), |_| {}).unwrap();
+    let one = search::run(&search(1), &Watch::default(), |_| {}).unwrap();
+    let two = search::run(&search(2), &Watch::default(), |_| {}).unwrap();
     assert_eq!(one.lines, two.lines);
     assert_eq!(
         one.lines.iter().map(|l| l.evaluations).collect::<Vec<_>>(),

@@ -7,7 +7,7 @@ use std::f32::consts::FRAC_PI_3;
 use watchmaker::breeding::{Population, Settings};
 use watchmaker::files::saved_genomes::saved_genome;
 use watchmaker::model::{
-    Block, BlockKind, BodyPlan, DevParams, Genome, Genotype, Individual, Voxel, seeded_rng,
+    Block, BlockKind, BodyPlan, DevParams, Genotype, GrnGenome, Individual, Voxel, seeded_rng,
 };
 use watchmaker::sim::arena::{Hinge, PartOf, Robot, Segment};
 use watchmaker::sim::assembly::Assembly;
@@ -52,7 +52,7 @@ fn app_solved_by(plans: Vec<BodyPlan>, effort: SolverEffort) -> App {
         .map(|body_plan| Individual {
             body_plan,
             ..Individual::grow(
-                Genotype::Grn(Genome::random(&mut seeded_rng(0))),
+                Genotype::Grn(GrnGenome::random(&mut seeded_rng(0))),
                 DevParams::default(),
             )
         })

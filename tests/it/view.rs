@@ -16,12 +16,13 @@ use watchmaker::sim::arena::{Arena, Layout, Robot};
 use watchmaker::sim::breed::Current;
 use watchmaker::sim::clock::SimClock;
 use watchmaker::sim::monitor::measured_robots;
+use watchmaker::view::actions::SortBy;
 use watchmaker::view::actions::{
     ActionSet, BreedAction, CardAction, ClockAction, FileAction, HistoryAction, PlotAction, ReplayControl,
     SearchAction, Status, TrialAction, UiAction, ViewAction,
 };
 use watchmaker::view::breeding::NextSeed;
-use watchmaker::view::cards::{Cards, SortBy};
+use watchmaker::view::cards::Cards;
 use watchmaker::view::files::SavedList;
 use watchmaker::view::history::{HistoryWindow, SessionPath};
 use watchmaker::view::input::camera::Follow;
@@ -656,7 +657,7 @@ fn a_trial_runs_off_the_frame_loop_and_ranks_as_headless_farthest_does() {
         .into_iter()
         .map(|(robot, m)| watchmaker::runs::rows::RunRow::of(robot, m))
         .collect();
-    let farthest = watchmaker::breeding::pick::pick(watchmaker::breeding::Pick::Farthest, &runs, 0);
+    let farthest = watchmaker::breeding::pick(watchmaker::breeding::Pick::Farthest, &runs, 0);
     assert_eq!(result.ranking[0].slot, farthest);
     for row in &result.ranking {
         assert_eq!(
@@ -779,7 +780,7 @@ fn the_settings_choose_the_direct_encoding_and_its_picks_mutate_by_spec_11() {
 /// whole in the session, autosaved, and reopened exactly. Cancel records nothing.
 #[test]
 fn an_automated_run_makes_a_generation_from_the_selected_robot() {
-    use watchmaker::breeding::session::Origin;
+    use watchmaker::breeding::Origin;
     use watchmaker::view::history::window::row_text;
     let dir = Scratch::new("view-search");
     let file = dir.path().join("session.ron");

@@ -2,7 +2,7 @@
 //! body centred in the palette's look, the light, the background and the fixed three-quarter
 //! view.
 
-use crate::export::palette::{Palette, Shape};
+use crate::export::palette::{MeshPiece, Palette};
 use crate::model::BLOCK_EDGE_M;
 use crate::model::to_f32;
 use crate::model::{BlockKind, BodyPlan};
@@ -18,7 +18,7 @@ pub const BACKGROUND: Color = Color::srgb(0.93, 0.94, 0.95);
 
 /// The blocks of `plan` centred on the origin in the palette's look, hinges with their axis
 /// rod, and the radius of their bounding sphere.
-pub fn body(palette: &Palette, plan: &BodyPlan) -> (Vec<Shape>, f32) {
+pub fn body(palette: &Palette, plan: &BodyPlan) -> (Vec<MeshPiece>, f32) {
     let (lo, hi) = plan.bounding_box();
     let edge = BLOCK_EDGE_M as f32;
     let at = |v| Vec3::from_array(to_f32(v)) * edge;

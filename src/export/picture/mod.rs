@@ -177,7 +177,7 @@ pub fn write_png(image: &DynamicImage, path: &Path) -> Result<PathBuf, PictureEr
 }
 
 /// A body plan to draw, and the genome file it grew from.
-pub struct Subject {
+pub struct DrawnBody {
     pub file: PathBuf,
     pub plan: BodyPlan,
 }
@@ -185,7 +185,7 @@ pub struct Subject {
 /// `watchmaker render`: a PNG of each subject in `dir`, named after its file (`-1`, `-2`, ...
 /// when taken), and with `sheet` their contact sheet; returns the paths written, in order.
 pub fn render(
-    subjects: &[Subject],
+    subjects: &[DrawnBody],
     dir: &Path,
     size: UVec2,
     sheet: bool,

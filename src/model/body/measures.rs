@@ -31,7 +31,7 @@ pub struct Morphology {
     pub extent: [i32; 3],
     pub shape: Shape,
     /// Rigid bodies, joints and locked hinges, as the simulation builds them
-    /// (`model::segments`).
+    /// (`body/segments.rs`).
     pub segments: usize,
     pub joints: usize,
     pub locked_hinges: usize,

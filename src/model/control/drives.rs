@@ -8,7 +8,7 @@ use super::controller::{Controller, MOVING_RANGE_RAD, MOVING_WINDOW_STEPS};
 use super::grn_hinge::{GrnHinge, Network};
 use super::oscillator::square_wave;
 use super::sine::Sinusoid;
-use crate::model::grn::{Genome, Growth, HingeBirth};
+use crate::model::grn::{GrnGenome, Growth, HingeBirth};
 use crate::model::timing::{SETTLE_STEPS, STEPS_PER_TICK, TICK_HZ, seconds};
 
 /// One hinge as its robot's controller drives it.
@@ -23,7 +23,7 @@ impl HingeDrive {
     /// The drive of every hinge of a robot, in birth order.
     pub fn all(
         controller: Controller,
-        genome: &Genome,
+        genome: &GrnGenome,
         births: &[HingeBirth],
         max_stem_cells: usize,
     ) -> Vec<HingeDrive> {
@@ -43,7 +43,7 @@ impl HingeDrive {
     }
 
     /// The drive of every hinge of a robot grown as `growth` records, in birth order.
-    pub fn grown(controller: Controller, genome: &Genome, growth: &Growth) -> Vec<HingeDrive> {
+    pub fn grown(controller: Controller, genome: &GrnGenome, growth: &Growth) -> Vec<HingeDrive> {
         HingeDrive::all(controller, genome, &growth.births, growth.params.max_stem_cells)
     }
 
@@ -97,7 +97,7 @@ mod tests {
     /// (A+ = 1), output 6 inhibited by it (A- = 1); every other affinity is e^-53 or equal on
     /// both sides, so a GRN step adds 0.8 / 10 = 0.08 to c5 and takes it from c6, then
     /// normalises.
-    fn two_hinge_genome() -> Genome {
+    fn two_hinge_genome() -> GrnGenome {
         let mut proteins: Vec<Protein> = (0..9)
             .map(|id| Protein {
                 id,
@@ -114,7 +114,7 @@ mod tests {
             inhibitor: 63,
             kind: ProteinKind::Input,
         });
-        Genome {
+        GrnGenome {
             proteins,
             beta: 1.0,
             delta: 1.0,
@@ -163,7 +163,7 @@ mod tests {
 
     #[test]
     fn a_grn_hinge_that_skips_steps_runs_the_same_ticks() {
-        let genome = Genome::random(&mut crate::model::rng::seeded_rng(5));
+        let genome = GrnGenome::random(&mut crate::model::rng::seeded_rng(5));
         let b = HingeBirth {
             stem: 3,
             x_birth: 0.25,

@@ -4,7 +4,7 @@
 
 use super::controller::TARGET_LIMIT_RAD;
 use crate::model::grn::hormones::{self, ORDER};
-use crate::model::grn::{Genome, Grn, HingeBirth, Scratch};
+use crate::model::grn::{Grn, GrnGenome, HingeBirth, Scratch};
 use crate::model::timing::{CYCLE_S, SETTLE_STEPS, STEPS_PER_TICK, TICK_HZ};
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -23,7 +23,7 @@ pub struct Network {
 }
 
 impl Network {
-    pub fn new(genome: &Genome, max_stem_cells: usize) -> Arc<Network> {
+    pub fn new(genome: &GrnGenome, max_stem_cells: usize) -> Arc<Network> {
         let grn = Grn::new(genome);
         let inputs = grn
             .inputs()

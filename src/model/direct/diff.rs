@@ -180,7 +180,7 @@ mod tests {
         let mut rng = seeded_rng(5);
         let parent = DirectGenome::random(&mut rng);
         let mut child = parent.clone();
-        child.nodes.push(crate::model::direct::Node {
+        child.nodes.push(crate::model::direct::DirectNode {
             parent: 0,
             block: 0,
             face: 0,

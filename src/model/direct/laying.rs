@@ -1,7 +1,7 @@
 //! How a direct genome lays its body (SPEC 11): nodes in order, each against the block its
 //! parent laid, a node whose voxels are taken not expressed and neither its children.
 
-use super::tree::{DirectGenome, Module, Node};
+use super::tree::{DirectGenome, DirectNode, Module};
 use crate::model::body::{Block, BlockKind, BodyPlan, FACES, Voxel};
 use std::collections::HashSet;
 
@@ -59,7 +59,7 @@ impl DirectGenome {
 }
 
 /// The blocks node `n` lays against the block at `from`, if their voxels are free.
-fn place(from: Voxel, n: &Node, taken: &HashSet<Voxel>) -> Option<Vec<Block>> {
+fn place(from: Voxel, n: &DirectNode, taken: &HashSet<Voxel>) -> Option<Vec<Block>> {
     let d = Voxel::from(FACES[n.face]);
     let blocks = match n.module {
         Module::Cube => vec![Block::new(from + d, BlockKind::Noop)],

@@ -11,4 +11,4 @@ mod tree;
 pub use diff::{DirectDiff, ServoChange, Site};
 pub use laying::Laid;
 pub use mutation::mutate_direct;
-pub use tree::{DirectError, DirectGenome, Module, Node};
+pub use tree::{DirectError, DirectGenome, DirectNode, Module};

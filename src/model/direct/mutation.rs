@@ -1,7 +1,7 @@
 //! The direct encoding's random draw and mutation (SPEC 11): parameters redrawn, then one
 //! structural operator (add, remove a leaf, move a leaf, mirror a branch).
 
-use super::tree::{DirectGenome, Module, Node};
+use super::tree::{DirectGenome, DirectNode, Module};
 use crate::model::body::{FACES, Voxel, axis_of};
 use crate::model::params::MutationRate;
 use rand::{Rng, RngExt};
@@ -57,7 +57,7 @@ fn add_module(genome: &mut DirectGenome, max_modules: usize, rng: &mut impl Rng)
         return false;
     }
     let (parent, block, face) = free[rng.random_range(0..free.len())];
-    genome.nodes.push(Node {
+    genome.nodes.push(DirectNode {
         parent,
         block,
         face,
@@ -101,7 +101,7 @@ pub fn mutate_direct(
     }
 }
 
-fn redraw_parameters(node: &mut Node, m: f64, rng: &mut impl Rng) {
+fn redraw_parameters(node: &mut DirectNode, m: f64, rng: &mut impl Rng) {
     let face = node.face;
     if let Module::Servo {
         axis,
@@ -181,7 +181,7 @@ fn move_leaf(genome: &mut DirectGenome, node: usize, max_modules: usize, rng: &m
         }
         m => m,
     };
-    without.nodes.push(Node {
+    without.nodes.push(DirectNode {
         parent,
         block,
         face,
@@ -216,7 +216,7 @@ fn mirror_branch(genome: &mut DirectGenome, max_modules: usize, rng: &mut impl R
     for &k in &subtree {
         let n = genome.nodes[k - 1];
         let parent = if k == top { n.parent } else { renumbered[&n.parent] };
-        let node = Node {
+        let node = DirectNode {
             parent,
             block: n.block,
             face: reflect_face(n.face, along),
@@ -360,7 +360,7 @@ mod tests {
             phase: 1.0,
         };
         let mut genome = DirectGenome {
-            nodes: vec![Node {
+            nodes: vec![DirectNode {
                 parent: 0,
                 block: 0,
                 face: 0,
@@ -381,7 +381,7 @@ mod tests {
     /// Bad trees are refused with what is wrong.
     #[test]
     fn bad_trees_name_the_node() {
-        let cube = |parent, block, face| Node {
+        let cube = |parent, block, face| DirectNode {
             parent,
             block,
             face,
@@ -396,7 +396,7 @@ mod tests {
             let e = DirectGenome { nodes }.validate().unwrap_err().to_string();
             assert!(e.contains(says), "{e}");
         }
-        let bad_axis = Node {
+        let bad_axis = DirectNode {
             module: Module::Servo {
                 axis: [1, 0, 0],
                 amplitude: 0.1,

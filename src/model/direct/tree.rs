@@ -25,7 +25,7 @@ pub enum Module {
 /// A module attached to face `face` (an index into [`FACES`]) of block `block` (0 for a cube;
 /// 0 the hinge, 1 the motor of a servo) of node `parent`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Node {
+pub struct DirectNode {
     pub parent: usize,
     pub block: usize,
     pub face: usize,
@@ -37,13 +37,13 @@ pub struct Node {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "DirectRepr")]
 pub struct DirectGenome {
-    pub nodes: Vec<Node>,
+    pub nodes: Vec<DirectNode>,
 }
 
 /// The unchecked shape of a direct genome on disk.
 #[derive(Deserialize)]
 struct DirectRepr {
-    nodes: Vec<Node>,
+    nodes: Vec<DirectNode>,
 }
 
 impl TryFrom<DirectRepr> for DirectGenome {
@@ -125,7 +125,7 @@ impl DirectGenome {
         }
     }
 
-    /// FNV-1a over every node's fields, as [`crate::model::Genome::fingerprint`] does for a GRN.
+    /// FNV-1a over every node's fields, as [`crate::model::GrnGenome::fingerprint`] does for a GRN.
     pub fn fingerprint(&self) -> u64 {
         let words = self.nodes.iter().flat_map(|n| {
             let (kind, axis, a, p) = match n.module {
@@ -144,7 +144,7 @@ impl DirectGenome {
     }
 }
 
-fn check_servo(node: usize, n: &Node) -> Result<(), DirectError> {
+fn check_servo(node: usize, n: &DirectNode) -> Result<(), DirectError> {
     let Module::Servo {
         axis,
         amplitude,

@@ -3,7 +3,7 @@
 //! the final organism and growth replay: [`Organism::apply`] is the one function that changes
 //! an organism, used by [`develop`] and by [`Growth::organism_at`] alike.
 
-use super::genome::{Genome, OUTPUT_COUNT};
+use super::genome::{GrnGenome, OUTPUT_COUNT};
 use super::hormones;
 use super::network::{Grn, STEPS_PER_ACTION, Scratch};
 use crate::model::body::{Block, BlockKind, BodyPlan, Voxel};
@@ -390,7 +390,7 @@ pub fn choose_action(outputs: &[f64], enabled: Enabled, new_stem: u32) -> Action
 }
 
 /// Grows a genome from one cell (SPEC 4). Deterministic: no randomness at all.
-pub fn develop(genome: &Genome, params: DevParams) -> (Growth, Organism) {
+pub fn develop(genome: &GrnGenome, params: DevParams) -> (Growth, Organism) {
     let grn = Grn::new(genome);
     let mut organism = Organism::zygote(params.max_stem_cells);
     // GRN state per stem identifier; a daughter starts from a copy of her mother's.
@@ -746,7 +746,7 @@ mod tests {
         assert_eq!(growth.organism_at(3).unwrap().body_plan().counts().total(), 4);
     }
 
-    fn check_development(genome: &Genome, params: DevParams) -> Result<(), TestCaseError> {
+    fn check_development(genome: &GrnGenome, params: DevParams) -> Result<(), TestCaseError> {
         let (growth, organism) = develop(genome, params);
         prop_assert!(growth.steps.len() <= params.max_steps);
         prop_assert!(organism.stems_created() <= params.max_stem_cells);
@@ -782,19 +782,19 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(64))]
         #[test]
         fn development_stays_within_its_bounds(seed in any::<u64>(), steps in 1usize..=30, stems in 1usize..=16) {
-            let genome = Genome::random(&mut seeded_rng(seed));
+            let genome = GrnGenome::random(&mut seeded_rng(seed));
             check_development(&genome, DevParams::new(steps, stems).unwrap())?;
         }
 
         #[test]
         fn development_with_the_paper_limits(seed in any::<u64>()) {
-            check_development(&Genome::random(&mut seeded_rng(seed)), DevParams::default())?;
+            check_development(&GrnGenome::random(&mut seeded_rng(seed)), DevParams::default())?;
         }
     }
 
     #[test]
     fn development_is_deterministic() {
-        let g = Genome::random(&mut seeded_rng(11));
+        let g = GrnGenome::random(&mut seeded_rng(11));
         assert_eq!(
             develop(&g, DevParams::default()).0,
             develop(&g, DevParams::default()).0

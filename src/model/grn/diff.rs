@@ -4,7 +4,7 @@
 //! common subsequence, so an insertion or a deletion reads as one, not as every later protein
 //! changed.
 
-use super::genome::{CHECKPOINTS_PER_SURFACE, Genome, Protein, ProteinKind};
+use super::genome::{CHECKPOINTS_PER_SURFACE, GrnGenome, Protein, ProteinKind};
 use serde::Serialize;
 use std::collections::HashSet;
 
@@ -102,7 +102,7 @@ impl GenomeDiff {
 }
 
 /// Proteins, dynamics and hormones from `parent` to `child`.
-pub fn genome_diff(parent: &Genome, child: &Genome) -> GenomeDiff {
+pub fn genome_diff(parent: &GrnGenome, child: &GrnGenome) -> GenomeDiff {
     let (added, removed, changed) = protein_diff(&parent.proteins, &child.proteins);
     let moved = |a: f64, b: f64| (a != b).then_some((a, b));
     let mut surfaces = Vec::new();
@@ -217,7 +217,7 @@ mod tests {
 
     #[test]
     fn a_genome_differs_from_itself_in_nothing() {
-        let g = Genome::random(&mut seeded_rng(3));
+        let g = GrnGenome::random(&mut seeded_rng(3));
         let d = genome_diff(&g, &g);
         assert!(d.added.is_empty() && d.removed.is_empty() && d.changed.is_empty());
         assert_eq!((d.beta, d.delta, d.checkpoints_changed), (None, None, 0));
@@ -225,7 +225,7 @@ mod tests {
 
     #[test]
     fn an_insertion_and_a_deletion_read_as_one_each() {
-        let parent = Genome::random(&mut seeded_rng(4));
+        let parent = GrnGenome::random(&mut seeded_rng(4));
         let mut child = parent.clone();
         let extra = Protein {
             id: 7,

@@ -89,11 +89,11 @@ impl Protein {
     }
 }
 
-/// A whole genome. Deserialising goes through [`Genome::validate`], so a `Genome` read from a
+/// A whole genome. Deserialising goes through [`GrnGenome::validate`], so a `GrnGenome` read from a
 /// file is always one the model can develop.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "GenomeRepr")]
-pub struct Genome {
+pub struct GrnGenome {
     /// Chromosome 1: the nine outputs first, then inputs and regulatory proteins.
     pub proteins: Vec<Protein>,
     /// Chromosome 2.
@@ -112,10 +112,10 @@ struct GenomeRepr {
     hormones: Vec<f64>,
 }
 
-impl TryFrom<GenomeRepr> for Genome {
+impl TryFrom<GenomeRepr> for GrnGenome {
     type Error = GenomeError;
     fn try_from(r: GenomeRepr) -> Result<Self, GenomeError> {
-        let g = Genome {
+        let g = GrnGenome {
             proteins: r.proteins,
             beta: r.beta,
             delta: r.delta,
@@ -151,7 +151,7 @@ pub enum GenomeError {
     CheckpointOutOfRange { index: usize, value: f64 },
 }
 
-impl Genome {
+impl GrnGenome {
     /// A random genome (SPEC 1): 9 outputs, 4 inputs and 12 regulatory proteins in random
     /// order, tags, dynamics and checkpoints uniform in their ranges.
     pub fn random(rng: &mut impl Rng) -> Self {
@@ -164,7 +164,7 @@ impl Genome {
         let mut rest: Vec<Protein> = kinds.map(|kind| Protein::random(rng, kind)).collect();
         rest.shuffle(rng);
         proteins.extend(rest);
-        Genome {
+        GrnGenome {
             proteins,
             beta: random_dynamics(rng),
             delta: random_dynamics(rng),
@@ -256,7 +256,7 @@ mod tests {
 
     #[test]
     fn random_genome_has_the_spec_shape() {
-        let g = Genome::random(&mut seeded_rng(7));
+        let g = GrnGenome::random(&mut seeded_rng(7));
         assert_eq!(g.proteins.len(), 25);
         assert_eq!(g.count(ProteinKind::Output), 9);
         assert_eq!(g.count(ProteinKind::Input), 4);
@@ -268,18 +268,18 @@ mod tests {
     #[test]
     fn same_seed_same_genome_other_seed_other_genome() {
         assert_eq!(
-            Genome::random(&mut seeded_rng(3)),
-            Genome::random(&mut seeded_rng(3))
+            GrnGenome::random(&mut seeded_rng(3)),
+            GrnGenome::random(&mut seeded_rng(3))
         );
         assert_ne!(
-            Genome::random(&mut seeded_rng(3)),
-            Genome::random(&mut seeded_rng(4))
+            GrnGenome::random(&mut seeded_rng(3)),
+            GrnGenome::random(&mut seeded_rng(4))
         );
     }
 
     #[test]
     fn validate_names_each_problem() {
-        let good = Genome::random(&mut seeded_rng(1));
+        let good = GrnGenome::random(&mut seeded_rng(1));
         let mut g = good.clone();
         g.proteins[12].enhancer = 64;
         assert_eq!(

@@ -1,7 +1,7 @@
 //! The hormonal system (SPEC 3): one Bézier surface of order (10, 10) per protein identifier,
 //! indexed by development time (x) and stem identifier (y), gives each input its concentration.
 
-use super::genome::Genome;
+use super::genome::GrnGenome;
 
 /// Order of each surface along both axes; 11 x 11 checkpoints.
 pub const ORDER: usize = 10;
@@ -33,7 +33,7 @@ pub fn axis(index: usize, count: usize) -> f64 {
 }
 
 /// The surface of identifier `k` at `(x, y)`: a value in [-1, 1].
-pub fn surface_value(genome: &Genome, k: u8, wx: &[f64; ORDER + 1], wy: &[f64; ORDER + 1]) -> f64 {
+pub fn surface_value(genome: &GrnGenome, k: u8, wx: &[f64; ORDER + 1], wy: &[f64; ORDER + 1]) -> f64 {
     surface_of(genome.surface(k), wx, wy)
 }
 
@@ -56,7 +56,7 @@ pub fn input_concentration(z: f64) -> f64 {
 
 /// Sets every input protein of one stem cell at development step `t` (SPEC 3).
 pub fn set_inputs(
-    genome: &Genome,
+    genome: &GrnGenome,
     inputs: &[(usize, u8)],
     state: &mut [f64],
     (t, max_steps): (usize, usize),
@@ -93,7 +93,7 @@ mod tests {
 
     #[test]
     fn corners_of_the_surface_are_the_corner_checkpoints() {
-        let g = Genome::random(&mut seeded_rng(2));
+        let g = GrnGenome::random(&mut seeded_rng(2));
         for k in [0u8, 17, PRECISION - 1] {
             let grid = g.surface(k);
             let at = |x: f64, y: f64| surface_value(&g, k, &bernstein(x), &bernstein(y));
@@ -107,7 +107,7 @@ mod tests {
     #[test]
     fn input_concentration_stays_in_range_even_for_extreme_surfaces() {
         let mut rng = seeded_rng(3);
-        let mut g = Genome::random(&mut rng);
+        let mut g = GrnGenome::random(&mut rng);
         for fill in [1.0, -1.0] {
             g.hormones.iter_mut().for_each(|v| *v = fill);
             for _ in 0..200 {
@@ -126,7 +126,7 @@ mod tests {
 
     #[test]
     fn set_inputs_reads_time_along_i_and_the_stem_along_j() {
-        let mut g = Genome::random(&mut seeded_rng(4));
+        let mut g = GrnGenome::random(&mut seeded_rng(4));
         let k = 9u8;
         let base = usize::from(k) * CHECKPOINTS_PER_SURFACE;
         g.hormones[base] = -1.0; // (i, j) = (0, 0): t = 0, s = 0

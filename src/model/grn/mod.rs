@@ -15,7 +15,7 @@ pub use development::{
 };
 pub use diff::{GenomeDiff, Placed, ProteinChange, genome_diff};
 pub use genome::{
-    CHECKPOINT_RANGE, CHECKPOINTS_PER_SURFACE, DYNAMICS_RANGE, Genome, GenomeError, HORMONE_LEN,
+    CHECKPOINT_RANGE, CHECKPOINTS_PER_SURFACE, DYNAMICS_RANGE, GenomeError, GrnGenome, HORMONE_LEN,
     MAX_PROTEINS, OUTPUT_COUNT, Output, PRECISION, Protein, ProteinKind, RANDOM_INPUTS, RANDOM_REGULATORY,
 };
 pub use mutation::mutate;

@@ -3,13 +3,14 @@
 //! crossover: the paper leaves it out on purpose.
 
 use super::genome::{
-    Genome, MAX_PROTEINS, OUTPUT_COUNT, PRECISION, Protein, ProteinKind, random_checkpoint, random_dynamics,
+    GrnGenome, MAX_PROTEINS, OUTPUT_COUNT, PRECISION, Protein, ProteinKind, random_checkpoint,
+    random_dynamics,
 };
 use crate::model::params::MutationRate;
 use rand::{Rng, RngExt};
 
 /// A mutant of `parent`, never identical to it: an unchanged draw is mutated again.
-pub fn mutate(parent: &Genome, rate: MutationRate, rng: &mut impl Rng) -> Genome {
+pub fn mutate(parent: &GrnGenome, rate: MutationRate, rng: &mut impl Rng) -> GrnGenome {
     loop {
         let child = mutate_once(parent, rate.get(), rng);
         if child != *parent {
@@ -18,7 +19,7 @@ pub fn mutate(parent: &Genome, rate: MutationRate, rng: &mut impl Rng) -> Genome
     }
 }
 
-fn mutate_once<R: Rng>(parent: &Genome, m: f64, rng: &mut R) -> Genome {
+fn mutate_once<R: Rng>(parent: &GrnGenome, m: f64, rng: &mut R) -> GrnGenome {
     let mut outputs = Vec::with_capacity(OUTPUT_COUNT);
     // New proteins inserted "after" an output go right after the nine outputs.
     let mut after_outputs = Vec::new();
@@ -58,7 +59,7 @@ fn mutate_once<R: Rng>(parent: &Genome, m: f64, rng: &mut R) -> Genome {
         .iter()
         .map(|&v| redraw(v, random_checkpoint))
         .collect();
-    Genome {
+    GrnGenome {
         proteins: outputs,
         beta,
         delta,
@@ -102,7 +103,7 @@ mod tests {
 
     #[test]
     fn output_hits_insert_right_after_the_outputs_and_are_never_deleted() {
-        let parent = Genome::random(&mut seeded_rng(9));
+        let parent = GrnGenome::random(&mut seeded_rng(9));
         let rate = MutationRate::new(1.0).unwrap();
         for seed in 0..50 {
             let child = mutate(&parent, rate, &mut seeded_rng(seed));
@@ -115,7 +116,7 @@ mod tests {
 
     #[test]
     fn mutation_grows_no_chromosome_past_the_limit() {
-        let mut g = Genome::random(&mut seeded_rng(1));
+        let mut g = GrnGenome::random(&mut seeded_rng(1));
         while g.proteins.len() < MAX_PROTEINS {
             g.proteins.push(Protein::random_non_output(&mut seeded_rng(
                 g.proteins.len() as u64
@@ -130,7 +131,7 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(64))]
         #[test]
         fn a_tenth_of_the_checkpoints_change_outputs_stay_first_and_no_clone(parent_seed in any::<u64>(), seed in any::<u64>()) {
-            let parent = Genome::random(&mut seeded_rng(parent_seed));
+            let parent = GrnGenome::random(&mut seeded_rng(parent_seed));
             let child = mutate(&parent, MutationRate::default(), &mut seeded_rng(seed));
             let changed = child.hormones.iter().zip(&parent.hormones).filter(|(a, b)| a != b).count();
             // Binomial(7744, 0.1): mean 774.4, sd 26.4; 0.085..0.115 is about 4.4 sd each side.
@@ -144,7 +145,7 @@ mod tests {
 
         #[test]
         fn a_low_rate_still_never_clones(seed in any::<u64>()) {
-            let parent = Genome::random(&mut seeded_rng(seed));
+            let parent = GrnGenome::random(&mut seeded_rng(seed));
             let child = mutate(&parent, MutationRate::new(RATE_RANGE.0).unwrap(), &mut seeded_rng(seed ^ 1));
             prop_assert_ne!(child, parent);
         }

@@ -2,7 +2,7 @@
 //! synchronous step on a cell's concentrations. A cell's state is a plain `Vec<f64>` in
 //! chromosome order, so copying it on division is a clone.
 
-use super::genome::{Genome, PRECISION, Protein, ProteinKind};
+use super::genome::{GrnGenome, PRECISION, Protein, ProteinKind};
 
 /// GRN steps a cell runs before choosing each development action (the paper's 25).
 pub const STEPS_PER_ACTION: usize = 25;
@@ -26,7 +26,7 @@ pub struct Grn {
 }
 
 impl Grn {
-    pub fn new(genome: &Genome) -> Self {
+    pub fn new(genome: &GrnGenome) -> Self {
         Self::from_proteins(&genome.proteins, genome.beta, genome.delta)
     }
 
@@ -175,7 +175,7 @@ mod tests {
     fn non_inputs_sum_to_one_and_inputs_stay_after_every_step() {
         for seed in 0..20 {
             let mut rng = seeded_rng(seed);
-            let g = Genome::random(&mut rng);
+            let g = GrnGenome::random(&mut rng);
             let grn = Grn::new(&g);
             let mut c = grn.initial_state();
             let mut scratch = Scratch::default();
@@ -198,7 +198,7 @@ mod tests {
 
     #[test]
     fn with_delta_zero_a_normalised_state_is_a_fixed_point() {
-        let mut g = Genome::random(&mut seeded_rng(5));
+        let mut g = GrnGenome::random(&mut seeded_rng(5));
         let mut scratch = Scratch::default();
         let mut c = Grn::new(&g).initial_state();
         Grn::new(&g).run(&mut c, 3, &mut scratch); // any normalised state
@@ -215,7 +215,7 @@ mod tests {
     fn reordering_non_outputs_permutes_the_trajectory_only() {
         for seed in 0..10 {
             let mut rng = seeded_rng(100 + seed);
-            let g = Genome::random(&mut rng);
+            let g = GrnGenome::random(&mut rng);
             let mut order: Vec<usize> = (OUTPUT_COUNT..g.proteins.len()).collect();
             order.shuffle(&mut rng);
             let mut h = g.clone();

@@ -13,59 +13,11 @@ use crate::model::{Controller, Encoding};
 use crate::sim::arena::Robot;
 use crate::sim::breed::{Current, GenerationStarted};
 use crate::sim::monitor::RobotMeasure;
-use crate::view::actions::{ActionSet, CardAction, UiAction};
+use crate::view::actions::{ActionSet, CardAction, CarryOutOrder, SortBy, UiAction};
 use bevy::prelude::*;
 use std::collections::{BTreeMap, HashMap};
 
-/// What the list can be sorted by: the robot's number, or any measure, largest first.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum SortBy {
-    #[default]
-    Number,
-    Size,
-    Symmetry,
-    Regularity,
-    Joints,
-    Limbs,
-    LimbLength,
-    Branching,
-    Coverage,
-    Proportion,
-    /// How far it has moved since t = 5 s (live).
-    Displacement,
-}
-
 impl SortBy {
-    pub const ALL: [SortBy; 11] = [
-        SortBy::Number,
-        SortBy::Size,
-        SortBy::Symmetry,
-        SortBy::Regularity,
-        SortBy::Joints,
-        SortBy::Limbs,
-        SortBy::LimbLength,
-        SortBy::Branching,
-        SortBy::Coverage,
-        SortBy::Proportion,
-        SortBy::Displacement,
-    ];
-
-    pub fn label(self) -> &'static str {
-        match self {
-            SortBy::Number => "number",
-            SortBy::Size => "size",
-            SortBy::Symmetry => "symmetry",
-            SortBy::Regularity => "regularity",
-            SortBy::Joints => "joints",
-            SortBy::Limbs => "limbs",
-            SortBy::LimbLength => "limb length",
-            SortBy::Branching => "branching",
-            SortBy::Coverage => "coverage",
-            SortBy::Proportion => "proportion",
-            SortBy::Displacement => "displacement",
-        }
-    }
-
     /// The value sorted on (None sorts last): the body's, or what the run measured.
     fn key(self, m: &Morphology, run: Option<&RobotMeasure>) -> Option<f64> {
         Some(match self {
@@ -168,7 +120,7 @@ pub(in crate::view) fn plugin(app: &mut App) {
         (sort_cards, deal_cards)
             .chain()
             .in_set(ActionSet::CarryOut)
-            .after(crate::view::files::FileSet),
+            .in_set(CarryOutOrder::Cards),
     );
 }
 

@@ -11,7 +11,7 @@ use crate::sim::breed::Current;
 use crate::sim::clock::{SETTLE_S, SimClock};
 use crate::sim::monitor::RobotMeasure;
 use crate::view::actions::{CardAction, FileAction, UiAction, ViewAction};
-use crate::view::side_panel::{ERROR_COLOUR, SELECTED_MARK};
+use crate::view::theme::{ERROR_COLOUR, SELECTED_MARK};
 use crate::view::{Mode, Selection};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;

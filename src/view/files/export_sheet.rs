@@ -41,7 +41,7 @@ struct SheetCamera {
     picture: Option<RgbaImage>,
 }
 
-pub(in crate::view) fn plugin(app: &mut App) {
+pub(super) fn plugin(app: &mut App) {
     app.init_resource::<Palette>().add_systems(
         Update,
         (start, ask_for_pictures, finish)

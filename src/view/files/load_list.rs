@@ -4,7 +4,7 @@
 
 use super::SavedList;
 use crate::view::actions::{BreedAction, FileAction, UiAction};
-use crate::view::side_panel::ERROR_COLOUR;
+use crate::view::theme::ERROR_COLOUR;
 use crate::view::{Mode, SavedGenomesDir};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;

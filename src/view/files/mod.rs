@@ -11,7 +11,7 @@ use crate::export::{ExportError, export_chosen};
 use crate::files::saved_genomes::{self, Listing, SessionListing};
 use crate::model::BodyPlan;
 use crate::sim::breed::Current;
-use crate::view::actions::{ActionSet, FileAction, Status, UiAction};
+use crate::view::actions::{ActionSet, CarryOutOrder, FileAction, Status, UiAction};
 use crate::view::cards::Cards;
 use crate::view::{SavedGenomesDir, Selection};
 use bevy::ecs::system::SystemParam;
@@ -40,14 +40,18 @@ pub struct SavedList {
     pub current: bool,
 }
 
-/// The file actions' handler, which the cards' new deal of a generation follows.
-#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct FileSet;
+/// The export's contact sheet, rendered in the window only.
+pub(in crate::view) fn window_plugin(app: &mut App) {
+    app.add_plugins(export_sheet::plugin);
+}
 
 pub(in crate::view) fn plugin(app: &mut App) {
     app.init_resource::<SavedList>()
         .add_message::<SheetWanted>()
-        .add_systems(Update, files.in_set(ActionSet::CarryOut).in_set(FileSet));
+        .add_systems(
+            Update,
+            files.in_set(ActionSet::CarryOut).in_set(CarryOutOrder::Files),
+        );
 }
 
 /// What the file actions read and change.

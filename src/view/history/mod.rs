@@ -52,6 +52,11 @@ pub struct HistoryWindow {
     pub open: bool,
 }
 
+/// The history window, drawn in the window only.
+pub(in crate::view) fn window_plugin(app: &mut App) {
+    app.add_plugins(window::plugin);
+}
+
 pub(in crate::view) fn plugin(app: &mut App) {
     app.init_resource::<SessionPath>()
         .init_resource::<HistoryWindow>()
@@ -144,7 +149,7 @@ fn autosave(session: Res<Current<Session>>, mut file: ResMut<SessionPath>, mut s
             .map(|()| path)
             .map_err(SavedGenomesError::from)
     } else {
-        saved_genomes::save_new_session(&path, &session)
+        saved_genomes::save_new_session_in_folder(&path, &session)
     };
     match saved {
         Ok(path) => {

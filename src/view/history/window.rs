@@ -8,14 +8,15 @@ use crate::breeding::{Origin, Session};
 use crate::sim::breed::Current;
 use crate::view::Mode;
 use crate::view::actions::{HistoryAction, UiAction};
-use crate::view::side_panel::{PanelSet, SELECTED_MARK};
+use crate::view::side_panel::PanelSet;
+use crate::view::theme::SELECTED_MARK;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 use egui::RichText;
 
 const INDENT: f32 = 14.0;
 
-pub(in crate::view) fn plugin(app: &mut App) {
+pub(super) fn plugin(app: &mut App) {
     app.add_systems(
         EguiPrimaryContextPass,
         history_window

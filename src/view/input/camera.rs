@@ -35,7 +35,7 @@ pub struct PanelArea {
     pub bottom: f32,
 }
 
-pub fn plugin(app: &mut App) {
+pub(super) fn plugin(app: &mut App) {
     app.init_resource::<Follow>()
         .init_resource::<PanelArea>()
         .add_systems(Startup, spawn_cameras)

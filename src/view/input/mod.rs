@@ -4,3 +4,15 @@
 pub mod camera;
 pub mod keys;
 pub mod picking;
+
+use bevy::prelude::*;
+
+/// The camera's state and its handler, which the headless controls need too.
+pub(in crate::view) fn plugin(app: &mut App) {
+    app.add_plugins(camera::plugin);
+}
+
+/// Keys and clicks, in the window only.
+pub(in crate::view) fn window_plugin(app: &mut App) {
+    app.add_plugins((keys::plugin, picking::plugin));
+}

@@ -16,7 +16,7 @@ const CLICK_SLOP_PX: f32 = 5.0;
 #[derive(Resource, Debug, Default)]
 struct PressedAt(Option<Vec2>);
 
-pub(in crate::view) fn plugin(app: &mut App) {
+pub(super) fn plugin(app: &mut App) {
     app.init_resource::<PressedAt>()
         .add_observer(press)
         .add_observer(click)

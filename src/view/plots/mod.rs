@@ -24,6 +24,11 @@ pub struct Plots {
     sampled_at: Option<u64>,
 }
 
+/// The plots window, drawn in the window only.
+pub(in crate::view) fn window_plugin(app: &mut App) {
+    app.add_plugins(window::plugin);
+}
+
 pub(in crate::view) fn plugin(app: &mut App) {
     app.init_resource::<Plots>().add_systems(Update, (toggle, trace));
 }

@@ -18,7 +18,7 @@ use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points};
 
 const PLOT_HEIGHT: f32 = 150.0;
 
-pub(in crate::view) fn plugin(app: &mut App) {
+pub(super) fn plugin(app: &mut App) {
     app.add_systems(EguiPrimaryContextPass, window.after(PanelSet::Side));
 }
 

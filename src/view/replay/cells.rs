@@ -40,7 +40,7 @@ impl FromWorld for StemMaterial {
     }
 }
 
-pub(in crate::view) fn plugin(app: &mut App) {
+pub(super) fn plugin(app: &mut App) {
     app.init_resource::<StemMaterial>().add_systems(
         Update,
         (rebuild, division_plans)

@@ -167,6 +167,11 @@ struct LiveView {
     camera: Option<Aim>,
 }
 
+/// What the replay looks like, in the window only: its panel and its cells in the scene.
+pub(in crate::view) fn window_plugin(app: &mut App) {
+    app.add_plugins((panel::plugin, cells::plugin));
+}
+
 pub(in crate::view) fn plugin(app: &mut App) {
     app.init_resource::<ReplayStart>()
         .add_systems(OnEnter(Mode::Replay), enter)

@@ -15,7 +15,7 @@ const REPLAY_PANEL_HEIGHT: f32 = 250.0;
 /// Every column of the action table is this wide: "SyD10" fits in monospace.
 const TABLE_COLUMN_PX: f32 = 46.0;
 
-pub(in crate::view) fn plugin(app: &mut App) {
+pub(super) fn plugin(app: &mut App) {
     app.init_resource::<ScrolledTo>()
         .add_systems(
             EguiPrimaryContextPass,

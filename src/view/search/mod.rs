@@ -1,4 +1,4 @@
-//! "Evolve automatically" (A): an automated run (SPEC 10, `runs::evolution`) from the
+//! "Evolve automatically" (A): an automated run (SPEC 10, `runs::search`) from the
 //! selected robot, on a thread of its own as a trial is, the live arena running on. Its best
 //! nine distinct bodies then become a new generation made from that robot, recorded whole in
 //! the session; the panel's part is `panel.rs`.
@@ -6,7 +6,7 @@
 pub mod panel;
 
 use crate::breeding::{Population, SearchPlan, Session};
-use crate::runs::evolution::{self, Cancelled, Evolution, GenerationLine, Search, Watch};
+use crate::runs::search::{self, Cancelled, FinishedSearch, GenerationLine, Search, Watch};
 use crate::sim::breed::{Breed, Current};
 use crate::view::actions::{ActionSet, SearchAction, Status, UiAction};
 use crate::view::{Mode, Selection};
@@ -18,7 +18,7 @@ use std::thread::JoinHandle;
 
 /// A run under way.
 #[derive(Debug)]
-pub struct Running {
+pub struct RunningSearch {
     /// The session node and the robot (0-based) it started from.
     pub node: usize,
     pub robot: usize,
@@ -28,10 +28,10 @@ pub struct Running {
     /// Each generation's line as it is done.
     pub lines: Arc<Mutex<Vec<GenerationLine>>>,
     /// Taken when the run is collected.
-    handle: Option<JoinHandle<Result<Evolution, Cancelled>>>,
+    handle: Option<JoinHandle<Result<FinishedSearch, Cancelled>>>,
 }
 
-impl Running {
+impl RunningSearch {
     /// Done so far, 0..=1.
     pub fn fraction(&self) -> f32 {
         let done = self.watch.evaluated.load(Ordering::Relaxed);
@@ -45,7 +45,7 @@ impl Running {
 }
 
 /// A run nobody will collect (the window closed) stops at its next evaluation.
-impl Drop for Running {
+impl Drop for RunningSearch {
     fn drop(&mut self) {
         self.watch.cancel.store(true, Ordering::Relaxed);
     }
@@ -55,7 +55,7 @@ impl Drop for Running {
 pub struct Searches {
     /// The next run's plan.
     pub plan: SearchPlan,
-    pub running: Option<Running>,
+    pub running: Option<RunningSearch>,
 }
 
 pub(in crate::view) fn plugin(app: &mut App) {
@@ -112,7 +112,7 @@ fn start(s: &mut Start, robot: usize) {
     };
     let search = Search {
         settings: crate::breeding::Settings {
-            seed: evolution::run_seed(current.seed, robot as u64),
+            seed: search::run_seed(current.seed, robot as u64),
             ..current.settings
         },
         plan: s.searches.plan,
@@ -123,7 +123,7 @@ fn start(s: &mut Start, robot: usize) {
     let (watch, lines) = (Arc::new(Watch::default()), Arc::new(Mutex::new(Vec::new())));
     let (w, l, job) = (watch.clone(), lines.clone(), search.clone());
     let handle = std::thread::spawn(move || {
-        evolution::run(&job, &w, |line| {
+        search::run(&job, &w, |line| {
             if let Ok(mut lines) = l.lock() {
                 lines.push(line.clone());
             }
@@ -134,7 +134,7 @@ fn start(s: &mut Start, robot: usize) {
         robot + 1,
         search.plan.evaluations()
     ));
-    s.searches.running = Some(Running {
+    s.searches.running = Some(RunningSearch {
         node: s.session.current,
         robot,
         generation: s.population.generation(),
@@ -154,7 +154,7 @@ fn collect(
     mut requests: MessageWriter<Breed>,
     mut status: ResMut<Status>,
 ) {
-    let finished = |r: &Running| r.handle.as_ref().is_some_and(JoinHandle::is_finished);
+    let finished = |r: &RunningSearch| r.handle.as_ref().is_some_and(JoinHandle::is_finished);
     if !searches.running.as_ref().is_some_and(finished) {
         return;
     }
@@ -165,9 +165,9 @@ fn collect(
         return;
     };
     match handle.join() {
-        Ok(Ok(evolution)) => {
+        Ok(Ok(finished)) => {
             let name = format!("gen {} robot {} automated", running.generation, running.robot + 1);
-            let run = evolution.record(&running.search, &name);
+            let run = finished.record(&running.search, &name);
             if session.current != running.node {
                 requests.write(Breed::Revisit(running.node));
             }

@@ -2,8 +2,8 @@
 //! beside it, and while one runs its progress, a live plot of the survivors' best and
 //! median fitness, and Cancel.
 
-use super::{Running, Searches};
-use crate::breeding::search::{CurvePoint, Fitness, POPULATION_RANGE};
+use super::{RunningSearch, Searches};
+use crate::breeding::{CurvePoint, Fitness, POPULATION_RANGE};
 use crate::view::actions::{SearchAction, UiAction};
 use bevy::prelude::*;
 use bevy_egui::egui;
@@ -60,7 +60,7 @@ pub fn search_row(
 }
 
 /// The run under way: its progress bar, Cancel, and its curve so far.
-fn progress(ui: &mut egui::Ui, running: &Running, actions: &mut MessageWriter<UiAction>) {
+fn progress(ui: &mut egui::Ui, running: &RunningSearch, actions: &mut MessageWriter<UiAction>) {
     let lines = running.lines();
     let plan = &running.search.plan;
     let text = format!(

@@ -18,7 +18,7 @@ use std::thread::JoinHandle;
 
 /// A trial under way.
 #[derive(Debug)]
-pub struct Running {
+pub struct RunningTrial {
     pub generation: u32,
     pub node: usize,
     pub steps: u64,
@@ -26,7 +26,7 @@ pub struct Running {
     handle: JoinHandle<TrialResult>,
 }
 
-impl Running {
+impl RunningTrial {
     /// Done so far, 0..=1.
     pub fn fraction(&self) -> f32 {
         self.progress.load(Ordering::Relaxed) as f32 / self.steps.max(1) as f32
@@ -37,7 +37,7 @@ impl Running {
 pub struct Trials {
     /// Seconds the next trial runs.
     pub seconds: f64,
-    pub running: Option<Running>,
+    pub running: Option<RunningTrial>,
     /// The last finished trial and its session node, shown until closed.
     pub shown: Option<(usize, TrialResult)>,
     /// Every finished trial's result by session node, for the lineage plot.
@@ -53,6 +53,11 @@ impl Default for Trials {
             by_node: HashMap::new(),
         }
     }
+}
+
+/// The ranking window, drawn in the window only.
+pub(in crate::view) fn window_plugin(app: &mut App) {
+    app.add_plugins(ranking::plugin);
 }
 
 pub(in crate::view) fn plugin(app: &mut App) {
@@ -76,7 +81,7 @@ fn carry_out(
                 let (population, seconds) = (population.0.clone(), trials.seconds);
                 let progress = Arc::new(AtomicU64::new(0));
                 let counter = progress.clone();
-                trials.running = Some(Running {
+                trials.running = Some(RunningTrial {
                     generation: population.generation(),
                     node: session.current,
                     steps: steps_in(seconds),

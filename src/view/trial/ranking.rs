@@ -4,11 +4,12 @@ use super::Trials;
 use crate::breeding::Session;
 use crate::sim::breed::Current;
 use crate::view::actions::{TrialAction, UiAction, ViewAction};
-use crate::view::side_panel::{ERROR_COLOUR, PanelSet};
+use crate::view::side_panel::PanelSet;
+use crate::view::theme::{ERROR_COLOUR, action_button};
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 
-pub(in crate::view) fn plugin(app: &mut App) {
+pub(super) fn plugin(app: &mut App) {
     app.add_systems(EguiPrimaryContextPass, ranking_window.after(PanelSet::Side));
 }
 
@@ -42,9 +43,8 @@ fn ranking_window(
                 100.0 * row.run.displacement_m
             );
             ui.horizontal(|ui| {
-                if ui.add_enabled(live, egui::Button::new(text)).clicked() {
-                    actions.write(UiAction::View(ViewAction::Select(row.slot)));
-                }
+                let select = UiAction::View(ViewAction::Select(row.slot));
+                action_button(ui, live, &text, select, &mut actions);
                 if row.run.unstable {
                     ui.colored_label(ERROR_COLOUR, "unstable");
                 } else if row.run.joints_gave_way() {

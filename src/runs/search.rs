@@ -3,7 +3,7 @@
 //! evaluations of a generation in parallel on a pool of its own; every draw comes from the
 //! run's seed, so the result does not depend on the number of threads.
 
-use crate::breeding::search::CurvePoint;
+use crate::breeding::CurvePoint;
 use crate::breeding::{Outsider, Population, SearchPlan, SearchRecord, Settings};
 use crate::model::Morphology;
 use crate::model::{Genotype, slot_rng};
@@ -19,7 +19,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 /// Neighbours a robot's novelty is measured against.
 pub const NOVELTY_NEIGHBOURS: usize = 15;
 
-pub use crate::breeding::search::{Fitness, UnknownFitness};
+pub use crate::breeding::{Fitness, UnknownFitness};
 
 /// One search.
 #[derive(Clone, Debug)]
@@ -72,7 +72,7 @@ impl From<&GenerationLine> for CurvePoint {
 
 /// A finished search: a line per generation, the survivors best first, the novelty archive.
 #[derive(Debug)]
-pub struct Evolution {
+pub struct FinishedSearch {
     pub lines: Vec<GenerationLine>,
     pub survivors: Vec<Evaluated>,
     pub archive: Vec<[f64; 8]>,
@@ -98,7 +98,7 @@ pub fn run(
     search: &Search,
     watch: &Watch,
     mut each: impl FnMut(&GenerationLine),
-) -> Result<Evolution, Cancelled> {
+) -> Result<FinishedSearch, Cancelled> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(search.threads.max(1))
         .build();
@@ -139,7 +139,7 @@ pub fn run(
         lines.push(line(generation, evaluations, &survivors, archive.len()));
         each(lines.last().expect("just pushed"));
     }
-    Ok(Evolution {
+    Ok(FinishedSearch {
         lines,
         survivors,
         archive,
@@ -148,7 +148,7 @@ pub fn run(
 
 /// The seed of generation `generation`'s draws.
 fn generation_seed(search: &Search, generation: u32) -> u64 {
-    crate::breeding::population::generation_seed(search.settings.seed, generation)
+    crate::breeding::generation_seed(search.settings.seed, generation)
 }
 
 /// mu viable robots: random genomes, or mutants of `from`, each from its own stream.
@@ -303,7 +303,7 @@ fn line(generation: u32, evaluations: u64, survivors: &[Evaluated], archive: usi
     }
 }
 
-impl Evolution {
+impl FinishedSearch {
     /// What a session keeps of the run: its curve and its best nine distinct bodies, whole,
     /// named "`name` best k".
     pub fn record(&self, search: &Search, name: &str) -> SearchRecord {
@@ -354,7 +354,7 @@ pub fn best_distinct(survivors: &[Evaluated], n: usize) -> Vec<&Evaluated> {
 }
 
 #[derive(Debug, thiserror::Error)]
-pub enum EvolveError {
+pub enum SearchError {
     #[error(transparent)]
     File(#[from] crate::files::FileError),
     #[error(transparent)]
@@ -379,12 +379,12 @@ pub fn save(
     folder: &std::path::Path,
     name: &str,
     search: &Search,
-    evolution: &Evolution,
-) -> Result<Vec<std::path::PathBuf>, EvolveError> {
+    finished: &FinishedSearch,
+) -> Result<Vec<std::path::PathBuf>, SearchError> {
     use crate::files::{self, Format, to_text};
     crate::files::saved_genomes::create_dir(folder)?;
     let mut csv = csv::Writer::from_writer(Vec::new());
-    for line in &evolution.lines {
+    for line in &finished.lines {
         // Numbers and words into memory: this cannot fail.
         let _ = csv.serialize(line);
     }
@@ -392,14 +392,14 @@ pub fn save(
         &folder.join("evolution.csv"),
         &csv.into_inner().unwrap_or_default(),
     )?];
-    if let Some(first) = evolution.survivors.first() {
+    if let Some(first) = finished.survivors.first() {
         let best = best_genome(name, search, first);
         written.push(files::write_new(
             &folder.join("best.ron"),
             to_text(&best, Format::Ron).as_bytes(),
         )?);
     }
-    let session = session_of(search, evolution.record(search, name));
+    let session = session_of(search, finished.record(search, name));
     written.push(files::save_new_session(&folder.join("session.ron"), &session)?);
     Ok(written)
 }
@@ -431,7 +431,7 @@ fn best_genome(name: &str, search: &Search, r: &Evaluated) -> crate::files::Save
 /// A session whose root is generation 0 of the run's seed and whose current generation is
 /// the run's best, recorded as an automated run.
 fn session_of(search: &Search, run: SearchRecord) -> crate::breeding::Session {
-    use crate::breeding::{Session, session::Origin};
+    use crate::breeding::{Origin, Session};
     let mut population = Population::random(search.settings);
     let mut session = Session::start(&population);
     if population.adopt_search(None, run.genomes.clone()).is_ok() {

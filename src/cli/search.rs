@@ -10,7 +10,7 @@ use crate::export::picture::write_png;
 use crate::files::{self, Format, SAVED_GENOMES_DIR, to_text, utc_timestamp};
 use crate::model::DevParams;
 use crate::runs::compare::{self, Checkpoint};
-use crate::runs::evolution::{self, EvolveError, GenerationLine, Search, Watch};
+use crate::runs::search::{self, GenerationLine, Search, SearchError, Watch};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::io::Write;
@@ -63,7 +63,7 @@ pub fn evolve(args: &EvolveArgs, out: &mut impl Write) -> Result<(), CliError> {
     for run in args.first_run..args.first_run + args.runs {
         let search = Search {
             settings: Settings {
-                seed: evolution::run_seed(args.seed, run),
+                seed: search::run_seed(args.seed, run),
                 ..settings
             },
             plan: SearchPlan {
@@ -93,17 +93,17 @@ fn one_run(
 ) -> Result<RunDocument, CliError> {
     let bar = progress(run, search.plan.evaluations());
     let mut lines = Vec::new();
-    let result = evolution::run(search, &Watch::default(), |line| {
+    let result = search::run(search, &Watch::default(), |line| {
         bar.set_position(line.evaluations);
         if !args.json {
             let _ = writeln!(out, "{}", line_text(run, line));
         }
         lines.push(line.clone());
     })
-    .map_err(EvolveError::from)?;
+    .map_err(SearchError::from)?;
     bar.finish_and_clear();
     let folder = dir.join(format!("run-{run}"));
-    for path in evolution::save(&folder, &format!("run-{run}"), search, &result)? {
+    for path in search::save(&folder, &format!("run-{run}"), search, &result)? {
         let _ = writeln!(std::io::stderr(), "wrote {}", path.display());
     }
     Ok(RunDocument {
