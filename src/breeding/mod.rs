@@ -9,5 +9,7 @@ mod session;
 
 pub use pick::{Performance, Pick, farthest_first, pick};
 pub use population::{Outsider, Population, PopulationError, Settings, generation_seed};
-pub use search::{CurvePoint, Fitness, POPULATION_RANGE, PlanError, SearchPlan, SearchRecord, UnknownFitness};
+pub use search::{
+    CurvePoint, Fitness, POPULATION_RANGE, PlanError, SearchPlan, SearchRecord, UnknownFitness,
+};
 pub use session::{Grown, Origin, Session, SessionError, fingerprint};

@@ -179,27 +179,29 @@ pub fn spawn_robot(
         ))
         .id();
     commands.spawn((physics::ground(robot), ChildOf(robot)));
+    let spawning = Spawning { robot, slot };
     let segments: Vec<Entity> = (0..assembly.segments.len())
-        .map(|index| {
-            spawn_segment(
-                commands,
-                (robot, slot),
-                &assembly.segments[index],
-                (index, origin),
-            )
-        })
+        .map(|index| spawn_segment(commands, spawning, &assembly.segments[index], index, origin))
         .collect();
-    spawn_joints(commands, (slot, robot), (assembly, solver), &segments);
+    spawn_joints(commands, spawning, assembly, solver, &segments);
     robot
+}
+
+/// The robot whose parts are being spawned: its entity, and its slot in the generation.
+#[derive(Clone, Copy)]
+struct Spawning {
+    robot: Entity,
+    slot: usize,
 }
 
 /// Segment `index` of robot `slot` (entity `robot`): a dynamic body with its blocks' exact
 /// mass, the parts the window draws, and its merged collision boxes.
 fn spawn_segment(
     commands: &mut Commands,
-    (robot, slot): (Entity, usize),
+    Spawning { robot, slot }: Spawning,
     segment: &SegmentPlan,
-    (index, origin): (usize, Vec3),
+    index: usize,
+    origin: Vec3,
 ) -> Entity {
     let world = RapierContextEntityLink(robot);
     // Robots meet the ground and themselves, never each other.
@@ -262,8 +264,9 @@ fn spawn_segment(
 /// (`Assembly::linkages`), and only a joint that closes a loop stays an impulse joint.
 fn spawn_joints(
     commands: &mut Commands,
-    (slot, robot): (usize, Entity),
-    (assembly, solver): (&Assembly, Solver),
+    Spawning { robot, slot }: Spawning,
+    assembly: &Assembly,
+    solver: Solver,
     segments: &[Entity],
 ) {
     for (j, linkage) in assembly.joints.iter().zip(assembly.linkages()) {
