@@ -2,9 +2,9 @@
 //! made them and the lineage so far, as plain data. In an app it changes only through the
 //! sim's `Breed` messages (`sim::breed`), so every change is announced.
 
-use crate::model::Difference;
 use crate::model::DirectGenome;
 use crate::model::{self, GENERATION_SIZE, Individual, Nursery};
+use crate::model::{Compared, Difference};
 use crate::model::{Controller, DevParams, Encoding, Genotype, GrnGenome, MutationRate, Viability};
 use serde::{Deserialize, Serialize};
 
@@ -240,13 +240,18 @@ impl Population {
                 .map_or(record.settings.controller, |r| r.settings.controller),
             None => record.settings.controller,
         };
+        let (parent_genome, child_genome) = (parent.genome.genotype(), child.genome.genotype());
         let difference = Difference::of(
-            (parent_name, &parent.genome.genotype(), &parent.body_plan),
-            (
-                format!("generation {} robot {}", self.generation, slot + 1),
-                &child.genome.genotype(),
-                &child.body_plan,
-            ),
+            Compared {
+                name: parent_name,
+                genome: &parent_genome,
+                plan: &parent.body_plan,
+            },
+            Compared {
+                name: format!("generation {} robot {}", self.generation, slot + 1),
+                genome: &child_genome,
+                plan: &child.body_plan,
+            },
         );
         Some(difference.with_controllers(before, record.settings.controller))
     }
@@ -278,12 +283,7 @@ impl Population {
         let generation = self.generation + 1;
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;
-        self.robots = model::offspring(
-            (&parent.genome.genotype(), &parent.body_plan),
-            s.rate,
-            seed,
-            s.nursery(),
-        );
+        self.robots = model::offspring(&parent, s.rate, seed, s.nursery());
         self.parent = Some(parent);
         self.push_generation(seed, Some(slot), None);
         Ok(())

@@ -4,8 +4,8 @@
 use super::args::{ConvertArgs, DevelopArgs, DiffArgs, MutateArgs, OutputArgs, RandomGenomeArgs};
 use super::{CliError, note_written};
 use crate::files::{self, Development, Format, Provenance, SavedGenome, to_text};
-use crate::model::Difference;
 use crate::model::{BodyPlan, Controller, DevParams, Developed, Genotype, GrnGenome, Growth, seeded_rng};
+use crate::model::{Compared, Difference};
 use crate::model::{DirectGenome, Laid, Module};
 use std::io::{self, Write};
 use std::path::Path;
@@ -75,11 +75,18 @@ pub fn convert(args: &ConvertArgs) -> Result<(), CliError> {
 
 pub fn diff(args: &DiffArgs, out: &mut impl Write) -> Result<(), CliError> {
     let (a, b) = (files::load(&args.parent)?, files::load(&args.child)?);
-    let difference = Difference::of(
-        (args.parent.display().to_string(), &a.genome, &a.body_plan()),
-        (args.child.display().to_string(), &b.genome, &b.body_plan()),
-    )
-    .with_controllers(a.controller, b.controller);
+    let (parent_plan, child_plan) = (a.body_plan(), b.body_plan());
+    let parent = Compared {
+        name: args.parent.display().to_string(),
+        genome: &a.genome,
+        plan: &parent_plan,
+    };
+    let child = Compared {
+        name: args.child.display().to_string(),
+        genome: &b.genome,
+        plan: &child_plan,
+    };
+    let difference = Difference::of(parent, child).with_controllers(a.controller, b.controller);
     if args.json {
         out.write_all(to_text(&difference, Format::Json).as_bytes())?;
     } else {

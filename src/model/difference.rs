@@ -21,17 +21,21 @@ pub struct Difference {
     pub controller: Option<(Controller, Controller)>,
 }
 
+/// One side of a [`Difference`]: what it is called, its genome and the body it grew.
+pub struct Compared<'a> {
+    pub name: String,
+    pub genome: &'a Genotype,
+    pub plan: &'a BodyPlan,
+}
+
 impl Difference {
-    /// From `parent` (its genome and body plan) to `child`.
-    pub fn of(
-        (parent, parent_genome, parent_plan): (String, &Genotype, &BodyPlan),
-        (child, child_genome, child_plan): (String, &Genotype, &BodyPlan),
-    ) -> Difference {
+    /// From `parent` to `child`.
+    pub fn of(parent: Compared, child: Compared) -> Difference {
         Difference {
-            parent,
-            child,
-            genome: GenotypeDiff::of(parent_genome, child_genome),
-            body: body_diff(parent_plan, child_plan),
+            genome: GenotypeDiff::of(parent.genome, child.genome),
+            body: body_diff(parent.plan, child.plan),
+            parent: parent.name,
+            child: child.name,
             controller: None,
         }
     }

@@ -22,7 +22,7 @@ mod viability;
 
 pub use body::*;
 pub use control::*;
-pub use difference::{Difference, GenotypeDiff};
+pub use difference::{Compared, Difference, GenotypeDiff};
 pub use direct::*;
 pub use genotype::{Developed, Encoding, Genotype, UnknownEncoding};
 pub use grn::*;

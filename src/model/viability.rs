@@ -277,16 +277,10 @@ pub fn random_generation(seed: u64, nursery: Nursery) -> Vec<Individual> {
         .collect()
 }
 
-/// Nine viable mutants of `parent` (whose body is `parent_plan`), slot k drawn from stream k
-/// of `seed`.
-pub fn offspring(
-    (parent, parent_plan): (&Genotype, &BodyPlan),
-    rate: MutationRate,
-    seed: u64,
-    nursery: Nursery,
-) -> Vec<Individual> {
-    let mut taken = Taken::with_parent(parent_plan);
-    mutants(parent, (rate, seed), nursery, &mut taken, 0)
+/// Nine viable mutants of `parent`, slot k drawn from stream k of `seed`.
+pub fn offspring(parent: &Individual, rate: MutationRate, seed: u64, nursery: Nursery) -> Vec<Individual> {
+    let mut taken = Taken::with_parent(&parent.body_plan);
+    mutants(&parent.genome.genotype(), (rate, seed), nursery, &mut taken, 0)
 }
 
 /// Viable mutants of `parent` for slots `first..9`, slot k drawn from stream k of `seed`,
@@ -420,12 +414,7 @@ mod tests {
     #[test]
     fn offspring_are_viable_mutants_of_the_parent() {
         let parent = random_generation(2, Nursery::default()).remove(4);
-        let kids = offspring(
-            (&parent.genome.genotype(), &parent.body_plan),
-            MutationRate::default(),
-            77,
-            Nursery::default(),
-        );
+        let kids = offspring(&parent, MutationRate::default(), 77, Nursery::default());
         assert_eq!(kids.len(), GENERATION_SIZE);
         assert!(kids.iter().all(|k| k.genome != parent.genome && k.viable));
         assert!(

@@ -1,8 +1,8 @@
 //! One integration-test binary (it links once), a file per layer as `src/` has them:
 //! breeding (sessions), sim (the physics and the arena in a headless app), files (on disk),
 //! export, runs (headless runs, picks, trials), view (the window's handlers, headless), gui
-//! (the real window under Xvfb), cli (the commands as a user runs them) and direct (the
-//! direct encoding through every layer).
+//! (the real window under Xvfb), cli (the commands as a user runs them), direct (the
+//! direct encoding through every layer) and layers (the model's parts import in order).
 
 mod breeding;
 mod cli;
@@ -10,6 +10,7 @@ mod direct;
 mod export;
 mod files;
 mod gui;
+mod layers;
 mod runs;
 mod sim;
 mod view;
