@@ -1,7 +1,7 @@
 //! Labels painted over the scene: the pad numbers in the live arena, the stem-cell ids in a
 //! replay. They go where the panels leave room.
 
-use super::input::camera::PanelArea;
+use super::input::PanelArea;
 use super::replay::Replay;
 use super::scenery::PAD_FRACTION;
 use super::side_panel::PanelSet;

@@ -11,14 +11,14 @@ use crate::view::Mode;
 use crate::view::actions::{
     BreedAction, FileAction, HistoryAction, PlotAction, Status, TrialAction, UiAction, ViewAction,
 };
-use crate::view::breeding::settings::{SettingsView, settings_ui};
+use crate::view::breeding::{SettingsView, settings_ui};
 use crate::view::cards::Cards;
-use crate::view::cards::panel::{CardsView, robot_cards};
+use crate::view::cards::{CardsView, robot_cards};
 use crate::view::clock::{self, RunningSpeed};
-use crate::view::files::load_list::{LoadView, load_list};
-use crate::view::input::camera::PanelArea;
+use crate::view::files::{LoadView, load_list};
+use crate::view::input::PanelArea;
 use crate::view::search::Searches;
-use crate::view::search::panel::search_row;
+use crate::view::search::search_row;
 use crate::view::state::Selection;
 use crate::view::theme::{ERROR_COLOUR, action_button};
 use crate::view::trial::Trials;

@@ -7,7 +7,7 @@ use watchmaker::breeding::{Origin, Session, SessionError, fingerprint};
 use watchmaker::breeding::{Population, Settings};
 use watchmaker::files::{load_session, save_session};
 use watchmaker::model::Controller;
-use watchmaker::view::history::window::{Row, rows};
+use watchmaker::view::history::{Row, rows};
 
 /// Evolves robot `robot` of the session's current generation, as the window does.
 fn evolve(session: &mut Session, population: &mut Population, robot: usize) {
@@ -237,7 +237,7 @@ fn the_history_lists_a_branch_under_the_generation_it_leaves() {
         rows(&session),
         [depth(0, 0), depth(1, 0), depth(2, 0), depth(3, 0), depth(4, 1)]
     );
-    let text = watchmaker::view::history::window::row_text(&session, 1);
+    let text = watchmaker::view::history::row_text(&session, 1);
     assert!(
         text.starts_with("gen 1 · robot 5 of gen 0 · picked 3 ("),
         "{text}"

@@ -25,7 +25,7 @@ use watchmaker::view::breeding::NextSeed;
 use watchmaker::view::cards::Cards;
 use watchmaker::view::files::SavedList;
 use watchmaker::view::history::{HistoryWindow, SessionPath};
-use watchmaker::view::input::camera::Follow;
+use watchmaker::view::input::Follow;
 use watchmaker::view::plots::Plots;
 use watchmaker::view::replay::Replay;
 use watchmaker::view::search::Searches;
@@ -781,7 +781,7 @@ fn the_settings_choose_the_direct_encoding_and_its_picks_mutate_by_spec_11() {
 #[test]
 fn an_automated_run_makes_a_generation_from_the_selected_robot() {
     use watchmaker::breeding::Origin;
-    use watchmaker::view::history::window::row_text;
+    use watchmaker::view::history::row_text;
     let dir = Scratch::new("view-search");
     let file = dir.path().join("session.ron");
     let mut app = controls_app_saving(dir.path(), SessionPath::new_file(file.clone()));

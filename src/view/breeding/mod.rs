@@ -3,7 +3,9 @@
 //! each generation the sim then announces, or each refusal, is reported in the status line.
 //! The settings' part of the panel is `settings.rs`.
 
-pub mod settings;
+mod settings;
+
+pub use settings::{SettingsView, settings_ui};
 
 use crate::breeding::Population;
 use crate::files::Document;

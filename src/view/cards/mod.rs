@@ -4,7 +4,9 @@
 //! sorted by. The robots keep their numbers whatever the order. The cards themselves are
 //! drawn by `panel.rs`.
 
-pub mod panel;
+mod panel;
+
+pub use panel::{CardsView, robot_cards};
 
 use crate::breeding::{Population, Session};
 use crate::model::Difference;

@@ -3,8 +3,10 @@
 //! The list's part of the panel is `load_list.rs`; the export's contact sheet is drawn by
 //! `export_sheet.rs`.
 
-pub mod export_sheet;
-pub mod load_list;
+mod export_sheet;
+mod load_list;
+
+pub use load_list::{LoadView, load_list};
 
 use crate::breeding::Population;
 use crate::export::{ExportError, export_chosen};

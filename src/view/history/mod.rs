@@ -3,7 +3,9 @@
 //! shown again comes back with its pick selected; and every change of the session is
 //! autosaved, atomically, to its file. The history window itself is `window.rs`.
 
-pub mod window;
+mod window;
+
+pub use window::{Row, row_text, rows};
 
 use crate::breeding::Session;
 use crate::files::saved_genomes::{self, SavedGenomesError};

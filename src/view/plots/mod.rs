@@ -2,7 +2,7 @@
 //! displacement and each of its actuated hinges' target and angle over time, sampled as the
 //! robots run into its card.
 
-pub mod window;
+mod window;
 
 use crate::sim::arena::{Hinge, Robot};
 use crate::sim::clock::{SETTLE_S, SimClock};

@@ -8,7 +8,7 @@ use super::Plots;
 use crate::breeding::{Origin, SearchRecord, Session};
 use crate::sim::breed::Current;
 use crate::view::cards::Cards;
-use crate::view::search::panel::series;
+use crate::view::search::series;
 use crate::view::side_panel::PanelSet;
 use crate::view::state::Selection;
 use crate::view::trial::Trials;

@@ -10,7 +10,7 @@ use crate::model::CellKind;
 use crate::sim::assembly::{grid_offset_m, to_vec3};
 use crate::view::Mode;
 use crate::view::actions::ActionSet;
-use crate::view::input::camera::Aim;
+use crate::view::input::Aim;
 use bevy::prelude::*;
 use bevy_panorbit_camera::PanOrbitCamera;
 

@@ -3,8 +3,8 @@
 //! hidden, their clock paused), its controls and playback, and leaving it with both put back
 //! as they were. What it looks like is in `cells.rs` (the scene) and `panel.rs`.
 
-pub mod cells;
-pub mod panel;
+mod cells;
+mod panel;
 
 use crate::breeding::Population;
 use crate::model::BLOCK_EDGE_M;
@@ -15,7 +15,7 @@ use crate::sim::assembly::grid_offset_m;
 use crate::sim::breed::Current;
 use crate::sim::clock::SimClock;
 use crate::view::actions::{ActionSet, ReplayControl, Status, UiAction};
-use crate::view::input::camera::Aim;
+use crate::view::input::Aim;
 use crate::view::{Mode, Selection};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;

@@ -5,7 +5,7 @@
 use super::{Replay, STEPS_PER_S_RANGE};
 use crate::view::Mode;
 use crate::view::actions::{ReplayControl, UiAction};
-use crate::view::input::camera::PanelArea;
+use crate::view::input::PanelArea;
 use crate::view::side_panel::PanelSet;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};

@@ -3,7 +3,9 @@
 //! nine distinct bodies then become a new generation made from that robot, recorded whole in
 //! the session; the panel's part is `panel.rs`.
 
-pub mod panel;
+mod panel;
+
+pub use panel::{search_row, series};
 
 use crate::breeding::{Population, SearchPlan, Session};
 use crate::runs::search::{self, Cancelled, FinishedSearch, GenerationLine, Search, Watch};

@@ -2,7 +2,7 @@
 //! chosen seconds (`runs::trial`), with a progress bar, then their ranking (`ranking.rs`).
 //! The live arena goes on meanwhile and is not touched.
 
-pub mod ranking;
+mod ranking;
 
 use crate::breeding::{Population, Session};
 use crate::runs::trial::{self, DEFAULT_TRIAL_S, TRIAL_RANGE_S, TrialResult};
