@@ -3,9 +3,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use watchmaker::model::{DevParams, GrnGenome, MutationRate, Protein, seeded_rng};
-use watchmaker::model::{Grn, Scratch};
-use watchmaker::model::{Nursery, random_generation};
+use watchmaker::model::{
+    DevParams, Grn, GrnGenome, MutationRate, Nursery, Protein, Scratch, random_generation, seeded_rng,
+};
 
 fn genome_with(proteins: usize, seed: u64) -> GrnGenome {
     let mut rng = seeded_rng(seed);

@@ -1,8 +1,7 @@
 //! Picking a parent by rule instead of by eye (`headless --pick`, and a trial's ranking):
 //! the robot number, the farthest honest robot, or one at random from the generation's seed.
 
-use crate::model::GENERATION_SIZE;
-use crate::model::slot_rng;
+use crate::model::{GENERATION_SIZE, slot_rng};
 use rand::RngExt;
 use std::fmt;
 use std::str::FromStr;

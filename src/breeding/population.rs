@@ -2,10 +2,10 @@
 //! made them and the lineage so far, as plain data. In an app it changes only through the
 //! sim's `Breed` messages (`sim::breed`), so every change is announced.
 
-use crate::model::DirectGenome;
-use crate::model::{self, GENERATION_SIZE, Individual, Nursery};
-use crate::model::{Compared, Difference};
-use crate::model::{Controller, DevParams, Encoding, Genotype, GrnGenome, MutationRate, Viability};
+use crate::model::{
+    self, Compared, Controller, DevParams, Difference, DirectGenome, Encoding, GENERATION_SIZE, Genotype,
+    GrnGenome, Individual, MutationRate, Nursery, Viability,
+};
 use serde::{Deserialize, Serialize};
 
 /// What the next generation is made with; the window's settings panel edits these.

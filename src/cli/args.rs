@@ -3,10 +3,10 @@
 
 use crate::breeding::{Pick, SearchPlan};
 use crate::files::SAVED_GENOMES_DIR;
-use crate::model::ParamsError;
-use crate::model::ViabilityError;
-use crate::model::{Controller, DevParams, Encoding, MutationRate, Viability};
-use crate::model::{DEFAULT_RATE, RateError};
+use crate::model::{
+    Controller, DEFAULT_RATE, DevParams, Encoding, MutationRate, ParamsError, RateError, Viability,
+    ViabilityError,
+};
 use crate::runs::effort::Candidate;
 use clap::Args;
 use std::path::PathBuf;

@@ -4,9 +4,10 @@
 use super::args::{ConvertArgs, DevelopArgs, DiffArgs, MutateArgs, OutputArgs, RandomGenomeArgs};
 use super::{CliError, note_written};
 use crate::files::{self, Development, Format, Provenance, SavedGenome, to_text};
-use crate::model::{BodyPlan, Controller, DevParams, Developed, Genotype, GrnGenome, Growth, seeded_rng};
-use crate::model::{Compared, Difference};
-use crate::model::{DirectGenome, Laid, Module};
+use crate::model::{
+    BodyPlan, Compared, Controller, DevParams, Developed, Difference, DirectGenome, Genotype, GrnGenome,
+    Growth, Laid, Module, seeded_rng,
+};
 use std::io::{self, Write};
 use std::path::Path;
 

@@ -1,12 +1,10 @@
 //! What a person needs to build a robot from real blocks: every block, hinge and latch as
 //! tables, the parts list, an order to latch the blocks in, and what drives the hinges.
 
-use crate::model::Controller;
-use crate::model::HingeDrive;
-use crate::model::Segmentation;
-use crate::model::{BlockKind, BodyPlan, Voxel};
-use crate::model::{HINGE_MASS_KG, MOTOR_MASS_KG, NOOP_MASS_KG};
-use crate::model::{axis_of, face_neighbours};
+use crate::model::{
+    BlockKind, BodyPlan, Controller, HINGE_MASS_KG, HingeDrive, MOTOR_MASS_KG, NOOP_MASS_KG, Segmentation,
+    Voxel, axis_of, face_neighbours,
+};
 use serde::Serialize;
 use std::collections::BTreeSet;
 

@@ -3,9 +3,7 @@
 //! binary STL of the whole assembly's outer surface, in millimetres.
 
 use super::palette::{AXIS_ROD, AXIS_SRGB, HINGE_SRGB, MOTOR_SRGB, NOOP_SRGB, ROUGHNESS};
-use crate::model::BLOCK_EDGE_M;
-use crate::model::{BlockKind, BodyPlan, Voxel};
-use crate::model::{FACES, axis_of};
+use crate::model::{BLOCK_EDGE_M, BlockKind, BodyPlan, FACES, Voxel, axis_of};
 use bevy::color::{ColorToComponents, LinearRgba, Srgba};
 use gltf::json;
 use json::validation::Checked::Valid;

@@ -3,8 +3,7 @@
 //! hinge orange, motor blue), a dark rod marks a hinge's axis, and blocks are drawn a little
 //! smaller than the grid so the seams between them show.
 
-use crate::model::BLOCK_EDGE_M;
-use crate::model::BlockKind;
+use crate::model::{BLOCK_EDGE_M, BlockKind};
 use bevy::prelude::*;
 
 /// Block colours, sRGB.

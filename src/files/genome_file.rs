@@ -4,10 +4,10 @@
 
 use super::disk::{FileError, write_new};
 use super::text::{Format, ParseError, Peek, load_with, parse, peek, to_text};
-use crate::model::DirectGenome;
-use crate::model::Morphology;
-use crate::model::{Block, BlockCounts, BodyPlan, Controller, Developed, Encoding, Genotype, GrnGenome};
-use crate::model::{DevParams, GrowthStep, default_max_modules};
+use crate::model::{
+    Block, BlockCounts, BodyPlan, Controller, DevParams, Developed, DirectGenome, Encoding, Genotype,
+    GrnGenome, GrowthStep, Morphology, default_max_modules,
+};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 

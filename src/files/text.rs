@@ -4,8 +4,7 @@
 
 use super::disk::{FileError, read_text};
 use crate::breeding::SessionError;
-use crate::model::Encoding;
-use crate::model::ParamsError;
+use crate::model::{Encoding, ParamsError};
 use serde::de::{DeserializeOwned, IgnoredAny};
 use serde::{Deserialize, Deserializer, Serialize};
 use std::path::Path;

@@ -1,6 +1,7 @@
 //! A genome of either encoding (SPEC 11): the paper's GRN, which grows a body, or the direct
-//! tree of modules seeds/003 compares it with. Breeding, the sim and the files hold a
-//! [`Genotype`] and ask it to grow, mutate and drive its hinges.
+//! tree of modules seeds/003 compares it with. The files hold a [`Genotype`]; grown, it is a
+//! [`Developed`], the genome with its own development, which drives its hinges and replays
+//! its growth.
 
 use super::body::BodyPlan;
 use super::control::{Controller, HingeDrive, Sinusoid};

@@ -1,8 +1,7 @@
 //! Every hinge's target at every 20 Hz tick from t = 5 s, worked out from the genome alone (no
 //! physics): what `control` prints and what an export gives a builder to program.
 
-use crate::model::{self, Controller, TICK_HZ};
-use crate::model::{BodyPlan, Developed};
+use crate::model::{self, BodyPlan, Controller, Developed, TICK_HZ};
 use serde::Serialize;
 
 /// The `control --json` document.

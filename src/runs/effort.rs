@@ -7,8 +7,7 @@
 
 use crate::breeding::{Population, Session, Settings};
 use crate::files::{self, FileError, saved_genomes};
-use crate::model::Individual;
-use crate::model::Segmentation;
+use crate::model::{Individual, Segmentation};
 use crate::sim::arena::Robot;
 use crate::sim::monitor::{RobotMeasure, measured_robots};
 use crate::sim::physics::{Solver, SolverEffort, steps_in};

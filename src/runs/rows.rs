@@ -3,8 +3,7 @@
 //! prints them as they are.
 
 use crate::breeding::Performance;
-use crate::model::Morphology;
-use crate::model::{BlockCounts, Individual, SameBodyAs};
+use crate::model::{BlockCounts, Individual, Morphology, SameBodyAs};
 use crate::sim::arena::Robot;
 use crate::sim::monitor::RobotMeasure;
 use serde::Serialize;

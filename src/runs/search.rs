@@ -5,9 +5,7 @@
 
 use crate::breeding::CurvePoint;
 use crate::breeding::{Outsider, Population, SearchPlan, SearchRecord, Settings};
-use crate::model::Morphology;
-use crate::model::{Genotype, slot_rng};
-use crate::model::{Individual, Taken, draw_until_viable};
+use crate::model::{Genotype, Individual, Morphology, Taken, draw_until_viable, slot_rng};
 use crate::sim::monitor::measured_robots;
 use crate::sim::physics::steps_in;
 use crate::sim::{headless_app_on, run_steps};

@@ -2,8 +2,7 @@
 //! the seed (as generation 0's slots are), so a run is reproducible and its genomes do not
 //! depend on the thread count; they are developed on every core (rayon).
 
-use crate::model::{DevParams, GrnGenome, Viability, develop, slot_rng};
-use crate::model::{Morphology, Shape};
+use crate::model::{DevParams, GrnGenome, Morphology, Shape, Viability, develop, slot_rng};
 use rayon::prelude::*;
 use serde::Serialize;
 

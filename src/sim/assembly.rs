@@ -3,11 +3,9 @@
 //! The Bevy spawning in `arena.rs` and the bare-Rapier benchmark both build from this.
 
 use super::physics::MOTOR_TORQUE_NM;
-use crate::model::Segmentation;
-use crate::model::spanning_tree;
-use crate::model::to_f32;
-use crate::model::{BLOCK_EDGE_M, HINGE_MASS_KG};
-use crate::model::{BlockKind, BodyPlan, Voxel};
+use crate::model::{
+    BLOCK_EDGE_M, BlockKind, BodyPlan, HINGE_MASS_KG, Segmentation, Voxel, spanning_tree, to_f32,
+};
 use bevy::math::Vec3;
 use std::collections::BTreeSet;
 

@@ -8,8 +8,7 @@ use std::collections::HashSet;
 use std::fs;
 use std::path::Path;
 use watchmaker::files;
-use watchmaker::model::{Encoding, Genotype};
-use watchmaker::model::{SETTLE_S, Sinusoid};
+use watchmaker::model::{Encoding, Genotype, SETTLE_S, Sinusoid};
 
 /// Robot `k`'s file of `population --out gen`, loaded, and its genome's servos' sinusoids.
 fn servos(dir: &Path, k: usize) -> (files::SavedGenome, Vec<(f64, f64)>) {

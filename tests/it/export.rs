@@ -13,10 +13,9 @@ use watchmaker::export::mesh;
 use watchmaker::export::{ExportError, ExportFolder, export_chosen};
 use watchmaker::files::saved_genomes::{self, saved_genome};
 use watchmaker::files::{self, Development};
-use watchmaker::model::Controller;
-use watchmaker::model::GenotypeDiff;
-use watchmaker::model::{Block, BlockKind, BodyPlan, Voxel};
-use watchmaker::model::{HingeDrive, tick_targets};
+use watchmaker::model::{
+    Block, BlockKind, BodyPlan, Controller, GenotypeDiff, HingeDrive, Voxel, tick_targets,
+};
 use watchmaker::sim::assembly::Assembly;
 
 /// What Export chosen writes for robots `slots` of `p`.

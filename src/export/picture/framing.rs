@@ -3,9 +3,7 @@
 //! view.
 
 use crate::export::palette::{MeshPiece, Palette};
-use crate::model::BLOCK_EDGE_M;
-use crate::model::to_f32;
-use crate::model::{BlockKind, BodyPlan};
+use crate::model::{BLOCK_EDGE_M, BlockKind, BodyPlan, to_f32};
 use bevy::asset::RenderAssetUsages;
 use bevy::prelude::*;
 use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat, TextureUsages};

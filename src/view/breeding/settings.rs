@@ -3,10 +3,10 @@
 
 use super::NextSeed;
 use crate::breeding::{Population, Settings};
-use crate::model::MAX_NODES;
-use crate::model::RATE_RANGE;
-use crate::model::{Controller, DevParams, Encoding, MutationRate};
-use crate::model::{MAX_STEM_CELLS_LIMIT, MAX_STEPS_LIMIT};
+use crate::model::{
+    Controller, DevParams, Encoding, MAX_NODES, MAX_STEM_CELLS_LIMIT, MAX_STEPS_LIMIT, MutationRate,
+    RATE_RANGE,
+};
 use crate::sim::breed::Current;
 use crate::view::Mode;
 use crate::view::actions::{BreedAction, UiAction};

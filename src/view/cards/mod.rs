@@ -9,9 +9,7 @@ mod panel;
 pub use panel::{CardsView, robot_cards};
 
 use crate::breeding::{Population, Session};
-use crate::model::Difference;
-use crate::model::Morphology;
-use crate::model::{Controller, Encoding};
+use crate::model::{Controller, Difference, Encoding, Morphology};
 use crate::sim::arena::Robot;
 use crate::sim::breed::{Current, GenerationStarted};
 use crate::sim::monitor::RobotMeasure;

@@ -4,8 +4,7 @@
 
 use super::{Cards, Mutation, RobotCard, SortBy, runs_by_slot};
 use crate::breeding::Population;
-use crate::model::SameBodyAs;
-use crate::model::{Morphology, Shape};
+use crate::model::{Morphology, SameBodyAs, Shape};
 use crate::sim::arena::Robot;
 use crate::sim::breed::Current;
 use crate::sim::clock::{SETTLE_S, SimClock};

@@ -4,9 +4,7 @@
 
 use super::Replay;
 use crate::export::palette::Palette;
-use crate::model::BLOCK_EDGE_M;
-use crate::model::BlockKind;
-use crate::model::CellKind;
+use crate::model::{BLOCK_EDGE_M, BlockKind, CellKind};
 use crate::sim::assembly::{grid_offset_m, to_vec3};
 use crate::view::Mode;
 use crate::view::actions::ActionSet;

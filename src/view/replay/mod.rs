@@ -7,9 +7,7 @@ mod cells;
 mod panel;
 
 use crate::breeding::Population;
-use crate::model::BLOCK_EDGE_M;
-use crate::model::{ActionTable, Cell, Organism};
-use crate::model::{BodyPlan, Developed, Voxel};
+use crate::model::{ActionTable, BLOCK_EDGE_M, BodyPlan, Cell, Developed, Organism, Voxel};
 use crate::sim::arena::{Arena, Segment};
 use crate::sim::assembly::grid_offset_m;
 use crate::sim::breed::Current;
