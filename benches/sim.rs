@@ -313,6 +313,7 @@ fn evaluations(c: &mut Criterion) {
         },
         from: None,
         threads: cores(),
+        effort: watchmaker::sim::physics::SolverEffort::ByRobot,
     };
     let mut group = c.benchmark_group("9 evaluations of gen0 seed1, 20 s each, every core");
     group.sample_size(10);

@@ -268,6 +268,9 @@ pub struct EvolveArgs {
     /// Threads the evaluations run on (default: every core); the results are the same.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=256))]
     pub threads: Option<u64>,
+    /// How every evaluation's world is solved, as `effort --solver` names it (default: rule).
+    #[arg(long, value_name = "SOLVER", default_value = "rule")]
+    pub solver: Candidate,
     /// Folder of the runs (default saved_genomes/evolve-<UTC timestamp>).
     #[arg(long)]
     pub out: Option<PathBuf>,

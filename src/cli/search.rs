@@ -74,6 +74,7 @@ pub fn evolve(args: &EvolveArgs, out: &mut impl Write) -> Result<(), CliError> {
             },
             from: from.as_ref().map(|f| f.genome.clone()),
             threads: args.threads.map_or_else(crate::sim::cores, |t| t as usize),
+            effort: args.solver.effort(),
         };
         document.runs.push(one_run(args, run, &search, &dir, out)?);
     }

@@ -7,7 +7,7 @@ use crate::breeding::CurvePoint;
 use crate::breeding::{Outsider, Population, SearchPlan, SearchRecord, Settings};
 use crate::model::{Genotype, Individual, Morphology, Taken, draw_until_viable, slot_rng};
 use crate::sim::monitor::measured_robots;
-use crate::sim::physics::steps_in;
+use crate::sim::physics::{SolverEffort, steps_in};
 use crate::sim::{headless_app_on, run_steps};
 use rand::RngExt;
 use rayon::prelude::*;
@@ -28,6 +28,8 @@ pub struct Search {
     /// Generation 0 is mutants of this genome, else random genomes.
     pub from: Option<Genotype>,
     pub threads: usize,
+    /// How each evaluation's world is solved (the rule, or one candidate for every robot).
+    pub effort: SolverEffort,
 }
 
 /// A robot of the search with what it scored.
@@ -204,6 +206,7 @@ fn ranking(a: &Evaluated, b: &Evaluated) -> std::cmp::Ordering {
 pub fn evaluate(search: &Search, individual: Individual, born: u32, slot: usize) -> Evaluated {
     let alone = Population::from_individuals(search.settings, vec![individual.clone()]);
     let mut app = headless_app_on(alone, 1);
+    app.insert_resource(search.effort);
     run_steps(&mut app, steps_in(search.plan.seconds));
     let (_, m) = measured_robots(app.world_mut())[0];
     let flagged = m.unstable() || m.joints_gave_way();
@@ -402,6 +405,14 @@ pub fn save(
     Ok(written)
 }
 
+/// ", solver C" when the search did not solve by the rule.
+fn solved_by(effort: SolverEffort) -> String {
+    match effort {
+        SolverEffort::ByRobot => String::new(),
+        SolverEffort::Fixed(solver) => format!(", solver {}", super::effort::Candidate::Fixed(solver)),
+    }
+}
+
 /// The genome file of robot `r`, its provenance naming run `name` and its fitness.
 fn best_genome(name: &str, search: &Search, r: &Evaluated) -> crate::files::SavedGenome {
     let s = &search.settings;
@@ -410,9 +421,10 @@ fn best_genome(name: &str, search: &Search, r: &Evaluated) -> crate::files::Save
         generation: Some(r.born),
         slot: Some(r.slot as u32),
         parent: Some(format!(
-            "{name}: evolve, fitness {} {:.4}",
+            "{name}: evolve, fitness {} {:.4}{}",
             search.plan.fitness.name(),
-            r.fitness
+            r.fitness,
+            solved_by(search.effort)
         )),
         mutation_rate: Some(s.rate.get()),
         draws: Some(r.individual.draws),

@@ -993,6 +993,51 @@ fn a_version_1_genome_opens_as_the_oscillator_and_stays_as_it_was() {
     assert_eq!(std::fs::read(PANIC_GENOME).unwrap(), before, "unchanged on disk");
 }
 
+/// `evolve --solver C` scores each robot as `effort --solver C` runs it alone, and its best
+/// genome says which solver it was chosen by.
+#[test]
+fn evolve_under_a_candidate_solver_scores_as_effort_measures_it() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let args = [
+        "evolve",
+        "--seed",
+        "3",
+        "--population",
+        "2",
+        "--generations",
+        "0",
+        "--seconds",
+        "6",
+        "--solver",
+        "4x1",
+        "--out",
+        "o",
+    ];
+    ok(&watchmaker(&args, dir.path()));
+    let best = watchmaker::files::load(&dir.path().join("o/run-0/best.ron")).unwrap();
+    let parent = best.provenance.parent.unwrap();
+    let (scored, by) = parent.split_once(", solver ").expect("the solver is named");
+    assert_eq!(by, "4x1");
+    let fitness: f64 = scored.rsplit(' ').next().unwrap().parse().unwrap();
+    let args = [
+        "effort",
+        "o/run-0/best.ron",
+        "--robot",
+        "1.1",
+        "--seconds",
+        "6",
+        "--solver",
+        "4x1",
+        "--json",
+    ];
+    let rows: serde_json::Value = serde_json::from_str(&ok(&watchmaker(&args, dir.path()))).unwrap();
+    let alone = rows[0]["displacement_m"].as_f64().unwrap();
+    assert!(
+        fitness > 0.0 && (alone - fitness).abs() < 5e-5,
+        "{alone} m alone, {fitness} in evolve"
+    );
+}
+
 /// `evolve` writes a folder per run, the same for `--runs 2` as for two single runs, and
 /// `compare` reads two such folders.
 #[test]

@@ -143,6 +143,7 @@ fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim
         },
         from: None,
         threads,
+        effort: watchmaker::sim::physics::SolverEffort::ByRobot,
     };
     let one = search::run(&search(1), &Watch::default(), |_| {}).unwrap();
     let two = search::run(&search(2), &Watch::default(), |_| {}).unwrap();

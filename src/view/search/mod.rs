@@ -10,6 +10,7 @@ pub use panel::{search_row, series};
 use crate::breeding::{Population, SearchPlan, Session};
 use crate::runs::search::{self, Cancelled, FinishedSearch, GenerationLine, Search, Watch};
 use crate::sim::breed::{Breed, Current};
+use crate::sim::physics::SolverEffort;
 use crate::view::actions::{ActionSet, SearchAction, Status, UiAction};
 use crate::view::{Mode, Selection};
 use bevy::ecs::system::SystemParam;
@@ -121,6 +122,7 @@ fn start(s: &mut Start, robot: usize) {
         from: Some(individual.genome.genotype()),
         // A core is left to the live arena.
         threads: crate::sim::cores().saturating_sub(1).max(1),
+        effort: SolverEffort::ByRobot,
     };
     let (watch, lines) = (Arc::new(Watch::default()), Arc::new(Mutex::new(Vec::new())));
     let (w, l, job) = (watch.clone(), lines.clone(), search.clone());
