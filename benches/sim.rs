@@ -162,9 +162,7 @@ impl World {
                     drive(&mut self.joints.get_mut(handle, false).unwrap().data, target);
                 }
             }
-            if self.solver.escalation.is_some() {
-                self.solver.pace(&mut self.params, self.escalated.pace_at(step));
-            }
+            self.escalated.set_pace(self.solver, &mut self.params, step);
             for _ in 0..self.substeps {
                 self.pipeline.step(
                     gravity,

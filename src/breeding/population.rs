@@ -299,28 +299,38 @@ impl Population {
             params,
             controller: self.settings.controller,
         };
-        self.adopt_all(vec![outsider])
-            .expect("one genome always fits a generation");
+        self.adopt_outsider(outsider);
+    }
+
+    /// A new generation around one genome from outside, with its own parameters and
+    /// controller (as [`Population::adopt_all`] makes it; one always fits).
+    pub fn adopt_outsider(&mut self, outsider: Outsider) {
+        self.adopt_around(outsider, Vec::new());
     }
 
     /// A new generation around genomes from outside, each unchanged in its slot and grown
     /// with its own parameters; the slots left are viable mutants of the first, grown with
     /// its parameters. The generation runs the first one's controller (a lineage has one).
     pub fn adopt_all(&mut self, outsiders: Vec<Outsider>) -> Result<(), PopulationError> {
-        let Some(first) = outsiders.first().cloned() else {
-            return Err(PopulationError::NothingToAdopt);
-        };
         if outsiders.len() > GENERATION_SIZE {
             return Err(PopulationError::TooManyToAdopt(outsiders.len()));
         }
+        let mut outsiders = outsiders.into_iter();
+        let first = outsiders.next().ok_or(PopulationError::NothingToAdopt)?;
+        self.adopt_around(first, outsiders.collect());
+        Ok(())
+    }
+
+    /// [`Population::adopt_all`] of `first` and `others`, at most nine in all.
+    fn adopt_around(&mut self, first: Outsider, others: Vec<Outsider>) {
         self.settings.params = first.params;
         self.settings.controller = first.genome.controller(first.controller);
         self.settings.encoding = first.genome.encoding();
         let generation = self.generation + 1;
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;
-        let mut robots: Vec<Individual> = outsiders
-            .iter()
+        let mut robots: Vec<Individual> = std::iter::once(&first)
+            .chain(&others)
             .map(|o| Individual::grow(o.genome.clone(), o.params))
             .collect();
         // Slot 0 is the parent itself, so a mutant repeating it is "same body as its parent".
@@ -340,7 +350,6 @@ impl Population {
         self.robots = robots;
         self.push_generation(seed, None, Some(first.source));
         self.lineage.last_mut().expect("just pushed").outsiders = n;
-        Ok(())
     }
 
     /// A new generation of an automated run's best (each unchanged in its slot, as

@@ -84,8 +84,7 @@ impl FromStr for Candidate {
             None => (false, text),
         };
         let (p, rest) = rest.split_once('x').ok_or_else(bad)?;
-        let digits = rest.find(|c: char| !c.is_ascii_digit()).unwrap_or(rest.len());
-        let (s, mut rest) = rest.split_at(digits);
+        let (s, mut rest) = split_number(rest);
         let count = |n: &str| n.parse::<usize>().ok().filter(|n| (1..=64).contains(n));
         let (passes, sweeps) = count(p).zip(count(s)).ok_or_else(bad)?;
         let mut solver = Solver::impulse(passes, sweeps);
@@ -131,10 +130,14 @@ fn take_number(rest: &mut &str, letter: char) -> Result<Option<usize>, std::num:
     let Some(after) = rest.strip_prefix(letter) else {
         return Ok(None);
     };
-    let digits = after.find(|c: char| !c.is_ascii_digit()).unwrap_or(after.len());
-    let (n, after) = after.split_at(digits);
+    let (n, after) = split_number(after);
     *rest = after;
     n.parse().map(Some)
+}
+
+/// The leading digits of `text`, and what follows them.
+fn split_number(text: &str) -> (&str, &str) {
+    text.split_at(text.find(|c: char| !c.is_ascii_digit()).unwrap_or(text.len()))
 }
 
 impl fmt::Display for Candidate {
@@ -227,9 +230,7 @@ pub fn population(seed: u64, genome: Option<&Path>) -> Result<Population, FileEr
     if let Some(path) = genome {
         // With the file's own parameters and controller, as Load adopts it.
         let outsider = saved_genomes::outsider(files::load(path)?, path);
-        population
-            .adopt_all(vec![outsider])
-            .expect("one genome always fits a generation");
+        population.adopt_outsider(outsider);
     }
     Ok(population)
 }

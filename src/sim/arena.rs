@@ -194,26 +194,35 @@ struct Spawning {
     slot: usize,
 }
 
+impl Spawning {
+    /// Its own physics world.
+    fn world(self) -> RapierContextEntityLink {
+        RapierContextEntityLink(self.robot)
+    }
+
+    /// Robots meet the ground and themselves, never each other.
+    fn groups(self) -> CollisionGroups {
+        let own = Group::from_bits_truncate(1 << self.slot);
+        CollisionGroups::new(own, GROUND_GROUP | own)
+    }
+}
+
 /// Segment `index` of robot `slot` (entity `robot`): a dynamic body with its blocks' exact
 /// mass, the parts the window draws, and its merged collision boxes.
 fn spawn_segment(
     commands: &mut Commands,
-    Spawning { robot, slot }: Spawning,
+    at: Spawning,
     segment: &SegmentPlan,
     index: usize,
     origin: Vec3,
 ) -> Entity {
-    let world = RapierContextEntityLink(robot);
-    // Robots meet the ground and themselves, never each other.
-    let own = Group::from_bits_truncate(1 << slot);
-    let groups = CollisionGroups::new(own, GROUND_GROUP | own);
     let body_origin = segment.origin();
     commands
         .spawn((
-            Name::new(format!("Robot {} segment {index}", slot + 1)),
+            Name::new(format!("Robot {} segment {index}", at.slot + 1)),
             Segment { index },
-            PartOf(robot),
-            world,
+            PartOf(at.robot),
+            at.world(),
             RigidBody::Dynamic,
             AdditionalMassProperties::MassProperties(MassProperties::from_rapier(physics::segment_mass(
                 segment,
@@ -223,40 +232,57 @@ fn spawn_segment(
             Transform::from_translation(origin + body_origin),
         ))
         .with_children(|parent| {
-            for part in &segment.parts {
-                let drawn = (
-                    BlockPart {
-                        block: part.block,
-                        kind: part.kind,
-                        half_extents: part.half_extents,
-                    },
-                    Transform::from_translation(part.centre - body_origin),
-                );
-                // In one bundle: the window dresses a part as soon as it is added.
-                match part.hinge {
-                    Some((axis, block_centre)) => {
-                        let anchor = block_centre - part.centre;
-                        parent.spawn((drawn, HingeHalf { axis, anchor }));
-                    }
-                    None => {
-                        parent.spawn(drawn);
-                    }
-                }
-            }
-            // Massless: the body's mass is its blocks' (`segment_mass`).
-            for b in segment.collision_boxes() {
-                let h = b.half_extents;
-                parent.spawn((
-                    Collider::cuboid(h.x, h.y, h.z),
-                    ColliderMassProperties::Density(0.0),
-                    Friction::coefficient(FRICTION),
-                    groups,
-                    world,
-                    Transform::from_translation(b.centre - body_origin),
-                ));
-            }
+            spawn_parts(parent, segment, body_origin);
+            spawn_colliders(parent, at, segment, body_origin);
         })
         .id()
+}
+
+/// The segment's block parts, as the window draws them; a hinge block's part carries its axis
+/// and anchor.
+fn spawn_parts(parent: &mut ChildSpawnerCommands, segment: &SegmentPlan, body_origin: Vec3) {
+    for part in &segment.parts {
+        let drawn = (
+            BlockPart {
+                block: part.block,
+                kind: part.kind,
+                half_extents: part.half_extents,
+            },
+            Transform::from_translation(part.centre - body_origin),
+        );
+        // In one bundle: the window dresses a part as soon as it is added.
+        match part.hinge {
+            Some((axis, block_centre)) => {
+                let anchor = block_centre - part.centre;
+                parent.spawn((drawn, HingeHalf { axis, anchor }));
+            }
+            None => {
+                parent.spawn(drawn);
+            }
+        }
+    }
+}
+
+/// The segment's merged collision boxes, massless: the body's mass is its blocks'
+/// (`segment_mass`).
+fn spawn_colliders(
+    parent: &mut ChildSpawnerCommands,
+    at: Spawning,
+    segment: &SegmentPlan,
+    body_origin: Vec3,
+) {
+    let (world, groups) = (at.world(), at.groups());
+    for b in segment.collision_boxes() {
+        let h = b.half_extents;
+        parent.spawn((
+            Collider::cuboid(h.x, h.y, h.z),
+            ColliderMassProperties::Density(0.0),
+            Friction::coefficient(FRICTION),
+            groups,
+            world,
+            Transform::from_translation(b.centre - body_origin),
+        ));
+    }
 }
 
 /// Each hinge is an entity under its moving segment. As impulse joints, it holds the
@@ -264,7 +290,7 @@ fn spawn_segment(
 /// (`Assembly::linkages`), and only a joint that closes a loop stays an impulse joint.
 fn spawn_joints(
     commands: &mut Commands,
-    Spawning { robot, slot }: Spawning,
+    at: Spawning,
     assembly: &Assembly,
     solver: Solver,
     segments: &[Entity],
@@ -279,7 +305,7 @@ fn spawn_joints(
         let hinge = commands.spawn_empty().id();
         let held_by = if link { segments[second] } else { hinge };
         commands.entity(hinge).insert((
-            Name::new(format!("Robot {} hinge {}", slot + 1, j.hinge)),
+            Name::new(format!("Robot {} hinge {}", at.slot + 1, j.hinge)),
             Hinge {
                 hinge: j.hinge,
                 base: segments[j.base],
@@ -289,7 +315,7 @@ fn spawn_joints(
                 joint: held_by,
                 reversed,
             },
-            RapierContextEntityLink(robot),
+            at.world(),
             Transform::default(),
             ChildOf(segments[j.moving]),
         ));

@@ -172,9 +172,7 @@ impl RobotMeasure {
 
     /// What the robot did in the step that ended at `t`, its segments now at `poses`: where
     /// it is, how far it has come since the oscillation began, how far each hinge turned and
-    /// how far apart each joint's anchors came.
-    /// Records the poses after a step at time `t`, and says how hard the joints were strained
-    /// at that step.
+    /// how far apart each joint's anchors came; and how hard its joints were strained.
     pub(super) fn record(&mut self, robot: &Robot, poses: Vec<Transform>, t: f64) -> Strain {
         if poses.is_empty() {
             return Strain::default(); // an empty body plan

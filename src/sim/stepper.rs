@@ -14,7 +14,9 @@ use super::physics::{ESCALATION_HOLD_STEPS, PHYSICS_HZ, Pace, Solver, aimed_at, 
 use bevy::prelude::*;
 use bevy::tasks::ComputeTaskPool;
 use bevy_rapier3d::prelude::*;
-use bevy_rapier3d::rapier::dynamics::{ImpulseJointHandle, MultibodyJointHandle, RigidBodyHandle};
+use bevy_rapier3d::rapier::dynamics::{
+    ImpulseJointHandle, IntegrationParameters, MultibodyJointHandle, RigidBodyHandle,
+};
 use std::collections::HashMap;
 use std::ops::Range;
 
@@ -65,8 +67,16 @@ pub struct Escalated {
 }
 
 impl Escalated {
+    /// Sets `parameters` to the passes and sweeps `solver` takes at step `step`; a solver
+    /// without escalation keeps its own.
+    pub fn set_pace(&mut self, solver: Solver, parameters: &mut IntegrationParameters, step: u64) {
+        if solver.escalation.is_some() {
+            solver.pace(parameters, self.pace_at(step));
+        }
+    }
+
     /// The pace of step `step`.
-    pub fn pace_at(&mut self, step: u64) -> Pace {
+    fn pace_at(&mut self, step: u64) -> Pace {
         if step >= self.until_step {
             self.pace = Pace::Base;
         }
@@ -270,9 +280,7 @@ fn step_world(item: WorldItem, mut controls: Vec<Mut<HingeControl>>, steps: Rang
             return m.freeze(&mut bodies.bodies, &links.bodies, t);
         }
         drive_hinges(&mut joints, links, &mut controls, step);
-        if solver.escalation.is_some() {
-            solver.pace(&mut world.integration_parameters, e.pace_at(step));
-        }
+        e.set_pace(*solver, &mut world.integration_parameters, step);
         world.step_simulation(
             &mut colliders,
             &mut joints,
