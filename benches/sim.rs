@@ -308,6 +308,7 @@ fn evaluations(c: &mut Criterion) {
             generations: 0,
             seconds: 20.0,
             fitness: watchmaker::breeding::Fitness::Distance,
+            drops: 1,
         },
         from: None,
         threads: cores(),

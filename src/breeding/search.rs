@@ -8,8 +8,9 @@ use serde::{Deserialize, Serialize};
 /// What a search selects for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Fitness {
-    /// Horizontal distance of the centre of mass from t = 5 s to the end; 0 when the robot
-    /// was unstable or its joints gave way.
+    /// Horizontal distance of the centre of mass from t = 5 s to the end, the smallest of
+    /// the plan's drops (each turned about the vertical); 0 when the robot was unstable or
+    /// its joints gave way in any of them.
     Distance,
     /// Mean distance to the 15 nearest in the space of the morphology measures.
     Novelty,
@@ -42,19 +43,31 @@ impl std::str::FromStr for Fitness {
 }
 
 /// The shape of a search: mu = lambda = `population`, `generations` generations of children
-/// after generation 0, `seconds` simulated per evaluation.
+/// after generation 0, `seconds` simulated per evaluation, a distance measured on `drops`
+/// drops of the robot turned by a `drops`-th of a turn each.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SearchPlan {
     pub population: usize,
     pub generations: u32,
     pub seconds: f64,
     pub fitness: Fitness,
+    /// Files written before drops were counted were scored on one.
+    #[serde(default = "one_drop")]
+    pub drops: u32,
 }
+
+fn one_drop() -> u32 {
+    1
+}
+
+/// Drops a distance is measured on unless told: one lucky trajectory of three is not enough.
+pub const DROPS_DEFAULT: u32 = 3;
 
 /// The ranges a plan is held to (the command line's and the window's).
 pub const POPULATION_RANGE: (usize, usize) = (2, 10_000);
 pub const GENERATIONS_MAX: u32 = 100_000;
 pub const SECONDS_RANGE: (f64, f64) = (0.1, 3600.0);
+pub const DROPS_RANGE: (u32, u32) = (1, 16);
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum PlanError {
@@ -65,9 +78,20 @@ pub enum PlanError {
     #[error("a search's evaluations last {lo}..={hi} s, not {0}", lo = SECONDS_RANGE.0, hi = SECONDS_RANGE.1)]
     /// The seconds as given (a float is not `Eq`, and this error is).
     Seconds(String),
+    #[error("a search's distance is measured on {lo}..={hi} drops, not {0}", lo = DROPS_RANGE.0, hi = DROPS_RANGE.1)]
+    Drops(u32),
 }
 
 impl SearchPlan {
+    /// Drops each robot is run on: the plan's for a distance, one for a novelty (which
+    /// needs no physics; its one drop gives the distance shown beside it).
+    pub fn drops_run(&self) -> u32 {
+        match self.fitness {
+            Fitness::Distance => self.drops,
+            Fitness::Novelty => 1,
+        }
+    }
+
     /// Evaluations in all, generation 0 included.
     pub fn evaluations(&self) -> u64 {
         self.population as u64 * (u64::from(self.generations) + 1)
@@ -83,6 +107,9 @@ impl SearchPlan {
         if !(SECONDS_RANGE.0..=SECONDS_RANGE.1).contains(&self.seconds) {
             return Err(PlanError::Seconds(self.seconds.to_string()));
         }
+        if !(DROPS_RANGE.0..=DROPS_RANGE.1).contains(&self.drops) {
+            return Err(PlanError::Drops(self.drops));
+        }
         Ok(())
     }
 }
@@ -95,6 +122,7 @@ impl Default for SearchPlan {
             generations: 10,
             seconds: 20.0,
             fitness: Fitness::Distance,
+            drops: DROPS_DEFAULT,
         }
     }
 }
@@ -124,15 +152,19 @@ impl SearchRecord {
         self.curve.last().map_or(0.0, |p| p.best)
     }
 
-    /// "distance, 10 generations of 9, 20 s: best 0.412".
+    /// "distance (smallest of 3 drops), 10 generations of 9, 20 s: best 0.412".
     pub fn summary(&self) -> String {
         let p = &self.plan;
         let unit = match p.fitness {
             Fitness::Distance => " m",
             Fitness::Novelty => "",
         };
+        let drops = match p.drops_run() {
+            1 => String::new(),
+            n => format!(" (smallest of {n} drops)"),
+        };
         format!(
-            "{}, {} generations of {}, {} s: best {:.3}{unit}",
+            "{}{drops}, {} generations of {}, {} s: best {:.3}{unit}",
             p.fitness.name(),
             p.generations,
             p.population,

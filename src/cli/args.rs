@@ -131,6 +131,10 @@ pub struct EffortArgs {
     /// Simulated seconds per run.
     #[arg(long, default_value_t = 11.0)]
     pub seconds: f64,
+    /// Runs of each robot and candidate, run k turned by k/N of a turn about the vertical
+    /// (as `evolve --drops` scores a robot: its smallest displacement).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=16))]
+    pub drops: u32,
     /// A candidate to try, repeatable (default: the standard list): PxS passes x sweeps,
     /// mb before for a multibody; after it, in this order, w for warm-started joints, p for
     /// speculative limits, f for fast rotation, cN for a corrective speed of N rad/s, sN for
@@ -232,6 +236,10 @@ pub struct GuiArgs {
     /// Evolve automatically (A): distance or novelty.
     #[arg(long, default_value = "distance")]
     pub auto_fitness: crate::breeding::Fitness,
+    /// Evolve automatically (A): drops a distance is measured on, each turned about the
+    /// vertical, the smallest scored.
+    #[arg(long, default_value_t = SearchPlan::default().drops, value_parser = clap::value_parser!(u32).range(1..=16))]
+    pub auto_drops: u32,
 }
 
 #[derive(Args, Debug)]
@@ -259,6 +267,11 @@ pub struct EvolveArgs {
     /// distance (from t = 5 s to the end, 0 when the joints gave way) or novelty.
     #[arg(long, default_value = "distance")]
     pub fitness: crate::runs::search::Fitness,
+    /// Drops a distance is measured on, robot k turned by k/N of a turn about the vertical:
+    /// a robot scores its smallest distance (the same experiment on isotropic ground, so
+    /// a gait that wins by a solver error in one drop does not win).
+    #[arg(long, default_value_t = SearchPlan::default().drops, value_parser = clap::value_parser!(u32).range(1..=16))]
+    pub drops: u32,
     /// Runs, each into DIR/run-<k>/.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1000))]
     pub runs: u64,

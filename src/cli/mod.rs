@@ -184,6 +184,7 @@ fn gui(args: GuiArgs, out: &mut impl Write) -> Result<(), CliError> {
             generations: args.auto_generations,
             seconds: args.auto_seconds,
             fitness: args.auto_fitness,
+            drops: args.auto_drops,
         },
     };
     Ok(crate::view::run(request.check()?)?)

@@ -71,6 +71,7 @@ pub fn evolve(args: &EvolveArgs, out: &mut impl Write) -> Result<(), CliError> {
                 generations,
                 seconds: args.seconds,
                 fitness: args.fitness,
+                drops: args.drops,
             },
             from: from.as_ref().map(|f| f.genome.clone()),
             threads: args.threads.map_or_else(crate::sim::cores, |t| t as usize),

@@ -29,7 +29,11 @@ pub fn effort(args: &EffortArgs, out: &mut impl Write) -> Result<(), CliError> {
     } else {
         args.solvers.clone()
     };
-    let rows = effort::measure(&subjects, args.seconds, &candidates, args.jobs as usize);
+    let runs = effort::Runs {
+        seconds: args.seconds,
+        drops: args.drops,
+    };
+    let rows = effort::measure(&subjects, runs, &candidates, args.jobs as usize);
     if args.json {
         out.write_all(to_text(&rows, Format::Json).as_bytes())?;
     } else {
@@ -60,7 +64,7 @@ pub fn stats(args: &StatsArgs, out: &mut impl Write) -> Result<(), CliError> {
 pub fn write_table(out: &mut impl Write, rows: &[EffortRow], seconds: f64) -> io::Result<()> {
     writeln!(
         out,
-        "gen  robot  blocks  segments  boxes  joints  solver          wall ms  x real time  past stop rad  anchor gap mm  unstable  displacement"
+        "gen  robot  blocks  segments  boxes  joints  turn  solver          wall ms  x real time  past stop rad  anchor gap mm  unstable  displacement"
     )?;
     for r in rows {
         let solver = if r.rule {
@@ -70,13 +74,14 @@ pub fn write_table(out: &mut impl Write, rows: &[EffortRow], seconds: f64) -> io
         };
         writeln!(
             out,
-            "{:>3}  {:>5}  {:>6}  {:>8}  {:>5}  {:>6}  {:<14}  {:>7.0}  {:>11.1}  {:>13.3}  {:>13.2}  {:<8}  {:>10.4} m",
+            "{:>3}  {:>5}  {:>6}  {:>8}  {:>5}  {:>6}  {:>3.0}°  {:<14}  {:>7.0}  {:>11.1}  {:>13.3}  {:>13.2}  {:<8}  {:>10.4} m",
             r.generation,
             r.robot,
             r.blocks,
             r.segments,
             r.boxes,
             r.joints,
+            r.turn_deg,
             solver,
             r.wall_ms,
             seconds * 1e3 / r.wall_ms.max(1e-9),

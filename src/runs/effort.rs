@@ -8,11 +8,11 @@
 use crate::breeding::{Population, Session, Settings};
 use crate::files::{self, FileError, saved_genomes};
 use crate::model::{Individual, Segmentation};
-use crate::sim::arena::Robot;
+use crate::sim::arena::{DropTurn, Robot};
 use crate::sim::monitor::{RobotMeasure, measured_robots};
 use crate::sim::physics::{Solver, SolverEffort, steps_in};
 use crate::sim::stepper::Escalated;
-use crate::sim::{headless_app_on, run_steps};
+use crate::sim::{alone_app, run_steps};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::fmt;
@@ -195,6 +195,8 @@ pub struct EffortRow {
     /// Merged collision boxes.
     pub boxes: usize,
     pub joints: usize,
+    /// How far the robot was turned about the vertical at its drop, degrees.
+    pub turn_deg: f32,
     /// The candidate as `--solver` names it; for `rule`, the solver the rule chose.
     pub solver: String,
     pub rule: bool,
@@ -271,26 +273,42 @@ pub enum EffortError {
     Regrow(String, crate::breeding::SessionError),
 }
 
-/// Runs every subject alone for `seconds` with each candidate, `jobs` runs at a time (each
+/// How long and how often each subject runs: `seconds` a run, on `drops` drops turned by
+/// a `drops`-th of a turn each (as `evolve --drops` scores a robot).
+#[derive(Clone, Copy, Debug)]
+pub struct Runs {
+    pub seconds: f64,
+    pub drops: u32,
+}
+
+/// Runs every subject alone with each candidate on each drop, `jobs` runs at a time (each
 /// run's wall time is its own; with more than one job they share the machine).
-pub fn measure(subjects: &[Subject], seconds: f64, candidates: &[Candidate], jobs: usize) -> Vec<EffortRow> {
-    let runs: Vec<(&Subject, Candidate)> = subjects
+pub fn measure(subjects: &[Subject], runs: Runs, candidates: &[Candidate], jobs: usize) -> Vec<EffortRow> {
+    let all: Vec<(&Subject, Candidate, DropTurn)> = subjects
         .iter()
         .flat_map(|s| candidates.iter().map(move |&c| (s, c)))
+        .flat_map(|(s, c)| (0..runs.drops).map(move |k| (s, c, DropTurn::nth(k, runs.drops))))
         .collect();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build();
-    let run_all = || runs.par_iter().map(|&(s, c)| run(s, c, seconds)).collect();
+    let run_all = || {
+        all.par_iter()
+            .map(|&(s, c, t)| run(s, c, t, runs.seconds))
+            .collect()
+    };
     match pool {
         Ok(pool) => pool.install(run_all),
-        Err(_) => runs.iter().map(|&(s, c)| run(s, c, seconds)).collect(),
+        Err(_) => all.iter().map(|&(s, c, t)| run(s, c, t, runs.seconds)).collect(),
     }
 }
 
-/// One subject alone in its world with one candidate.
-fn run(subject: &Subject, candidate: Candidate, seconds: f64) -> EffortRow {
-    let alone = Population::from_individuals(subject.settings, vec![subject.individual.clone()]);
-    let mut app = headless_app_on(alone, 1);
-    app.insert_resource(candidate.effort());
+/// One subject alone in its world with one candidate, dropped turned by `turn`.
+fn run(subject: &Subject, candidate: Candidate, turn: DropTurn, seconds: f64) -> EffortRow {
+    let mut app = alone_app(
+        subject.settings,
+        subject.individual.clone(),
+        candidate.effort(),
+        turn,
+    );
     let start = Instant::now();
     run_steps(&mut app, steps_in(seconds));
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -317,6 +335,7 @@ fn run(subject: &Subject, candidate: Candidate, seconds: f64) -> EffortRow {
             .map(|s| s.collision_boxes().len())
             .sum(),
         joints: r.assembly.joints.len(),
+        turn_deg: turn.0.to_degrees(),
         solver: Candidate::Fixed(solver).to_string(),
         rule: candidate == Candidate::Rule,
         passes: solver.passes,

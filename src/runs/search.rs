@@ -6,9 +6,10 @@
 use crate::breeding::CurvePoint;
 use crate::breeding::{Outsider, Population, SearchPlan, SearchRecord, Settings};
 use crate::model::{Genotype, Individual, Morphology, Taken, draw_until_viable, slot_rng};
+use crate::sim::arena::DropTurn;
 use crate::sim::monitor::measured_robots;
 use crate::sim::physics::{SolverEffort, steps_in};
-use crate::sim::{headless_app_on, run_steps};
+use crate::sim::{alone_app, run_steps};
 use rand::RngExt;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -201,23 +202,41 @@ fn ranking(a: &Evaluated, b: &Evaluated) -> std::cmp::Ordering {
         .then(a.slot.cmp(&b.slot))
 }
 
-/// The robot alone in its own world for the search's seconds: the same app, plugins and pad
-/// as `effort` runs a robot alone.
+/// The robot alone in its own world for the search's seconds, once per drop of the plan
+/// (the same app, plugins and pad as `effort` runs a robot alone): its distance the smallest
+/// of them, flagged if any drop was.
 pub fn evaluate(search: &Search, individual: Individual, born: u32, slot: usize) -> Evaluated {
-    let alone = Population::from_individuals(search.settings, vec![individual.clone()]);
-    let mut app = headless_app_on(alone, 1);
-    app.insert_resource(search.effort);
-    run_steps(&mut app, steps_in(search.plan.seconds));
-    let (_, m) = measured_robots(app.world_mut())[0];
-    let flagged = m.unstable() || m.joints_gave_way();
+    let n = search.plan.drops_run();
+    let drops: Vec<Dropped> = (0..n)
+        .map(|k| {
+            let mut app = alone_app(
+                search.settings,
+                individual.clone(),
+                search.effort,
+                DropTurn::nth(k, n),
+            );
+            run_steps(&mut app, steps_in(search.plan.seconds));
+            let (_, m) = measured_robots(app.world_mut())[0];
+            Dropped {
+                distance_m: f64::from(m.displacement_m),
+                flagged: m.unstable() || m.joints_gave_way(),
+            }
+        })
+        .collect();
     Evaluated {
         individual,
-        distance_m: f64::from(m.displacement_m),
-        flagged,
+        distance_m: drops.iter().map(|d| d.distance_m).fold(f64::INFINITY, f64::min),
+        flagged: drops.iter().any(|d| d.flagged),
         fitness: 0.0,
         born,
         slot,
     }
+}
+
+/// What one drop of an evaluation measured.
+struct Dropped {
+    distance_m: f64,
+    flagged: bool,
 }
 
 /// Every robot's fitness: its distance (0 when flagged), or its novelty against the others

@@ -22,6 +22,28 @@ pub struct Robot {
     pub assembly: Assembly,
     /// World position of block 0's centre at the drop.
     pub origin: Vec3,
+    /// Every segment's rotation at the drop: the arena's [`DropTurn`] about the vertical.
+    pub turn: Quat,
+}
+
+impl Robot {
+    /// Where a segment of this robot is at the drop, nothing moved yet.
+    pub fn dropped(&self, segment: &SegmentPlan) -> Transform {
+        Transform::from_translation(self.origin + self.turn * segment.origin()).with_rotation(self.turn)
+    }
+}
+
+/// How far every robot is turned about the vertical at its drop, radians. On a level,
+/// isotropic ground a turned drop is the same experiment, so the distances of drops turned
+/// differently differ only by the solver's errors (the search's fitness takes the smallest).
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct DropTurn(pub f32);
+
+impl DropTurn {
+    /// Drop `k` of `n`: turned by k/n of a turn, so drop 0 is the unturned one.
+    pub fn nth(k: u32, n: u32) -> DropTurn {
+        DropTurn(std::f32::consts::TAU * k as f32 / n.max(1) as f32)
+    }
 }
 
 /// A rigid segment belongs to its robot; despawning the robot despawns its segments (and
@@ -65,7 +87,7 @@ pub struct Hinge {
     pub hinge: usize,
     pub base: Entity,
     pub moving: Entity,
-    /// The hinge axis in the base segment's frame (segments spawn unrotated).
+    /// The hinge axis in the base segment's frame (all segments spawn with the same turn).
     pub axis: Vec3,
     pub actuated: bool,
     /// The entity whose joint component drives the hinge: this one (an `ImpulseJoint`) or
@@ -86,6 +108,7 @@ pub struct Arena {
 
 pub(super) fn plugin(app: &mut App) {
     app.init_resource::<Arena>()
+        .init_resource::<DropTurn>()
         .add_systems(PreUpdate, respawn.in_set(SimSet::Spawn));
 }
 
@@ -96,6 +119,7 @@ pub struct Layout {
     pub pads: Vec<Vec3>,
     /// Each robot's assembly and the world position of its block 0 at the drop.
     pub robots: Vec<(Assembly, Vec3)>,
+    pub turn: Quat,
 }
 
 impl Layout {
@@ -103,6 +127,14 @@ impl Layout {
     /// motion of one robot about its pad can bring it near another's; each robot's footprint
     /// centred on its pad, its lowest point `DROP_HEIGHT_M` above the ground.
     pub fn of<'a>(plans: impl IntoIterator<Item = &'a BodyPlan>) -> Layout {
+        Layout::turned(plans, DropTurn::default())
+    }
+
+    /// As [`Layout::of`], every robot turned by `turn` about the vertical through block 0
+    /// (which moves neither its lowest point nor, the footprint re-centred, its reach about
+    /// its pad).
+    pub fn turned<'a>(plans: impl IntoIterator<Item = &'a BodyPlan>, turn: DropTurn) -> Layout {
+        let turn = Quat::from_rotation_y(turn.0);
         let assemblies: Vec<Assembly> = plans.into_iter().map(Assembly::of).collect();
         let reach = assemblies.iter().map(Assembly::reach).fold(0.0, f32::max);
         let spacing = 2.0 * reach + CLEARANCE_M;
@@ -116,7 +148,7 @@ impl Layout {
             .into_iter()
             .zip(&pads)
             .map(|(a, &pad)| {
-                let origin = pad - a.footprint_centre() + Vec3::Y * (DROP_HEIGHT_M - a.lowest_point());
+                let origin = pad - turn * a.footprint_centre() + Vec3::Y * (DROP_HEIGHT_M - a.lowest_point());
                 (a, origin)
             })
             .collect();
@@ -124,6 +156,7 @@ impl Layout {
             spacing,
             pads,
             robots,
+            turn,
         }
     }
 }
@@ -133,6 +166,7 @@ fn respawn(
     mut commands: Commands,
     population: Res<Current<Population>>,
     effort: Res<SolverEffort>,
+    turn: Res<DropTurn>,
     mut arena: ResMut<Arena>,
     old: Query<Entity, With<Robot>>,
 ) {
@@ -143,10 +177,16 @@ fn respawn(
     for robot in &old {
         commands.entity(robot).despawn();
     }
-    let layout = Layout::of(population.robots().iter().map(|r| &r.body_plan));
+    let layout = Layout::turned(population.robots().iter().map(|r| &r.body_plan), *turn);
     for (slot, (assembly, origin)) in layout.robots.into_iter().enumerate() {
         let solver = effort.solver(&assembly);
-        spawn_robot(&mut commands, (slot, solver), &assembly, origin);
+        let robot = Robot {
+            slot,
+            assembly,
+            origin,
+            turn: layout.turn,
+        };
+        spawn_robot(&mut commands, robot, solver);
     }
     *arena = Arena {
         spacing: layout.spacing,
@@ -154,37 +194,30 @@ fn respawn(
     };
 }
 
-/// Spawns robot `slot` as its own world (solved by `solver`) with its ground,
-/// segments, colliders and joints, its lowest point where `origin` puts it; the segments are
-/// top-level bodies, unrotated.
-pub fn spawn_robot(
-    commands: &mut Commands,
-    (slot, solver): (usize, Solver),
-    assembly: &Assembly,
-    origin: Vec3,
-) -> Entity {
+/// Spawns `robot` as its own world (solved by `solver`) with its ground, segments, colliders
+/// and joints, each segment where [`Robot::dropped`] puts it.
+pub fn spawn_robot(commands: &mut Commands, robot: Robot, solver: Solver) -> Entity {
+    let slot = robot.slot;
+    let poses: Vec<Transform> = robot.assembly.segments.iter().map(|s| robot.dropped(s)).collect();
+    let assembly = robot.assembly.clone();
     // The robot first: observers of its parts (the window's meshes) look it up. It is its
     // own physics world, with its own ground.
-    let robot = commands
+    let entity = commands
         .spawn((
             Name::new(format!("Robot {}", slot + 1)),
-            Robot {
-                slot,
-                assembly: assembly.clone(),
-                origin,
-            },
+            robot,
             physics::world(solver.parameters()),
             solver,
             Transform::default(),
         ))
         .id();
-    commands.spawn((physics::ground(robot), ChildOf(robot)));
-    let spawning = Spawning { robot, slot };
+    commands.spawn((physics::ground(entity), ChildOf(entity)));
+    let spawning = Spawning { robot: entity, slot };
     let segments: Vec<Entity> = (0..assembly.segments.len())
-        .map(|index| spawn_segment(commands, spawning, &assembly.segments[index], index, origin))
+        .map(|index| spawn_segment(commands, spawning, &assembly.segments[index], index, poses[index]))
         .collect();
-    spawn_joints(commands, spawning, assembly, solver, &segments);
-    robot
+    spawn_joints(commands, spawning, &assembly, solver, &segments);
+    entity
 }
 
 /// The robot whose parts are being spawned: its entity, and its slot in the generation.
@@ -214,7 +247,7 @@ fn spawn_segment(
     at: Spawning,
     segment: &SegmentPlan,
     index: usize,
-    origin: Vec3,
+    pose: Transform,
 ) -> Entity {
     let body_origin = segment.origin();
     commands
@@ -229,7 +262,7 @@ fn spawn_segment(
             ))),
             Sleeping::disabled(),
             Velocity::zero(),
-            Transform::from_translation(origin + body_origin),
+            pose,
         ))
         .with_children(|parent| {
             spawn_parts(parent, segment, body_origin);

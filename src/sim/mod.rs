@@ -11,7 +11,8 @@ pub mod monitor;
 pub mod physics;
 pub mod stepper;
 
-use crate::breeding::Population;
+use crate::breeding::{Population, Settings};
+use crate::model::Individual;
 use bevy::app::{TaskPoolOptions, TaskPoolThreadAssignmentPolicy};
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
@@ -100,6 +101,20 @@ pub fn headless_app_on(population: Population, threads: usize) -> App {
     for (_, schedule) in app.world_mut().resource_mut::<Schedules>().iter_mut() {
         schedule.set_executor(bevy::ecs::schedule::SingleThreadedExecutor::new());
     }
+    app
+}
+
+/// One robot alone in its own world, solved by `effort` and dropped turned by `turn`: how
+/// `evolve` scores a robot and `effort` measures one.
+pub fn alone_app(
+    settings: Settings,
+    individual: Individual,
+    effort: physics::SolverEffort,
+    turn: arena::DropTurn,
+) -> App {
+    let alone = Population::from_individuals(settings, vec![individual]);
+    let mut app = headless_app_on(alone, 1);
+    app.insert_resource(effort).insert_resource(turn);
     app
 }
 

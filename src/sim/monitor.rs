@@ -77,11 +77,7 @@ impl RobotMeasure {
         for &h in &a.locked_hinges {
             max_abs_angle[h] = None;
         }
-        let dropped: Vec<Transform> = a
-            .segments
-            .iter()
-            .map(|s| Transform::from_translation(robot.origin + s.origin()))
-            .collect();
+        let dropped: Vec<Transform> = a.segments.iter().map(|s| robot.dropped(s)).collect();
         RobotMeasure {
             core: robot.origin,
             centre_of_mass: centre_of_mass(robot, &dropped),

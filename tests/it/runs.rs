@@ -124,8 +124,8 @@ fn the_farthest_grn_lineage_of_seed_1_keeps_its_joints() {
     the_farthest_lineage_of_seed_1_keeps_its_joints(Controller::Grn);
 }
 
-/// A robot's distance fitness is its displacement when run alone as `effort` runs it, bit for
-/// bit; a search gives the same curve and survivors on one thread and on two.
+/// A robot's distance fitness is the smaller displacement of its two drops (the second
+/// turned by half a turn) when run alone as `effort` runs it, bit for bit; a search gives the same curve and survivors on one thread and on two.
 #[test]
 fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim() {
     use watchmaker::breeding::SearchPlan;
@@ -140,6 +140,7 @@ fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim
             generations: 2,
             seconds: 7.0,
             fitness: Fitness::Distance,
+            drops: 2,
         },
         from: None,
         threads,
@@ -158,12 +159,23 @@ fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim
             (b.individual.genome.fingerprint(), b.fitness.to_bits())
         );
     }
+    // Its distance is the smaller of its two drops, the second turned by half a turn.
     let best = &one.survivors[0];
-    let alone = Population::from_individuals(search(1).settings, vec![best.individual.clone()]);
-    let mut app = watchmaker::sim::headless_app_on(alone, 1);
-    watchmaker::sim::run_steps(&mut app, watchmaker::sim::physics::steps_in(7.0));
-    let (_, m) = watchmaker::sim::monitor::measured_robots(app.world_mut())[0];
-    assert_eq!(best.distance_m.to_bits(), f64::from(m.displacement_m).to_bits());
+    let drop = |turn: f32| {
+        let alone = Population::from_individuals(search(1).settings, vec![best.individual.clone()]);
+        let mut app = watchmaker::sim::headless_app_on(alone, 1);
+        app.insert_resource(watchmaker::sim::arena::DropTurn(turn));
+        watchmaker::sim::run_steps(&mut app, watchmaker::sim::physics::steps_in(7.0));
+        let (_, m) = watchmaker::sim::monitor::measured_robots(app.world_mut())[0];
+        f64::from(m.displacement_m)
+    };
+    let (unturned, turned) = (drop(0.0), drop(std::f32::consts::PI));
+    assert_ne!(
+        unturned.to_bits(),
+        turned.to_bits(),
+        "a turned drop is another trajectory"
+    );
+    assert_eq!(best.distance_m.to_bits(), unturned.min(turned).to_bits());
     assert!(
         one.lines.windows(2).all(|w| w[1].best >= w[0].best),
         "(mu + lambda) keeps the best"

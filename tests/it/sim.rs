@@ -9,7 +9,7 @@ use watchmaker::files::saved_genomes::saved_genome;
 use watchmaker::model::{
     Block, BlockKind, BodyPlan, DevParams, Genotype, GrnGenome, Individual, Voxel, seeded_rng,
 };
-use watchmaker::sim::arena::{Hinge, PartOf, Robot, Segment};
+use watchmaker::sim::arena::{DropTurn, Hinge, PartOf, Robot, Segment};
 use watchmaker::sim::assembly::Assembly;
 use watchmaker::sim::breed::{Breed, Current};
 use watchmaker::sim::clock::SimClock;
@@ -429,6 +429,53 @@ fn generation_zero_stays_within_limits_above_ground_and_apart() {
         .filter(|r| r.max_abs_angle.iter().flatten().any(|a| *a > 0.3))
         .count();
     assert!(moved >= 5, "only {moved} robots bent a hinge past 0.3 rad");
+}
+
+/// A drop turned about the vertical is the same experiment: generation 0 of seed 1 turned by
+/// a third of a turn settles as the unturned one does (each robot's height, its centre of
+/// mass's drift turned back, its hinges), and keeps its joints through the first cycle.
+#[test]
+fn a_turned_drop_settles_as_the_unturned_one_and_keeps_its_joints() {
+    let drop = |turn: f32| {
+        let mut app = headless_app(Population::random(Settings {
+            seed: 1,
+            ..Settings::default()
+        }));
+        app.insert_resource(DropTurn(turn));
+        app.update();
+        run_steps(&mut app, SETTLED);
+        let settled = measured_robots(app.world_mut())
+            .into_iter()
+            .map(|(r, m)| (m.centre_of_mass - r.origin, m.angle_rad.clone()))
+            .collect::<Vec<_>>();
+        run_steps(&mut app, RUN);
+        (settled, measures(&mut app))
+    };
+    let third = std::f32::consts::TAU / 3.0;
+    let (unturned, _) = drop(0.0);
+    let (turned, after) = drop(third);
+    for (slot, ((a, a_angles), (b, b_angles))) in unturned.iter().zip(&turned).enumerate() {
+        let back = Quat::from_rotation_y(-third) * *b;
+        assert!(
+            (back - *a).length() < 0.005,
+            "robot {}: centre of mass {a} from its drop unturned, {back} turned back",
+            slot + 1
+        );
+        for (x, y) in a_angles.iter().zip(b_angles) {
+            assert!(
+                (x - y).abs() < 0.02,
+                "robot {}: a hinge at {x} and {y} rad",
+                slot + 1
+            );
+        }
+    }
+    for (slot, m) in after.iter().enumerate() {
+        assert!(
+            !m.unstable() && !m.joints_gave_way(),
+            "robot {} gave way turned",
+            slot + 1
+        );
+    }
 }
 
 fn actuated_angles(app: &mut App) -> Vec<((usize, usize), f32)> {

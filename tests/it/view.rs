@@ -790,6 +790,7 @@ fn an_automated_run_makes_a_generation_from_the_selected_robot() {
         generations: 2,
         seconds: 6.0,
         fitness: Fitness::Distance,
+        drops: 1,
     };
     send(&mut app, UiAction::Search(SearchAction::Plan(plan)));
     send(&mut app, UiAction::View(ViewAction::Select(4)));

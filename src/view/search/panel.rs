@@ -3,7 +3,7 @@
 //! median fitness, and Cancel.
 
 use super::{RunningSearch, Searches};
-use crate::breeding::{CurvePoint, Fitness, POPULATION_RANGE};
+use crate::breeding::{CurvePoint, DROPS_RANGE, Fitness, POPULATION_RANGE};
 use crate::view::actions::{SearchAction, UiAction};
 use bevy::prelude::*;
 use bevy_egui::egui;
@@ -36,6 +36,13 @@ pub fn search_row(
                         ui.selectable_value(&mut plan.fitness, f, f.name());
                     }
                 });
+            if plan.fitness == Fitness::Distance {
+                let drops = egui::DragValue::new(&mut plan.drops).range(DROPS_RANGE.0..=DROPS_RANGE.1);
+                ui.add(drops.prefix("smallest of ").suffix(" drops"))
+                    .on_hover_text(
+                        "each drop turned about the vertical; a robot scores its smallest distance",
+                    );
+            }
         });
     });
     ui.add_enabled_ui(idle, |ui| {
