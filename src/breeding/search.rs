@@ -9,8 +9,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Fitness {
     /// Horizontal distance of the centre of mass from t = 5 s to the end, the smallest of
-    /// the plan's drops (each turned about the vertical); 0 when the robot was unstable or
-    /// its joints gave way in any of them.
+    /// the plan's drops (each turned about the vertical, every second one solved twice as
+    /// hard); 0 when the robot was unstable or its joints gave way in any of them.
     Distance,
     /// Mean distance to the 15 nearest in the space of the morphology measures.
     Novelty,
@@ -44,7 +44,8 @@ impl std::str::FromStr for Fitness {
 
 /// The shape of a search: mu = lambda = `population`, `generations` generations of children
 /// after generation 0, `seconds` simulated per evaluation, a distance measured on `drops`
-/// drops of the robot turned by a `drops`-th of a turn each.
+/// drops of the robot turned by a `drops`-th of a turn each (how they are solved is the
+/// sim's business: `sim::Dropping`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SearchPlan {
     pub population: usize,
@@ -60,7 +61,7 @@ fn one_drop() -> u32 {
     1
 }
 
-/// Drops a distance is measured on unless told: one lucky trajectory of three is not enough.
+/// Drops a distance is measured on unless told: two turned, one of them solved twice as hard.
 pub const DROPS_DEFAULT: u32 = 3;
 
 /// The ranges a plan is held to (the command line's and the window's).
@@ -171,5 +172,38 @@ impl SearchRecord {
             p.seconds,
             self.best()
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_plan_written_before_drops_were_counted_reads_as_one_drop() {
+        let old = "(population: 9, generations: 10, seconds: 20.0, fitness: Distance)";
+        let plan: SearchPlan = ron::from_str(old).unwrap();
+        assert_eq!(plan.drops, 1);
+        assert_eq!(plan.drops_run(), 1);
+        let now = SearchPlan::default();
+        assert_eq!(now.drops, DROPS_DEFAULT);
+        let back: SearchPlan = ron::from_str(&ron::to_string(&now).unwrap()).unwrap();
+        assert_eq!(back, now);
+    }
+
+    #[test]
+    fn a_novelty_runs_one_drop_and_drops_out_of_range_are_refused() {
+        let novelty = SearchPlan {
+            fitness: Fitness::Novelty,
+            ..SearchPlan::default()
+        };
+        assert_eq!(novelty.drops_run(), 1);
+        for drops in [0, DROPS_RANGE.1 + 1] {
+            let plan = SearchPlan {
+                drops,
+                ..SearchPlan::default()
+            };
+            assert_eq!(plan.validate(), Err(PlanError::Drops(drops)));
+        }
     }
 }

@@ -132,7 +132,8 @@ pub struct EffortArgs {
     #[arg(long, default_value_t = 11.0)]
     pub seconds: f64,
     /// Runs of each robot and candidate, run k turned by k/N of a turn about the vertical
-    /// (as `evolve --drops` scores a robot: its smallest displacement).
+    /// and every odd one solved with twice the candidate's passes (as `evolve --drops` scores
+    /// a robot: its smallest displacement).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=16))]
     pub drops: u32,
     /// A candidate to try, repeatable (default: the standard list): PxS passes x sweeps,
@@ -237,7 +238,7 @@ pub struct GuiArgs {
     #[arg(long, default_value = "distance")]
     pub auto_fitness: crate::breeding::Fitness,
     /// Evolve automatically (A): drops a distance is measured on, each turned about the
-    /// vertical, the smallest scored.
+    /// vertical, every second one solved twice as hard, the smallest scored.
     #[arg(long, default_value_t = SearchPlan::default().drops, value_parser = clap::value_parser!(u32).range(1..=16))]
     pub auto_drops: u32,
 }
@@ -267,9 +268,9 @@ pub struct EvolveArgs {
     /// distance (from t = 5 s to the end, 0 when the joints gave way) or novelty.
     #[arg(long, default_value = "distance")]
     pub fitness: crate::runs::search::Fitness,
-    /// Drops a distance is measured on, robot k turned by k/N of a turn about the vertical:
-    /// a robot scores its smallest distance (the same experiment on isotropic ground, so
-    /// a gait that wins by a solver error in one drop does not win).
+    /// Drops a distance is measured on, drop k turned by k/N of a turn about the vertical and
+    /// every odd one solved with twice the passes: a robot scores its smallest distance (the
+    /// same experiment on isotropic ground, so a gait that wins by a solver error does not).
     #[arg(long, default_value_t = SearchPlan::default().drops, value_parser = clap::value_parser!(u32).range(1..=16))]
     pub drops: u32,
     /// Runs, each into DIR/run-<k>/.

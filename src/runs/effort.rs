@@ -8,11 +8,11 @@
 use crate::breeding::{Population, Session, Settings};
 use crate::files::{self, FileError, saved_genomes};
 use crate::model::{Individual, Segmentation};
-use crate::sim::arena::{DropTurn, Robot};
+use crate::sim::arena::Robot;
 use crate::sim::monitor::{RobotMeasure, measured_robots};
 use crate::sim::physics::{Solver, SolverEffort, steps_in};
 use crate::sim::stepper::Escalated;
-use crate::sim::{alone_app, run_steps};
+use crate::sim::{Dropping, alone_app, run_steps};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::fmt;
@@ -217,6 +217,7 @@ pub struct EffortRow {
     pub wall_ms: f64,
     pub worst_stop_excess_rad: f32,
     pub widest_anchor_gap_m: f32,
+    pub widest_axis_error_rad: f32,
     pub unstable: bool,
     /// Horizontal distance of the centre of mass from t = 5 s to the end: a distance run's
     /// fitness, as `evolve` scores it.
@@ -284,10 +285,12 @@ pub struct Runs {
 /// Runs every subject alone with each candidate on each drop, `jobs` runs at a time (each
 /// run's wall time is its own; with more than one job they share the machine).
 pub fn measure(subjects: &[Subject], runs: Runs, candidates: &[Candidate], jobs: usize) -> Vec<EffortRow> {
-    let all: Vec<(&Subject, Candidate, DropTurn)> = subjects
+    let all: Vec<(&Subject, Candidate, Dropping)> = subjects
         .iter()
         .flat_map(|s| candidates.iter().map(move |&c| (s, c)))
-        .flat_map(|(s, c)| (0..runs.drops).map(move |k| (s, c, DropTurn::nth(k, runs.drops))))
+        .flat_map(|(s, c)| {
+            (0..runs.drops).map(move |k| (s, c, Dropping::nth(c.effort(), &s.individual, k, runs.drops)))
+        })
         .collect();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build();
     let run_all = || {
@@ -301,14 +304,10 @@ pub fn measure(subjects: &[Subject], runs: Runs, candidates: &[Candidate], jobs:
     }
 }
 
-/// One subject alone in its world with one candidate, dropped turned by `turn`.
-fn run(subject: &Subject, candidate: Candidate, turn: DropTurn, seconds: f64) -> EffortRow {
-    let mut app = alone_app(
-        subject.settings,
-        subject.individual.clone(),
-        candidate.effort(),
-        turn,
-    );
+/// One subject alone in its world with one candidate, dropped as `dropping` says (an odd
+/// drop solved harder than the candidate: the row names the solver it ran).
+fn run(subject: &Subject, candidate: Candidate, dropping: Dropping, seconds: f64) -> EffortRow {
+    let mut app = alone_app(subject.settings, subject.individual.clone(), dropping);
     let start = Instant::now();
     run_steps(&mut app, steps_in(seconds));
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -322,7 +321,7 @@ fn run(subject: &Subject, candidate: Candidate, turn: DropTurn, seconds: f64) ->
     let share = |n: u64| n as f64 / steps_in(seconds) as f64;
     let measured = measured_robots(app.world_mut());
     let (r, m): (&Robot, &RobotMeasure) = measured[0];
-    let solver = candidate.effort().solver(&r.assembly);
+    let solver = dropping.effort.solver(&r.assembly);
     EffortRow {
         generation: subject.generation,
         robot: subject.slot + 1,
@@ -335,7 +334,7 @@ fn run(subject: &Subject, candidate: Candidate, turn: DropTurn, seconds: f64) ->
             .map(|s| s.collision_boxes().len())
             .sum(),
         joints: r.assembly.joints.len(),
-        turn_deg: turn.0.to_degrees(),
+        turn_deg: dropping.turn.0.to_degrees(),
         solver: Candidate::Fixed(solver).to_string(),
         rule: candidate == Candidate::Rule,
         passes: solver.passes,
@@ -352,6 +351,7 @@ fn run(subject: &Subject, candidate: Candidate, turn: DropTurn, seconds: f64) ->
         wall_ms,
         worst_stop_excess_rad: m.worst_stop_excess_rad(),
         widest_anchor_gap_m: m.widest_anchor_gap_m,
+        widest_axis_error_rad: m.widest_axis_error_rad,
         unstable: m.unstable(),
         displacement_m: m.displacement_m,
     }
@@ -388,6 +388,17 @@ mod tests {
             .escalating_to(16, 16);
         assert_eq!(s, expected);
         assert_eq!("rule".parse(), Ok(Candidate::Rule));
+    }
+
+    #[test]
+    fn a_solver_twice_over_doubles_its_passes_and_its_escalation_s() {
+        let twice = |text: &str| match text.parse() {
+            Ok(Candidate::Fixed(s)) => Candidate::Fixed(s.twice()).to_string(),
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(twice("12x12pc30a16x16"), "24x12pc30a32x16");
+        assert_eq!(twice("16x16pc30s4"), "32x16pc30s4");
+        assert_eq!(twice("mb8x4"), "mb16x4");
     }
 
     #[test]

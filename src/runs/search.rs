@@ -6,10 +6,9 @@
 use crate::breeding::CurvePoint;
 use crate::breeding::{Outsider, Population, SearchPlan, SearchRecord, Settings};
 use crate::model::{Genotype, Individual, Morphology, Taken, draw_until_viable, slot_rng};
-use crate::sim::arena::DropTurn;
 use crate::sim::monitor::measured_robots;
 use crate::sim::physics::{SolverEffort, steps_in};
-use crate::sim::{alone_app, run_steps};
+use crate::sim::{Dropping, alone_app, run_steps};
 use rand::RngExt;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -203,18 +202,14 @@ fn ranking(a: &Evaluated, b: &Evaluated) -> std::cmp::Ordering {
 }
 
 /// The robot alone in its own world for the search's seconds, once per drop of the plan
-/// (the same app, plugins and pad as `effort` runs a robot alone): its distance the smallest
-/// of them, flagged if any drop was.
+/// ([`Dropping`]: turned, every second one solved harder; the same app, plugins and pad as
+/// `effort` runs a robot alone): its distance the smallest of them, flagged if any drop was.
 pub fn evaluate(search: &Search, individual: Individual, born: u32, slot: usize) -> Evaluated {
     let n = search.plan.drops_run();
     let drops: Vec<Dropped> = (0..n)
         .map(|k| {
-            let mut app = alone_app(
-                search.settings,
-                individual.clone(),
-                search.effort,
-                DropTurn::nth(k, n),
-            );
+            let dropping = Dropping::nth(search.effort, &individual, k, n);
+            let mut app = alone_app(search.settings, individual.clone(), dropping);
             run_steps(&mut app, steps_in(search.plan.seconds));
             let (_, m) = measured_robots(app.world_mut())[0];
             Dropped {

@@ -104,17 +104,40 @@ pub fn headless_app_on(population: Population, threads: usize) -> App {
     app
 }
 
-/// One robot alone in its own world, solved by `effort` and dropped turned by `turn`: how
-/// `evolve` scores a robot and `effort` measures one.
-pub fn alone_app(
-    settings: Settings,
-    individual: Individual,
-    effort: physics::SolverEffort,
-    turn: arena::DropTurn,
-) -> App {
+/// How one drop of a robot scored by its distance is run: drop `k` of `n` is turned by k/n
+/// of a turn, and every second one (k odd) solved with twice the passes of the solver
+/// `effort` picks for the robot. On level, isotropic ground the drops are the same
+/// experiment, so their distances differ only by the solver's errors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dropping {
+    pub effort: physics::SolverEffort,
+    pub turn: arena::DropTurn,
+}
+
+impl Dropping {
+    pub fn nth(effort: physics::SolverEffort, individual: &Individual, k: u32, n: u32) -> Dropping {
+        let effort = match k % 2 {
+            0 => effort,
+            _ => physics::SolverEffort::Fixed(
+                effort
+                    .solver(&assembly::Assembly::of(&individual.body_plan))
+                    .twice(),
+            ),
+        };
+        Dropping {
+            effort,
+            turn: arena::DropTurn::nth(k, n),
+        }
+    }
+}
+
+/// One robot alone in its own world, dropped as `dropping` says: how `evolve` scores a
+/// robot and `effort` measures one.
+pub fn alone_app(settings: Settings, individual: Individual, dropping: Dropping) -> App {
     let alone = Population::from_individuals(settings, vec![individual]);
     let mut app = headless_app_on(alone, 1);
-    app.insert_resource(effort).insert_resource(turn);
+    app.insert_resource(dropping.effort)
+        .insert_resource(dropping.turn);
     app
 }
 

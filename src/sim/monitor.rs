@@ -34,6 +34,9 @@ pub struct RobotMeasure {
     /// Widest a hinge came apart at its anchor (the two halves' anchor points), metres: how
     /// far the solver let a joint give way.
     pub widest_anchor_gap_m: f32,
+    /// Widest a hinge's axis turned off line (the angle between its two segments' copies of
+    /// it), radians: how far the solver let a joint bend the ways a hinge cannot.
+    pub widest_axis_error_rad: f32,
     /// Set when any part's pose or velocity became non-finite or absurd, with the time.
     pub unstable_at_s: Option<f64>,
     /// Poses of the segments at the last healthy step, restored when the robot is frozen.
@@ -196,16 +199,20 @@ impl RobotMeasure {
             strain = strain.with(held);
         }
         self.widest_anchor_gap_m = self.widest_anchor_gap_m.max(strain.anchor_gap_m);
+        self.widest_axis_error_rad = self.widest_axis_error_rad.max(strain.axis_error_rad);
         self.last_good = poses;
         strain
     }
 }
 
-/// Where one joint stands: its hinge angle, and how far apart its two anchor points are.
+/// Where one joint stands: its hinge angle, how far apart its two anchor points are, and
+/// how far the two segments' copies of its axis point apart (a hinge turns about one axis
+/// only; the solver holds the other two).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointState {
     pub angle_rad: f32,
     pub anchor_gap_m: f32,
+    pub axis_error_rad: f32,
 }
 
 /// Each joint of `assembly` (in its order) with its segments at `poses`.
@@ -215,9 +222,11 @@ pub fn joint_states<'a>(
 ) -> impl Iterator<Item = JointState> + 'a {
     assembly.joints.iter().map(move |j| {
         let at = |s: usize| poses[s].transform_point(j.anchor - assembly.segments[s].origin());
+        let (base, moving) = (poses[j.base].rotation, poses[j.moving].rotation);
         JointState {
-            angle_rad: hinge_angle(poses[j.base].rotation, poses[j.moving].rotation, j.axis),
+            angle_rad: hinge_angle(base, moving, j.axis),
             anchor_gap_m: at(j.base).distance(at(j.moving)),
+            axis_error_rad: axis_error(base, moving, j.axis),
         }
     })
 }
@@ -228,6 +237,7 @@ pub fn joint_states<'a>(
 pub struct Strain {
     pub stop_excess_rad: f32,
     pub anchor_gap_m: f32,
+    pub axis_error_rad: f32,
 }
 
 impl Strain {
@@ -241,6 +251,7 @@ impl Strain {
         Strain {
             stop_excess_rad: self.stop_excess_rad.max(joint.angle_rad.abs() - HINGE_LIMIT_RAD),
             anchor_gap_m: self.anchor_gap_m.max(joint.anchor_gap_m),
+            axis_error_rad: self.axis_error_rad.max(joint.axis_error_rad),
         }
     }
 
@@ -257,6 +268,13 @@ impl Strain {
     }
 }
 
+/// The angle between the hinge axis (given in the base's frame) as the base and as the moving
+/// segment carry it.
+pub fn axis_error(base: Quat, moving: Quat, axis: Vec3) -> f32 {
+    let carried = (base.inverse() * moving) * axis;
+    axis.cross(carried).length().atan2(axis.dot(carried))
+}
+
 /// Rotation of the moving segment relative to the base one about the hinge axis (given in the
 /// base's frame), in (-pi, pi]: the same angle Rapier's revolute joint limits and drives.
 pub fn hinge_angle(base: Quat, moving: Quat, axis: Vec3) -> f32 {
@@ -269,5 +287,21 @@ pub fn hinge_angle(base: Quat, moving: Quat, axis: Vec3) -> f32 {
         twist + std::f32::consts::TAU
     } else {
         twist
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_hinge_turned_about_its_axis_is_on_line_and_one_bent_off_it_is_not() {
+        let axis = Vec3::Z;
+        let base = Quat::from_rotation_y(0.7);
+        let about_axis = base * Quat::from_rotation_z(0.9);
+        assert!(axis_error(base, about_axis, axis) < 1e-6);
+        assert!((hinge_angle(base, about_axis, axis) - 0.9).abs() < 1e-6);
+        let bent = about_axis * Quat::from_rotation_x(0.05);
+        assert!((axis_error(base, bent, axis) - 0.05).abs() < 1e-5);
     }
 }

@@ -192,6 +192,23 @@ impl Solver {
         }
     }
 
+    /// The same with twice the passes, its escalation's too: a second opinion on a
+    /// trajectory at about twice the cost (a search's odd drops).
+    pub const fn twice(self) -> Solver {
+        let escalation = match self.escalation {
+            Some(e) => Some(Escalation {
+                passes: 2 * e.passes,
+                sweeps: e.sweeps,
+            }),
+            None => None,
+        };
+        Solver {
+            passes: 2 * self.passes,
+            escalation,
+            ..self
+        }
+    }
+
     /// Sets `parameters` to the passes and sweeps this solver takes at `pace`.
     pub fn pace(self, parameters: &mut IntegrationParameters, pace: Pace) {
         let (passes, sweeps) = match (self.escalation, pace) {

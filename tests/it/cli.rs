@@ -993,8 +993,9 @@ fn a_version_1_genome_opens_as_the_oscillator_and_stays_as_it_was() {
     assert_eq!(std::fs::read(PANIC_GENOME).unwrap(), before, "unchanged on disk");
 }
 
-/// `evolve --solver C` scores each robot as `effort --solver C` runs it alone, and its best
-/// genome says which solver it was chosen by.
+/// `evolve --solver C` scores each robot as `effort --solver C --drops 3` runs it alone (its
+/// smallest distance of the three turned drops), and its best genome says which solver it
+/// was chosen by.
 #[test]
 fn evolve_under_a_candidate_solver_scores_as_effort_measures_it() {
     let dir = Scratch::new(&format!("cli-{}", line!()));
@@ -1028,13 +1029,22 @@ fn evolve_under_a_candidate_solver_scores_as_effort_measures_it() {
         "6",
         "--solver",
         "4x1",
+        "--drops",
+        "3",
         "--json",
     ];
     let rows: serde_json::Value = serde_json::from_str(&ok(&watchmaker(&args, dir.path()))).unwrap();
-    let alone = rows[0]["displacement_m"].as_f64().unwrap();
+    let drops: Vec<f64> = (0..3)
+        .map(|k| rows[k]["displacement_m"].as_f64().unwrap())
+        .collect();
+    let turns: Vec<f64> = (0..3)
+        .map(|k| rows[k]["turn_deg"].as_f64().unwrap().round())
+        .collect();
+    assert_eq!(turns, [0.0, 120.0, 240.0]);
+    let alone = drops.iter().copied().fold(f64::INFINITY, f64::min);
     assert!(
         fitness > 0.0 && (alone - fitness).abs() < 5e-5,
-        "{alone} m alone, {fitness} in evolve"
+        "{drops:?} m alone (the smallest is the fitness), {fitness} in evolve"
     );
 }
 

@@ -125,7 +125,8 @@ fn the_farthest_grn_lineage_of_seed_1_keeps_its_joints() {
 }
 
 /// A robot's distance fitness is the smaller displacement of its two drops (the second
-/// turned by half a turn) when run alone as `effort` runs it, bit for bit; a search gives the same curve and survivors on one thread and on two.
+/// turned by half a turn and solved twice as hard) when run alone as `effort` runs it, bit
+/// for bit; a search gives the same curve and survivors on one thread and on two.
 #[test]
 fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim() {
     use watchmaker::breeding::SearchPlan;
@@ -144,7 +145,7 @@ fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim
         },
         from: None,
         threads,
-        effort: watchmaker::sim::physics::SolverEffort::ByRobot,
+        effort: SolverEffort::ByRobot,
     };
     let one = search::run(&search(1), &Watch::default(), |_| {}).unwrap();
     let two = search::run(&search(2), &Watch::default(), |_| {}).unwrap();
@@ -159,17 +160,23 @@ fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim
             (b.individual.genome.fingerprint(), b.fitness.to_bits())
         );
     }
-    // Its distance is the smaller of its two drops, the second turned by half a turn.
+    // Its distance is the smaller of its two drops, the second turned by half a turn and
+    // solved with twice the passes the rule picks for it.
     let best = &one.survivors[0];
-    let drop = |turn: f32| {
+    let drop = |turn: f32, effort: SolverEffort| {
         let alone = Population::from_individuals(search(1).settings, vec![best.individual.clone()]);
         let mut app = watchmaker::sim::headless_app_on(alone, 1);
         app.insert_resource(watchmaker::sim::arena::DropTurn(turn));
+        app.insert_resource(effort);
         watchmaker::sim::run_steps(&mut app, watchmaker::sim::physics::steps_in(7.0));
         let (_, m) = watchmaker::sim::monitor::measured_robots(app.world_mut())[0];
         f64::from(m.displacement_m)
     };
-    let (unturned, turned) = (drop(0.0), drop(std::f32::consts::PI));
+    let rule = SolverEffort::needed(&watchmaker::sim::assembly::Assembly::of(
+        &best.individual.body_plan,
+    ));
+    let unturned = drop(0.0, SolverEffort::ByRobot);
+    let turned = drop(std::f32::consts::PI, SolverEffort::Fixed(rule.twice()));
     assert_ne!(
         unturned.to_bits(),
         turned.to_bits(),

@@ -40,7 +40,7 @@ pub fn search_row(
                 let drops = egui::DragValue::new(&mut plan.drops).range(DROPS_RANGE.0..=DROPS_RANGE.1);
                 ui.add(drops.prefix("smallest of ").suffix(" drops"))
                     .on_hover_text(
-                        "each drop turned about the vertical; a robot scores its smallest distance",
+                        "each drop turned about the vertical, every second one solved twice as hard; a robot scores its smallest distance",
                     );
             }
         });
