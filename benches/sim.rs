@@ -316,17 +316,29 @@ fn evaluations(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("9 evaluations of gen0 seed1, 20 s each, every core");
     group.sample_size(10);
-    group.bench_function("search::evaluate", |b| {
-        b.iter(|| {
-            let done: Vec<_> = population
-                .robots()
-                .par_iter()
-                .enumerate()
-                .map(|(slot, r)| evaluate(&search, r.clone(), 0, slot).distance_m)
-                .collect();
-            black_box(done)
-        })
-    });
+    let three_drops = Search {
+        plan: SearchPlan {
+            drops: watchmaker::breeding::DROPS_DEFAULT,
+            ..search.plan
+        },
+        ..search.clone()
+    };
+    for (name, search) in [
+        ("search::evaluate", &search),
+        ("search::evaluate, 3 drops", &three_drops),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let done: Vec<_> = population
+                    .robots()
+                    .par_iter()
+                    .enumerate()
+                    .map(|(slot, r)| evaluate(search, r.clone(), 0, slot).distance_m)
+                    .collect();
+                black_box(done)
+            })
+        });
+    }
     let candidate = Candidate {
         merged: true,
         by_robot: true,

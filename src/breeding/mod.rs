@@ -10,6 +10,7 @@ mod session;
 pub use pick::{Performance, Pick, farthest_first, pick};
 pub use population::{Outsider, Population, PopulationError, Settings, generation_seed};
 pub use search::{
-    CurvePoint, DROPS_RANGE, Fitness, POPULATION_RANGE, PlanError, SearchPlan, SearchRecord, UnknownFitness,
+    CurvePoint, DROPS_DEFAULT, DROPS_RANGE, Fitness, POPULATION_RANGE, PlanError, SearchPlan, SearchRecord,
+    UnknownFitness,
 };
 pub use session::{Grown, Origin, Session, SessionError, fingerprint};
