@@ -14,6 +14,8 @@ use egui_plot::{Legend, Line, Plot, PlotPoints};
 const GENERATIONS_SHOWN: u32 = 1000;
 const POPULATION_SHOWN: usize = 200;
 const SECONDS_SHOWN: (f64, f64) = (6.0, 120.0);
+const DROPS_HINT: &str = "A robot scores the smallest distance of its drops: each turned about \
+    the vertical, every second one solved twice as hard";
 
 pub fn search_row(
     ui: &mut egui::Ui,
@@ -36,13 +38,6 @@ pub fn search_row(
                         ui.selectable_value(&mut plan.fitness, f, f.name());
                     }
                 });
-            if plan.fitness == Fitness::Distance {
-                let drops = egui::DragValue::new(&mut plan.drops).range(DROPS_RANGE.0..=DROPS_RANGE.1);
-                ui.add(drops.prefix("smallest of ").suffix(" drops"))
-                    .on_hover_text(
-                        "each drop turned about the vertical, every second one solved twice as hard; a robot scores its smallest distance",
-                    );
-            }
         });
     });
     ui.add_enabled_ui(idle, |ui| {
@@ -56,6 +51,10 @@ pub fn search_row(
                 .range(SECONDS_SHOWN.0..=SECONDS_SHOWN.1)
                 .speed(1.0);
             ui.add(seconds.suffix(" s"));
+            if plan.fitness == Fitness::Distance {
+                let drops = egui::DragValue::new(&mut plan.drops).range(DROPS_RANGE.0..=DROPS_RANGE.1);
+                ui.add(drops.suffix(" drops")).on_hover_text(DROPS_HINT);
+            }
         });
     });
     if plan != searches.plan {
