@@ -10,7 +10,8 @@ use serde::{Deserialize, Serialize};
 pub enum Fitness {
     /// Horizontal distance of the centre of mass from t = 5 s to the end, the smallest of
     /// the plan's drops (each turned about the vertical, every second one solved twice as
-    /// hard); 0 when the robot was unstable or its joints gave way in any of them.
+    /// hard); 0 when the robot was unstable or its joints gave way in any of them. The
+    /// leader's drops are measured again at four times the effort, and that measure stands.
     Distance,
     /// Mean distance to the 15 nearest in the space of the morphology measures.
     Novelty,

@@ -402,6 +402,17 @@ mod tests {
     }
 
     #[test]
+    fn a_solver_fourfold_doubles_its_passes_and_sweeps_and_its_escalation_s() {
+        let fourfold = |text: &str| match text.parse() {
+            Ok(Candidate::Fixed(s)) => Candidate::Fixed(s.fourfold()).to_string(),
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(fourfold("12x12pc30a16x16"), "24x24pc30a32x32");
+        assert_eq!(fourfold("16x16pc30s4"), "32x32pc30s4");
+        assert_eq!(fourfold("mb8x4"), "mb16x8");
+    }
+
+    #[test]
     fn a_misspelt_solver_is_refused() {
         for text in [
             "",

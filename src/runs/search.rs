@@ -41,6 +41,9 @@ pub struct Evaluated {
     /// The joints gave way or the robot was unstable.
     pub flagged: bool,
     pub fitness: f64,
+    /// It led a distance search, so its drops were measured again at four times the effort:
+    /// `distance_m` and `flagged` are that measure's.
+    pub confirmed: bool,
     /// The generation it was born in and its place among that generation's births.
     pub born: u32,
     pub slot: usize,
@@ -102,40 +105,18 @@ pub fn run(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(search.threads.max(1))
         .build();
-    let evaluate_all = |robots: Vec<(Individual, u32, usize)>| -> Result<Vec<Evaluated>, Cancelled> {
-        let go = || {
-            robots
-                .into_par_iter()
-                .map(|(i, born, slot)| {
-                    if watch.cancel.load(Ordering::Relaxed) {
-                        return None;
-                    }
-                    let done = evaluate(search, i, born, slot);
-                    watch.evaluated.fetch_add(1, Ordering::Relaxed);
-                    Some(done)
-                })
-                .collect::<Option<Vec<_>>>()
-                .ok_or(Cancelled)
-        };
-        match &pool {
-            Ok(pool) => pool.install(go),
-            Err(_) => go(),
-        }
-    };
+    let evaluate_all = |robots| on_pool(&pool, || evaluate_each(search, watch, robots));
     let mut archive = Vec::new();
     let mut survivors = evaluate_all(first_generation(search))?;
     let mut evaluations = survivors.len() as u64;
-    score(search.plan.fitness, &mut survivors, &mut archive);
-    survivors.sort_by(ranking);
+    on_pool(&pool, || select(search, watch, &mut survivors, &mut archive))?;
     let mut lines = vec![line(0, evaluations, &survivors, archive.len())];
     each(&lines[0]);
     for generation in 1..=search.plan.generations {
         let children = evaluate_all(children(search, &survivors, generation))?;
         evaluations += children.len() as u64;
         survivors.extend(children);
-        score(search.plan.fitness, &mut survivors, &mut archive);
-        survivors.sort_by(ranking);
-        survivors.truncate(search.plan.population);
+        on_pool(&pool, || select(search, watch, &mut survivors, &mut archive))?;
         lines.push(line(generation, evaluations, &survivors, archive.len()));
         each(lines.last().expect("just pushed"));
     }
@@ -144,6 +125,76 @@ pub fn run(
         survivors,
         archive,
     })
+}
+
+/// `work` on the search's own pool, or on the caller's thread if it could not be built.
+fn on_pool<R: Send>(
+    pool: &Result<rayon::ThreadPool, rayon::ThreadPoolBuildError>,
+    work: impl FnOnce() -> R + Send,
+) -> R {
+    match pool {
+        Ok(pool) => pool.install(work),
+        Err(_) => work(),
+    }
+}
+
+/// Every robot evaluated, in parallel, each counted in `watch` as it is done.
+fn evaluate_each(
+    search: &Search,
+    watch: &Watch,
+    robots: Vec<(Individual, u32, usize)>,
+) -> Result<Vec<Evaluated>, Cancelled> {
+    robots
+        .into_par_iter()
+        .map(|(i, born, slot)| {
+            if watch.cancel.load(Ordering::Relaxed) {
+                return None;
+            }
+            let done = evaluate(search, i, born, slot);
+            watch.evaluated.fetch_add(1, Ordering::Relaxed);
+            Some(done)
+        })
+        .collect::<Option<Vec<_>>>()
+        .ok_or(Cancelled)
+}
+
+/// Parents and children scored and ranked, a distance search's leader confirmed, the best
+/// `population` kept.
+fn select(
+    search: &Search,
+    watch: &Watch,
+    robots: &mut Vec<Evaluated>,
+    archive: &mut Vec<[f64; 8]>,
+) -> Result<(), Cancelled> {
+    score(search.plan.fitness, robots, archive);
+    robots.sort_by(ranking);
+    match search.plan.fitness {
+        Fitness::Distance => confirm_leader(search, watch, robots)?,
+        Fitness::Novelty => {}
+    }
+    robots.truncate(search.plan.population);
+    Ok(())
+}
+
+/// Until the best of the ranked `robots` is one whose distance was confirmed: the best
+/// measured again on the same drops at four times the effort ([`SolverEffort::fourfold`]),
+/// that measure its distance from then on, and the robots ranked again. A gait that only an
+/// unconverged solve gives loses its lead here instead of winning the run; the choice
+/// depends only on the robots, so the run stays the same on any number of threads.
+fn confirm_leader(search: &Search, watch: &Watch, robots: &mut [Evaluated]) -> Result<(), Cancelled> {
+    while let Some(leader) = robots.first_mut().filter(|r| !r.confirmed) {
+        if watch.cancel.load(Ordering::Relaxed) {
+            return Err(Cancelled);
+        }
+        let body = crate::sim::assembly::Assembly::of(&leader.individual.body_plan);
+        let measured = measure(search, search.effort.fourfold(&body), &leader.individual);
+        leader.distance_m = measured.distance_m;
+        leader.flagged = measured.flagged;
+        leader.fitness = distance_fitness(leader);
+        leader.confirmed = true;
+        robots.sort_by(ranking);
+    }
+    Ok(())
 }
 
 /// The seed of generation `generation`'s draws.
@@ -205,33 +256,50 @@ fn ranking(a: &Evaluated, b: &Evaluated) -> std::cmp::Ordering {
 /// ([`Dropping`]: turned, every second one solved harder; the same app, plugins and pad as
 /// `effort` runs a robot alone): its distance the smallest of them, flagged if any drop was.
 pub fn evaluate(search: &Search, individual: Individual, born: u32, slot: usize) -> Evaluated {
-    let n = search.plan.drops_run();
-    let drops: Vec<Dropped> = (0..n)
-        .map(|k| {
-            let dropping = Dropping::nth(search.effort, &individual, k, n);
-            let mut app = alone_app(search.settings, individual.clone(), dropping);
-            run_steps(&mut app, steps_in(search.plan.seconds));
-            let (_, m) = measured_robots(app.world_mut())[0];
-            Dropped {
-                distance_m: f64::from(m.displacement_m),
-                flagged: m.unstable() || m.joints_gave_way(),
-            }
-        })
-        .collect();
+    let measured = measure(search, search.effort, &individual);
     Evaluated {
         individual,
-        distance_m: drops.iter().map(|d| d.distance_m).fold(f64::INFINITY, f64::min),
-        flagged: drops.iter().any(|d| d.flagged),
+        distance_m: measured.distance_m,
+        flagged: measured.flagged,
         fitness: 0.0,
+        confirmed: false,
         born,
         slot,
     }
 }
 
-/// What one drop of an evaluation measured.
-struct Dropped {
+/// The plan's drops of `individual` solved at `effort` (in parallel): the smallest distance,
+/// flagged if any drop was.
+fn measure(search: &Search, effort: SolverEffort, individual: &Individual) -> Measured {
+    let n = search.plan.drops_run();
+    let drops: Vec<Measured> = (0..n)
+        .into_par_iter()
+        .map(|k| {
+            let dropping = Dropping::nth(effort, individual, k, n);
+            let mut app = alone_app(search.settings, individual.clone(), dropping);
+            run_steps(&mut app, steps_in(search.plan.seconds));
+            let (_, m) = measured_robots(app.world_mut())[0];
+            Measured {
+                distance_m: f64::from(m.displacement_m),
+                flagged: m.unstable() || m.joints_gave_way(),
+            }
+        })
+        .collect();
+    Measured {
+        distance_m: drops.iter().map(|d| d.distance_m).fold(f64::INFINITY, f64::min),
+        flagged: drops.iter().any(|d| d.flagged),
+    }
+}
+
+/// What the drops of an evaluation measured: each one's, or the smallest distance of all.
+struct Measured {
     distance_m: f64,
     flagged: bool,
+}
+
+/// A distance search's fitness: the distance, 0 when flagged.
+fn distance_fitness(r: &Evaluated) -> f64 {
+    if r.flagged { 0.0 } else { r.distance_m }
 }
 
 /// Every robot's fitness: its distance (0 when flagged), or its novelty against the others
@@ -240,7 +308,7 @@ fn score(fitness: Fitness, robots: &mut [Evaluated], archive: &mut Vec<[f64; 8]>
     match fitness {
         Fitness::Distance => {
             for r in robots.iter_mut() {
-                r.fitness = if r.flagged { 0.0 } else { r.distance_m };
+                r.fitness = distance_fitness(r);
             }
         }
         Fitness::Novelty => {

@@ -209,6 +209,24 @@ impl Solver {
         }
     }
 
+    /// The same with twice the passes and twice the sweeps, its escalation's too: about four
+    /// times the work, what confirms a search's leader.
+    pub const fn fourfold(self) -> Solver {
+        let escalation = match self.escalation {
+            Some(e) => Some(Escalation {
+                passes: 2 * e.passes,
+                sweeps: 2 * e.sweeps,
+            }),
+            None => None,
+        };
+        Solver {
+            passes: 2 * self.passes,
+            sweeps: 2 * self.sweeps,
+            escalation,
+            ..self
+        }
+    }
+
     /// Sets `parameters` to the passes and sweeps this solver takes at `pace`.
     pub fn pace(self, parameters: &mut IntegrationParameters, pace: Pace) {
         let (passes, sweeps) = match (self.escalation, pace) {
@@ -266,6 +284,11 @@ impl SolverEffort {
             SolverEffort::ByRobot => SolverEffort::needed(assembly),
             SolverEffort::Fixed(solver) => solver,
         }
+    }
+
+    /// Four times the effort for `assembly` ([`Solver::fourfold`]), the same for every robot.
+    pub fn fourfold(self, assembly: &Assembly) -> SolverEffort {
+        SolverEffort::Fixed(self.solver(assembly).fourfold())
     }
 
     /// The solver that keeps a robot's hinges within 0.05 rad of their stops and 1 cm of their

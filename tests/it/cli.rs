@@ -993,9 +993,9 @@ fn a_version_1_genome_opens_as_the_oscillator_and_stays_as_it_was() {
     assert_eq!(std::fs::read(PANIC_GENOME).unwrap(), before, "unchanged on disk");
 }
 
-/// `evolve --solver C` scores each robot as `effort --solver C --drops 3` runs it alone (its
-/// smallest distance of the three turned drops), and its best genome says which solver it
-/// was chosen by.
+/// `evolve --solver C` names C in its best genome, whose fitness is what `effort --drops 3`
+/// measures alone at four times C (the leader's distance is confirmed so: the smallest of
+/// the three turned drops).
 #[test]
 fn evolve_under_a_candidate_solver_scores_as_effort_measures_it() {
     let dir = Scratch::new(&format!("cli-{}", line!()));
@@ -1028,7 +1028,7 @@ fn evolve_under_a_candidate_solver_scores_as_effort_measures_it() {
         "--seconds",
         "6",
         "--solver",
-        "4x1",
+        "8x2",
         "--drops",
         "3",
         "--json",

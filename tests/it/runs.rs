@@ -124,9 +124,10 @@ fn the_farthest_grn_lineage_of_seed_1_keeps_its_joints() {
     the_farthest_lineage_of_seed_1_keeps_its_joints(Controller::Grn);
 }
 
-/// A robot's distance fitness is the smaller displacement of its two drops (the second
-/// turned by half a turn and solved twice as hard) when run alone as `effort` runs it, bit
-/// for bit; a search gives the same curve and survivors on one thread and on two.
+/// A search gives the same curve and survivors on one thread and on two; its leader's
+/// distance fitness is the smaller displacement of its two drops (the second turned by half
+/// a turn and solved twice as hard) at four times the rule's effort, bit for bit as the
+/// robot runs alone, and not what the rule gives.
 #[test]
 fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim() {
     use watchmaker::breeding::SearchPlan;
@@ -160,9 +161,10 @@ fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim
             (b.individual.genome.fingerprint(), b.fitness.to_bits())
         );
     }
-    // Its distance is the smaller of its two drops, the second turned by half a turn and
-    // solved with twice the passes the rule picks for it.
+    // Its distance is the smaller of its two drops at fourfold the rule, the second turned
+    // by half a turn and solved with twice those passes.
     let best = &one.survivors[0];
+    assert!(best.confirmed, "the leader is confirmed");
     let drop = |turn: f32, effort: SolverEffort| {
         let alone = Population::from_individuals(search(1).settings, vec![best.individual.clone()]);
         let mut app = watchmaker::sim::headless_app_on(alone, 1);
@@ -175,14 +177,21 @@ fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim
     let rule = SolverEffort::needed(&watchmaker::sim::assembly::Assembly::of(
         &best.individual.body_plan,
     ));
-    let unturned = drop(0.0, SolverEffort::ByRobot);
-    let turned = drop(std::f32::consts::PI, SolverEffort::Fixed(rule.twice()));
+    let unturned = drop(0.0, SolverEffort::Fixed(rule.fourfold()));
+    let turned = drop(std::f32::consts::PI, SolverEffort::Fixed(rule.fourfold().twice()));
     assert_ne!(
         unturned.to_bits(),
         turned.to_bits(),
         "a turned drop is another trajectory"
     );
     assert_eq!(best.distance_m.to_bits(), unturned.min(turned).to_bits());
+    let by_rule =
+        drop(0.0, SolverEffort::ByRobot).min(drop(std::f32::consts::PI, SolverEffort::Fixed(rule.twice())));
+    assert_ne!(
+        by_rule.to_bits(),
+        best.distance_m.to_bits(),
+        "the rule's measure is replaced"
+    );
     assert!(
         one.lines.windows(2).all(|w| w[1].best >= w[0].best),
         "(mu + lambda) keeps the best"
