@@ -391,25 +391,17 @@ mod tests {
     }
 
     #[test]
-    fn a_solver_twice_over_doubles_its_passes_and_its_escalation_s() {
-        let twice = |text: &str| match text.parse() {
-            Ok(Candidate::Fixed(s)) => Candidate::Fixed(s.twice()).to_string(),
+    fn a_solver_twice_over_doubles_its_passes_and_fourfold_its_sweeps_too_escalation_included() {
+        let apply = |text: &str, times: fn(Solver) -> Solver| match text.parse() {
+            Ok(Candidate::Fixed(s)) => Candidate::Fixed(times(s)).to_string(),
             other => panic!("{other:?}"),
         };
-        assert_eq!(twice("12x12pc30a16x16"), "24x12pc30a32x16");
-        assert_eq!(twice("16x16pc30s4"), "32x16pc30s4");
-        assert_eq!(twice("mb8x4"), "mb16x4");
-    }
-
-    #[test]
-    fn a_solver_fourfold_doubles_its_passes_and_sweeps_and_its_escalation_s() {
-        let fourfold = |text: &str| match text.parse() {
-            Ok(Candidate::Fixed(s)) => Candidate::Fixed(s.fourfold()).to_string(),
-            other => panic!("{other:?}"),
-        };
-        assert_eq!(fourfold("12x12pc30a16x16"), "24x24pc30a32x32");
-        assert_eq!(fourfold("16x16pc30s4"), "32x32pc30s4");
-        assert_eq!(fourfold("mb8x4"), "mb16x8");
+        assert_eq!(apply("12x12pc30a16x16", Solver::twice), "24x12pc30a32x16");
+        assert_eq!(apply("16x16pc30s4", Solver::twice), "32x16pc30s4");
+        assert_eq!(apply("mb8x4", Solver::twice), "mb16x4");
+        assert_eq!(apply("12x12pc30a16x16", Solver::fourfold), "24x24pc30a32x32");
+        assert_eq!(apply("16x16pc30s4", Solver::fourfold), "32x32pc30s4");
+        assert_eq!(apply("mb8x4", Solver::fourfold), "mb16x8");
     }
 
     #[test]
