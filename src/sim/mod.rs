@@ -118,11 +118,7 @@ impl Dropping {
     pub fn nth(effort: physics::SolverEffort, individual: &Individual, k: u32, n: u32) -> Dropping {
         let effort = match k % 2 {
             0 => effort,
-            _ => physics::SolverEffort::Fixed(
-                effort
-                    .solver(&assembly::Assembly::of(&individual.body_plan))
-                    .twice(),
-            ),
+            _ => effort.twice(&assembly::Assembly::of(&individual.body_plan)),
         };
         Dropping {
             effort,

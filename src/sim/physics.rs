@@ -195,33 +195,28 @@ impl Solver {
     /// The same with twice the passes, its escalation's too: a second opinion on a
     /// trajectory at about twice the cost (a search's odd drops).
     pub const fn twice(self) -> Solver {
-        let escalation = match self.escalation {
-            Some(e) => Some(Escalation {
-                passes: 2 * e.passes,
-                sweeps: e.sweeps,
-            }),
-            None => None,
-        };
-        Solver {
-            passes: 2 * self.passes,
-            escalation,
-            ..self
-        }
+        self.times(2, 1)
     }
 
     /// The same with twice the passes and twice the sweeps, its escalation's too: about four
     /// times the work, what confirms a search's leader.
     pub const fn fourfold(self) -> Solver {
+        self.times(2, 2)
+    }
+
+    /// The same with `passes` times the passes and `sweeps` times the sweeps, at its base
+    /// pace and its escalation's alike.
+    const fn times(self, passes: usize, sweeps: usize) -> Solver {
         let escalation = match self.escalation {
             Some(e) => Some(Escalation {
-                passes: 2 * e.passes,
-                sweeps: 2 * e.sweeps,
+                passes: passes * e.passes,
+                sweeps: sweeps * e.sweeps,
             }),
             None => None,
         };
         Solver {
-            passes: 2 * self.passes,
-            sweeps: 2 * self.sweeps,
+            passes: passes * self.passes,
+            sweeps: sweeps * self.sweeps,
             escalation,
             ..self
         }
@@ -286,7 +281,12 @@ impl SolverEffort {
         }
     }
 
-    /// Four times the effort for `assembly` ([`Solver::fourfold`]), the same for every robot.
+    /// Twice the effort for `assembly` ([`Solver::twice`]).
+    pub fn twice(self, assembly: &Assembly) -> SolverEffort {
+        SolverEffort::Fixed(self.solver(assembly).twice())
+    }
+
+    /// Four times the effort for `assembly` ([`Solver::fourfold`]).
     pub fn fourfold(self, assembly: &Assembly) -> SolverEffort {
         SolverEffort::Fixed(self.solver(assembly).fourfold())
     }
