@@ -8,7 +8,7 @@
 
 use super::population::{Outsider, Population, Settings, SettingsError};
 use super::search::{PlanError, SearchRecord};
-use crate::model::GENERATION_SIZE;
+use crate::model::{Controller, GENERATION_SIZE};
 use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, VecDeque};
 
@@ -202,6 +202,18 @@ impl Session {
         }
         path.reverse();
         path
+    }
+
+    /// Every controller the session names: its generations' and its outsiders'.
+    pub fn controllers(&self) -> impl Iterator<Item = Controller> + '_ {
+        self.nodes.iter().flat_map(|node| {
+            let outsiders = match &node.origin {
+                Origin::Loaded { genomes, .. } => genomes.as_slice(),
+                Origin::Searched { run, .. } => run.genomes.as_slice(),
+                Origin::Random | Origin::Evolved { .. } => &[],
+            };
+            std::iter::once(node.settings.controller).chain(outsiders.iter().map(|o| o.controller))
+        })
     }
 
     /// Every node's parent comes before it, and `current` and every pick exist.

@@ -317,7 +317,8 @@ pub struct CompareArgs {
 #[derive(Args, Debug)]
 pub struct ControlArgs {
     /// What drives the hinges: oscillator (the paper's square wave, the default), grn (the
-    /// robot's own GRN in each hinge) or sine (a sinusoid per hinge from its birth state).
+    /// robot's own GRN in each hinge), sine (a sinusoid per hinge from its birth state) or
+    /// sensing (the GRN reading its hinge's angle, touch and neighbours).
     #[arg(long)]
     pub controller: Option<Controller>,
     /// The genomes: grn (the paper's, grown by development) or direct (SPEC 11's tree of

@@ -106,6 +106,9 @@ pub struct Step {
 pub struct Blueprint {
     /// What drives the hinges: the servo program a builder writes.
     pub controller: Controller,
+    /// Whether that program reads the body (Sensing: angles, touch, neighbours), so no table
+    /// of targets can stand for it.
+    pub program_depends_on_body: bool,
     pub blocks: Vec<BlockRow>,
     pub hinges: Vec<HingeRow>,
     pub latches: Vec<LatchRow>,
@@ -122,6 +125,7 @@ impl Blueprint {
         let pieces = steps.iter().map(|s| s.piece).max().unwrap_or(0);
         Blueprint {
             controller: Controller::Oscillator,
+            program_depends_on_body: false,
             blocks: blocks(plan),
             hinges: hinges(plan),
             parts: parts(plan, latches.len()),
@@ -137,6 +141,7 @@ impl Blueprint {
     /// (birth order): the sinusoids' amplitudes and phases go into the hinge rows.
     pub fn driven_by(mut self, controller: Controller, drives: &[HingeDrive]) -> Blueprint {
         self.controller = controller;
+        self.program_depends_on_body = reads_body(controller);
         for (row, drive) in self.hinges.iter_mut().zip(drives) {
             if let HingeDrive::Sine(s) = drive {
                 row.amplitude_rad = Some(s.amplitude_rad);
@@ -144,6 +149,14 @@ impl Blueprint {
             }
         }
         self
+    }
+}
+
+/// Whether `controller`'s targets depend on what the body does.
+pub fn reads_body(controller: Controller) -> bool {
+    match controller {
+        Controller::Sensing => true,
+        Controller::Oscillator | Controller::Grn | Controller::Sine => false,
     }
 }
 

@@ -107,7 +107,8 @@ fn targets_csv(plan: &BodyPlan, drives: Vec<HingeDrive>) -> Vec<u8> {
 /// Writes the whole bundle for `saved` into `folder` as `<name>.ron`, `<name>.json`,
 /// `<name>-blueprint.json`, `<name>-blocks.csv`, `<name>-hinges.csv`, `<name>-latches.csv`,
 /// `<name>-parts.txt`, `<name>-steps.txt`, `<name>.glb` and `<name>.stl`, and for a robot not
-/// driven by sinusoids (whose amplitudes and phases are in the hinge rows) `<name>-targets.csv`,
+/// driven by sinusoids (whose amplitudes and phases are in the hinge rows) nor by its senses
+/// (whose targets depend on its motion) `<name>-targets.csv`,
 /// never replacing a file; returns the paths written. `growth` and `plan` are what `saved`
 /// grows into.
 pub fn write_bundle(
@@ -116,7 +117,7 @@ pub fn write_bundle(
     saved: &SavedGenome,
     (grown, plan): (&Developed, &BodyPlan),
 ) -> Result<Vec<PathBuf>, ExportError> {
-    let drives = || grown.drives(saved.controller);
+    let drives = || grown.drives(saved.controller, plan);
     let b = Blueprint::of(plan).driven_by(saved.controller, &drives());
     let glb = mesh::glb(plan).map_err(|source| ExportError::Mesh {
         path: folder.join(format!("{name}.glb")).display().to_string(),
@@ -143,7 +144,8 @@ pub fn write_bundle(
         (format!("{name}.glb"), glb),
         (format!("{name}.stl"), mesh::stl(plan)),
     ];
-    if saved.controller != Controller::Sine {
+    // The sinusoids are in the hinge rows; Sensing's targets exist only in a run.
+    if saved.controller != Controller::Sine && !blueprint::reads_body(saved.controller) {
         files.push((format!("{name}-targets.csv"), targets_csv(plan, drives())));
     }
     files

@@ -3,7 +3,7 @@
 //! and so are the parameters.
 
 use super::disk::{FileError, write_new};
-use super::text::{Format, ParseError, Peek, load_with, parse, peek, to_text};
+use super::text::{Format, ParseError, Peek, Versions, load_with, parse, peek, to_text};
 use crate::model::{
     Block, BlockCounts, BodyPlan, Controller, DevParams, Developed, DirectGenome, Encoding, Genotype,
     GrnGenome, GrowthStep, Morphology, default_max_modules,
@@ -11,10 +11,21 @@ use crate::model::{
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// Version of the genome format this app writes and the newest it reads. Version 2 added the
-/// controller (a version-1 file means the oscillator), version 3 the encoding and the module
-/// limit (a file without them holds a GRN genome).
-pub const FORMAT_VERSION: u32 = 3;
+/// The newest version of the genome format this app reads. Version 2 added the controller
+/// (a version-1 file means the oscillator), version 3 the encoding and the module limit (a
+/// file without them holds a GRN genome), version 4 the Sensing controller: a genome is
+/// written at 4 only when it names Sensing, at 3 otherwise.
+pub const FORMAT_VERSION: u32 = 4;
+
+const VERSIONS: Versions = Versions {
+    before_sensing: 3,
+    sensing: 4,
+};
+
+/// The version a genome of `controller` is written at.
+pub fn written_version(controller: Controller) -> u32 {
+    VERSIONS.written(std::iter::once(controller))
+}
 
 /// Where a genome came from, so a lineage can be traced and replayed.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -108,12 +119,13 @@ impl Serialize for SavedGenome {
 
 impl SavedGenome {
     pub fn new(genome: Genotype, params: DevParams, controller: Controller, provenance: Provenance) -> Self {
+        let controller = genome.controller(controller);
         SavedGenome {
-            format_version: FORMAT_VERSION,
+            format_version: written_version(controller),
             max_steps: params.max_steps,
             max_stem_cells: params.max_stem_cells,
             max_modules: params.max_modules,
-            controller: genome.controller(controller),
+            controller,
             provenance,
             genome,
         }
@@ -223,6 +235,7 @@ pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, ParseErro
     if saved.format_version == 0 {
         return Err(ParseError::VersionZero);
     }
+    VERSIONS.check(saved.format_version, std::iter::once(saved.controller))?;
     // The one place development parameters from outside are checked.
     saved.params().validate()?;
     Ok(saved)
@@ -319,6 +332,20 @@ mod tests {
     }
 
     #[test]
+    fn only_a_sensing_genome_is_written_at_version_4() {
+        let sensing = SavedGenome::new(
+            saved(5).genome,
+            DevParams::default(),
+            Controller::Sensing,
+            Provenance::new(),
+        );
+        let text = to_text(&sensing, Format::Ron);
+        assert!(text.contains("format_version: 4") && text.contains("controller: Sensing"));
+        assert_eq!(parse_genome(&text, Format::Ron).unwrap(), sensing);
+        assert!(to_text(&saved(5), Format::Ron).contains("format_version: 3"));
+    }
+
+    #[test]
     fn json_field_names_are_the_spec_ones() {
         let g = Genotype::Grn(GrnGenome::random(&mut seeded_rng(1)));
         let (grown, plan) = g.develop(DevParams::default());
@@ -401,9 +428,14 @@ mod tests {
         vec![
             (good[..good.len() / 2].to_string(), Format::Ron, "line "),
             (
-                swap_first(&good, "format_version: 3", "format_version: 4"),
+                swap_first(&good, "format_version: 3", "format_version: 5"),
                 Format::Ron,
-                "format_version 4 is newer",
+                "format_version 5 is newer",
+            ),
+            (
+                swap_first(&good, "controller: Oscillator", "controller: Sensing"),
+                Format::Ron,
+                "the sensing controller needs format_version 4, and this file says 3",
             ),
             (
                 swap_first(&json, "\"format_version\": 3", "\"format_version\": 9"),

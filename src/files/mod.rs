@@ -13,7 +13,9 @@ pub use disk::{
     FileError, FileProblem, MAX_FILE_BYTES, create_new_dir, read_text, utc_timestamp, write_new,
     write_replacing,
 };
-pub use genome_file::{Development, FORMAT_VERSION, Provenance, SavedGenome, load, parse_genome, save_new};
+pub use genome_file::{
+    Development, FORMAT_VERSION, Provenance, SavedGenome, load, parse_genome, save_new, written_version,
+};
 pub use saved_genomes::SAVED_GENOMES_DIR;
 pub use session_file::{SESSION_FORMAT_VERSION, load_session, parse_session, save_new_session, save_session};
 pub use text::{Format, ParseError, parse, to_text};

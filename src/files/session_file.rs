@@ -2,15 +2,21 @@
 //! atomically after every change and checked whole when read.
 
 use super::disk::{FileError, write_new, write_replacing};
-use super::text::{Format, ParseError, load_with, parse, peek, to_text};
+use super::text::{Format, ParseError, Versions, load_with, parse, peek, to_text};
 use crate::breeding::Session;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// Version of the session format this app writes and the newest it reads. Version 2 added
-/// the controller and the moving-hinge minimum to the settings (a version-1 file means the
-/// oscillator and a minimum of 1); version 3 the generations of automated runs.
-pub const SESSION_FORMAT_VERSION: u32 = 3;
+/// The newest version of the session format this app reads. Version 2 added the controller
+/// and the moving-hinge minimum to the settings (a version-1 file means the oscillator and a
+/// minimum of 1); version 3 the generations of automated runs; version 4 the Sensing
+/// controller: a session is written at 4 only when it names Sensing, at 3 otherwise.
+pub const SESSION_FORMAT_VERSION: u32 = 4;
+
+const VERSIONS: Versions = Versions {
+    before_sensing: 3,
+    sensing: 4,
+};
 
 /// A session file: the breeding session's tree of generations (see `sim::session`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -30,6 +36,7 @@ pub fn parse_session(text: &str, format: Format) -> Result<Session, ParseError> 
     if file.format_version == 0 {
         return Err(ParseError::VersionZero);
     }
+    VERSIONS.check(file.format_version, file.session.controllers())?;
     file.session.check()?;
     Ok(file.session)
 }
@@ -50,7 +57,7 @@ pub fn save_new_session(path: &Path, session: &Session) -> Result<PathBuf, FileE
 
 fn session_text(session: &Session) -> String {
     let file = SessionFile {
-        format_version: SESSION_FORMAT_VERSION,
+        format_version: VERSIONS.written(session.controllers()),
         app_version: env!("CARGO_PKG_VERSION").into(),
         session: session.clone(),
     };

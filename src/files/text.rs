@@ -4,7 +4,7 @@
 
 use super::disk::{FileError, read_text};
 use crate::breeding::SessionError;
-use crate::model::{Encoding, ParamsError};
+use crate::model::{Controller, Encoding, ParamsError};
 use serde::de::{DeserializeOwned, IgnoredAny};
 use serde::{Deserialize, Deserializer, Serialize};
 use std::path::Path;
@@ -45,6 +45,12 @@ pub enum ParseError {
     Newer { found: u64, newest: u32 },
     #[error("format_version 0 is not a Watchmaker format")]
     VersionZero,
+    #[error("the {controller} controller needs format_version {needs}, and this file says {found}")]
+    OlderThanController {
+        controller: Controller,
+        found: u32,
+        needs: u32,
+    },
     /// A syntax or value error, located by line and column (RON) or field path (JSON).
     #[error("{0}")]
     Invalid(String),
@@ -52,6 +58,41 @@ pub enum ParseError {
     Params(#[from] ParamsError),
     #[error(transparent)]
     Session(#[from] SessionError),
+}
+
+/// A format's versions around the Sensing controller: a document is written at the older
+/// one unless it names Sensing, so that older Watchmakers still open it, and one read must
+/// not name Sensing below the version that added it.
+pub(super) struct Versions {
+    pub before_sensing: u32,
+    pub sensing: u32,
+}
+
+impl Versions {
+    /// The version a document naming `controllers` is written at.
+    pub fn written(&self, mut controllers: impl Iterator<Item = Controller>) -> u32 {
+        if controllers.any(|c| c == Controller::Sensing) {
+            self.sensing
+        } else {
+            self.before_sensing
+        }
+    }
+
+    /// A document of version `found` naming `controllers` names none its version lacks.
+    pub fn check(
+        &self,
+        found: u32,
+        mut controllers: impl Iterator<Item = Controller>,
+    ) -> Result<(), ParseError> {
+        if found < self.sensing && controllers.any(|c| c == Controller::Sensing) {
+            return Err(ParseError::OlderThanController {
+                controller: Controller::Sensing,
+                found,
+                needs: self.sensing,
+            });
+        }
+        Ok(())
+    }
 }
 
 /// Just enough of a document to decide how to read the rest.

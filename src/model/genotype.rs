@@ -4,7 +4,7 @@
 //! its growth.
 
 use super::body::BodyPlan;
-use super::control::{Controller, HingeDrive, Sinusoid};
+use super::control::{Controller, HingeDrive, Neighbours, Sinusoid};
 use super::direct::{DirectGenome, Laid, mutate_direct};
 use super::grn::{ActionTable, GrnGenome, Growth, GrowthError, Organism, develop, mutate};
 use super::params::{DevParams, MutationRate};
@@ -230,10 +230,16 @@ impl Developed {
         }
     }
 
-    /// The drive of every hinge, in body-plan order.
-    pub fn drives(&self, chosen: Controller) -> Vec<HingeDrive> {
+    /// The drive of every hinge of its body `plan`, in body-plan order.
+    pub fn drives(&self, chosen: Controller, plan: &BodyPlan) -> Vec<HingeDrive> {
         match self {
-            Developed::Grn { genome, growth } => HingeDrive::grown(chosen, genome, growth),
+            Developed::Grn { genome, growth } => {
+                let neighbours = match chosen {
+                    Controller::Sensing => Neighbours::of(plan),
+                    Controller::Oscillator | Controller::Grn | Controller::Sine => Neighbours::default(),
+                };
+                HingeDrive::grown(chosen, genome, growth, &neighbours)
+            }
             Developed::Direct { genome, laid, .. } => genome
                 .sinusoids(laid)
                 .into_iter()
@@ -320,7 +326,7 @@ mod tests {
     fn a_direct_robot_drives_each_expressed_servo_with_its_own_sinusoid() {
         let g = Genotype::random(Encoding::Direct, &mut seeded_rng(3));
         let (grown, plan) = g.grow(DevParams::default());
-        let drives = grown.drives(Controller::Oscillator);
+        let drives = grown.drives(Controller::Oscillator, &plan);
         assert_eq!(drives.len(), plan.hinges().len());
         assert!(drives.iter().all(|d| matches!(d, HingeDrive::Sine(_))));
         assert_eq!(g.controller(Controller::Grn), Controller::Sine);

@@ -199,7 +199,7 @@ impl Individual {
 
     /// The drive of each of its hinges (body-plan order) when `controller` is chosen.
     pub fn drives(&self, controller: Controller) -> Vec<HingeDrive> {
-        self.genome.drives(controller)
+        self.genome.drives(controller, &self.body_plan)
     }
 }
 

@@ -31,7 +31,7 @@ impl ControlDocument {
     /// Every hinge of `growth`'s body at every tick of `seconds` from t = 5 s.
     pub fn of(controller: Controller, grown: &Developed, plan: &BodyPlan, seconds: f64) -> Self {
         let controller = grown.controller(controller);
-        let drives = || grown.drives(controller);
+        let drives = || grown.drives(controller, plan);
         let targets = model::tick_targets(drives(), seconds);
         let moving = model::moving(drives());
         let motors = plan.motors_per_hinge();

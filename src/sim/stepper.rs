@@ -10,14 +10,16 @@ use super::arena::{Hinge, Robot, RobotParts, Segment};
 use super::clock::SimClock;
 use super::controller::HingeControl;
 use super::monitor::{self, RobotMeasure, Strain};
-use super::physics::{ESCALATION_HOLD_STEPS, PHYSICS_HZ, Pace, Solver, aimed_at, drive};
+use super::physics::{ESCALATION_HOLD_STEPS, Ground, PHYSICS_HZ, Pace, Solver, aimed_at, drive};
+use crate::model::{BodyReading, SensingHinge, sense_and_tick};
 use bevy::prelude::*;
 use bevy::tasks::ComputeTaskPool;
 use bevy_rapier3d::prelude::*;
 use bevy_rapier3d::rapier::dynamics::{
     ImpulseJointHandle, IntegrationParameters, MultibodyJointHandle, RigidBodyHandle,
 };
-use std::collections::HashMap;
+use bevy_rapier3d::rapier::geometry::ColliderHandle;
+use std::collections::{HashMap, HashSet};
 use std::ops::Range;
 
 /// Physics steps a headless run takes per `App::update()` at most (the window takes what
@@ -40,11 +42,12 @@ impl Default for StepThreads {
 }
 
 /// A robot's Rapier handles, read once its bodies and joints are in its world: its segments'
-/// bodies by segment index, and its actuated hinges' joints.
+/// bodies by segment index, its actuated hinges' joints and its ground's collider.
 #[derive(Component, Debug)]
 pub struct Links {
     bodies: Vec<RigidBodyHandle>,
     drives: Vec<Drive>,
+    ground: ColliderHandle,
 }
 
 /// An actuated hinge as the controller drives it.
@@ -54,6 +57,8 @@ struct Drive {
     /// The joint runs from the moving segment to the base one: its target is negated.
     reversed: bool,
     joint: JointHandle,
+    /// The segments it joins, base first.
+    segments: [usize; 2],
 }
 
 /// Where a world stands with its solver's escalation: its pace, the step from which it goes
@@ -133,9 +138,14 @@ fn link(
     hinges: Query<(&Hinge, &ChildOf)>,
     impulse: Query<&RapierImpulseJointHandle>,
     multibody: Query<&RapierMultibodyJointHandle>,
+    grounds: Query<(&RapierContextEntityLink, &RapierColliderHandle), With<Ground>>,
     mut commands: Commands,
 ) {
+    let ground_of: HashMap<Entity, ColliderHandle> = grounds.iter().map(|(w, c)| (w.0, c.0)).collect();
     for (entity, robot, solver, mut world_bodies, parts) in &mut robots {
+        let Some(&ground) = ground_of.get(&entity) else {
+            continue;
+        };
         let parts: Vec<Entity> = parts.map(|p| p.iter().collect()).unwrap_or_default();
         let mut bodies = vec![None; robot.assembly.segments.len()];
         for (segment, handle) in segments.iter_many(&parts) {
@@ -150,10 +160,12 @@ fn link(
                     (_, Ok(j)) => JointHandle::Multibody(j.0),
                     _ => return None,
                 };
+                let j = robot.assembly.joints.iter().find(|j| j.hinge == h.hinge)?;
                 Some(Drive {
                     hinge: h.hinge,
                     reversed: h.reversed,
                     joint,
+                    segments: [j.base, j.moving],
                 })
             })
             .collect();
@@ -165,9 +177,14 @@ fn link(
                     body.set_allow_fast_rotation(solver.fast_rotation);
                 }
             }
-            commands
-                .entity(entity)
-                .insert((Links { bodies, drives }, Escalated::default()));
+            commands.entity(entity).insert((
+                Links {
+                    bodies,
+                    drives,
+                    ground,
+                },
+                Escalated::default(),
+            ));
         }
     }
 }
@@ -279,6 +296,7 @@ fn step_world(item: WorldItem, mut controls: Vec<Mut<HingeControl>>, steps: Rang
         if !healthy(&bodies, links) {
             return m.freeze(&mut bodies.bodies, &links.bodies, t);
         }
+        sense(&world, &colliders, links, &m, &mut controls, step);
         drive_hinges(&mut joints, links, &mut controls, step);
         e.set_pace(*solver, &mut world.integration_parameters, step);
         world.step_simulation(
@@ -300,6 +318,43 @@ fn step_world(item: WorldItem, mut controls: Vec<Mut<HingeControl>>, steps: Rang
         let strain = m.record(robot, monitor::poses(&bodies.bodies, &links.bodies), after);
         e.strained(step, strain);
     }
+}
+
+/// The Sensing tick due at `step`, if any (SPEC 12): every hinge reads its angle as the
+/// monitor measured it after the last step, signed as its targets, and whether either of its
+/// bodies touches the ground.
+fn sense(
+    world: &RapierContextSimulation,
+    colliders: &RapierContextColliders,
+    links: &Links,
+    m: &RobotMeasure,
+    controls: &mut [Mut<HingeControl>],
+    step: u64,
+) {
+    let due = |c: &Mut<HingeControl>| c.drive.sensing().is_some_and(|s| s.due(step));
+    if !controls.iter().any(due) {
+        return;
+    }
+    let touching: HashSet<RigidBodyHandle> = world
+        .narrow_phase
+        .contact_pairs_with(links.ground)
+        .filter(|pair| pair.has_any_active_contact())
+        .flat_map(|pair| [pair.collider1, pair.collider2])
+        .filter_map(|c| colliders.colliders.get(c).and_then(|c| c.parent()))
+        .collect();
+    let segments: HashMap<usize, [usize; 2]> = links.drives.iter().map(|d| (d.hinge, d.segments)).collect();
+    let reading = |hinge: usize, _: &SensingHinge| BodyReading {
+        angle_rad: f64::from(m.angle_rad.get(hinge).copied().unwrap_or(0.0)),
+        touch: segments[&hinge]
+            .iter()
+            .any(|&s| touching.contains(&links.bodies[s])),
+    };
+    let drives = links
+        .drives
+        .iter()
+        .map(|d| d.hinge)
+        .zip(controls.iter_mut().map(|c| &mut c.drive));
+    sense_and_tick(drives, step, reading);
 }
 
 fn healthy(bodies: &RapierRigidBodySet, links: &Links) -> bool {

@@ -283,3 +283,36 @@ fn grown_generations_beyond_the_last_64_are_forgotten_and_regrown_on_demand() {
         "its path is kept"
     );
 }
+
+/// A lineage bred under Sensing is written at format_version 4 (older Watchmakers refuse it
+/// in one line), reopens and regrows the same nine robots; a version-3 file naming Sensing
+/// is refused.
+#[test]
+fn a_session_bred_under_sensing_saves_at_version_4_and_regrows_the_same_robots() {
+    let dir = Scratch::new("session-sensing");
+    let mut p = Population::random(Settings {
+        controller: Controller::Sensing,
+        ..Settings::default()
+    });
+    let mut session = Session::start(&p);
+    evolve(&mut session, &mut p, 2);
+    let path = dir.path().join("sensing.ron");
+    save_session(&path, &session).unwrap();
+    let text = fs::read_to_string(&path).unwrap();
+    assert!(text.contains("format_version: 4") && text.contains("controller: Sensing"));
+    let back = load_session(&path).unwrap();
+    assert_eq!(back, session);
+    let regrown = back.regrow(1).unwrap();
+    assert_eq!(regrown.settings.controller, Controller::Sensing);
+    for (a, b) in regrown.robots().iter().zip(p.robots()) {
+        assert_eq!((&a.genome, &a.body_plan), (&b.genome, &b.body_plan));
+    }
+    let older = dir.path().join("older.ron");
+    fs::write(&older, text.replacen("format_version: 4", "format_version: 3", 1)).unwrap();
+    let refused = load_session(&older).unwrap_err().to_string();
+    assert!(
+        refused.contains("the sensing controller needs format_version 4"),
+        "{refused}"
+    );
+    assert!(!refused.contains('\n'), "{refused}");
+}

@@ -297,8 +297,8 @@ fn bad_files_give_one_line_naming_the_problem_and_no_panic() {
         ),
         (
             "newer.json",
-            edited(&|d| d["format_version"] = 4.into()),
-            "format_version 4 is newer than this Watchmaker reads (3)",
+            edited(&|d| d["format_version"] = 5.into()),
+            "format_version 5 is newer than this Watchmaker reads (4)",
         ),
         (
             "tag300.json",
@@ -1125,4 +1125,63 @@ fn evolve_writes_each_run_and_compare_reads_two_groups() {
         (missing.status.code(), stderr(&missing).lines().count()),
         (Some(1), 1)
     );
+}
+
+/// SPEC 12 without physics: a genome whose input identifiers are all multiples of 4 reads
+/// only the clock, so `control` prints under Sensing exactly what it prints under Grn; a
+/// population drawn under Sensing is saved at format_version 4.
+#[test]
+fn control_under_sensing_of_inputs_that_all_read_the_clock_prints_the_grn_targets() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    ok(&watchmaker(
+        &[
+            "population",
+            "--seed",
+            "1",
+            "--controller",
+            "sensing",
+            "--out",
+            "s",
+        ],
+        dir.path(),
+    ));
+    let text = fs::read_to_string(dir.path().join("s/gen0-robot2.ron")).unwrap();
+    assert!(text.contains("format_version: 4") && text.contains("controller: Sensing"));
+    ok(&watchmaker(
+        &["convert", "s/gen0-robot2.ron", "s/robot2.json"],
+        dir.path(),
+    ));
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("s/robot2.json")).unwrap()).unwrap();
+    let mut inputs = 0;
+    for p in doc["genome"]["proteins"].as_array_mut().unwrap() {
+        if p["kind"] == "Input" {
+            let id = p["id"].as_u64().unwrap();
+            p["id"] = (id - id % 4).into();
+            inputs += 1;
+        }
+    }
+    assert!(inputs > 0);
+    fs::write(
+        dir.path().join("clock.json"),
+        serde_json::to_string(&doc).unwrap(),
+    )
+    .unwrap();
+    let targets = |controller: &str| -> serde_json::Value {
+        let args = ["control", "clock.json", "--controller", controller, "--json"];
+        let d: serde_json::Value = serde_json::from_str(&ok(&watchmaker(&args, dir.path()))).unwrap();
+        d["hinges"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|h| h["targets_rad"].clone())
+            .collect()
+    };
+    let (grn, sensing) = (targets("grn"), targets("sensing"));
+    let nonzero = |h: &serde_json::Value| h.as_array().unwrap().iter().any(|t| t.as_f64() != Some(0.0));
+    assert!(
+        grn.as_array().unwrap().iter().any(nonzero),
+        "hinges that are driven"
+    );
+    assert_eq!(sensing, grn);
 }

@@ -239,6 +239,13 @@ fn the_bundle_carries_the_servo_program_of_each_controller() {
             continue;
         }
         assert!(rows.all(|r| r.ends_with(",,")), "no sinusoid: empty columns");
+        let blueprint = fs::read_to_string(file("-blueprint.json").unwrap()).unwrap();
+        let reads_body = controller == Controller::Sensing;
+        assert!(blueprint.contains(&format!("\"program_depends_on_body\": {reads_body}")));
+        if reads_body {
+            assert!(file("-targets.csv").is_none(), "its targets depend on its motion");
+            continue;
+        }
         let targets = fs::read_to_string(file("-targets.csv").unwrap()).unwrap();
         let expected = tick_targets(drives(), 60.0);
         let lines: Vec<&str> = targets.lines().collect();

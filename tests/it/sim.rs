@@ -7,12 +7,14 @@ use std::f32::consts::FRAC_PI_3;
 use watchmaker::breeding::{Population, Settings};
 use watchmaker::files::saved_genomes::saved_genome;
 use watchmaker::model::{
-    Block, BlockKind, BodyPlan, DevParams, Genotype, GrnGenome, Individual, Voxel, seeded_rng,
+    Block, BlockKind, BodyPlan, Controller, DevParams, Genotype, GrnGenome, Individual, Senses, Voxel,
+    seeded_rng, targets,
 };
 use watchmaker::sim::arena::{DropTurn, Hinge, PartOf, Robot, Segment};
 use watchmaker::sim::assembly::Assembly;
 use watchmaker::sim::breed::{Breed, Current};
 use watchmaker::sim::clock::SimClock;
+use watchmaker::sim::controller::HingeControl;
 use watchmaker::sim::monitor::{RobotMeasure, hinge_angle, measured_robots};
 use watchmaker::sim::physics::{MOTOR_TORQUE_NM, Solver, SolverEffort};
 use watchmaker::sim::{headless_app, run_steps};
@@ -965,8 +967,6 @@ fn the_adopted_large_population_keeps_its_joints_within_their_stops_and_together
 /// where the model's controller says, step by step.
 #[test]
 fn every_actuated_hinge_is_driven_by_its_lineages_controller() {
-    use watchmaker::model::Controller;
-    use watchmaker::sim::controller::HingeControl;
     for controller in [Controller::Grn, Controller::Sine, Controller::Oscillator] {
         let population = Population::random(Settings {
             controller,
@@ -1034,4 +1034,76 @@ fn a_speculative_limit_stops_a_falling_arm_at_its_stop() {
         speculative < 0.01,
         "the speculative limit let it pass by {speculative} rad"
     );
+}
+
+/// Every actuated hinge's target and its last senses, by (slot, hinge), after `steps` of a
+/// Sensing generation stepped on `threads` threads.
+fn sensing_run(population: &Population, threads: usize, steps: u64) -> Vec<((usize, usize), f32, Senses)> {
+    let mut app = watchmaker::sim::headless_app_on(population.clone(), threads);
+    app.update();
+    run_steps(&mut app, steps);
+    let mut robots = app.world_mut().query::<&Robot>();
+    let mut q = app
+        .world_mut()
+        .query::<(&Hinge, &HingeControl, &RapierContextEntityLink)>();
+    let mut out: Vec<_> = q
+        .iter(app.world())
+        .filter(|(h, ..)| h.actuated)
+        .map(|(h, c, link)| {
+            let slot = robots.get(app.world(), link.0).unwrap().slot;
+            let senses = c
+                .drive
+                .sensing()
+                .and_then(|s| s.senses())
+                .expect("a Sensing hinge that ticked");
+            ((slot, h.hinge), c.target_rad, senses)
+        })
+        .collect();
+    out.sort_by_key(|(k, ..)| *k);
+    out
+}
+
+/// SPEC 12 in the world: the hinges read their angles and the ground, so their targets part
+/// from the ideal servo's, the same on one thread and two.
+#[test]
+fn sensing_hinges_read_their_world_and_run_alike_on_any_thread_count() {
+    let population = Population::random(Settings {
+        controller: Controller::Sensing,
+        ..Settings::default()
+    });
+    let steps = 600;
+    let one = sensing_run(&population, 1, steps);
+    let two = sensing_run(&population, 2, steps);
+    let bits = |run: &[((usize, usize), f32, Senses)]| -> Vec<((usize, usize), u32, [u64; 4])> {
+        run.iter()
+            .map(|(k, t, s)| {
+                let b = s.body;
+                (
+                    *k,
+                    t.to_bits(),
+                    [s.clock_x, b.angle, b.touch, b.neighbours].map(f64::to_bits),
+                )
+            })
+            .collect()
+    };
+    assert_eq!(bits(&one), bits(&two));
+    assert!(one.len() > 20, "{} hinges", one.len());
+    assert!(
+        one.iter().any(|(_, _, s)| s.body.touch == 1.0),
+        "robots lie on the ground"
+    );
+    assert!(
+        one.iter()
+            .all(|(_, _, s)| s.body.touch == 0.0 || s.body.touch == 1.0)
+    );
+    // The ideal servo on flat ground: the targets the same genomes give without physics.
+    let ideal = |(slot, hinge): (usize, usize)| {
+        let drives = population.robots()[slot].drives(Controller::Sensing);
+        targets(drives, 0..steps)[hinge].last().copied().unwrap() as f32
+    };
+    let parted = one
+        .iter()
+        .filter(|(k, t, _)| ideal(*k).to_bits() != t.to_bits())
+        .count();
+    assert!(parted > 0, "no hinge's target depends on its body");
 }

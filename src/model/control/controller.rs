@@ -18,14 +18,20 @@ pub enum Controller {
     Oscillator,
     Grn,
     Sine,
+    Sensing,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown controller {0:?} (oscillator, grn or sine)")]
+#[error("unknown controller {0:?} (oscillator, grn, sine or sensing)")]
 pub struct UnknownController(pub String);
 
 impl Controller {
-    pub const ALL: [Controller; 3] = [Controller::Oscillator, Controller::Grn, Controller::Sine];
+    pub const ALL: [Controller; 4] = [
+        Controller::Oscillator,
+        Controller::Grn,
+        Controller::Sine,
+        Controller::Sensing,
+    ];
 
     /// The name on the command line.
     pub fn name(self) -> &'static str {
@@ -33,6 +39,7 @@ impl Controller {
             Controller::Oscillator => "oscillator",
             Controller::Grn => "grn",
             Controller::Sine => "sine",
+            Controller::Sensing => "sensing",
         }
     }
 }

@@ -1,12 +1,15 @@
-//! What drives each hinge once the robot has grown (SPEC 9): the paper's square wave, the
-//! robot's own GRN running on in each hinge from its birth state, or a sinusoid per hinge read
-//! from its birth state. Every target is a function of the genome, the hinge's birth and the
-//! physics step counted from the drop (the GRN's by running its ticks in order), so the sim,
-//! `control` and the viability filter agree to the bit.
+//! What drives each hinge once the robot has grown (SPEC 9, 12): the paper's square wave, the
+//! robot's own GRN running on in each hinge from its birth state, a sinusoid per hinge read
+//! from its birth state, or the GRN reading its body. Every target but Sensing's is a
+//! function of the genome, the hinge's birth and the physics step counted from the drop (the
+//! GRN's by running its ticks in order); Sensing's also of what the body senses, which
+//! without physics is the ideal servo. So the sim, `control` and the viability filter agree
+//! to the bit.
 
 use super::controller::{Controller, MOVING_RANGE_RAD, MOVING_WINDOW_STEPS};
 use super::grn_hinge::{GrnHinge, Network};
 use super::oscillator::square_wave;
+use super::sensing::{BodyReading, Neighbours, SensingHinge, tick_together};
 use super::sine::Sinusoid;
 use crate::model::grn::{GrnGenome, Growth, HingeBirth};
 use crate::model::timing::{SETTLE_STEPS, STEPS_PER_TICK, TICK_HZ, seconds};
@@ -17,15 +20,17 @@ pub enum HingeDrive {
     Oscillator { hinge: usize },
     Sine(Sinusoid),
     Grn(Box<GrnHinge>),
+    Sensing(Box<SensingHinge>),
 }
 
 impl HingeDrive {
-    /// The drive of every hinge of a robot, in birth order.
+    /// The drive of every hinge of a robot, in birth order; only Sensing reads `neighbours`.
     pub fn all(
         controller: Controller,
         genome: &GrnGenome,
         births: &[HingeBirth],
         max_stem_cells: usize,
+        neighbours: &Neighbours,
     ) -> Vec<HingeDrive> {
         match controller {
             Controller::Oscillator => (0..births.len())
@@ -39,30 +44,92 @@ impl HingeDrive {
                     .map(|b| HingeDrive::Grn(Box::new(GrnHinge::new(net.clone(), b))))
                     .collect()
             }
+            Controller::Sensing => {
+                let net = Network::new(genome, max_stem_cells);
+                births
+                    .iter()
+                    .enumerate()
+                    .map(|(hinge, b)| {
+                        let grn = GrnHinge::new(net.clone(), b);
+                        HingeDrive::Sensing(Box::new(SensingHinge::new(grn, neighbours.of_hinge(hinge))))
+                    })
+                    .collect()
+            }
         }
     }
 
     /// The drive of every hinge of a robot grown as `growth` records, in birth order.
-    pub fn grown(controller: Controller, genome: &GrnGenome, growth: &Growth) -> Vec<HingeDrive> {
-        HingeDrive::all(controller, genome, &growth.births, growth.params.max_stem_cells)
+    pub fn grown(
+        controller: Controller,
+        genome: &GrnGenome,
+        growth: &Growth,
+        neighbours: &Neighbours,
+    ) -> Vec<HingeDrive> {
+        HingeDrive::all(
+            controller,
+            genome,
+            &growth.births,
+            growth.params.max_stem_cells,
+            neighbours,
+        )
     }
 
-    /// The target at physics step `step`; steps must not go back.
+    /// The target at physics step `step`; steps must not go back. A Sensing hinge holds the
+    /// target of its last tick: its ticks are run for the whole robot ([`sense_and_tick`]).
     pub fn target(&mut self, step: u64) -> f64 {
         match self {
             HingeDrive::Oscillator { hinge } => square_wave(seconds(step), *hinge),
             HingeDrive::Sine(s) => s.target(seconds(step)),
             HingeDrive::Grn(g) => g.target(step),
+            HingeDrive::Sensing(s) => s.target(),
+        }
+    }
+
+    pub fn sensing(&self) -> Option<&SensingHinge> {
+        match self {
+            HingeDrive::Sensing(s) => Some(s),
+            HingeDrive::Oscillator { .. } | HingeDrive::Sine(_) | HingeDrive::Grn(_) => None,
+        }
+    }
+
+    pub fn sensing_mut(&mut self) -> Option<&mut SensingHinge> {
+        match self {
+            HingeDrive::Sensing(s) => Some(s),
+            HingeDrive::Oscillator { .. } | HingeDrive::Sine(_) | HingeDrive::Grn(_) => None,
         }
     }
 }
 
-/// Each hinge's target at each of `steps` (ascending), hinges in birth order.
-pub fn targets(drives: Vec<HingeDrive>, steps: impl Iterator<Item = u64> + Clone) -> Vec<Vec<f64>> {
-    drives
-        .into_iter()
-        .map(|mut d| steps.clone().map(|s| d.target(s)).collect())
-        .collect()
+/// Runs every Sensing tick due by physics step `step` among a robot's drives, given as
+/// (hinge number, drive), all hinges together (SPEC 12), each reading its body from
+/// `reading`; other drives are left alone. Returns whether a tick ran.
+pub fn sense_and_tick<'a>(
+    drives: impl Iterator<Item = (usize, &'a mut HingeDrive)>,
+    step: u64,
+    reading: impl Fn(usize, &SensingHinge) -> BodyReading,
+) -> bool {
+    let mut hinges: Vec<(usize, &mut SensingHinge)> = drives
+        .filter_map(|(h, d)| d.sensing_mut().map(|s| (h, s)))
+        .collect();
+    let mut ran = false;
+    while hinges.first().is_some_and(|(_, s)| s.due(step)) {
+        tick_together(&mut hinges, &reading);
+        ran = true;
+    }
+    ran
+}
+
+/// Each hinge's target at each of `steps` (ascending), hinges in birth order, without
+/// physics: a Sensing robot senses the ideal servo on flat ground.
+pub fn targets(mut drives: Vec<HingeDrive>, steps: impl Iterator<Item = u64>) -> Vec<Vec<f64>> {
+    let mut out = vec![Vec::new(); drives.len()];
+    for step in steps {
+        sense_and_tick(drives.iter_mut().enumerate(), step, |_, s| BodyReading::ideal(s));
+        for (d, targets) in drives.iter_mut().zip(out.iter_mut()) {
+            targets.push(d.target(step));
+        }
+    }
+    out
 }
 
 /// Each hinge's target at every 20 Hz tick of `seconds` from t = 5 s (what `control` prints
@@ -143,7 +210,13 @@ mod tests {
 
     #[test]
     fn the_grn_targets_of_a_hand_made_two_hinge_genome_follow_the_hand_worked_ticks() {
-        let drives = HingeDrive::all(Controller::Grn, &two_hinge_genome(), &births(), 10);
+        let drives = HingeDrive::all(
+            Controller::Grn,
+            &two_hinge_genome(),
+            &births(),
+            10,
+            &Neighbours::default(),
+        );
         let steps = [0, 299, 300, 301, 302, 303, 306];
         let t = targets(drives, steps.into_iter());
         // Hinge 1, tick 0 (5 steps, the non-inputs summing to 1 throughout): c5 = 0.2 + 5 x
@@ -170,11 +243,18 @@ mod tests {
             state: (0..genome.proteins.len()).map(|k| 1.0 / (1 + k) as f64).collect(),
         };
         let every: Vec<f64> = targets(
-            HingeDrive::all(Controller::Grn, &genome, std::slice::from_ref(&b), 10),
+            HingeDrive::all(
+                Controller::Grn,
+                &genome,
+                std::slice::from_ref(&b),
+                10,
+                &Neighbours::default(),
+            ),
             0..1200,
         )
         .remove(0);
-        let mut skipping = HingeDrive::all(Controller::Grn, &genome, &[b], 10).remove(0);
+        let mut skipping =
+            HingeDrive::all(Controller::Grn, &genome, &[b], 10, &Neighbours::default()).remove(0);
         for step in (0..1200).step_by(37) {
             assert_eq!(skipping.target(step).to_bits(), every[step as usize].to_bits());
         }
@@ -218,7 +298,13 @@ mod tests {
                 );
             }
         }
-        let mut d = HingeDrive::all(Controller::Oscillator, &two_hinge_genome(), &births(), 10);
+        let mut d = HingeDrive::all(
+            Controller::Oscillator,
+            &two_hinge_genome(),
+            &births(),
+            10,
+            &Neighbours::default(),
+        );
         assert_eq!(d[1].target(330), -FRAC_PI_3, "5.5 s");
     }
 
@@ -228,14 +314,32 @@ mod tests {
         let small = birth([0.1, 0.4, 0.1, 0.1, 0.0375, 0.0, 0.0, 0.0, 0.0], 0, 0.0);
         let large = birth([0.1, 0.4, 0.1, 0.1, 0.0625, 0.0, 0.0, 0.0, 0.0], 0, 0.0);
         // Amplitudes pi/3 x 0.09375 = 0.098 rad (a span of 0.196) and 0.164 rad (0.327).
-        let sine = HingeDrive::all(Controller::Sine, &genome, &[small, large], 10);
+        let sine = HingeDrive::all(
+            Controller::Sine,
+            &genome,
+            &[small, large],
+            10,
+            &Neighbours::default(),
+        );
         assert_eq!(moving(sine), vec![false, true]);
         assert_eq!(
-            moving(HingeDrive::all(Controller::Oscillator, &genome, &births(), 10)),
+            moving(HingeDrive::all(
+                Controller::Oscillator,
+                &genome,
+                &births(),
+                10,
+                &Neighbours::default()
+            )),
             vec![true, true]
         );
         assert_eq!(
-            moving(HingeDrive::all(Controller::Grn, &genome, &births(), 10)),
+            moving(HingeDrive::all(
+                Controller::Grn,
+                &genome,
+                &births(),
+                10,
+                &Neighbours::default()
+            )),
             vec![false, false],
             "held at pi/3"
         );

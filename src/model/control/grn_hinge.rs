@@ -1,8 +1,9 @@
 //! The GRN controller (SPEC 9.2): the robot's own network running on in each hinge from the
 //! state of the stem cell that made it, its inputs read from the hormone surfaces along a
-//! 6 s clock.
+//! 6 s clock. Under Sensing (SPEC 12) the same hinge reads some inputs from its body instead.
 
 use super::controller::TARGET_LIMIT_RAD;
+use super::sensing::BodySenses;
 use crate::model::grn::hormones::{self, ORDER};
 use crate::model::grn::{Grn, GrnGenome, HingeBirth, Scratch};
 use crate::model::timing::{CYCLE_S, SETTLE_STEPS, STEPS_PER_TICK, TICK_HZ};
@@ -17,8 +18,7 @@ pub const GRN_STEPS_PER_TICK: usize = 5;
 #[derive(Debug)]
 pub struct Network {
     grn: Grn,
-    /// (chromosome index, the 11 x 11 checkpoints) of each input protein.
-    inputs: Vec<(usize, Vec<f64>)>,
+    inputs: Vec<Input>,
     max_stem_cells: usize,
 }
 
@@ -28,7 +28,11 @@ impl Network {
         let inputs = grn
             .inputs()
             .iter()
-            .map(|&(index, id)| (index, genome.surface(id).to_vec()))
+            .map(|&(index, id)| Input {
+                index,
+                id,
+                surface: genome.surface(id).to_vec(),
+            })
             .collect();
         Arc::new(Network {
             grn,
@@ -36,6 +40,15 @@ impl Network {
             max_stem_cells,
         })
     }
+}
+
+/// An input protein: where it sits in the state, its identifier (which sense it reads under
+/// Sensing) and its hormone surface's 11 x 11 checkpoints.
+#[derive(Debug)]
+struct Input {
+    index: usize,
+    id: u8,
+    surface: Vec<f64>,
 }
 
 /// One hinge's copy of the robot's GRN (SPEC 9.2), ticking at 20 Hz from 5 s.
@@ -80,12 +93,45 @@ impl GrnHinge {
     }
 
     fn tick(&mut self) {
+        self.run_tick(None);
+    }
+
+    /// Ticks run so far.
+    pub(super) fn ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    /// The target of the last tick (0 before the first).
+    pub(super) fn held_target(&self) -> f64 {
+        self.target
+    }
+
+    /// SPEC 9.2's clock x at the next tick.
+    pub(super) fn clock_x(&self) -> f64 {
         let tau = self.ticks as f64 / TICK_HZ as f64;
-        let x = (1.0 - (2.0 * PI * (tau / CYCLE_S + self.x_birth)).cos()) / 2.0;
-        let wx = hormones::bernstein(x);
-        for (index, grid) in &self.net.inputs {
-            let z = hormones::surface_of(grid, &wx, &self.wy);
-            self.state[*index] = ((z + 1.0) / 2.0).clamp(0.0, 1.0);
+        (1.0 - (2.0 * PI * (tau / CYCLE_S + self.x_birth)).cos()) / 2.0
+    }
+
+    /// SPEC 12's signal after the last tick: `c7 / (c7 + c8)`, 0.5 when both are 0.
+    pub fn signal(&self) -> f64 {
+        let (top, bottom) = (self.state[7], self.state[8]);
+        if top + bottom > 0.0 {
+            top / (top + bottom)
+        } else {
+            0.5
+        }
+    }
+
+    /// One tick: every input reads its hormone surface at the clock, or under Sensing the
+    /// sense its identifier chooses (`body`), then 5 GRN steps and the target from c5, c6.
+    pub(super) fn run_tick(&mut self, body: Option<&BodySenses>) {
+        let wx = hormones::bernstein(self.clock_x());
+        for input in &self.net.inputs {
+            let read = body.and_then(|b| b.read_by(input.id));
+            self.state[input.index] = read.unwrap_or_else(|| {
+                let z = hormones::surface_of(&input.surface, &wx, &self.wy);
+                ((z + 1.0) / 2.0).clamp(0.0, 1.0)
+            });
         }
         self.net
             .grn

@@ -1,17 +1,19 @@
 //! What drives a grown robot's hinges (SPEC 6, 9): the controller chosen by name, the paper's
-//! square wave, a sinusoid per hinge, the robot's own GRN in each hinge, and the drive of
-//! every hinge with the targets it gives.
+//! square wave, a sinusoid per hinge, the robot's own GRN in each hinge, that GRN reading its
+//! body, and the drive of every hinge with the targets it gives.
 
 mod controller;
 mod drives;
 mod grn_hinge;
 mod oscillator;
+mod sensing;
 mod sine;
 
 pub use controller::{
     Controller, MOVING_RANGE_RAD, MOVING_WINDOW_STEPS, TARGET_LIMIT_RAD, UnknownController,
 };
-pub use drives::{HingeDrive, moving, targets, tick_targets};
+pub use drives::{HingeDrive, moving, sense_and_tick, targets, tick_targets};
 pub use grn_hinge::{GRN_STEPS_PER_TICK, GrnHinge, Network};
 pub use oscillator::square_wave;
+pub use sensing::{BodyReading, BodySenses, Neighbours, Sense, Senses, SensingHinge};
 pub use sine::Sinusoid;
