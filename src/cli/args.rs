@@ -352,6 +352,10 @@ pub struct ControlCommandArgs {
     /// Drive the hinges by this controller instead of the file's.
     #[arg(long)]
     pub controller: Option<Controller>,
+    /// Run the robot alone in its world, as `evolve` scores it, and report what its jointed
+    /// hinges sensed there (without it: the ideal servo on flat ground).
+    #[arg(long)]
+    pub sim: bool,
     #[arg(long)]
     pub json: bool,
 }

@@ -1,18 +1,24 @@
 //! `watchmaker control`: every hinge's target at every 20 Hz tick from t = 5 s, worked out from
-//! the genome alone (no physics), as JSON or as a row of bars per hinge.
+//! the genome alone (no physics) or, with `--sim`, from the robot run in its world, as JSON or
+//! as a row of bars per hinge.
 
 use super::CliError;
 use super::args::ControlCommandArgs;
 use crate::files::{self, Format, to_text};
-use crate::model::TARGET_LIMIT_RAD;
+use crate::model::{Individual, TARGET_LIMIT_RAD};
 use crate::runs::control::ControlDocument;
 use std::io::Write;
 
 pub fn control(args: &ControlCommandArgs, out: &mut impl Write) -> Result<(), CliError> {
     let saved = files::load(&args.genome)?;
     let controller = args.controller.unwrap_or(saved.controller);
-    let (grown, plan) = saved.genome.grow(saved.params());
-    let document = ControlDocument::of(controller, &grown, &plan, args.seconds);
+    let document = if args.sim {
+        let robot = Individual::grow(saved.genome.clone(), saved.params());
+        ControlDocument::simulated(controller, &robot, args.seconds)
+    } else {
+        let (grown, plan) = saved.genome.grow(saved.params());
+        ControlDocument::of(controller, &grown, &plan, args.seconds)
+    };
     if args.json {
         out.write_all(to_text(&document, Format::Json).as_bytes())?;
     } else {

@@ -1,7 +1,17 @@
-//! Every hinge's target at every 20 Hz tick from t = 5 s, worked out from the genome alone (no
-//! physics): what `control` prints and what an export gives a builder to program.
+//! Every hinge's target at every 20 Hz tick from t = 5 s, with the angle and senses it read
+//! (SPEC 12) and the signal it published: worked out from the genome alone (no physics, the
+//! ideal servo on flat ground), or from the robot run alone in its world as `evolve` scores
+//! it. What `control` prints and what an export gives a builder to program.
 
-use crate::model::{self, BodyPlan, Controller, Developed, TICK_HZ};
+use crate::breeding::Settings;
+use crate::model::{
+    self, BodyPlan, Controller, Developed, Individual, TICK_HZ, TickRecord, Wiring, reported_ticks,
+};
+use crate::sim::arena::{DropTurn, Robot};
+use crate::sim::controller::TickLog;
+use crate::sim::physics::{SolverEffort, steps_in};
+use crate::sim::{Dropping, alone_app, run_steps};
+use bevy::prelude::{Entity, With};
 use serde::Serialize;
 
 /// The `control --json` document.
@@ -10,11 +20,14 @@ pub struct ControlDocument {
     pub controller: Controller,
     pub tick_hz: u64,
     pub start_s: f64,
-    pub hinges: Vec<HingeTargets>,
+    /// Whether the ticks ran in the robot's world (`--sim`): then only its jointed actuated
+    /// hinges are listed, the others have nothing to drive.
+    pub physics: bool,
+    pub hinges: Vec<HingeTicks>,
 }
 
 #[derive(Serialize)]
-pub struct HingeTargets {
+pub struct HingeTicks {
     /// Birth order.
     pub hinge: usize,
     /// Its block in the body plan.
@@ -24,36 +37,97 @@ pub struct HingeTargets {
     pub stem: Option<u32>,
     pub actuated: bool,
     pub moving: bool,
+    /// The other actuated hinges that join one of its two bodies.
+    pub neighbours: Vec<usize>,
     pub targets_rad: Vec<f64>,
+    /// The angle it read before each tick.
+    pub angle_rad: Vec<f64>,
+    /// `[clock_x, angle, touch, neighbours]` at each tick: SPEC 9.2's clock x (each clock
+    /// input reads its own surface there) and the three body senses in [0, 1].
+    pub senses: Vec<[f64; 4]>,
+    pub signal: Vec<f64>,
 }
 
 impl ControlDocument {
-    /// Every hinge of `growth`'s body at every tick of `seconds` from t = 5 s.
+    /// Every hinge of `grown`'s body at every tick of `seconds` from t = 5 s, without physics.
     pub fn of(controller: Controller, grown: &Developed, plan: &BodyPlan, seconds: f64) -> Self {
         let controller = grown.controller(controller);
-        let drives = || grown.drives(controller, plan);
-        let targets = model::tick_targets(drives(), seconds);
-        let moving = model::moving(drives());
+        let wiring = Wiring::of(plan, grown.growth());
+        let records = reported_ticks(grown.drives(controller, plan), &wiring, seconds);
+        let ticks = records.into_iter().enumerate().collect();
+        ControlDocument::with(controller, grown, plan, ticks, false)
+    }
+
+    /// The robot alone in its world for 5 s and `seconds` more, dropped as `evolve` drops
+    /// it first (unturned, at the rule's effort): its jointed actuated hinges' ticks.
+    pub fn simulated(controller: Controller, individual: &Individual, seconds: f64) -> Self {
+        let controller = individual.genome.controller(controller);
+        let settings = Settings {
+            controller,
+            ..Settings::default()
+        };
+        let dropping = Dropping {
+            effort: SolverEffort::ByRobot,
+            turn: DropTurn::default(),
+        };
+        let mut app = alone_app(settings, individual.clone(), dropping);
+        app.update();
+        let robot = app
+            .world_mut()
+            .query_filtered::<Entity, With<Robot>>()
+            .iter(app.world())
+            .next();
+        let wiring = Wiring::of(&individual.body_plan, individual.genome.growth());
+        if let Some(robot) = robot {
+            app.world_mut().entity_mut(robot).insert(TickLog {
+                wiring,
+                ..TickLog::default()
+            });
+        }
+        run_steps(&mut app, model::SETTLE_STEPS + steps_in(seconds));
+        let ticks = robot
+            .and_then(|r| app.world_mut().entity_mut(r).take::<TickLog>())
+            .map(|log| log.hinges.into_iter().collect())
+            .unwrap_or_default();
+        ControlDocument::with(controller, &individual.genome, &individual.body_plan, ticks, true)
+    }
+
+    fn with(
+        controller: Controller,
+        grown: &Developed,
+        plan: &BodyPlan,
+        ticks: Vec<(usize, Vec<TickRecord>)>,
+        physics: bool,
+    ) -> Self {
+        let moving = model::moving(grown.drives(controller, plan));
         let motors = plan.motors_per_hinge();
-        let hinges = plan
-            .hinges()
+        let blocks = plan.hinges();
+        let neighbours = Wiring::of(plan, None).neighbours;
+        let hinges = ticks
             .into_iter()
-            .zip(targets)
-            .enumerate()
-            .map(|(hinge, (block, targets_rad))| HingeTargets {
+            .map(|(hinge, records)| HingeTicks {
                 hinge,
-                block,
+                block: blocks[hinge],
                 stem: grown.growth().map(|g| g.births[hinge].stem),
                 actuated: motors[hinge] > 0,
                 moving: motors[hinge] > 0 && moving[hinge],
-                targets_rad,
+                neighbours: neighbours.of_hinge(hinge).to_vec(),
+                targets_rad: records.iter().map(|r| r.target_rad).collect(),
+                angle_rad: records.iter().map(|r| r.angle_rad).collect(),
+                senses: records.iter().map(|r| senses_row(r.senses)).collect(),
+                signal: records.iter().map(|r| r.signal).collect(),
             })
             .collect();
         ControlDocument {
             controller,
             tick_hz: TICK_HZ,
             start_s: model::SETTLE_S,
+            physics,
             hinges,
         }
     }
+}
+
+fn senses_row(s: model::Senses) -> [f64; 4] {
+    [s.clock_x, s.body.angle, s.body.touch, s.body.neighbours]
 }

@@ -7,8 +7,9 @@ use super::SimSet;
 use super::arena::{Hinge, Robot};
 use super::breed::Current;
 use crate::breeding::Population;
-use crate::model::HingeDrive;
+use crate::model::{HingeDrive, TickRecord, Wiring};
 use bevy::prelude::*;
+use std::collections::BTreeMap;
 
 /// A hinge's controller and its state, and the target it set last (for the plots).
 #[derive(Component, Debug)]
@@ -23,6 +24,14 @@ impl HingeControl {
         self.target_rad = self.drive.target(step) as f32;
         self.target_rad
     }
+}
+
+/// Asked for on a robot (`control --sim`): every tick of its jointed actuated hinges as they
+/// ran, by hinge number, and the wiring their senses are reported with.
+#[derive(Component, Debug, Default)]
+pub struct TickLog {
+    pub wiring: Wiring,
+    pub hinges: BTreeMap<usize, Vec<TickRecord>>,
 }
 
 pub(super) fn plugin(app: &mut App) {

@@ -8,10 +8,12 @@
 use super::SimSet;
 use super::arena::{Hinge, Robot, RobotParts, Segment};
 use super::clock::SimClock;
-use super::controller::HingeControl;
+use super::controller::{HingeControl, TickLog};
 use super::monitor::{self, RobotMeasure, Strain};
 use super::physics::{ESCALATION_HOLD_STEPS, Ground, PHYSICS_HZ, Pace, Solver, aimed_at, drive};
-use crate::model::{BodyReading, SensingHinge, sense_and_tick};
+use crate::model::{
+    BodyReading, HingeDrive, SETTLE_STEPS, STEPS_PER_TICK, SensingHinge, reported_tick, sense_and_tick,
+};
 use bevy::prelude::*;
 use bevy::tasks::ComputeTaskPool;
 use bevy_rapier3d::prelude::*;
@@ -203,6 +205,7 @@ type WorldItem<'a> = (
     &'a Links,
     Mut<'a, RobotMeasure>,
     Mut<'a, Escalated>,
+    Option<Mut<'a, TickLog>>,
 );
 
 /// The steps due, every world in a task of its own, the costliest first (the worlds differ
@@ -284,6 +287,7 @@ fn step_world(item: WorldItem, mut controls: Vec<Mut<HingeControl>>, steps: Rang
         links,
         mut m,
         mut e,
+        mut log,
     ) = item;
     if !config.physics_pipeline_active || controls.len() != links.drives.len() {
         return;
@@ -296,7 +300,16 @@ fn step_world(item: WorldItem, mut controls: Vec<Mut<HingeControl>>, steps: Rang
         if !healthy(&bodies, links) {
             return m.freeze(&mut bodies.bodies, &links.bodies, t);
         }
-        sense(&world, &colliders, links, &m, &mut controls, step);
+        let body = Body {
+            world: &world,
+            colliders: &colliders,
+            links,
+            measure: &m,
+        };
+        match log.as_deref_mut() {
+            Some(log) if is_tick(step) => log_tick(&body, log, &mut controls, step),
+            _ => sense(&body, &mut controls, step),
+        }
         drive_hinges(&mut joints, links, &mut controls, step);
         e.set_pace(*solver, &mut world.integration_parameters, step);
         world.step_simulation(
@@ -320,41 +333,82 @@ fn step_world(item: WorldItem, mut controls: Vec<Mut<HingeControl>>, steps: Rang
     }
 }
 
-/// The Sensing tick due at `step`, if any (SPEC 12): every hinge reads its angle as the
-/// monitor measured it after the last step, signed as its targets, and whether either of its
-/// bodies touches the ground.
-fn sense(
-    world: &RapierContextSimulation,
-    colliders: &RapierContextColliders,
-    links: &Links,
-    m: &RobotMeasure,
-    controls: &mut [Mut<HingeControl>],
-    step: u64,
-) {
+/// What a robot's hinges read of their world before a tick: the state after the last step.
+struct Body<'w> {
+    world: &'w RapierContextSimulation,
+    colliders: &'w RapierContextColliders,
+    links: &'w Links,
+    measure: &'w RobotMeasure,
+}
+
+impl Body<'_> {
+    /// Each jointed actuated hinge's angle as the monitor measured it, signed as its targets,
+    /// and whether either of its bodies touches the ground (SPEC 12).
+    fn readings(&self) -> HashMap<usize, BodyReading> {
+        let touching: HashSet<RigidBodyHandle> = self
+            .world
+            .narrow_phase
+            .contact_pairs_with(self.links.ground)
+            .filter(|pair| pair.has_any_active_contact())
+            .flat_map(|pair| [pair.collider1, pair.collider2])
+            .filter_map(|c| self.colliders.colliders.get(c).and_then(|c| c.parent()))
+            .collect();
+        let angles = &self.measure.angle_rad;
+        self.links
+            .drives
+            .iter()
+            .map(|d| {
+                let reading = BodyReading {
+                    angle_rad: f64::from(angles.get(d.hinge).copied().unwrap_or(0.0)),
+                    touch: d
+                        .segments
+                        .iter()
+                        .any(|&s| touching.contains(&self.links.bodies[s])),
+                };
+                (d.hinge, reading)
+            })
+            .collect()
+    }
+}
+
+fn is_tick(step: u64) -> bool {
+    step >= SETTLE_STEPS && (step - SETTLE_STEPS).is_multiple_of(STEPS_PER_TICK)
+}
+
+/// The Sensing tick due at `step`, if any (SPEC 12).
+fn sense(body: &Body, controls: &mut [Mut<HingeControl>], step: u64) {
     let due = |c: &Mut<HingeControl>| c.drive.sensing().is_some_and(|s| s.due(step));
     if !controls.iter().any(due) {
         return;
     }
-    let touching: HashSet<RigidBodyHandle> = world
-        .narrow_phase
-        .contact_pairs_with(links.ground)
-        .filter(|pair| pair.has_any_active_contact())
-        .flat_map(|pair| [pair.collider1, pair.collider2])
-        .filter_map(|c| colliders.colliders.get(c).and_then(|c| c.parent()))
-        .collect();
-    let segments: HashMap<usize, [usize; 2]> = links.drives.iter().map(|d| (d.hinge, d.segments)).collect();
-    let reading = |hinge: usize, _: &SensingHinge| BodyReading {
-        angle_rad: f64::from(m.angle_rad.get(hinge).copied().unwrap_or(0.0)),
-        touch: segments[&hinge]
-            .iter()
-            .any(|&s| touching.contains(&links.bodies[s])),
-    };
-    let drives = links
+    let readings = body.readings();
+    let drives = hinge_drives(body.links, controls);
+    sense_and_tick(drives.into_iter(), step, |hinge, _: &SensingHinge| {
+        readings[&hinge]
+    });
+}
+
+/// The tick at `step` of every hinge, each one's record added to `log`.
+fn log_tick(body: &Body, log: &mut TickLog, controls: &mut [Mut<HingeControl>], step: u64) {
+    let readings = body.readings();
+    let mut drives = hinge_drives(body.links, controls);
+    let records = reported_tick(&mut drives, &log.wiring, step, |hinge| readings[&hinge]);
+    for ((hinge, _), record) in drives.iter().zip(records) {
+        log.hinges.entry(*hinge).or_default().push(record);
+    }
+}
+
+/// The robot's drives with their hinge numbers (`controls` are in `Links::drives` order).
+fn hinge_drives<'c>(
+    links: &Links,
+    controls: &'c mut [Mut<HingeControl>],
+) -> Vec<(usize, &'c mut HingeDrive)> {
+    links
         .drives
         .iter()
         .map(|d| d.hinge)
-        .zip(controls.iter_mut().map(|c| &mut c.drive));
-    sense_and_tick(drives, step, reading);
+        .zip(controls.iter_mut().map(|c| &mut c.drive))
+        .collect()
 }
 
 fn healthy(bodies: &RapierRigidBodySet, links: &Links) -> bool {

@@ -1185,3 +1185,92 @@ fn control_under_sensing_of_inputs_that_all_read_the_clock_prints_the_grn_target
     );
     assert_eq!(sensing, grn);
 }
+
+/// SPEC 12 in the world: `control --sim` reports every jointed actuated hinge's senses,
+/// signals and neighbours at each tick, and feeding the reported senses to each hinge's GRN
+/// again gives the reported targets and signals, bit for bit.
+#[test]
+fn control_sim_reports_the_senses_that_replayed_through_the_grn_give_its_targets() {
+    use std::f64::consts::FRAC_PI_3;
+    use watchmaker::model::{BodySenses, Controller, HingeDrive, Senses};
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    ok(&watchmaker(
+        &[
+            "population",
+            "--seed",
+            "1",
+            "--controller",
+            "sensing",
+            "--out",
+            "s",
+        ],
+        dir.path(),
+    ));
+    let (mut touched, mut heard) = (0, 0);
+    for k in 1..=9 {
+        let genome = format!("s/gen0-robot{k}.ron");
+        let args = ["control", &genome, "--sim", "--seconds", "2", "--json"];
+        let d: serde_json::Value = serde_json::from_str(&ok(&watchmaker(&args, dir.path()))).unwrap();
+        assert_eq!(
+            (d["controller"].as_str(), d["physics"].as_bool()),
+            (Some("Sensing"), Some(true))
+        );
+        let saved = watchmaker::files::load(&dir.path().join(&genome)).unwrap();
+        let robot = watchmaker::model::Individual::grow(saved.genome.clone(), saved.params());
+        let mut drives = robot.drives(Controller::Sensing);
+        let f = |v: &serde_json::Value| v.as_f64().unwrap();
+        let hinges = d["hinges"].as_array().unwrap();
+        let signal_of = |h: u64, n: usize| {
+            hinges
+                .iter()
+                .find(|x| x["hinge"] == h)
+                .map(|x| f(&x["signal"][n]))
+        };
+        for h in hinges {
+            assert_eq!(h["actuated"], true);
+            let HingeDrive::Sensing(hinge) = &mut drives[h["hinge"].as_u64().unwrap() as usize] else {
+                panic!("a Sensing drive")
+            };
+            let neighbours: Vec<u64> = h["neighbours"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|n| n.as_u64().unwrap())
+                .collect();
+            assert_eq!(h["targets_rad"].as_array().unwrap().len(), 40, "2 s at 20 Hz");
+            for n in 0..40 {
+                let s = &h["senses"][n];
+                let body = BodySenses {
+                    angle: f(&s[1]),
+                    touch: f(&s[2]),
+                    neighbours: f(&s[3]),
+                };
+                let angle = ((f(&h["angle_rad"][n]) + FRAC_PI_3) / (2.0 * FRAC_PI_3)).clamp(0.0, 1.0);
+                assert_eq!(body.angle.to_bits(), angle.to_bits(), "robot {k} tick {n}");
+                let before: Vec<f64> = neighbours
+                    .iter()
+                    .filter_map(|&m| if n == 0 { None } else { signal_of(m, n - 1) })
+                    .collect();
+                let mean = if before.is_empty() {
+                    0.5
+                } else {
+                    before.iter().sum::<f64>() / before.len() as f64
+                };
+                assert_eq!(body.neighbours.to_bits(), mean.to_bits(), "robot {k} tick {n}");
+                touched += usize::from(body.touch == 1.0);
+                heard += usize::from(!neighbours.is_empty());
+                hinge.tick_on(Senses {
+                    clock_x: f(&s[0]),
+                    body,
+                });
+                assert_eq!(
+                    hinge.target().to_bits(),
+                    f(&h["targets_rad"][n]).to_bits(),
+                    "robot {k} tick {n}"
+                );
+                assert_eq!(hinge.signal().to_bits(), f(&h["signal"][n]).to_bits());
+            }
+        }
+    }
+    assert!(touched > 0 && heard > 0, "touch {touched}, neighbours {heard}");
+}

@@ -85,6 +85,16 @@ impl HingeDrive {
         }
     }
 
+    /// The signal it publishes (SPEC 12): under Grn and Sensing its GRN's c7 / (c7 + c8) after
+    /// its last tick; a drive without a GRN has none, 0.5.
+    pub fn signal(&self) -> f64 {
+        match self {
+            HingeDrive::Grn(g) => g.signal(),
+            HingeDrive::Sensing(s) => s.signal(),
+            HingeDrive::Oscillator { .. } | HingeDrive::Sine(_) => 0.5,
+        }
+    }
+
     pub fn sensing(&self) -> Option<&SensingHinge> {
         match self {
             HingeDrive::Sensing(s) => Some(s),

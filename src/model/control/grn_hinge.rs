@@ -42,6 +42,13 @@ impl Network {
     }
 }
 
+/// SPEC 9.2's clock at tick `tick` of a hinge born at hormone time `x_birth`: 0 -> 1 -> 0
+/// every 6 s, shifted by the birth time.
+pub fn clock_x(tick: u64, x_birth: f64) -> f64 {
+    let tau = tick as f64 / TICK_HZ as f64;
+    (1.0 - (2.0 * PI * (tau / CYCLE_S + x_birth)).cos()) / 2.0
+}
+
 /// An input protein: where it sits in the state, its identifier (which sense it reads under
 /// Sensing) and its hormone surface's 11 x 11 checkpoints.
 #[derive(Debug)]
@@ -108,8 +115,7 @@ impl GrnHinge {
 
     /// SPEC 9.2's clock x at the next tick.
     pub(super) fn clock_x(&self) -> f64 {
-        let tau = self.ticks as f64 / TICK_HZ as f64;
-        (1.0 - (2.0 * PI * (tau / CYCLE_S + self.x_birth)).cos()) / 2.0
+        clock_x(self.ticks, self.x_birth)
     }
 
     /// SPEC 12's signal after the last tick: `c7 / (c7 + c8)`, 0.5 when both are 0.

@@ -6,6 +6,7 @@ mod controller;
 mod drives;
 mod grn_hinge;
 mod oscillator;
+mod report;
 mod sensing;
 mod sine;
 
@@ -13,7 +14,8 @@ pub use controller::{
     Controller, MOVING_RANGE_RAD, MOVING_WINDOW_STEPS, TARGET_LIMIT_RAD, UnknownController,
 };
 pub use drives::{HingeDrive, moving, sense_and_tick, targets, tick_targets};
-pub use grn_hinge::{GRN_STEPS_PER_TICK, GrnHinge, Network};
+pub use grn_hinge::{GRN_STEPS_PER_TICK, GrnHinge, Network, clock_x};
 pub use oscillator::square_wave;
+pub use report::{TickRecord, Wiring, reported_tick, reported_ticks};
 pub use sensing::{BodyReading, BodySenses, Neighbours, Sense, Senses, SensingHinge};
 pub use sine::Sinusoid;

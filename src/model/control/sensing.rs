@@ -166,18 +166,26 @@ impl SensingHinge {
         &self.neighbours
     }
 
-    /// The mean of the neighbours' signals in `signals` (0.5 without any).
-    fn neighbour_mean(&self, signals: &HashMap<usize, f64>) -> f64 {
-        let known: Vec<f64> = self
-            .neighbours
-            .iter()
-            .filter_map(|n| signals.get(n).copied())
-            .collect();
-        if known.is_empty() {
-            0.5
-        } else {
-            known.iter().sum::<f64>() / known.len() as f64
-        }
+    /// One tick on `senses` (its clock is its own): its GRN steps, its signal is published.
+    /// [`tick_together`] gives every hinge of a robot its senses; a replay of what `control
+    /// --sim` reported may give them too.
+    pub fn tick_on(&mut self, senses: Senses) {
+        self.grn.run_tick(Some(&senses.body));
+        self.signal = self.grn.signal();
+        self.senses = Some(senses);
+    }
+}
+
+/// The mean of the signals in `signals` of `neighbours` (0.5 without any).
+pub(super) fn neighbour_mean(neighbours: &[usize], signals: &HashMap<usize, f64>) -> f64 {
+    let known: Vec<f64> = neighbours
+        .iter()
+        .filter_map(|n| signals.get(n).copied())
+        .collect();
+    if known.is_empty() {
+        0.5
+    } else {
+        known.iter().sum::<f64>() / known.len() as f64
     }
 }
 
@@ -193,13 +201,11 @@ pub fn tick_together(
         .iter()
         .map(|(h, s)| Senses {
             clock_x: s.grn.clock_x(),
-            body: BodySenses::new(reading(*h, s), s.neighbour_mean(&signals)),
+            body: BodySenses::new(reading(*h, s), neighbour_mean(&s.neighbours, &signals)),
         })
         .collect();
     for ((_, hinge), senses) in hinges.iter_mut().zip(senses) {
-        hinge.grn.run_tick(Some(&senses.body));
-        hinge.signal = hinge.grn.signal();
-        hinge.senses = Some(senses);
+        hinge.tick_on(senses);
     }
 }
 
