@@ -1127,24 +1127,27 @@ fn evolve_writes_each_run_and_compare_reads_two_groups() {
     );
 }
 
+/// Generation 0 of seed 1 under Sensing, saved in `s/`.
+fn sensing_population(dir: &Path) {
+    let args = [
+        "population",
+        "--seed",
+        "1",
+        "--controller",
+        "sensing",
+        "--out",
+        "s",
+    ];
+    ok(&watchmaker(&args, dir));
+}
+
 /// SPEC 12 without physics: a genome whose input identifiers are all multiples of 4 reads
 /// only the clock, so `control` prints under Sensing exactly what it prints under Grn; a
 /// population drawn under Sensing is saved at format_version 4.
 #[test]
 fn control_under_sensing_of_inputs_that_all_read_the_clock_prints_the_grn_targets() {
     let dir = Scratch::new(&format!("cli-{}", line!()));
-    ok(&watchmaker(
-        &[
-            "population",
-            "--seed",
-            "1",
-            "--controller",
-            "sensing",
-            "--out",
-            "s",
-        ],
-        dir.path(),
-    ));
+    sensing_population(dir.path());
     let text = fs::read_to_string(dir.path().join("s/gen0-robot2.ron")).unwrap();
     assert!(text.contains("format_version: 4") && text.contains("controller: Sensing"));
     ok(&watchmaker(
@@ -1194,18 +1197,7 @@ fn control_sim_reports_the_senses_that_replayed_through_the_grn_give_its_targets
     use std::f64::consts::FRAC_PI_3;
     use watchmaker::model::{BodySenses, Controller, HingeDrive, Senses};
     let dir = Scratch::new(&format!("cli-{}", line!()));
-    ok(&watchmaker(
-        &[
-            "population",
-            "--seed",
-            "1",
-            "--controller",
-            "sensing",
-            "--out",
-            "s",
-        ],
-        dir.path(),
-    ));
+    sensing_population(dir.path());
     let (mut touched, mut heard) = (0, 0);
     for k in 1..=9 {
         let genome = format!("s/gen0-robot{k}.ron");

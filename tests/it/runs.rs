@@ -197,3 +197,37 @@ fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim
         "(mu + lambda) keeps the best"
     );
 }
+
+/// SPEC 12's closed loop in a search: a Sensing run gives the same curve and survivors on
+/// one thread and on two, and its robots move.
+#[test]
+fn a_sensing_evolution_is_the_same_on_one_thread_and_two() {
+    use watchmaker::breeding::SearchPlan;
+    use watchmaker::runs::search::{self, Fitness, Search, Watch};
+    let search = |threads| Search {
+        settings: Settings {
+            seed: 3,
+            controller: Controller::Sensing,
+            ..Settings::default()
+        },
+        plan: SearchPlan {
+            population: 4,
+            generations: 1,
+            seconds: 8.0,
+            fitness: Fitness::Distance,
+            drops: 2,
+        },
+        from: None,
+        threads,
+        effort: SolverEffort::ByRobot,
+    };
+    let one = search::run(&search(1), &Watch::default(), |_| {}).unwrap();
+    let two = search::run(&search(2), &Watch::default(), |_| {}).unwrap();
+    assert_eq!(one.lines, two.lines);
+    let key = |r: &search::Evaluated| (r.individual.genome.fingerprint(), r.fitness.to_bits());
+    assert_eq!(
+        one.survivors.iter().map(key).collect::<Vec<_>>(),
+        two.survivors.iter().map(key).collect::<Vec<_>>()
+    );
+    assert!(one.survivors[0].fitness > 0.0, "{:?}", one.lines);
+}

@@ -164,17 +164,17 @@ pub fn moving(drives: Vec<HingeDrive>) -> Vec<bool> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::model::grn::{CHECKPOINTS_PER_SURFACE, PRECISION, Protein, ProteinKind};
     use std::f64::consts::{FRAC_PI_3, PI};
 
-    /// Nine outputs and one input (identifier 10), every hormone checkpoint at 0.6, so the
-    /// input reads (0.6 + 1) / 2 = 0.8 at every tick. Output 5 is enhanced by the input
-    /// (A+ = 1), output 6 inhibited by it (A- = 1); every other affinity is e^-53 or equal on
-    /// both sides, so a GRN step adds 0.8 / 10 = 0.08 to c5 and takes it from c6, then
-    /// normalises.
-    fn two_hinge_genome() -> GrnGenome {
+    /// Nine outputs and one input of identifier `id`, every hormone checkpoint at 0.6, so the
+    /// input reads (0.6 + 1) / 2 = 0.8 at every tick under Grn. Output 5 is enhanced by the
+    /// input (A+ = 1), output 6 inhibited by it (A- = 1); every other affinity is e^-51 or
+    /// less, or equal on both sides, so a GRN step adds v / 10 to c5 and takes it from c6 (v
+    /// what the input reads), then normalises.
+    pub(in crate::model::control) fn one_input_genome(id: u8) -> GrnGenome {
         let mut proteins: Vec<Protein> = (0..9)
             .map(|id| Protein {
                 id,
@@ -183,10 +183,10 @@ mod tests {
                 kind: ProteinKind::Output,
             })
             .collect();
-        proteins[5].enhancer = 10;
-        proteins[6].inhibitor = 10;
+        proteins[5].enhancer = id;
+        proteins[6].inhibitor = id;
         proteins.push(Protein {
-            id: 10,
+            id,
             enhancer: 63,
             inhibitor: 63,
             kind: ProteinKind::Input,
@@ -197,6 +197,10 @@ mod tests {
             delta: 1.0,
             hormones: vec![0.6; PRECISION as usize * CHECKPOINTS_PER_SURFACE],
         }
+    }
+
+    fn two_hinge_genome() -> GrnGenome {
+        one_input_genome(10)
     }
 
     fn birth(outputs: [f64; 9], stem: u32, x_birth: f64) -> HingeBirth {

@@ -3,7 +3,6 @@
 //! 6 s clock. Under Sensing (SPEC 12) the same hinge reads some inputs from its body instead.
 
 use super::controller::TARGET_LIMIT_RAD;
-use super::sensing::BodySenses;
 use crate::model::grn::hormones::{self, ORDER};
 use crate::model::grn::{Grn, GrnGenome, HingeBirth, Scratch};
 use crate::model::timing::{CYCLE_S, SETTLE_STEPS, STEPS_PER_TICK, TICK_HZ};
@@ -100,7 +99,7 @@ impl GrnHinge {
     }
 
     fn tick(&mut self) {
-        self.run_tick(None);
+        self.run_tick(|_| None);
     }
 
     /// Ticks run so far.
@@ -128,12 +127,13 @@ impl GrnHinge {
         }
     }
 
-    /// One tick: every input reads its hormone surface at the clock, or under Sensing the
-    /// sense its identifier chooses (`body`), then 5 GRN steps and the target from c5, c6.
-    pub(super) fn run_tick(&mut self, body: Option<&BodySenses>) {
+    /// One tick: every input reads what `sensed` gives for its identifier (under Sensing,
+    /// the sense it chooses), else its hormone surface at the clock; then 5 GRN steps and the
+    /// target from c5, c6.
+    pub(super) fn run_tick(&mut self, sensed: impl Fn(u8) -> Option<f64>) {
         let wx = hormones::bernstein(self.clock_x());
         for input in &self.net.inputs {
-            let read = body.and_then(|b| b.read_by(input.id));
+            let read = sensed(input.id);
             self.state[input.index] = read.unwrap_or_else(|| {
                 let z = hormones::surface_of(&input.surface, &wx, &self.wy);
                 ((z + 1.0) / 2.0).clamp(0.0, 1.0)

@@ -71,7 +71,7 @@ impl BodySenses {
 
     /// The value an input of identifier `id` reads; `None` for the clock, which each input
     /// reads from its own hormone surface.
-    pub(super) fn read_by(&self, id: u8) -> Option<f64> {
+    fn read_by(&self, id: u8) -> Option<f64> {
         match Sense::of(id) {
             Sense::Clock => None,
             Sense::Angle => Some(self.angle),
@@ -170,7 +170,7 @@ impl SensingHinge {
     /// [`tick_together`] gives every hinge of a robot its senses; a replay of what `control
     /// --sim` reported may give them too.
     pub fn tick_on(&mut self, senses: Senses) {
-        self.grn.run_tick(Some(&senses.body));
+        self.grn.run_tick(|id| senses.body.read_by(id));
         self.signal = self.grn.signal();
         self.senses = Some(senses);
     }
@@ -213,40 +213,10 @@ pub fn tick_together(
 mod tests {
     use super::*;
     use crate::model::body::{Block, BlockKind, Voxel};
+    use crate::model::control::drives::tests::one_input_genome;
     use crate::model::control::{Controller, HingeDrive, targets};
-    use crate::model::grn::{
-        CHECKPOINTS_PER_SURFACE, GrnGenome, HingeBirth, PRECISION, Protein, ProteinKind,
-    };
+    use crate::model::grn::{GrnGenome, HingeBirth, ProteinKind};
     use std::f64::consts::{FRAC_PI_3, FRAC_PI_4, FRAC_PI_6};
-
-    /// The worked example: nine outputs and one input of identifier `id`, every hormone
-    /// checkpoint 0.6. Output 5 is enhanced by the input (A+ = 1), output 6 inhibited by it
-    /// (A- = 1); every other affinity is e^-51 or less, or equal on both sides. So a GRN step
-    /// adds v / 10 to c5 and takes it from c6, v being what the input reads.
-    fn one_input_genome(id: u8) -> GrnGenome {
-        let mut proteins: Vec<Protein> = (0..9)
-            .map(|id| Protein {
-                id,
-                enhancer: 63,
-                inhibitor: 63,
-                kind: ProteinKind::Output,
-            })
-            .collect();
-        proteins[5].enhancer = id;
-        proteins[6].inhibitor = id;
-        proteins.push(Protein {
-            id,
-            enhancer: 63,
-            inhibitor: 63,
-            kind: ProteinKind::Input,
-        });
-        GrnGenome {
-            proteins,
-            beta: 1.0,
-            delta: 1.0,
-            hormones: vec![0.6; PRECISION as usize * CHECKPOINTS_PER_SURFACE],
-        }
-    }
 
     /// c5 = 0.2, c6 = 0.6; c7 and c8 (which no input moves) make its signal `signal`.
     fn birth(signal: f64) -> HingeBirth {
@@ -269,7 +239,9 @@ mod tests {
         }
     }
 
-    /// Two hinges that are each other's neighbours, born with signals 0.5 and 0.75.
+    /// The worked example (docs/controllers-and-evolution.md): the one-input genome of the Grn
+    /// example with input identifier `id`, in two hinges that are each other's neighbours,
+    /// born with signals 0.5 and 0.75.
     fn pair(id: u8) -> Vec<HingeDrive> {
         let neighbours = Neighbours(vec![vec![1], vec![0]]);
         HingeDrive::all(
