@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 /// (a version-1 file means the oscillator), version 3 the encoding and the module limit (a
 /// file without them holds a GRN genome), version 4 the Sensing controller: a genome is
 /// written at 4 only when it names Sensing, at 3 otherwise.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = VERSIONS.sensing;
 
 const VERSIONS: Versions = Versions {
     before_sensing: 3,

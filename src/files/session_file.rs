@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 /// and the moving-hinge minimum to the settings (a version-1 file means the oscillator and a
 /// minimum of 1); version 3 the generations of automated runs; version 4 the Sensing
 /// controller: a session is written at 4 only when it names Sensing, at 3 otherwise.
-pub const SESSION_FORMAT_VERSION: u32 = 4;
+pub const SESSION_FORMAT_VERSION: u32 = VERSIONS.sensing;
 
 const VERSIONS: Versions = Versions {
     before_sensing: 3,

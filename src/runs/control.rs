@@ -55,7 +55,7 @@ impl ControlDocument {
         let wiring = Wiring::of(plan, grown.growth());
         let records = reported_ticks(grown.drives(controller, plan), &wiring, seconds);
         let ticks = records.into_iter().enumerate().collect();
-        ControlDocument::with(controller, grown, plan, ticks, false)
+        ControlDocument::with(controller, (grown, plan), &wiring, ticks, false)
     }
 
     /// The robot alone in its world for 5 s and `seconds` more, dropped as `evolve` drops
@@ -78,31 +78,33 @@ impl ControlDocument {
             .iter(app.world())
             .next();
         let wiring = Wiring::of(&individual.body_plan, individual.genome.growth());
+        let log = TickLog {
+            wiring,
+            ..TickLog::default()
+        };
         if let Some(robot) = robot {
-            app.world_mut().entity_mut(robot).insert(TickLog {
-                wiring,
-                ..TickLog::default()
-            });
+            app.world_mut().entity_mut(robot).insert(log.clone());
         }
         run_steps(&mut app, model::SETTLE_STEPS + steps_in(seconds));
-        let ticks = robot
+        let ran = robot
             .and_then(|r| app.world_mut().entity_mut(r).take::<TickLog>())
-            .map(|log| log.hinges.into_iter().collect())
-            .unwrap_or_default();
-        ControlDocument::with(controller, &individual.genome, &individual.body_plan, ticks, true)
+            .unwrap_or(log);
+        let ticks = ran.hinges.into_iter().collect();
+        let grown = (&individual.genome, &individual.body_plan);
+        ControlDocument::with(controller, grown, &ran.wiring, ticks, true)
     }
 
     fn with(
         controller: Controller,
-        grown: &Developed,
-        plan: &BodyPlan,
+        (grown, plan): (&Developed, &BodyPlan),
+        wiring: &Wiring,
         ticks: Vec<(usize, Vec<TickRecord>)>,
         physics: bool,
     ) -> Self {
         let moving = model::moving(grown.drives(controller, plan));
         let motors = plan.motors_per_hinge();
         let blocks = plan.hinges();
-        let neighbours = Wiring::of(plan, None).neighbours;
+        let neighbours = &wiring.neighbours;
         let hinges = ticks
             .into_iter()
             .map(|(hinge, records)| HingeTicks {

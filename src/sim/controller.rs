@@ -28,7 +28,7 @@ impl HingeControl {
 
 /// Asked for on a robot (`control --sim`): every tick of its jointed actuated hinges as they
 /// ran, by hinge number, and the wiring their senses are reported with.
-#[derive(Component, Debug, Default)]
+#[derive(Component, Clone, Debug, Default)]
 pub struct TickLog {
     pub wiring: Wiring,
     pub hinges: BTreeMap<usize, Vec<TickRecord>>,

@@ -124,32 +124,54 @@ fn the_farthest_grn_lineage_of_seed_1_keeps_its_joints() {
     the_farthest_lineage_of_seed_1_keeps_its_joints(Controller::Grn);
 }
 
-/// A search gives the same curve and survivors on one thread and on two; its leader's
-/// distance fitness is the smaller displacement of its two drops (the second turned by half
-/// a turn and solved twice as hard) at four times the rule's effort, bit for bit as the
-/// robot runs alone, and not what the rule gives.
-#[test]
-fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim() {
+/// A distance search of 4 robots a generation, two drops each, at the rule.
+fn small_distance_search(
+    settings: Settings,
+    generations: u32,
+    seconds: f64,
+    threads: usize,
+) -> watchmaker::runs::search::Search {
     use watchmaker::breeding::SearchPlan;
-    use watchmaker::runs::search::{self, Fitness, Search, Watch};
-    let search = |threads| Search {
-        settings: Settings {
-            seed: 5,
-            ..Settings::default()
-        },
+    use watchmaker::runs::search::{Fitness, Search};
+    Search {
+        settings,
         plan: SearchPlan {
             population: 4,
-            generations: 2,
-            seconds: 7.0,
+            generations,
+            seconds,
             fitness: Fitness::Distance,
             drops: 2,
         },
         from: None,
         threads,
         effort: SolverEffort::ByRobot,
+    }
+}
+
+/// The search `search` makes for 1 thread and for 2, each run to the end.
+fn on_one_thread_and_two(
+    search: &dyn Fn(usize) -> watchmaker::runs::search::Search,
+) -> (
+    watchmaker::runs::search::FinishedSearch,
+    watchmaker::runs::search::FinishedSearch,
+) {
+    use watchmaker::runs::search::{Watch, run};
+    let finished = |threads| run(&search(threads), &Watch::default(), |_| {}).unwrap();
+    (finished(1), finished(2))
+}
+
+/// A search gives the same curve and survivors on one thread and on two; its leader's
+/// distance fitness is the smaller displacement of its two drops (the second turned by half
+/// a turn and solved twice as hard) at four times the rule's effort, bit for bit as the
+/// robot runs alone, and not what the rule gives.
+#[test]
+fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim() {
+    let settings = Settings {
+        seed: 5,
+        ..Settings::default()
     };
-    let one = search::run(&search(1), &Watch::default(), |_| {}).unwrap();
-    let two = search::run(&search(2), &Watch::default(), |_| {}).unwrap();
+    let search = |threads| small_distance_search(settings, 2, 7.0, threads);
+    let (one, two) = on_one_thread_and_two(&search);
     assert_eq!(one.lines, two.lines);
     assert_eq!(
         one.lines.iter().map(|l| l.evaluations).collect::<Vec<_>>(),
@@ -202,27 +224,13 @@ fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim
 /// one thread and on two, and its robots move.
 #[test]
 fn a_sensing_evolution_is_the_same_on_one_thread_and_two() {
-    use watchmaker::breeding::SearchPlan;
-    use watchmaker::runs::search::{self, Fitness, Search, Watch};
-    let search = |threads| Search {
-        settings: Settings {
-            seed: 3,
-            controller: Controller::Sensing,
-            ..Settings::default()
-        },
-        plan: SearchPlan {
-            population: 4,
-            generations: 1,
-            seconds: 8.0,
-            fitness: Fitness::Distance,
-            drops: 2,
-        },
-        from: None,
-        threads,
-        effort: SolverEffort::ByRobot,
+    use watchmaker::runs::search;
+    let settings = Settings {
+        seed: 3,
+        controller: Controller::Sensing,
+        ..Settings::default()
     };
-    let one = search::run(&search(1), &Watch::default(), |_| {}).unwrap();
-    let two = search::run(&search(2), &Watch::default(), |_| {}).unwrap();
+    let (one, two) = on_one_thread_and_two(&|threads| small_distance_search(settings, 1, 8.0, threads));
     assert_eq!(one.lines, two.lines);
     let key = |r: &search::Evaluated| (r.individual.genome.fingerprint(), r.fitness.to_bits());
     assert_eq!(
