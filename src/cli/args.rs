@@ -8,6 +8,7 @@ use crate::model::{
     ViabilityError,
 };
 use crate::runs::effort::Candidate;
+use crate::sim::arena::DropSide;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -356,6 +357,10 @@ pub struct ControlCommandArgs {
     /// hinges sensed there (without it: the ideal servo on flat ground).
     #[arg(long)]
     pub sim: bool,
+    /// How the robot lands in its world with --sim: upright, or upside-down (turned over
+    /// about the horizontal x axis before it drops).
+    #[arg(long, default_value_t = DropSide::Upright, requires = "sim")]
+    pub drop: DropSide,
     #[arg(long)]
     pub json: bool,
 }

@@ -14,7 +14,7 @@ pub fn control(args: &ControlCommandArgs, out: &mut impl Write) -> Result<(), Cl
     let controller = args.controller.unwrap_or(saved.controller);
     let document = if args.sim {
         let robot = Individual::grow(saved.genome.clone(), saved.params());
-        ControlDocument::simulated(controller, &robot, args.seconds)
+        ControlDocument::simulated(controller, &robot, args.seconds, args.drop)
     } else {
         let (grown, plan) = saved.genome.grow(saved.params());
         ControlDocument::of(controller, &grown, &plan, args.seconds)
@@ -70,6 +70,18 @@ fn write_rows(out: &mut impl Write, d: &ControlDocument) -> std::io::Result<()> 
             h.hinge,
             h.block,
             h.stem.map_or("-".into(), |s| s.to_string())
+        )?;
+    }
+    if let Some(run) = &d.run {
+        let flagged = if run.flagged {
+            ", flagged: evolve scores it 0"
+        } else {
+            ""
+        };
+        writeln!(
+            out,
+            "dropped {}: {:.4} m from 5 s{flagged}",
+            run.drop, run.distance_m
         )?;
     }
     Ok(())

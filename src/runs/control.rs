@@ -7,8 +7,9 @@ use crate::breeding::Settings;
 use crate::model::{
     self, BodyPlan, Controller, Developed, Individual, TICK_HZ, TickRecord, Wiring, reported_ticks,
 };
-use crate::sim::arena::{DropTurn, Robot};
+use crate::sim::arena::{DropSide, DropTurn, Robot};
 use crate::sim::controller::TickLog;
+use crate::sim::monitor::measured_robots;
 use crate::sim::physics::{SolverEffort, steps_in};
 use crate::sim::{Dropping, alone_app, run_steps};
 use bevy::prelude::{Entity, With};
@@ -23,7 +24,21 @@ pub struct ControlDocument {
     /// Whether the ticks ran in the robot's world (`--sim`): then only its jointed actuated
     /// hinges are listed, the others have nothing to drive.
     pub physics: bool,
+    /// How the run in the robot's world went (`--sim` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub run: Option<SimulatedRun>,
     pub hinges: Vec<HingeTicks>,
+}
+
+/// The robot's run in its world: how it landed and how far it went.
+#[derive(Serialize)]
+pub struct SimulatedRun {
+    pub drop: DropSide,
+    /// Horizontal distance its centre of mass went from t = 5 s, as `evolve` scores a drop.
+    pub distance_m: f64,
+    /// Whether a hinge passed its stop or came apart, or the robot went unstable: then
+    /// `evolve` would score it 0.
+    pub flagged: bool,
 }
 
 #[derive(Serialize)]
@@ -59,8 +74,9 @@ impl ControlDocument {
     }
 
     /// The robot alone in its world for 5 s and `seconds` more, dropped as `evolve` drops
-    /// it first (unturned, at the rule's effort): its jointed actuated hinges' ticks.
-    pub fn simulated(controller: Controller, individual: &Individual, seconds: f64) -> Self {
+    /// it first (unturned, at the rule's effort) but landing `side` up: its jointed actuated
+    /// hinges' ticks, and how far it went.
+    pub fn simulated(controller: Controller, individual: &Individual, seconds: f64, side: DropSide) -> Self {
         let controller = individual.genome.controller(controller);
         let settings = Settings {
             controller,
@@ -69,6 +85,7 @@ impl ControlDocument {
         let dropping = Dropping {
             effort: SolverEffort::ByRobot,
             turn: DropTurn::default(),
+            side,
         };
         let mut app = alone_app(settings, individual.clone(), dropping);
         app.update();
@@ -91,7 +108,17 @@ impl ControlDocument {
             .unwrap_or(log);
         let ticks = ran.hinges.into_iter().collect();
         let grown = (&individual.genome, &individual.body_plan);
-        ControlDocument::with(controller, grown, &ran.wiring, ticks, true)
+        let run = measured_robots(app.world_mut())
+            .first()
+            .map(|(_, m)| SimulatedRun {
+                drop: side,
+                distance_m: f64::from(m.displacement_m),
+                flagged: m.unstable() || m.joints_gave_way(),
+            });
+        ControlDocument {
+            run,
+            ..ControlDocument::with(controller, grown, &ran.wiring, ticks, true)
+        }
     }
 
     fn with(
@@ -125,6 +152,7 @@ impl ControlDocument {
             tick_hz: TICK_HZ,
             start_s: model::SETTLE_S,
             physics,
+            run: None,
             hinges,
         }
     }

@@ -12,6 +12,7 @@ use super::physics::{
 };
 use crate::breeding::Population;
 use crate::model::{BlockKind, BodyPlan};
+use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 
@@ -22,7 +23,8 @@ pub struct Robot {
     pub assembly: Assembly,
     /// World position of block 0's centre at the drop.
     pub origin: Vec3,
-    /// Every segment's rotation at the drop: the arena's [`DropTurn`] about the vertical.
+    /// Every segment's rotation at the drop: the arena's [`DropTurn`] about the vertical,
+    /// after its [`DropSide`]'s half turn when upside down.
     pub turn: Quat,
 }
 
@@ -43,6 +45,65 @@ impl DropTurn {
     /// Drop `k` of `n`: turned by k/n of a turn, so drop 0 is the unturned one.
     pub fn nth(k: u32, n: u32) -> DropTurn {
         DropTurn(std::f32::consts::TAU * k as f32 / n.max(1) as f32)
+    }
+}
+
+/// Which way up every robot lands at its drop: as it grew, or turned over (half a turn about
+/// the horizontal x axis, before the [`DropTurn`]), so a closed-loop controller meets a body
+/// that its open-loop clock did not expect.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DropSide {
+    #[default]
+    Upright,
+    UpsideDown,
+}
+
+impl DropSide {
+    /// Where the robot's lowest point is, relative to its origin, once it has landed this way
+    /// up, and the horizontal centre of its footprint before the turn about the vertical.
+    fn landing(self, assembly: &Assembly) -> (f32, Vec3) {
+        match self {
+            DropSide::Upright => (assembly.lowest_point(), assembly.footprint_centre()),
+            DropSide::UpsideDown => (-assembly.highest_point(), OVER * assembly.footprint_centre()),
+        }
+    }
+
+    /// The drop's whole rotation, `turn` about the vertical after this side.
+    fn rotation(self, turn: Quat) -> Quat {
+        match self {
+            DropSide::Upright => turn,
+            DropSide::UpsideDown => turn * OVER,
+        }
+    }
+}
+
+/// Half a turn about x, exactly: (x, y, z) to (x, -y, -z).
+const OVER: Quat = Quat::from_xyzw(1.0, 0.0, 0.0, 0.0);
+
+impl std::fmt::Display for DropSide {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            DropSide::Upright => "upright",
+            DropSide::UpsideDown => "upside-down",
+        })
+    }
+}
+
+/// A drop side that is neither `upright` nor `upside-down`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown drop {0:?}: upright or upside-down")]
+pub struct UnknownDropSide(pub String);
+
+impl std::str::FromStr for DropSide {
+    type Err = UnknownDropSide;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "upright" => Ok(DropSide::Upright),
+            "upside-down" => Ok(DropSide::UpsideDown),
+            _ => Err(UnknownDropSide(s.to_string())),
+        }
     }
 }
 
@@ -109,6 +170,7 @@ pub struct Arena {
 pub(super) fn plugin(app: &mut App) {
     app.init_resource::<Arena>()
         .init_resource::<DropTurn>()
+        .init_resource::<DropSide>()
         .add_systems(PreUpdate, respawn.in_set(SimSet::Spawn));
 }
 
@@ -127,13 +189,17 @@ impl Layout {
     /// motion of one robot about its pad can bring it near another's; each robot's footprint
     /// centred on its pad, its lowest point `DROP_HEIGHT_M` above the ground.
     pub fn of<'a>(plans: impl IntoIterator<Item = &'a BodyPlan>) -> Layout {
-        Layout::turned(plans, DropTurn::default())
+        Layout::turned(plans, DropTurn::default(), DropSide::Upright)
     }
 
-    /// As [`Layout::of`], every robot turned by `turn` about the vertical through block 0
-    /// (which moves neither its lowest point nor, the footprint re-centred, its reach about
-    /// its pad).
-    pub fn turned<'a>(plans: impl IntoIterator<Item = &'a BodyPlan>, turn: DropTurn) -> Layout {
+    /// As [`Layout::of`], every robot landing `side` up and turned by `turn` about the
+    /// vertical through block 0 (neither moves its lowest point nor, the footprint
+    /// re-centred, its reach about its pad).
+    pub fn turned<'a>(
+        plans: impl IntoIterator<Item = &'a BodyPlan>,
+        turn: DropTurn,
+        side: DropSide,
+    ) -> Layout {
         let turn = Quat::from_rotation_y(turn.0);
         let assemblies: Vec<Assembly> = plans.into_iter().map(Assembly::of).collect();
         let reach = assemblies.iter().map(Assembly::reach).fold(0.0, f32::max);
@@ -148,7 +214,8 @@ impl Layout {
             .into_iter()
             .zip(&pads)
             .map(|(a, &pad)| {
-                let origin = pad - turn * a.footprint_centre() + Vec3::Y * (DROP_HEIGHT_M - a.lowest_point());
+                let (lowest, footprint) = side.landing(&a);
+                let origin = pad - turn * footprint + Vec3::Y * (DROP_HEIGHT_M - lowest);
                 (a, origin)
             })
             .collect();
@@ -156,17 +223,25 @@ impl Layout {
             spacing,
             pads,
             robots,
-            turn,
+            turn: side.rotation(turn),
         }
     }
+}
+
+/// How the arena drops its robots: the effort each world is solved at, and the turn and side
+/// they land at.
+#[derive(SystemParam)]
+struct DropOrders<'w> {
+    effort: Res<'w, SolverEffort>,
+    turn: Res<'w, DropTurn>,
+    side: Res<'w, DropSide>,
 }
 
 fn respawn(
     mut started: MessageReader<GenerationStarted>,
     mut commands: Commands,
     population: Res<Current<Population>>,
-    effort: Res<SolverEffort>,
-    turn: Res<DropTurn>,
+    orders: DropOrders,
     mut arena: ResMut<Arena>,
     old: Query<Entity, With<Robot>>,
 ) {
@@ -177,9 +252,10 @@ fn respawn(
     for robot in &old {
         commands.entity(robot).despawn();
     }
-    let layout = Layout::turned(population.robots().iter().map(|r| &r.body_plan), *turn);
+    let plans = population.robots().iter().map(|r| &r.body_plan);
+    let layout = Layout::turned(plans, *orders.turn, *orders.side);
     for (slot, (assembly, origin)) in layout.robots.into_iter().enumerate() {
-        let solver = effort.solver(&assembly);
+        let solver = orders.effort.solver(&assembly);
         let robot = Robot {
             slot,
             assembly,

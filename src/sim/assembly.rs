@@ -225,6 +225,11 @@ impl Assembly {
         self.bounds().0.y
     }
 
+    /// The highest point of any part, relative to the robot's origin (metres).
+    pub fn highest_point(&self) -> f32 {
+        self.bounds().1.y
+    }
+
     /// Horizontal centre of the parts' bounding box, relative to the robot's origin.
     pub fn footprint_centre(&self) -> Vec3 {
         let (lo, hi) = self.bounds();

@@ -112,6 +112,7 @@ pub fn headless_app_on(population: Population, threads: usize) -> App {
 pub struct Dropping {
     pub effort: physics::SolverEffort,
     pub turn: arena::DropTurn,
+    pub side: arena::DropSide,
 }
 
 impl Dropping {
@@ -123,6 +124,7 @@ impl Dropping {
         Dropping {
             effort,
             turn: arena::DropTurn::nth(k, n),
+            side: arena::DropSide::Upright,
         }
     }
 }
@@ -133,7 +135,8 @@ pub fn alone_app(settings: Settings, individual: Individual, dropping: Dropping)
     let alone = Population::from_individuals(settings, vec![individual]);
     let mut app = headless_app_on(alone, 1);
     app.insert_resource(dropping.effort)
-        .insert_resource(dropping.turn);
+        .insert_resource(dropping.turn)
+        .insert_resource(dropping.side);
     app
 }
 

@@ -295,7 +295,9 @@ impl SolverEffort {
     /// anchors, as `watchmaker effort` and bred lineages measured it on robots that move and
     /// hit the ground (docs/benchmarks.md, "Solver effort"): speculative limits and a corrective speed of
     /// [`HELD_CORRECTIVE_RAD_S`] for every robot with joints; up to 40 joints, 12 passes of 12
-    /// sweeps escalating to 16 x 16 (and 32 x 32) while the joints are strained; more, 16 x 16
+    /// sweeps escalating to 16 x 16 (and 32 x 32) while the joints are strained, or, weighing
+    /// [`HEAVY_ROBOT_KG`] or more, 24 x 24 escalating to 32 x 32 (and 64 x 64): heavy segments on
+    /// few joints are what pass the stops, not the joint count; more than 40 joints, 16 x 16
     /// in four substeps. A robot without joints has only contacts to solve.
     pub fn needed(assembly: &Assembly) -> Solver {
         let held = |passes, sweeps| {
@@ -303,13 +305,20 @@ impl SolverEffort {
                 .speculative()
                 .correcting_at(HELD_CORRECTIVE_RAD_S)
         };
+        let heavy = assembly.mass_kg() >= HEAVY_ROBOT_KG;
         match assembly.joints.len() {
             0 => Solver::impulse(4, 1),
+            1..=40 if heavy => held(24, 24).escalating_to(32, 32),
             1..=40 => held(12, 12).escalating_to(16, 16),
             _ => held(16, 16).substepped(4),
         }
     }
 }
+
+/// From this mass a robot of up to 40 joints gets the rule's heavy tier: every robot of up to
+/// 40 joints flagged at 12 x 12 on the lineages of seeds 4 to 6 weighed 4.9 kg or more, none
+/// under it (docs/benchmarks.md, "The rule on other seeds").
+pub const HEAVY_ROBOT_KG: f32 = 3.0;
 
 /// The rule's corrective speed: ten times Rapier's 3, at which a hinge past its stop under a
 /// servo's full torque kept creeping further (docs/benchmarks.md, "Solver effort").

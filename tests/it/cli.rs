@@ -1266,3 +1266,58 @@ fn control_sim_reports_the_senses_that_replayed_through_the_grn_give_its_targets
     }
     assert!(touched > 0 && heard > 0, "touch {touched}, neighbours {heard}");
 }
+
+/// `control --sim --drop upside-down`: the robot turned over before it drops, and how far it
+/// went reported beside its ticks; `--drop` alone, without a world to drop into, is refused.
+#[test]
+fn control_sim_drops_a_robot_upside_down_and_reports_its_distance() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    sensing_population(dir.path());
+    let genome = "s/gen0-robot1.ron";
+    let run = |drop: &str| {
+        let args = [
+            "control",
+            genome,
+            "--sim",
+            "--seconds",
+            "2",
+            "--drop",
+            drop,
+            "--json",
+        ];
+        let d: serde_json::Value = serde_json::from_str(&ok(&watchmaker(&args, dir.path()))).unwrap();
+        assert_eq!(d["run"]["drop"], drop);
+        assert!(d["run"]["flagged"].is_boolean());
+        (d["run"]["distance_m"].as_f64().unwrap(), d["hinges"].clone())
+    };
+    let (upright, upright_ticks) = run("upright");
+    let (over, over_ticks) = run("upside-down");
+    assert!(upright >= 0.0 && over >= 0.0);
+    assert_ne!(
+        upright_ticks, over_ticks,
+        "turned over, the hinges sense another body"
+    );
+    let text = ok(&watchmaker(
+        &[
+            "control",
+            genome,
+            "--sim",
+            "--seconds",
+            "2",
+            "--drop",
+            "upside-down",
+        ],
+        dir.path(),
+    ));
+    assert!(text.contains("dropped upside-down: "), "{text}");
+    for args in [
+        vec!["control", genome, "--drop", "upside-down"],
+        vec!["control", genome, "--sim", "--drop", "sideways"],
+    ] {
+        let out = watchmaker(&args, dir.path());
+        assert!(!out.status.success(), "{args:?} was accepted");
+        assert!(!stderr(&out).contains("panicked"), "{}", stderr(&out));
+    }
+    let without = ok(&watchmaker(&["control", genome, "--json"], dir.path()));
+    assert!(!without.contains("\"run\""), "no run without --sim");
+}

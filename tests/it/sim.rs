@@ -10,7 +10,7 @@ use watchmaker::model::{
     Block, BlockKind, BodyPlan, Controller, DevParams, Genotype, GrnGenome, Individual, Senses, Voxel,
     seeded_rng, targets,
 };
-use watchmaker::sim::arena::{DropTurn, Hinge, PartOf, Robot, Segment};
+use watchmaker::sim::arena::{DropSide, DropTurn, Hinge, PartOf, Robot, Segment};
 use watchmaker::sim::assembly::Assembly;
 use watchmaker::sim::breed::{Breed, Current};
 use watchmaker::sim::clock::SimClock;
@@ -160,6 +160,24 @@ fn line_with_one_hinge() -> BodyPlan {
             noop(4, 0, 0),
         ],
     }
+}
+
+#[test]
+fn the_rule_weighs_the_body_not_only_its_joints() {
+    let light = line_with_one_hinge();
+    let mut heavy = line_with_one_hinge();
+    // 75 noop blocks more, 3 kg, beyond the motor: still one joint.
+    heavy.blocks.extend((5..80).map(|x| noop(x, 0, 0)));
+    let held = |passes, sweeps| {
+        Solver::impulse(passes, sweeps)
+            .speculative()
+            .correcting_at(watchmaker::sim::physics::HELD_CORRECTIVE_RAD_S)
+    };
+    let rule = |plan: &BodyPlan| SolverEffort::needed(&Assembly::of(plan));
+    assert_eq!(Assembly::of(&heavy).joints.len(), 1);
+    assert!(Assembly::of(&heavy).mass_kg() >= watchmaker::sim::physics::HEAVY_ROBOT_KG);
+    assert_eq!(rule(&light), held(12, 12).escalating_to(16, 16));
+    assert_eq!(rule(&heavy), held(24, 24).escalating_to(32, 32));
 }
 
 /// A core, a hinge about +y and its motor: the arm swings in the ground plane, so gravity
@@ -431,6 +449,45 @@ fn generation_zero_stays_within_limits_above_ground_and_apart() {
         .filter(|r| r.max_abs_angle.iter().flatten().any(|a| *a > 0.3))
         .count();
     assert!(moved >= 5, "only {moved} robots bent a hinge past 0.3 rad");
+}
+
+/// Turned over, a robot lands as high above the ground as upright, its first block where its
+/// top was: a tower of three blocks with one more beside its top.
+#[test]
+fn an_upside_down_drop_lands_the_robot_turned_over_as_high_above_the_ground() {
+    let tower = BodyPlan {
+        blocks: vec![noop(0, 0, 0), noop(0, 1, 0), noop(0, 2, 0), noop(1, 2, 0)],
+    };
+    let core_at_drop = |side: DropSide| {
+        let robot = Individual {
+            body_plan: tower.clone(),
+            ..Individual::grow(
+                Genotype::Grn(GrnGenome::random(&mut seeded_rng(0))),
+                DevParams::default(),
+            )
+        };
+        let mut app = headless_app(Population::from_individuals(Settings::default(), vec![robot]));
+        app.insert_resource(side);
+        app.update();
+        let world = app.world_mut();
+        let robot = world.query::<&Robot>().single(world).unwrap();
+        robot.dropped(&robot.assembly.segments[0])
+    };
+    let edge = watchmaker::model::BLOCK_EDGE_M as f32;
+    let drop = watchmaker::sim::physics::DROP_HEIGHT_M;
+    let (up, over) = (
+        core_at_drop(DropSide::Upright),
+        core_at_drop(DropSide::UpsideDown),
+    );
+    assert_eq!(up.rotation, Quat::IDENTITY);
+    assert!((up.translation.y - (drop + edge / 2.0)).abs() < 1e-6, "{up:?}");
+    assert!(
+        (over.translation.y - (drop + 2.5 * edge)).abs() < 1e-6,
+        "{over:?}"
+    );
+    assert!((over.rotation * Vec3::Y).y < -0.999, "turned over: {over:?}");
+    // The footprint stays on its pad: the top block beside the core is still at +x of it.
+    assert!((over.translation.x - up.translation.x).abs() < 1e-6);
 }
 
 /// A drop turned about the vertical is the same experiment: generation 0 of seed 1 turned by
