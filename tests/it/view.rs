@@ -39,11 +39,16 @@ fn controls_app(dir: &Path) -> App {
 
 /// As [`controls_app`], autosaving the session as `session_file` says.
 fn controls_app_saving(dir: &Path, session_file: SessionPath) -> App {
+    controls_app_of(dir, session_file, Settings::default())
+}
+
+/// As [`controls_app_saving`], generation 0 drawn with `settings`.
+fn controls_app_of(dir: &Path, session_file: SessionPath, settings: Settings) -> App {
     let mut app = App::new();
     app.insert_resource(session_file);
     app.add_plugins((MinimalPlugins, bevy::transform::TransformPlugin, StatesPlugin))
         .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
-        .insert_resource(Current(Population::random(Settings::default())))
+        .insert_resource(Current(Population::random(settings)))
         .insert_resource(EguiGlobalSettings::default())
         .init_resource::<ButtonInput<MouseButton>>()
         .add_plugins(watchmaker::sim::plugin);
@@ -856,4 +861,43 @@ fn wait_for_search(app: &mut App) -> u64 {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     steps
+}
+
+/// The plots sample what each actuated hinge sensed beside its target and angle under the
+/// sensing controller (SPEC 12's three body senses, each in [0, 1], one sample per angle), and
+/// nothing of the kind under the oscillator.
+#[test]
+fn the_plots_trace_the_senses_of_sensing_hinges_only() {
+    use watchmaker::model::Controller;
+    for (controller, sensed) in [(Controller::Sensing, true), (Controller::Oscillator, false)] {
+        let dir = Scratch::new(&format!("view-senses-{controller:?}"));
+        let settings = Settings {
+            controller,
+            ..Settings::default()
+        };
+        let mut app = controls_app_of(dir.path(), SessionPath::default(), settings);
+        while app.world().resource::<SimClock>().seconds() < 6.5 {
+            app.update();
+        }
+        let cards = app.world().resource::<Cards>();
+        let traces: Vec<_> = cards.robots.values().flat_map(|c| c.hinges.values()).collect();
+        assert!(!traces.is_empty() && traces.iter().all(|t| !t.angles.is_empty()));
+        for t in &traces {
+            let senses = [&t.senses.angle, &t.senses.touch, &t.senses.neighbours];
+            // A sample may fall before a hinge's first tick, which has sensed nothing yet.
+            let n = t.angles.len();
+            let expected = if sensed { n.saturating_sub(1)..=n } else { 0..=0 };
+            assert!(
+                senses.iter().all(|s| expected.contains(&s.len())),
+                "{controller:?}"
+            );
+            assert!(!sensed || !t.senses.angle.is_empty());
+            assert!(
+                senses
+                    .iter()
+                    .flat_map(|s| s.iter())
+                    .all(|&[_, v]| (0.0..=1.0).contains(&v))
+            );
+        }
+    }
 }

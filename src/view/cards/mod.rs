@@ -76,6 +76,16 @@ pub struct RobotCard {
 pub struct HingeTrace {
     pub targets: Vec<[f64; 2]>,
     pub angles: Vec<[f64; 2]>,
+    /// What a sensing hinge read at its ticks (SPEC 12); empty under the other controllers.
+    pub senses: SenseTraces,
+}
+
+/// A sensing hinge's three body senses over time, (seconds, value in [0, 1]) each.
+#[derive(Clone, Debug, Default)]
+pub struct SenseTraces {
+    pub angle: Vec<[f64; 2]>,
+    pub touch: Vec<[f64; 2]>,
+    pub neighbours: Vec<[f64; 2]>,
 }
 
 /// The current generation's cards by robot (0-based slot), and the list's order.

@@ -1,6 +1,6 @@
 //! The plots window (L, drawn by `window.rs`): whether it is open, and each robot's
-//! displacement and each of its actuated hinges' target and angle over time, sampled as the
-//! robots run into its card.
+//! displacement and each of its actuated hinges' target and angle over time (and, under the
+//! sensing controller, what it sensed), sampled as the robots run into its card.
 
 mod window;
 
@@ -82,5 +82,10 @@ fn trace(
         trace.targets.push([t, f64::from(control.target_rad)]);
         let angle = m.angle_rad.get(hinge.hinge).copied().unwrap_or_default();
         trace.angles.push([t, f64::from(angle)]);
+        if let Some(senses) = control.drive.sensing().and_then(|s| s.senses()) {
+            trace.senses.angle.push([t, senses.body.angle]);
+            trace.senses.touch.push([t, senses.body.touch]);
+            trace.senses.neighbours.push([t, senses.body.neighbours]);
+        }
     }
 }

@@ -2,7 +2,8 @@
 //! robot's size, symmetry and regularity and its trial displacement (where a trial was run)
 //! per generation, and the fitness curves of the automated runs that made generations of
 //! it; for the live generation, each robot's displacement over time, and the selected
-//! robot's hinge targets (dashed) and measured angles.
+//! robot's hinge targets (dashed) and measured angles, and under the sensing controller what
+//! those hinges sensed.
 
 use super::Plots;
 use crate::breeding::{Origin, SearchRecord, Session};
@@ -86,6 +87,7 @@ fn window(
                     live(ui, &cards);
                     ui.separator();
                     hinges(ui, &cards, selection.selected);
+                    senses(ui, &cards, selection.selected);
                 });
         });
     plots.open = open;
@@ -225,6 +227,45 @@ fn hinges(ui: &mut egui::Ui, cards: &Cards, selected: Option<usize>) {
                         .style(LineStyle::dashed_loose()),
                 );
                 plot.line(Line::new(name, PlotPoints::from(trace.angles.clone())).color(colour));
+            }
+        });
+}
+
+/// The same hinges' body senses, in their colours: the angle sense solid, touch dotted, the
+/// neighbours' signals dashed. Only a sensing hinge has any.
+fn senses(ui: &mut egui::Ui, cards: &Cards, selected: Option<usize>) {
+    let Some(card) = selected.and_then(|s| cards.robots.get(&s)) else {
+        return;
+    };
+    let shown: Vec<_> = card.hinges.iter().take(HINGES_SHOWN).collect();
+    if shown.iter().all(|(_, trace)| trace.senses.angle.is_empty()) {
+        return;
+    }
+    ui.label(
+        "What they sensed (SPEC 12), 0 to 1: angle (solid), touch (dotted), neighbours' signals (dashed)",
+    );
+    Plot::new("hinge senses")
+        .height(PLOT_HEIGHT)
+        .legend(Legend::default())
+        .x_axis_label("s")
+        .include_y(0.0)
+        .include_y(1.0)
+        .show(ui, |plot| {
+            for (k, (hinge, trace)) in shown.into_iter().enumerate() {
+                let colour = hue(k);
+                let senses = &trace.senses;
+                for (sense, values, style) in [
+                    ("angle", &senses.angle, LineStyle::Solid),
+                    ("touch", &senses.touch, LineStyle::dotted_dense()),
+                    ("neighbours", &senses.neighbours, LineStyle::dashed_dense()),
+                ] {
+                    let name = format!("hinge {hinge} {sense}");
+                    plot.line(
+                        Line::new(name, PlotPoints::from(values.clone()))
+                            .color(colour)
+                            .style(style),
+                    );
+                }
             }
         });
 }
