@@ -254,17 +254,15 @@ fn senses(ui: &mut egui::Ui, cards: &Cards, selected: Option<usize>) {
             for (k, (hinge, trace)) in shown.into_iter().enumerate() {
                 let colour = hue(k);
                 let senses = &trace.senses;
-                for (sense, values, style) in [
-                    ("angle", &senses.angle, LineStyle::Solid),
-                    ("touch", &senses.touch, LineStyle::dotted_dense()),
-                    ("neighbours", &senses.neighbours, LineStyle::dashed_dense()),
+                // One name for the three lines: one legend entry per hinge, as in the plot above.
+                let name = format!("hinge {hinge}");
+                for (values, style) in [
+                    (&senses.angle, LineStyle::Solid),
+                    (&senses.touch, LineStyle::dotted_dense()),
+                    (&senses.neighbours, LineStyle::dashed_dense()),
                 ] {
-                    let name = format!("hinge {hinge} {sense}");
-                    plot.line(
-                        Line::new(name, PlotPoints::from(values.clone()))
-                            .color(colour)
-                            .style(style),
-                    );
+                    let line = Line::new(name.clone(), PlotPoints::from(values.clone()));
+                    plot.line(line.color(colour).style(style));
                 }
             }
         });
