@@ -4,6 +4,7 @@
 
 use super::Mode;
 use crate::breeding::{SearchPlan, Settings};
+use crate::sim::arena::DropSide;
 use bevy::prelude::*;
 use std::path::PathBuf;
 
@@ -179,6 +180,8 @@ pub enum TrialAction {
     Run,
     /// Seconds the next trial runs.
     SetSeconds(f64),
+    /// Which way up the next trial's robots land.
+    SetSide(DropSide),
     /// Close the ranking.
     Close,
 }

@@ -5,6 +5,7 @@
 
 use crate::breeding::{Population, Session};
 use crate::runs::trial::TRIAL_RANGE_S;
+use crate::sim::arena::DropSide;
 use crate::sim::breed::Current;
 use crate::sim::clock::SimClock;
 use crate::view::Mode;
@@ -177,9 +178,11 @@ fn action_buttons(ui: &mut egui::Ui, frame: &Frame, actions: &mut MessageWriter<
     });
 }
 
-/// Run trial, its seconds and Plots; the trial's progress while one runs.
+/// Run trial, its seconds, which way up it lands, and Plots; the trial's progress while one
+/// runs.
 fn trial_row(ui: &mut egui::Ui, trials: &Trials, actions: &mut MessageWriter<UiAction>) {
     let mut seconds = trials.seconds;
+    let mut upside_down = trials.side == DropSide::UpsideDown;
     ui.horizontal(|ui| {
         let idle = trials.running.is_none();
         action_button(
@@ -194,6 +197,8 @@ fn trial_row(ui: &mut egui::Ui, trials: &Trials, actions: &mut MessageWriter<UiA
             .speed(1.0)
             .suffix(" s");
         ui.add_enabled(idle, field);
+        ui.add_enabled(idle, egui::Checkbox::new(&mut upside_down, "upside down"))
+            .on_hover_text("land the trial's robots turned over");
         action_button(
             ui,
             true,
@@ -204,6 +209,14 @@ fn trial_row(ui: &mut egui::Ui, trials: &Trials, actions: &mut MessageWriter<UiA
     });
     if seconds != trials.seconds {
         actions.write(UiAction::Trial(TrialAction::SetSeconds(seconds)));
+    }
+    if upside_down != (trials.side == DropSide::UpsideDown) {
+        let side = if upside_down {
+            DropSide::UpsideDown
+        } else {
+            DropSide::Upright
+        };
+        actions.write(UiAction::Trial(TrialAction::SetSide(side)));
     }
     if let Some(running) = &trials.running {
         let text = format!("trial of generation {}", running.generation);

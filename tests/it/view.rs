@@ -12,7 +12,8 @@ use watchmaker::breeding::Session;
 use watchmaker::breeding::{Fitness, Population, SearchPlan, Settings};
 use watchmaker::files::saved_genomes;
 use watchmaker::model::MutationRate;
-use watchmaker::sim::arena::{Arena, Layout, Robot};
+use watchmaker::runs::trial::TrialResult;
+use watchmaker::sim::arena::{Arena, DropSide, Layout, Robot};
 use watchmaker::sim::breed::Current;
 use watchmaker::sim::clock::SimClock;
 use watchmaker::sim::monitor::measured_robots;
@@ -156,6 +157,7 @@ struct Seen {
     /// The cards' sizes in listing order.
     listed_sizes: Vec<usize>,
     trial_seconds: f64,
+    trial_side: DropSide,
     trial_running: bool,
     trial_shown: bool,
     search_running: bool,
@@ -204,6 +206,7 @@ fn seen(app: &App, dir: &Path) -> Seen {
             order.iter().map(|&s| cards.robots[&s].morphology.size).collect()
         },
         trial_seconds: w.resource::<Trials>().seconds,
+        trial_side: w.resource::<Trials>().side,
         trial_running: w.resource::<Trials>().running.is_some(),
         trial_shown: w.resource::<Trials>().shown.is_some(),
         search_running: w.resource::<Searches>().running.is_some(),
@@ -224,7 +227,7 @@ fn walk(dir: &Path) -> usize {
 
 /// The name of each kind of action that can arrive in the live arena, and of the replay's
 /// own controls; `kind`'s match keeps the lists whole when a kind is added.
-const LIVE_KINDS: [&str; 27] = [
+const LIVE_KINDS: [&str; 28] = [
     "Select",
     "Focus",
     "Overview",
@@ -247,6 +250,7 @@ const LIVE_KINDS: [&str; 27] = [
     "SortBy",
     "RunTrial",
     "TrialSeconds",
+    "TrialSide",
     "CloseTrial",
     "StartSearch",
     "CancelSearch",
@@ -288,6 +292,7 @@ fn kind(action: &UiAction) -> &'static str {
         UiAction::Cards(CardAction::SortBy(_)) => "SortBy",
         UiAction::Trial(TrialAction::Run) => "RunTrial",
         UiAction::Trial(TrialAction::SetSeconds(_)) => "TrialSeconds",
+        UiAction::Trial(TrialAction::SetSide(_)) => "TrialSide",
         UiAction::Trial(TrialAction::Close) => "CloseTrial",
         UiAction::Search(SearchAction::Start) => "StartSearch",
         UiAction::Search(SearchAction::Cancel) => "CancelSearch",
@@ -377,6 +382,10 @@ fn live_cases(genome: &Path) -> Vec<(UiAction, Check)> {
         (UiAction::Trial(TrialAction::SetSeconds(1e9)), |_, a| {
             a.trial_seconds == watchmaker::runs::trial::TRIAL_RANGE_S.1
         }),
+        (
+            UiAction::Trial(TrialAction::SetSide(DropSide::UpsideDown)),
+            |_, a| a.trial_side == DropSide::UpsideDown,
+        ),
         (UiAction::Trial(TrialAction::Close), |_, a| !a.trial_shown),
         (UiAction::Search(SearchAction::Start), |_, a| a.search_running),
         (UiAction::Search(SearchAction::Cancel), |_, a| {
@@ -634,11 +643,12 @@ fn a_session_opened_from_the_load_list_replaces_the_session_and_is_autosaved_int
     assert!(!other.exists(), "the new window's own file was never needed");
 }
 
-#[test]
-fn a_trial_runs_off_the_frame_loop_and_ranks_as_headless_farthest_does() {
-    let dir = Scratch::new("view-trial");
-    let mut app = controls_app(dir.path());
+/// Runs a 6 s trial of the controls app's nine from the window, landing `side` up, and waits
+/// for its ranking.
+fn trial_from_the_window(dir: &Path, side: DropSide) -> (App, u64, TrialResult) {
+    let mut app = controls_app(dir);
     send(&mut app, UiAction::Trial(TrialAction::SetSeconds(6.0)));
+    send(&mut app, UiAction::Trial(TrialAction::SetSide(side)));
     send(&mut app, UiAction::Trial(TrialAction::Run));
     let steps_before = app.world().resource::<SimClock>().steps();
     let started = std::time::Instant::now();
@@ -649,20 +659,23 @@ fn a_trial_runs_off_the_frame_loop_and_ranks_as_headless_farthest_does() {
     }
     let (node, result) = app.world().resource::<Trials>().shown.clone().unwrap();
     assert_eq!(node, app.world().resource::<Current<Session>>().current);
-    assert_eq!((result.ranking.len(), result.seconds), (9, 6.0));
-    assert!(app.world().resource::<Status>().text.contains("went farthest"));
-    assert!(
-        app.world().resource::<SimClock>().steps() > steps_before,
-        "the live arena ran on meanwhile"
-    );
-    // The same robots run by the headless mode's app for as long.
+    (app, steps_before, result)
+}
+
+/// The same robots as the controls app's, run 6 s by the headless mode's app landing `side` up.
+fn headless_runs(side: DropSide) -> Vec<watchmaker::runs::rows::RunRow> {
     let mut headless = watchmaker::sim::headless_app(Population::random(Settings::default()));
+    headless.insert_resource(side);
     watchmaker::sim::run_steps(&mut headless, 360);
-    let runs: Vec<watchmaker::runs::rows::RunRow> = measured_robots(headless.world_mut())
+    measured_robots(headless.world_mut())
         .into_iter()
         .map(|(robot, m)| watchmaker::runs::rows::RunRow::of(robot, m))
-        .collect();
-    let farthest = watchmaker::breeding::pick(watchmaker::breeding::Pick::Farthest, &runs, 0);
+        .collect()
+}
+
+/// The trial's ranking matches `runs` robot for robot, farthest first as `--pick farthest`.
+fn ranks_as(result: &TrialResult, runs: &[watchmaker::runs::rows::RunRow]) {
+    let farthest = watchmaker::breeding::pick(watchmaker::breeding::Pick::Farthest, runs, 0);
     assert_eq!(result.ranking[0].slot, farthest);
     for row in &result.ranking {
         assert_eq!(
@@ -672,6 +685,37 @@ fn a_trial_runs_off_the_frame_loop_and_ranks_as_headless_farthest_does() {
             row.slot + 1
         );
     }
+}
+
+#[test]
+fn a_trial_runs_off_the_frame_loop_and_ranks_as_headless_farthest_does() {
+    let dir = Scratch::new("view-trial");
+    let (app, steps_before, result) = trial_from_the_window(dir.path(), DropSide::Upright);
+    assert_eq!((result.ranking.len(), result.seconds), (9, 6.0));
+    assert!(app.world().resource::<Status>().text.contains("went farthest"));
+    assert!(
+        app.world().resource::<SimClock>().steps() > steps_before,
+        "the live arena ran on meanwhile"
+    );
+    ranks_as(&result, &headless_runs(DropSide::Upright));
+}
+
+/// "upside down" beside Run trial lands the nine turned over: the ranking is the headless
+/// mode's for an upside-down drop, and not the upright one's.
+#[test]
+fn a_trial_upside_down_ranks_the_robots_turned_over() {
+    let dir = Scratch::new("view-trial-over");
+    let (_app, _, result) = trial_from_the_window(dir.path(), DropSide::UpsideDown);
+    assert_eq!(result.side, DropSide::UpsideDown);
+    ranks_as(&result, &headless_runs(DropSide::UpsideDown));
+    let upright = headless_runs(DropSide::Upright);
+    assert!(
+        result
+            .ranking
+            .iter()
+            .any(|row| row.run.displacement_m != upright[row.slot].displacement_m),
+        "turned over, the robots ran exactly as upright"
+    );
 }
 
 /// Settings choose the next generation's controller: after Configure and Evolve the new

@@ -1,11 +1,13 @@
 //! "Run trial" (T): the current nine from a fresh drop, run on a thread of their own for the
-//! chosen seconds (`runs::trial`), with a progress bar, then their ranking (`ranking.rs`).
+//! chosen seconds, upright or upside down (`runs::trial`), with a progress bar, then their
+//! ranking (`ranking.rs`).
 //! The live arena goes on meanwhile and is not touched.
 
 mod ranking;
 
 use crate::breeding::{Population, Session};
 use crate::runs::trial::{self, DEFAULT_TRIAL_S, TRIAL_RANGE_S, TrialResult};
+use crate::sim::arena::DropSide;
 use crate::sim::breed::Current;
 use crate::sim::physics::steps_in;
 use crate::view::Mode;
@@ -37,6 +39,8 @@ impl RunningTrial {
 pub struct Trials {
     /// Seconds the next trial runs.
     pub seconds: f64,
+    /// Which way up the next trial's robots land.
+    pub side: DropSide,
     pub running: Option<RunningTrial>,
     /// The last finished trial and its session node, shown until closed.
     pub shown: Option<(usize, TrialResult)>,
@@ -48,6 +52,7 @@ impl Default for Trials {
     fn default() -> Self {
         Trials {
             seconds: DEFAULT_TRIAL_S,
+            side: DropSide::Upright,
             running: None,
             shown: None,
             by_node: HashMap::new(),
@@ -78,7 +83,7 @@ fn carry_out(
         match *action {
             TrialAction::Run if trials.running.is_some() => status.fail("a trial is already running"),
             TrialAction::Run => {
-                let (population, seconds) = (population.0.clone(), trials.seconds);
+                let (population, seconds, side) = (population.0.clone(), trials.seconds, trials.side);
                 let progress = Arc::new(AtomicU64::new(0));
                 let counter = progress.clone();
                 trials.running = Some(RunningTrial {
@@ -86,13 +91,14 @@ fn carry_out(
                     node: session.current,
                     steps: steps_in(seconds),
                     progress,
-                    handle: std::thread::spawn(move || trial::run(population, seconds, counter)),
+                    handle: std::thread::spawn(move || trial::run(population, seconds, side, counter)),
                 });
-                status.ok(format!("trial of {seconds:.0} s started"));
+                status.ok(format!("trial of {seconds:.0} s, landing {side}, started"));
             }
             TrialAction::SetSeconds(s) => {
                 trials.seconds = s.clamp(TRIAL_RANGE_S.0, TRIAL_RANGE_S.1);
             }
+            TrialAction::SetSide(side) => trials.side = side,
             TrialAction::Close => trials.shown = None,
         }
     }

@@ -28,8 +28,8 @@ fn ranking_window(
     let live = *node == session.current;
     let mut open = true;
     egui::Window::new(format!(
-        "Trial: generation {}, {:.0} s",
-        result.generation, result.seconds
+        "Trial: generation {}, {:.0} s, {}",
+        result.generation, result.seconds, result.side
     ))
     .open(&mut open)
     .default_width(300.0)
