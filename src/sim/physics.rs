@@ -315,9 +315,8 @@ impl SolverEffort {
     }
 }
 
-/// From this mass a robot of up to 40 joints gets the rule's heavy tier: every robot of up to
-/// 40 joints flagged at 12 x 12 on the lineages of seeds 4 to 6 weighed 4.9 kg or more, none
-/// under it (docs/benchmarks.md, "The rule on other seeds").
+/// From this mass a robot of up to 40 joints gets the rule's heavy tier, a margin below the
+/// lightest robot that 12 x 12 let pass its stops (docs/benchmarks.md, "The heavy tier").
 pub const HEAVY_ROBOT_KG: f32 = 3.0;
 
 /// The rule's corrective speed: ten times Rapier's 3, at which a hinge past its stop under a
