@@ -1274,18 +1274,13 @@ fn control_sim_drops_a_robot_upside_down_and_reports_its_distance() {
     let dir = Scratch::new(&format!("cli-{}", line!()));
     sensing_population(dir.path());
     let genome = "s/gen0-robot1.ron";
+    let control = |drop: &str, json: bool| {
+        let mut args = vec!["control", genome, "--sim", "--seconds", "2", "--drop", drop];
+        args.extend(json.then_some("--json"));
+        ok(&watchmaker(&args, dir.path()))
+    };
     let run = |drop: &str| {
-        let args = [
-            "control",
-            genome,
-            "--sim",
-            "--seconds",
-            "2",
-            "--drop",
-            drop,
-            "--json",
-        ];
-        let d: serde_json::Value = serde_json::from_str(&ok(&watchmaker(&args, dir.path()))).unwrap();
+        let d: serde_json::Value = serde_json::from_str(&control(drop, true)).unwrap();
         assert_eq!(d["run"]["drop"], drop);
         assert!(d["run"]["flagged"].is_boolean());
         (d["run"]["distance_m"].as_f64().unwrap(), d["hinges"].clone())
@@ -1297,18 +1292,7 @@ fn control_sim_drops_a_robot_upside_down_and_reports_its_distance() {
         upright_ticks, over_ticks,
         "turned over, the hinges sense another body"
     );
-    let text = ok(&watchmaker(
-        &[
-            "control",
-            genome,
-            "--sim",
-            "--seconds",
-            "2",
-            "--drop",
-            "upside-down",
-        ],
-        dir.path(),
-    ));
+    let text = control("upside-down", false);
     assert!(text.contains("dropped upside-down: "), "{text}");
     for args in [
         vec!["control", genome, "--drop", "upside-down"],
