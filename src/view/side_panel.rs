@@ -197,8 +197,18 @@ fn trial_row(ui: &mut egui::Ui, trials: &Trials, actions: &mut MessageWriter<UiA
             .speed(1.0)
             .suffix(" s");
         ui.add_enabled(idle, field);
-        ui.add_enabled(idle, egui::Checkbox::new(&mut upside_down, "upside down"))
+        let turn_over = egui::Checkbox::new(&mut upside_down, "upside down");
+        let turned = ui
+            .add_enabled(idle, turn_over)
             .on_hover_text("land the trial's robots turned over");
+        if turned.changed() {
+            let side = if upside_down {
+                DropSide::UpsideDown
+            } else {
+                DropSide::Upright
+            };
+            actions.write(UiAction::Trial(TrialAction::SetSide(side)));
+        }
         action_button(
             ui,
             true,
@@ -209,14 +219,6 @@ fn trial_row(ui: &mut egui::Ui, trials: &Trials, actions: &mut MessageWriter<UiA
     });
     if seconds != trials.seconds {
         actions.write(UiAction::Trial(TrialAction::SetSeconds(seconds)));
-    }
-    if upside_down != (trials.side == DropSide::UpsideDown) {
-        let side = if upside_down {
-            DropSide::UpsideDown
-        } else {
-            DropSide::Upright
-        };
-        actions.write(UiAction::Trial(TrialAction::SetSide(side)));
     }
     if let Some(running) = &trials.running {
         let text = format!("trial of generation {}", running.generation);
