@@ -6,6 +6,7 @@ mod pick;
 mod population;
 mod search;
 mod session;
+mod tree;
 
 pub use pick::{Performance, Pick, farthest_first, pick};
 pub use population::{Outsider, Population, PopulationError, Settings, generation_seed};
@@ -14,3 +15,4 @@ pub use search::{
     UnknownFitness,
 };
 pub use session::{Grown, Origin, Session, SessionError, fingerprint};
+pub use tree::{Row, row_text, rows};

@@ -68,6 +68,8 @@ pub const DROPS_DEFAULT: u32 = 3;
 /// The ranges a plan is held to (the command line's and the window's).
 pub const POPULATION_RANGE: (usize, usize) = (2, 10_000);
 pub const GENERATIONS_MAX: u32 = 100_000;
+/// Seconds a recorded evaluation lasted; a new run's must also outlast the settle
+/// ([`SearchPlan::validate_to_run`]).
 pub const SECONDS_RANGE: (f64, f64) = (0.1, 3600.0);
 pub const DROPS_RANGE: (u32, u32) = (1, 16);
 
@@ -80,8 +82,14 @@ pub enum PlanError {
     #[error("a search's evaluations last {lo}..={hi} s, not {0}", lo = SECONDS_RANGE.0, hi = SECONDS_RANGE.1)]
     /// The seconds as given (a float is not `Eq`, and this error is).
     Seconds(String),
+    #[error("a search's evaluations must last more than the {settle} s settle, when the controller starts (every robot would score 0), not {0} s", settle = crate::model::SETTLE_S)]
+    WithinSettle(String),
     #[error("a search's distance is measured on {lo}..={hi} drops, not {0}", lo = DROPS_RANGE.0, hi = DROPS_RANGE.1)]
     Drops(u32),
+    #[error(
+        "a search of population {population} makes {population} evaluations in its first generation alone, so {evaluations} evaluations cannot be run"
+    )]
+    Evaluations { evaluations: u64, population: usize },
 }
 
 impl SearchPlan {
@@ -92,6 +100,20 @@ impl SearchPlan {
             Fitness::Distance => self.drops,
             Fitness::Novelty => 1,
         }
+    }
+
+    /// The generations of children that make about `evaluations` in all with generation 0
+    /// (rounded up to whole generations); fewer than one generation is refused.
+    pub fn generations_for(population: usize, evaluations: u64) -> Result<u32, PlanError> {
+        let mu = population.max(1) as u64;
+        if evaluations < mu {
+            return Err(PlanError::Evaluations {
+                evaluations,
+                population,
+            });
+        }
+        let children = (evaluations - mu).div_ceil(mu);
+        u32::try_from(children).map_err(|_| PlanError::Generations(u32::MAX))
     }
 
     /// Evaluations in all, generation 0 included.
@@ -111,6 +133,16 @@ impl SearchPlan {
         }
         if !(DROPS_RANGE.0..=DROPS_RANGE.1).contains(&self.drops) {
             return Err(PlanError::Drops(self.drops));
+        }
+        Ok(())
+    }
+
+    /// As [`SearchPlan::validate`] (what a file may record), for a run about to start: its
+    /// evaluations must also outlast the settle.
+    pub fn validate_to_run(&self) -> Result<(), PlanError> {
+        self.validate()?;
+        if self.seconds <= crate::model::SETTLE_S {
+            return Err(PlanError::WithinSettle(self.seconds.to_string()));
         }
         Ok(())
     }

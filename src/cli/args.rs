@@ -254,8 +254,8 @@ pub struct EvolveArgs {
     pub seed: u64,
     #[command(flatten)]
     pub control: ControlArgs,
-    /// mu = lambda: parents kept and children made each generation.
-    #[arg(long, default_value_t = 36, value_parser = clap::value_parser!(u64).range(2..=10_000))]
+    /// mu = lambda: parents kept and children made each generation (2..=10000).
+    #[arg(long, default_value_t = 36)]
     pub population: u64,
     /// Generations of children after generation 0 (default 10).
     #[arg(long, conflicts_with = "evaluations")]
@@ -263,7 +263,7 @@ pub struct EvolveArgs {
     /// Evaluations in all, generation 0 included (rounded up to whole generations).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
     pub evaluations: Option<u64>,
-    /// Simulated seconds per evaluation (5 s settling, then the controller).
+    /// Simulated seconds per evaluation (5 s settling, then the controller: more than 5).
     #[arg(long, default_value_t = 20.0, value_parser = parse_evaluation_seconds)]
     pub seconds: f64,
     /// distance (from t = 5 s to the end, 0 when the joints gave way) or novelty.
@@ -297,6 +297,49 @@ pub struct EvolveArgs {
     pub viability: ViabilityArgs,
     #[command(flatten)]
     pub dev: DevArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct SessionArgs {
+    /// A session file (RON or JSON): the window's autosave, or `evolve`'s run-<k>/session.ron.
+    pub file: PathBuf,
+    /// Write robot K (from 1) of generation G as a genome file, as the window's Save does.
+    #[arg(long, value_name = "G.K")]
+    pub export: Option<RobotAddress>,
+    /// The generation's node when generation G is in several branches (the tree's numbers).
+    #[arg(long, requires = "export")]
+    pub node: Option<usize>,
+    /// Folder the genome is written into (created if missing; default saved_genomes).
+    #[arg(long, requires = "export")]
+    pub out: Option<PathBuf>,
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Robot `robot` (from 1) of generation `generation`, written `G.K`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RobotAddress {
+    pub generation: u32,
+    pub robot: usize,
+}
+
+#[derive(Debug, thiserror::Error)]
+#[error("'{0}' is not G.K: a generation and a robot 1..=9, as 3.5")]
+pub struct RobotAddressError(String);
+
+impl std::str::FromStr for RobotAddress {
+    type Err = RobotAddressError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || RobotAddressError(s.to_string());
+        let (g, k) = s.split_once('.').ok_or_else(bad)?;
+        let generation = g.parse().map_err(|_| bad())?;
+        let robot: usize = k.parse().map_err(|_| bad())?;
+        if !(1..=crate::model::GENERATION_SIZE).contains(&robot) {
+            return Err(bad());
+        }
+        Ok(RobotAddress { generation, robot })
+    }
 }
 
 #[derive(Args, Debug)]
@@ -457,10 +500,11 @@ impl ViabilityArgs {
 #[error("'{0}' is not a number of seconds in 0..=3600")]
 pub struct SecondsError(String);
 
+/// Any number: the plan refuses one outside its range in one line ([`SearchPlan::validate`]).
 fn parse_evaluation_seconds(text: &str) -> Result<f64, SecondsError> {
     text.parse::<f64>()
         .ok()
-        .filter(|s| (0.1..=3600.0).contains(s))
+        .filter(|s| s.is_finite())
         .ok_or_else(|| SecondsError(text.to_string()))
 }
 

@@ -8,7 +8,9 @@ pub mod export;
 pub mod genomes;
 pub mod headless;
 pub mod population;
+mod progress;
 pub mod search;
+mod sessions;
 pub mod surveys;
 
 pub use args::*;
@@ -81,6 +83,9 @@ pub enum Command {
     /// Two folders of runs compared at checkpoints of evaluations: medians, quartiles, the
     /// Mann-Whitney U test and the Vargha-Delaney A12.
     Compare(CompareArgs),
+    /// A session's tree of generations (picks, automated runs and their best fitness), and
+    /// with --export G.K one of its robots written as a genome file.
+    Session(SessionArgs),
 }
 
 /// Everything a command can fail with; each prints as one line.
@@ -114,20 +119,51 @@ pub enum CliError {
     NotPng(String),
     #[error(transparent)]
     DirectController(#[from] args::DirectController),
+    #[error(transparent)]
+    Session(#[from] crate::breeding::SessionError),
+    #[error("{0}")]
+    NoSuchGeneration(String),
     #[error("--json conflicts with an output file ending in .ron")]
     JsonToRon,
     #[error("{0}: the output needs a .ron or .json extension")]
     NoFormat(String),
+    #[error("{}", interrupted(.run, .done, .folder))]
+    Interrupted {
+        run: u64,
+        /// The last generation whose state was written.
+        done: Option<u32>,
+        folder: String,
+    },
     #[error("writing output: {0}")]
     Io(#[from] io::Error),
+}
+
+fn interrupted(run: &u64, done: &Option<u32>, folder: &str) -> String {
+    match done {
+        Some(g) => format!(
+            "interrupted: run {run} stopped; its state after generation {g} is in {folder}: give the same command again to resume it"
+        ),
+        None => format!(
+            "interrupted: run {run} stopped before its first generation was done; the same command starts it again"
+        ),
+    }
 }
 
 /// Runs the command line; the binary's `main` is just this.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    // The window keeps Bevy's own Ctrl-C handler; a process has one.
+    if matches!(cli.command, Some(Command::Evolve(_))) {
+        progress::stop_on_signals();
+    }
     let mut out = io::stdout().lock();
     match run(cli, &mut out) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e @ CliError::Interrupted { .. }) => {
+            let _ = writeln!(io::stderr(), "watchmaker: {e}");
+            // The shell's code for a process ended by SIGINT.
+            ExitCode::from(130)
+        }
         // `watchmaker develop g.ron | head` closes the pipe early: not an error.
         Err(CliError::Io(e)) if e.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
@@ -161,6 +197,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
         Command::Control(args) => control::control(&args, out),
         Command::Evolve(args) => search::evolve(&args, out),
         Command::Compare(args) => search::compare(&args, out),
+        Command::Session(args) => sessions::session(&args, out),
     }
 }
 

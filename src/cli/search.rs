@@ -3,18 +3,20 @@
 
 use super::CliError;
 use super::args::{CompareArgs, EvolveArgs};
-use crate::breeding::SearchPlan;
+use super::progress::Progress;
 use crate::breeding::Settings;
+use crate::breeding::{Fitness, SearchPlan};
 use crate::export::picture::figure::{self, Axes, Band};
 use crate::export::picture::write_png;
-use crate::files::{self, Format, SAVED_GENOMES_DIR, to_text, utc_timestamp};
+use crate::files::{self, Format, SAVED_GENOMES_DIR, SavedGenome, to_text, utc_timestamp};
 use crate::model::DevParams;
 use crate::runs::compare::{self, Checkpoint};
-use crate::runs::search::{self, GenerationLine, Search, SearchError, Watch};
-use indicatif::{ProgressBar, ProgressStyle};
+use crate::runs::run_folder::{self, RunFolder};
+use crate::runs::search::{self, Cancelled, GenerationLine, Search, SearchError, Watch};
 use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
 use std::time::SystemTime;
 
 /// The `evolve --json` document: every run's lines.
@@ -33,98 +35,151 @@ struct RunDocument {
 
 pub fn evolve(args: &EvolveArgs, out: &mut impl Write) -> Result<(), CliError> {
     let from = args.from.as_deref().map(files::load).transpose()?;
-    let params = args
-        .dev
-        .params(from.as_ref().map_or(DevParams::default(), |f| f.params()))?;
-    let (controller, encoding) = args.control.chosen()?;
-    // Mutants of a file keep its encoding, and a direct genome its sine controller.
-    let (controller, encoding) = match &from {
-        Some(f) => (f.genome.controller(controller), f.genome.encoding()),
-        None => (controller, encoding),
+    let settings = settings_of(args, from.as_ref())?;
+    let plan = SearchPlan {
+        population: args.population as usize,
+        generations: 0,
+        seconds: args.seconds,
+        fitness: args.fitness,
+        drops: args.drops,
     };
-    let settings = Settings {
-        rate: args.rate.rate()?,
-        params,
-        viability: args.viability.viability()?,
-        seed: args.seed,
-        controller,
-        encoding,
-    };
-    let mu = args.population as usize;
+    plan.validate_to_run().map_err(SearchError::from)?;
     let generations = match (args.generations, args.evaluations) {
-        (_, Some(e)) => e.saturating_sub(mu as u64).div_ceil(mu as u64) as u32,
+        (_, Some(e)) => SearchPlan::generations_for(plan.population, e).map_err(SearchError::from)?,
         (Some(g), None) => g,
         (None, None) => 10,
     };
+    let plan = SearchPlan { generations, ..plan };
+    plan.validate_to_run().map_err(SearchError::from)?;
     let dir = args.out.clone().unwrap_or_else(|| {
         Path::new(SAVED_GENOMES_DIR).join(format!("evolve-{}", utc_timestamp(SystemTime::now())))
     });
+    let searches: Vec<(u64, Search)> = (args.first_run..args.first_run + args.runs)
+        .map(|run| {
+            let search = Search {
+                settings: Settings {
+                    seed: search::run_seed(args.seed, run),
+                    ..settings
+                },
+                plan,
+                from: from.as_ref().map(|f| f.genome.clone()),
+                threads: args.threads.map_or_else(crate::sim::cores, |t| t as usize),
+                effort: args.solver.effort(),
+            };
+            (run, search)
+        })
+        .collect();
+    let progress = Progress::new(plan.evaluations() * args.runs, args.json);
     let mut document = EvolveDocument { runs: Vec::new() };
-    for run in args.first_run..args.first_run + args.runs {
-        let search = Search {
-            settings: Settings {
-                seed: search::run_seed(args.seed, run),
-                ..settings
-            },
-            plan: SearchPlan {
-                population: mu,
-                generations,
-                seconds: args.seconds,
-                fitness: args.fitness,
-                drops: args.drops,
-            },
-            from: from.as_ref().map(|f| f.genome.clone()),
-            threads: args.threads.map_or_else(crate::sim::cores, |t| t as usize),
-            effort: args.solver.effort(),
-        };
-        document.runs.push(one_run(args, run, &search, &dir, out)?);
+    for (run, search) in &searches {
+        let folder = dir.join(format!("run-{run}"));
+        document
+            .runs
+            .push(one_run(args.json, *run, search, &folder, &progress, out)?);
     }
+    progress.finish();
     if args.json {
         out.write_all(to_text(&document, Format::Json).as_bytes())?;
     }
     Ok(())
 }
 
-/// Run `run` of `evolve`, its lines printed as they come and its folder written.
-fn one_run(
-    args: &EvolveArgs,
-    run: u64,
-    search: &Search,
-    dir: &Path,
-    out: &mut impl Write,
-) -> Result<RunDocument, CliError> {
-    let bar = progress(run, search.plan.evaluations());
-    let mut lines = Vec::new();
-    let result = search::run(search, &Watch::default(), |line| {
-        bar.set_position(line.evaluations);
-        if !args.json {
-            let _ = writeln!(out, "{}", line_text(run, line));
-        }
-        lines.push(line.clone());
-    })
-    .map_err(SearchError::from)?;
-    bar.finish_and_clear();
-    let folder = dir.join(format!("run-{run}"));
-    for path in search::save(&folder, &format!("run-{run}"), search, &result)? {
-        let _ = writeln!(std::io::stderr(), "wrote {}", path.display());
-    }
-    Ok(RunDocument {
-        run,
-        seed: search.settings.seed,
-        folder,
-        generations: lines,
+/// What every run draws with (mutants of a file keep its encoding, and a direct genome its
+/// sine controller); each run's seed is its own.
+fn settings_of(args: &EvolveArgs, from: Option<&SavedGenome>) -> Result<Settings, CliError> {
+    let params = args
+        .dev
+        .params(from.map_or(DevParams::default(), |f| f.params()))?;
+    let (controller, encoding) = args.control.chosen()?;
+    let (controller, encoding) = match from {
+        Some(f) => (f.genome.controller(controller), f.genome.encoding()),
+        None => (controller, encoding),
+    };
+    Ok(Settings {
+        rate: args.rate.rate()?,
+        params,
+        viability: args.viability.viability()?,
+        seed: args.seed,
+        controller,
+        encoding,
     })
 }
 
-fn progress(run: u64, evaluations: u64) -> ProgressBar {
-    let bar = ProgressBar::new(evaluations);
-    bar.set_style(
-        ProgressStyle::with_template("run {msg} [{wide_bar}] {pos}/{len} evaluations, {eta} left")
-            .expect("a valid template")
-            .progress_chars("=> "),
-    );
-    bar.set_message(run.to_string());
-    bar
+/// Run `run` of `evolve` in `folder`: left alone when finished, resumed from its state when
+/// unfinished, else started; its state written after every generation, its lines printed
+/// as they come (a resumed run's earlier ones first) and its results written at the end.
+fn one_run(
+    json: bool,
+    run: u64,
+    search: &Search,
+    folder: &Path,
+    progress: &Progress,
+    out: &mut impl Write,
+) -> Result<RunDocument, CliError> {
+    let document = |generations| RunDocument {
+        run,
+        seed: search.settings.seed,
+        folder: folder.to_path_buf(),
+        generations,
+    };
+    let resumed = match run_folder::open(folder, search).map_err(SearchError::from)? {
+        RunFolder::Finished(lines) => {
+            progress.run_begins(run, search.plan.evaluations());
+            progress.run_ends(search.plan.evaluations());
+            progress.note(&format!(
+                "run {run}: finished in {}, left alone",
+                folder.display()
+            ));
+            return Ok(document(lines));
+        }
+        RunFolder::Unfinished(state) => {
+            let after = state.lines.last().map_or(0, |l| l.generation);
+            progress.note(&format!(
+                "run {run}: resuming after generation {after} from {}",
+                folder.display()
+            ));
+            Some(state)
+        }
+        RunFolder::Fresh => None,
+    };
+    progress.run_begins(run, resumed.as_ref().map_or(0, |s| s.evaluations()));
+    let mut lines = resumed.as_ref().map_or_else(Vec::new, |s| s.lines.clone());
+    if !json {
+        for line in &lines {
+            writeln!(out, "{}", line_text(run, line))?;
+        }
+    }
+    let mut failed = None;
+    let watch = Watch::default();
+    let result = progress.follow(&watch, || {
+        search::run(search, &watch, resumed, |state| {
+            let line = state.lines.last().expect("a state has a line per generation");
+            if let Err(e) = run_folder::write_state(folder, search, state) {
+                failed.get_or_insert(e);
+                watch.cancel.store(true, Ordering::Relaxed);
+            }
+            if !json {
+                let _ = writeln!(out, "{}", line_text(run, line));
+            }
+            progress.generation(run, line, search.plan.evaluations());
+            lines.push(line.clone());
+        })
+    });
+    if let Some(e) = failed {
+        return Err(SearchError::from(e).into());
+    }
+    let state = result.map_err(|Cancelled| CliError::Interrupted {
+        run,
+        done: lines.last().map(|l| l.generation),
+        folder: folder.display().to_string(),
+    })?;
+    for path in
+        run_folder::finish(folder, &format!("run-{run}"), search, &state).map_err(SearchError::from)?
+    {
+        progress.note(&format!("wrote {}", path.display()));
+    }
+    progress.run_ends(search.plan.evaluations());
+    Ok(document(lines))
 }
 
 fn line_text(run: u64, l: &GenerationLine) -> String {
@@ -194,6 +249,20 @@ pub fn compare(args: &CompareArgs, out: &mut impl Write) -> Result<(), CliError>
     Ok(())
 }
 
+/// The y axis of the figure: the fitness both groups selected for, with its unit.
+fn fitness_axis(a: Option<Fitness>, b: Option<Fitness>) -> String {
+    let name = |f: Fitness| match f {
+        Fitness::Distance => "best distance so far (m)",
+        Fitness::Novelty => "best novelty so far (morphology space, no unit)",
+    };
+    match (a, b) {
+        (Some(a), Some(b)) if a == b => name(a).into(),
+        (Some(a), Some(b)) => format!("best fitness so far (A {}, B {})", a.name(), b.name()),
+        (Some(f), None) | (None, Some(f)) => name(f).into(),
+        (None, None) => "best fitness so far".into(),
+    }
+}
+
 /// The figure of both groups: median best-so-far and interquartile band over evaluations.
 fn plot(
     args: &CompareArgs,
@@ -213,10 +282,31 @@ fn plot(
         group(&args.b, b, [230, 120, 20]),
     ];
     let axes = Axes {
-        title: "best fitness so far: median and interquartile range".into(),
+        title: format!(
+            "{} vs {}: median and interquartile range over the runs",
+            args.a.display(),
+            args.b.display()
+        ),
         x: "evaluations".into(),
-        y: "fitness".into(),
+        y: fitness_axis(compare::fitness_of(&args.a), compare::fitness_of(&args.b)),
     };
     let picture = figure::bands(&bands, &axes)?;
     Ok(write_png(&picture.into(), path)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_figure_names_the_fitness_its_groups_selected_for_with_its_unit() {
+        let (d, n) = (Some(Fitness::Distance), Some(Fitness::Novelty));
+        assert_eq!(fitness_axis(d, d), "best distance so far (m)");
+        assert_eq!(
+            fitness_axis(None, n),
+            "best novelty so far (morphology space, no unit)"
+        );
+        assert_eq!(fitness_axis(d, n), "best fitness so far (A distance, B novelty)");
+        assert_eq!(fitness_axis(None, None), "best fitness so far");
+    }
 }

@@ -34,8 +34,9 @@ pub enum FileProblem {
     Io(String),
     #[error("is a folder, not a genome file")]
     IsFolder,
-    #[error("larger than {} MiB; not a genome file", MAX_FILE_BYTES >> 20)]
-    TooLarge,
+    #[error("larger than {} MiB; not a file of ours", .0 >> 20)]
+    /// The limit, in bytes.
+    TooLarge(u64),
     #[error("folder {0} does not exist")]
     NoFolder(String),
     #[error("needs a file name")]
@@ -67,8 +68,14 @@ impl FileError {
 
 /// Reads a whole file, refusing anything larger than [`MAX_FILE_BYTES`]. `-` is stdin.
 pub fn read_text(path: &Path) -> Result<String, FileError> {
+    read_text_up_to(path, MAX_FILE_BYTES)
+}
+
+/// Reads a whole file, refusing anything larger than `max_bytes` (a run's state holds a
+/// genome per survivor, more than a document's limit). `-` is stdin.
+pub fn read_text_up_to(path: &Path, max_bytes: u64) -> Result<String, FileError> {
     let mut text = String::new();
-    let limited = |r: &mut dyn Read, text: &mut String| r.take(MAX_FILE_BYTES + 1).read_to_string(text);
+    let limited = |r: &mut dyn Read, text: &mut String| r.take(max_bytes + 1).read_to_string(text);
     let result = if path == Path::new("-") {
         limited(&mut io::stdin().lock(), &mut text)
     } else {
@@ -78,8 +85,8 @@ pub fn read_text(path: &Path) -> Result<String, FileError> {
         fs::File::open(path).and_then(|mut f| limited(&mut f, &mut text))
     };
     result.map_err(|e| FileError::io(path, &e))?;
-    if text.len() as u64 > MAX_FILE_BYTES {
-        return Err(FileError::new(path, FileProblem::TooLarge));
+    if text.len() as u64 > max_bytes {
+        return Err(FileError::new(path, FileProblem::TooLarge(max_bytes)));
     }
     Ok(text)
 }

@@ -58,8 +58,8 @@ impl std::str::FromStr for Encoding {
     }
 }
 
-/// A genome of either encoding.
-#[derive(Clone, Debug, PartialEq)]
+/// A genome of either encoding (tagged by encoding on disk: a run's state file keeps it so).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Genotype {
     Grn(GrnGenome),
     Direct(DirectGenome),

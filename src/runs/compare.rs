@@ -40,6 +40,26 @@ pub fn read_group(dir: &Path) -> Result<Vec<Curve>, CompareError> {
     runs.iter().map(|(_, p)| read_curve(p)).collect()
 }
 
+/// What the runs of `dir` selected for, as the session of its first run records it; none
+/// when that cannot be read (a folder of curves alone).
+pub fn fitness_of(dir: &Path) -> Option<crate::breeding::Fitness> {
+    let mut runs: Vec<(u64, PathBuf)> = std::fs::read_dir(dir)
+        .ok()?
+        .flatten()
+        .filter_map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let k = name.strip_prefix("run-")?.parse::<u64>().ok()?;
+            Some((k, e.path().join("session.ron")))
+        })
+        .collect();
+    runs.sort();
+    let session = crate::files::load_session(&runs.first()?.1).ok()?;
+    session.nodes.iter().rev().find_map(|n| match &n.origin {
+        crate::breeding::Origin::Searched { run, .. } => Some(run.plan.fitness),
+        _ => None,
+    })
+}
+
 #[derive(serde::Deserialize)]
 struct Row {
     evaluations: u64,

@@ -4,14 +4,14 @@
 //! run's seed, so the result does not depend on the number of threads.
 
 use crate::breeding::CurvePoint;
-use crate::breeding::{Outsider, Population, SearchPlan, SearchRecord, Settings};
+use crate::breeding::{Outsider, SearchPlan, SearchRecord, Settings};
 use crate::model::{Genotype, Individual, Morphology, Taken, draw_until_viable, slot_rng};
 use crate::sim::monitor::measured_robots;
 use crate::sim::physics::{SolverEffort, steps_in};
 use crate::sim::{Dropping, alone_app, run_steps};
 use rand::RngExt;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 /// Neighbours a robot's novelty is measured against.
@@ -50,7 +50,7 @@ pub struct Evaluated {
 }
 
 /// One line of `evolution.csv`: the survivors after a generation's selection.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GenerationLine {
     pub generation: u32,
     pub evaluations: u64,
@@ -73,9 +73,11 @@ impl From<&GenerationLine> for CurvePoint {
     }
 }
 
-/// A finished search: a line per generation, the survivors best first, the novelty archive.
-#[derive(Debug)]
-pub struct FinishedSearch {
+/// A search after its latest generation (all of it once finished): a line per generation,
+/// the survivors best first, the novelty archive. Every draw of the next generation comes
+/// from the run's seed and that generation's number, so this is all a run needs to go on.
+#[derive(Clone, Debug)]
+pub struct SearchState {
     pub lines: Vec<GenerationLine>,
     pub survivors: Vec<Evaluated>,
     pub archive: Vec<[f64; 8]>,
@@ -95,36 +97,68 @@ pub struct Watch {
 #[error("the automated run was cancelled")]
 pub struct Cancelled;
 
-/// Runs `search`, counting its evaluations in `watch` and telling `each` every generation's
-/// line as it is done; stops (with [`Cancelled`]) as soon as `watch.cancel` is set.
+/// Runs `search`, from generation 0 or on from `resumed`, counting its evaluations in
+/// `watch` and telling `each` the state after every generation as it is done; stops (with
+/// [`Cancelled`]) as soon as `watch.cancel` is set.
 pub fn run(
     search: &Search,
     watch: &Watch,
-    mut each: impl FnMut(&GenerationLine),
-) -> Result<FinishedSearch, Cancelled> {
+    resumed: Option<SearchState>,
+    mut each: impl FnMut(&SearchState),
+) -> Result<SearchState, Cancelled> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(search.threads.max(1))
         .build();
     let evaluate_all = |robots| on_pool(&pool, || evaluate_each(search, watch, robots));
-    let mut archive = Vec::new();
-    let mut survivors = evaluate_all(first_generation(search))?;
-    let mut evaluations = survivors.len() as u64;
-    on_pool(&pool, || select(search, watch, &mut survivors, &mut archive))?;
-    let mut lines = vec![line(0, evaluations, &survivors, archive.len())];
-    each(&lines[0]);
-    for generation in 1..=search.plan.generations {
-        let children = evaluate_all(children(search, &survivors, generation))?;
-        evaluations += children.len() as u64;
-        survivors.extend(children);
-        on_pool(&pool, || select(search, watch, &mut survivors, &mut archive))?;
-        lines.push(line(generation, evaluations, &survivors, archive.len()));
-        each(lines.last().expect("just pushed"));
+    let mut state = match resumed {
+        Some(state) => state,
+        None => {
+            let survivors = evaluate_all(first_generation(search))?;
+            let born = survivors.len() as u64;
+            let mut state = SearchState {
+                lines: Vec::new(),
+                survivors,
+                archive: Vec::new(),
+            };
+            state.select_and_log(search, watch, &pool, 0, born)?;
+            each(&state);
+            state
+        }
+    };
+    let next = state.lines.last().map_or(1, |l| l.generation + 1);
+    for generation in next..=search.plan.generations {
+        let children = evaluate_all(children(search, &state.survivors, generation))?;
+        let born = children.len() as u64;
+        state.survivors.extend(children);
+        state.select_and_log(search, watch, &pool, generation, born)?;
+        each(&state);
     }
-    Ok(FinishedSearch {
-        lines,
-        survivors,
-        archive,
-    })
+    Ok(state)
+}
+
+impl SearchState {
+    /// The evaluations made so far.
+    pub fn evaluations(&self) -> u64 {
+        self.lines.last().map_or(0, |l| l.evaluations)
+    }
+
+    /// Generation `generation`'s selection, after its `born` evaluations, and its line.
+    fn select_and_log(
+        &mut self,
+        search: &Search,
+        watch: &Watch,
+        pool: &Result<rayon::ThreadPool, rayon::ThreadPoolBuildError>,
+        generation: u32,
+        born: u64,
+    ) -> Result<(), Cancelled> {
+        let evaluations = self.evaluations() + born;
+        on_pool(pool, || {
+            select(search, watch, &mut self.survivors, &mut self.archive)
+        })?;
+        let line = line(generation, evaluations, &self.survivors, self.archive.len());
+        self.lines.push(line);
+        Ok(())
+    }
 }
 
 /// `work` on the search's own pool, or on the caller's thread if it could not be built.
@@ -386,7 +420,7 @@ fn line(generation: u32, evaluations: u64, survivors: &[Evaluated], archive: usi
     }
 }
 
-impl FinishedSearch {
+impl SearchState {
     /// What a session keeps of the run: its curve and its best nine distinct bodies, whole,
     /// named "`name` best k".
     pub fn record(&self, search: &Search, name: &str) -> SearchRecord {
@@ -439,11 +473,9 @@ pub fn best_distinct(survivors: &[Evaluated], n: usize) -> Vec<&Evaluated> {
 #[derive(Debug, thiserror::Error)]
 pub enum SearchError {
     #[error(transparent)]
-    File(#[from] crate::files::FileError),
+    RunFolder(#[from] super::run_folder::RunFolderError),
     #[error(transparent)]
-    Folder(#[from] crate::files::saved_genomes::SavedGenomesError),
-    #[error(transparent)]
-    Cancelled(#[from] Cancelled),
+    Plan(#[from] crate::breeding::PlanError),
 }
 
 /// The seed of run `run` of a search seeded `seed` (SplitMix64 of both), so `--runs 12` and
@@ -453,86 +485,4 @@ pub fn run_seed(seed: u64, run: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
-}
-
-/// Writes a finished run into `folder` (created if missing): `evolution.csv`, `best.ron`
-/// (the best genome, its provenance naming the run) and `session.ron` (a session whose
-/// current generation is the run's best nine distinct bodies). Returns the paths written.
-pub fn save(
-    folder: &std::path::Path,
-    name: &str,
-    search: &Search,
-    finished: &FinishedSearch,
-) -> Result<Vec<std::path::PathBuf>, SearchError> {
-    use crate::files::{self, Format, to_text};
-    crate::files::saved_genomes::create_dir(folder)?;
-    let mut csv = csv::Writer::from_writer(Vec::new());
-    for line in &finished.lines {
-        // Numbers and words into memory: this cannot fail.
-        let _ = csv.serialize(line);
-    }
-    let mut written = vec![files::write_new(
-        &folder.join("evolution.csv"),
-        &csv.into_inner().unwrap_or_default(),
-    )?];
-    if let Some(first) = finished.survivors.first() {
-        let best = best_genome(name, search, first);
-        written.push(files::write_new(
-            &folder.join("best.ron"),
-            to_text(&best, Format::Ron).as_bytes(),
-        )?);
-    }
-    let session = session_of(search, finished.record(search, name));
-    written.push(files::save_new_session(&folder.join("session.ron"), &session)?);
-    Ok(written)
-}
-
-/// ", solver C" when the search did not solve by the rule.
-fn solved_by(effort: SolverEffort) -> String {
-    match effort {
-        SolverEffort::ByRobot => String::new(),
-        SolverEffort::Fixed(solver) => format!(", solver {}", super::effort::Candidate::Fixed(solver)),
-    }
-}
-
-/// The genome file of robot `r`, its provenance naming run `name` and its fitness.
-fn best_genome(name: &str, search: &Search, r: &Evaluated) -> crate::files::SavedGenome {
-    let s = &search.settings;
-    let provenance = crate::files::Provenance {
-        seed: Some(s.seed),
-        generation: Some(r.born),
-        slot: Some(r.slot as u32),
-        parent: Some(format!(
-            "{name}: evolve, fitness {} {:.4}{}",
-            search.plan.fitness.name(),
-            r.fitness,
-            solved_by(search.effort)
-        )),
-        mutation_rate: Some(s.rate.get()),
-        draws: Some(r.individual.draws),
-        ..crate::files::Provenance::new()
-    };
-    crate::files::SavedGenome::new(
-        r.individual.genome.genotype(),
-        r.individual.genome.params(),
-        s.controller,
-        provenance,
-    )
-}
-
-/// A session whose root is generation 0 of the run's seed and whose current generation is
-/// the run's best, recorded as an automated run.
-fn session_of(search: &Search, run: SearchRecord) -> crate::breeding::Session {
-    use crate::breeding::{Origin, Session};
-    let mut population = Population::random(search.settings);
-    let mut session = Session::start(&population);
-    if population.adopt_search(None, run.genomes.clone()).is_ok() {
-        let origin = Origin::Searched {
-            from: 0,
-            robot: None,
-            run,
-        };
-        session.record(origin, &population);
-    }
-    session
 }

@@ -101,7 +101,7 @@ impl GuiRequest {
         if self.saved_genomes.exists() && !self.saved_genomes.is_dir() {
             return Err(GuiError::NotAFolder(self.saved_genomes.display().to_string()));
         }
-        self.search_plan.validate()?;
+        self.search_plan.validate_to_run()?;
         let screenshot = self.screenshot()?;
         let (population, session, reopened) = self.opening()?;
         let select = match self.selected(&population)? {

@@ -1305,3 +1305,244 @@ fn control_sim_drops_a_robot_upside_down_and_reports_its_distance() {
     let without = ok(&watchmaker(&["control", genome, "--json"], dir.path()));
     assert!(!without.contains("\"run\""), "no run without --sim");
 }
+
+/// A small run of `evolve` into `out`: three generations of children after generation 0.
+fn small_evolve(out: &str) -> Vec<String> {
+    let args = [
+        "evolve",
+        "--seed",
+        "4",
+        "--population",
+        "3",
+        "--generations",
+        "3",
+        "--seconds",
+        "6",
+        "--drops",
+        "1",
+        "--threads",
+        "1",
+        "--out",
+        out,
+    ];
+    args.iter().map(|a| a.to_string()).collect()
+}
+
+fn run_args(args: &[String], dir: &Path) -> Output {
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    watchmaker(&args, dir)
+}
+
+/// Starts `args` and waits until the run's state holds generation `generation` (a run is
+/// killed while the generation after it is being evaluated).
+fn started_until(args: &[String], dir: &Path, generation: u32) -> std::process::Child {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_watchmaker"))
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let out = args.last().unwrap();
+    let state = dir.join(out).join("run-0/state.ron");
+    let wanted = format!("generation: {generation},");
+    // A guard against a run that never gets there, not a measure of its speed.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(900);
+    while !fs::read_to_string(&state).is_ok_and(|s| s.contains(&wanted)) {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "no state of generation {generation}"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before generation {generation}"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child
+}
+
+/// The run's folder: its file names and their bytes.
+fn run_folder(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .map(|e| {
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                fs::read(e.path()).unwrap(),
+            )
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+/// An `evolve` run killed (SIGKILL) while a generation is being evaluated leaves its state
+/// after the last whole generation; run again with other arguments it is refused in one line
+/// that names the argument, and the state is untouched; run again with the same command it
+/// finishes with the very files of a run never interrupted, and a third time it is left alone.
+#[test]
+fn an_evolve_run_killed_mid_generation_resumes_to_the_same_bytes() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let whole = ok(&run_args(&small_evolve("whole"), dir.path()));
+    let mut child = started_until(&small_evolve("cut"), dir.path(), 1);
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let cut = dir.path().join("cut/run-0");
+    let state = fs::read(cut.join("state.ron")).unwrap();
+    assert!(!cut.join("evolution.csv").exists());
+    let mut other = small_evolve("cut");
+    other[8] = "7".into();
+    let refused = run_args(&other, dir.path());
+    let e = stderr(&refused);
+    assert!(!refused.status.success() && e.lines().count() == 1, "{e}");
+    assert!(e.contains("state.ron") && e.contains("seconds differs"), "{e}");
+    assert_eq!(
+        fs::read(cut.join("state.ron")).unwrap(),
+        state,
+        "the state is untouched"
+    );
+    let resumed = run_args(&small_evolve("cut"), dir.path());
+    assert!(
+        stderr(&resumed).contains("run 0: resuming after generation 1"),
+        "{}",
+        stderr(&resumed)
+    );
+    assert_eq!(
+        ok(&resumed),
+        whole,
+        "the lines it prints, the earlier ones again first"
+    );
+    let files = run_folder(&cut);
+    let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["best.ron", "evolution.csv", "session.ron"]);
+    assert!(
+        files == run_folder(&dir.path().join("whole/run-0")),
+        "byte for byte"
+    );
+    let again = run_args(&small_evolve("cut"), dir.path());
+    assert!(
+        stderr(&again).contains("finished in cut/run-0, left alone"),
+        "{}",
+        stderr(&again)
+    );
+    assert!(files == run_folder(&cut), "a finished run is left alone");
+}
+
+/// Ctrl-C (SIGINT) stops `evolve` with a line that says how to resume and the shell's code
+/// for an interrupt; the same command with `--json` resumes it to an uninterrupted run's
+/// files, with a progress line a generation on stderr.
+#[test]
+fn an_evolve_run_stopped_by_ctrl_c_resumes_to_the_same_bytes() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    ok(&run_args(&small_evolve("whole"), dir.path()));
+    let child = started_until(&small_evolve("cut"), dir.path(), 0);
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    assert!(kill.unwrap().success());
+    let stopped = child.wait_with_output().unwrap();
+    let e = stderr(&stopped);
+    assert_eq!(stopped.status.code(), Some(130), "{e}");
+    let last = e.lines().last().unwrap_or_default();
+    assert!(last.starts_with("watchmaker: interrupted: run 0 stopped"), "{e}");
+    assert!(last.contains("give the same command again to resume it"), "{e}");
+    let mut json = small_evolve("cut");
+    json.push("--json".into());
+    let resumed = run_args(&json, dir.path());
+    let document: serde_json::Value = serde_json::from_str(&ok(&resumed)).unwrap();
+    assert_eq!(document["runs"][0]["generations"].as_array().unwrap().len(), 4);
+    let progress: Vec<serde_json::Value> = stderr(&resumed)
+        .lines()
+        .filter(|l| l.starts_with('{'))
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let last = progress.last().expect("a progress line a generation");
+    assert_eq!(
+        (last["done"].as_u64(), last["total"].as_u64()),
+        (Some(12), Some(12))
+    );
+    assert!(last["per_second"].as_f64().unwrap() > 0.0);
+    let cut = run_folder(&dir.path().join("cut/run-0"));
+    assert!(
+        cut == run_folder(&dir.path().join("whole/run-0")),
+        "byte for byte"
+    );
+}
+
+/// Plans that cannot work are refused in one line before anything runs.
+#[test]
+fn evolve_refuses_a_plan_that_cannot_work_in_one_line() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let refusals = [
+        (["--seconds", "5"], "more than the 5 s settle"),
+        (["--population", "1"], "population must be 2..=10000, not 1"),
+        (["--evaluations", "20"], "20 evaluations cannot be run"),
+    ];
+    for (extra, says) in refusals {
+        let mut args = vec!["evolve", "--population", "36", "--out", "o"];
+        if extra[0] == "--population" {
+            args.truncate(1);
+            args.extend(["--out", "o"]);
+        }
+        args.extend(extra);
+        let out = watchmaker(&args, dir.path());
+        let e = stderr(&out);
+        assert!(
+            !out.status.success() && e.lines().count() == 1 && e.contains(says),
+            "{args:?}: {e}"
+        );
+        assert!(!dir.path().join("o").exists(), "nothing is written");
+    }
+}
+
+/// `session FILE` prints the tree with the automated run's best fitness; `--export G.K`
+/// writes robot K of generation G, which `develop` grows into the body the session regrows
+/// for it (what the window shows).
+#[test]
+fn session_prints_the_tree_and_exports_a_robot_that_develops_into_its_body() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let mut args = small_evolve("o");
+    args[6] = "0".into();
+    ok(&run_args(&args, dir.path()));
+    let file = "o/run-0/session.ron";
+    let tree = ok(&watchmaker(&["session", file], dir.path()));
+    assert_eq!(tree.lines().count(), 2, "{tree}");
+    assert!(
+        tree.lines()
+            .nth(1)
+            .unwrap()
+            .starts_with(">   1  gen 1 · automated run (distance"),
+        "{tree}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&ok(&watchmaker(&["session", file, "--json"], dir.path()))).unwrap();
+    let run = &json["nodes"][1]["run"];
+    assert_eq!(
+        (run["fitness"].as_str(), run["evaluations"].as_u64()),
+        (Some("distance"), Some(3))
+    );
+    let session = watchmaker::files::load_session(&dir.path().join(file)).unwrap();
+    let shown = session.regrow(1).unwrap();
+    for (address, slot) in [("1.2", 1), ("0.9", 8)] {
+        let out = watchmaker(&["session", file, "--export", address, "--out", "g"], dir.path());
+        assert!(out.status.success(), "{}", stderr(&out));
+        let generation = address.split('.').next().unwrap();
+        let genome = format!("g/gen{generation}-robot{}.ron", slot + 1);
+        let grown: serde_json::Value =
+            serde_json::from_str(&ok(&watchmaker(&["develop", &genome, "--json"], dir.path()))).unwrap();
+        let node = if generation == "1" {
+            shown.clone()
+        } else {
+            session.regrow(0).unwrap()
+        };
+        let body = serde_json::to_value(&node.robots()[slot].body_plan.blocks).unwrap();
+        assert_eq!(grown["blocks"], body, "robot {address}");
+    }
+    for (bad, says) in [("2.1", "no generation 2"), ("1.10", "is not G.K")] {
+        let out = watchmaker(&["session", file, "--export", bad], dir.path());
+        let e = stderr(&out);
+        assert!(!out.status.success() && e.contains(says), "{bad}: {e}");
+    }
+}

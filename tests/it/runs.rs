@@ -152,11 +152,11 @@ fn small_distance_search(
 fn on_one_thread_and_two(
     search: &dyn Fn(usize) -> watchmaker::runs::search::Search,
 ) -> (
-    watchmaker::runs::search::FinishedSearch,
-    watchmaker::runs::search::FinishedSearch,
+    watchmaker::runs::search::SearchState,
+    watchmaker::runs::search::SearchState,
 ) {
     use watchmaker::runs::search::{Watch, run};
-    let finished = |threads| run(&search(threads), &Watch::default(), |_| {}).unwrap();
+    let finished = |threads| run(&search(threads), &Watch::default(), None, |_| {}).unwrap();
     (finished(1), finished(2))
 }
 

@@ -111,13 +111,7 @@ fn plot(buffer: &mut [u8], bands: &[Band], (x_max, y_min, y_max): (f64, f64, f64
 fn letter(picture: &mut RgbaImage, text: &Text, bands: &[Band], axes: &Axes, ticks: &Ticks) {
     let (left, _, top, bottom) = MARGIN;
     let h = text.height();
-    draw_text(
-        picture,
-        text,
-        (left as f32, (top as f32 - h) / 2.0),
-        &axes.title,
-        INK,
-    );
+    draw_text(picture, text, (left as f32, 4.0), &axes.title, INK);
     for &((px, py), x) in &ticks.x {
         let words = format!("{x:.0}");
         draw_text(
@@ -146,7 +140,8 @@ fn letter(picture: &mut RgbaImage, text: &Text, bands: &[Band], axes: &Axes, tic
         &axes.x,
         INK,
     );
-    draw_text(picture, text, (6.0, top as f32 - 2.0 * h), &axes.y, INK);
+    // Above the plot, under the title.
+    draw_text(picture, text, (6.0, top as f32 - 1.3 * h), &axes.y, INK);
     for (k, band) in bands.iter().enumerate() {
         let (x, y) = (left + 20, top + 12 + k as u32 * (h as u32 + 8));
         let [r, g, b] = band.colour;

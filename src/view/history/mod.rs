@@ -5,7 +5,7 @@
 
 mod window;
 
-pub use window::{Row, row_text, rows};
+pub use crate::breeding::{Row, row_text, rows};
 
 use crate::breeding::Session;
 use crate::files::saved_genomes::{self, SavedGenomesError};

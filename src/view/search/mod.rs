@@ -8,7 +8,7 @@ mod panel;
 pub use panel::{search_row, series};
 
 use crate::breeding::{Population, SearchPlan, Session};
-use crate::runs::search::{self, Cancelled, FinishedSearch, GenerationLine, Search, Watch};
+use crate::runs::search::{self, Cancelled, GenerationLine, Search, SearchState, Watch};
 use crate::sim::breed::{Breed, Current};
 use crate::sim::physics::SolverEffort;
 use crate::view::actions::{ActionSet, SearchAction, Status, UiAction};
@@ -31,7 +31,7 @@ pub struct RunningSearch {
     /// Each generation's line as it is done.
     pub lines: Arc<Mutex<Vec<GenerationLine>>>,
     /// Taken when the run is collected.
-    handle: Option<JoinHandle<Result<FinishedSearch, Cancelled>>>,
+    handle: Option<JoinHandle<Result<SearchState, Cancelled>>>,
 }
 
 impl RunningSearch {
@@ -97,7 +97,7 @@ fn carry_out(mut actions: MessageReader<UiAction>, mut s: Start) {
                 Some(running) => running.watch.cancel.store(true, Ordering::Relaxed),
                 None => s.status.fail("no automated run to cancel"),
             },
-            SearchAction::Plan(plan) => match plan.validate() {
+            SearchAction::Plan(plan) => match plan.validate_to_run() {
                 Ok(()) => s.searches.plan = plan,
                 Err(e) => s.status.fail(e.to_string()),
             },
@@ -127,8 +127,8 @@ fn start(s: &mut Start, robot: usize) {
     let (watch, lines) = (Arc::new(Watch::default()), Arc::new(Mutex::new(Vec::new())));
     let (w, l, job) = (watch.clone(), lines.clone(), search.clone());
     let handle = std::thread::spawn(move || {
-        search::run(&job, &w, |line| {
-            if let Ok(mut lines) = l.lock() {
+        search::run(&job, &w, None, |state| {
+            if let (Ok(mut lines), Some(line)) = (l.lock(), state.lines.last()) {
                 lines.push(line.clone());
             }
         })

@@ -1,0 +1,315 @@
+//! A run's folder: while it runs, its state after every generation (`state.ron`, replaced
+//! atomically), so a run killed at any moment goes on from its last generation; once
+//! finished, its results (`evolution.csv`, `best.ron`, `session.ron`) and no state. A run
+//! resumed from its state writes the bytes an uninterrupted run writes, since every draw of a
+//! generation comes from the run's seed and the generation's number: no generator carries
+//! over, and the survivors, the archive and the lines are the whole state.
+
+use super::search::{Evaluated, GenerationLine, Search, SearchState};
+use crate::breeding::{Population, SearchPlan, SearchRecord, Settings};
+use crate::files::{self, FileError, Format, to_text};
+use crate::model::{DevParams, Genotype, Individual, SameBodyAs};
+use crate::sim::physics::SolverEffort;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The state of an unfinished run, in its folder.
+pub const STATE_FILE: &str = "state.ron";
+/// A finished run's curve; its presence without a state marks the run finished.
+pub const CURVE_FILE: &str = "evolution.csv";
+const BEST_FILE: &str = "best.ron";
+const SESSION_FILE: &str = "session.ron";
+/// Written by this version; others are refused.
+const STATE_FORMAT: u32 = 1;
+/// A state holds a genome (~200 KB) per survivor: far more than a genome file's limit.
+const STATE_MAX_BYTES: u64 = 1 << 30;
+
+/// What a run was asked for: a state resumes only the run that wrote it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunArguments {
+    pub settings: Settings,
+    pub plan: SearchPlan,
+    pub from: Option<Genotype>,
+    /// How its evaluations are solved, as `--solver` names it.
+    pub solver: String,
+}
+
+impl RunArguments {
+    pub fn of(search: &Search) -> Self {
+        RunArguments {
+            settings: search.settings,
+            plan: search.plan,
+            from: search.from.clone(),
+            solver: solver_name(search.effort),
+        }
+    }
+
+    /// The first argument that differs between two runs, as the command line names it.
+    fn first_difference(&self, other: &RunArguments) -> Option<&'static str> {
+        let (a, b) = (self, other);
+        let (s, t) = (&a.settings, &b.settings);
+        [
+            (s.seed != t.seed, "seed (with the run's number)"),
+            (a.plan.population != b.plan.population, "population"),
+            (
+                a.plan.generations != b.plan.generations,
+                "evaluations (or generations)",
+            ),
+            (a.plan.seconds.to_bits() != b.plan.seconds.to_bits(), "seconds"),
+            (a.plan.fitness != b.plan.fitness, "fitness"),
+            (a.plan.drops != b.plan.drops, "drops"),
+            (s.rate != t.rate, "rate"),
+            (s.params != t.params, "development parameters"),
+            (s.viability != t.viability, "viability"),
+            (s.controller != t.controller, "controller"),
+            (s.encoding != t.encoding, "encoding"),
+            (a.from != b.from, "from"),
+            (a.solver != b.solver, "solver"),
+        ]
+        .into_iter()
+        .find_map(|(differs, name)| differs.then_some(name))
+        .or_else(|| (a != b).then_some("arguments"))
+    }
+}
+
+/// "rule", or the candidate every evaluation is solved with.
+fn solver_name(effort: SolverEffort) -> String {
+    match effort {
+        SolverEffort::ByRobot => "rule".into(),
+        SolverEffort::Fixed(solver) => super::effort::Candidate::Fixed(solver).to_string(),
+    }
+}
+
+/// A survivor as its state keeps it: its genome, regrown when the run resumes (development
+/// is deterministic), and what it scored.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct SavedSurvivor {
+    genome: Genotype,
+    params: DevParams,
+    draws: u32,
+    viable: bool,
+    same_body_as: Option<SameBodyAs>,
+    distance_m: f64,
+    flagged: bool,
+    fitness: f64,
+    confirmed: bool,
+    born: u32,
+    slot: usize,
+}
+
+impl From<&Evaluated> for SavedSurvivor {
+    fn from(r: &Evaluated) -> Self {
+        let i = &r.individual;
+        SavedSurvivor {
+            genome: i.genome.genotype(),
+            params: i.genome.params(),
+            draws: i.draws,
+            viable: i.viable,
+            same_body_as: i.same_body_as,
+            distance_m: r.distance_m,
+            flagged: r.flagged,
+            fitness: r.fitness,
+            confirmed: r.confirmed,
+            born: r.born,
+            slot: r.slot,
+        }
+    }
+}
+
+impl From<SavedSurvivor> for Evaluated {
+    fn from(s: SavedSurvivor) -> Self {
+        let mut individual = Individual::grow(s.genome, s.params);
+        individual.draws = s.draws;
+        individual.viable = s.viable;
+        individual.same_body_as = s.same_body_as;
+        Evaluated {
+            individual,
+            distance_m: s.distance_m,
+            flagged: s.flagged,
+            fitness: s.fitness,
+            confirmed: s.confirmed,
+            born: s.born,
+            slot: s.slot,
+        }
+    }
+}
+
+/// `state.ron`.
+#[derive(Serialize, Deserialize)]
+struct StateFile {
+    format: u32,
+    arguments: RunArguments,
+    lines: Vec<GenerationLine>,
+    survivors: Vec<SavedSurvivor>,
+    archive: Vec<[f64; 8]>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunFolderError {
+    #[error(transparent)]
+    File(#[from] FileError),
+    #[error(transparent)]
+    Folder(#[from] crate::files::saved_genomes::SavedGenomesError),
+    #[error(
+        "{0}: the state of another run, whose {1} differs: give the arguments it was started with to resume it, or another --out"
+    )]
+    OtherRun(String, &'static str),
+    #[error("{0}: a run's state of format {1}; this version reads format {STATE_FORMAT}")]
+    Format(String, u32),
+    #[error("{0}: a run's state without a generation in it")]
+    Empty(String),
+    #[error(
+        "{0}: holds best.ron or session.ron but neither evolution.csv nor state.ron: not a run's folder, give another --out"
+    )]
+    NotARun(String),
+    #[error("{0}: {1}")]
+    Curve(String, String),
+}
+
+/// What a run's folder holds.
+#[derive(Debug)]
+pub enum RunFolder {
+    /// Nothing of the run yet.
+    Fresh,
+    /// Its state after its latest generation.
+    Unfinished(SearchState),
+    /// Its results, with the lines of its curve; it is left alone.
+    Finished(Vec<GenerationLine>),
+}
+
+/// What `folder` holds of `search`'s run; a state written by another run is refused.
+pub fn open(folder: &Path, search: &Search) -> Result<RunFolder, RunFolderError> {
+    let state = folder.join(STATE_FILE);
+    if state.exists() {
+        return read_state(&state, search).map(RunFolder::Unfinished);
+    }
+    if folder.join(CURVE_FILE).exists() {
+        return read_curve(&folder.join(CURVE_FILE)).map(RunFolder::Finished);
+    }
+    if [BEST_FILE, SESSION_FILE].iter().any(|f| folder.join(f).exists()) {
+        return Err(RunFolderError::NotARun(folder.display().to_string()));
+    }
+    Ok(RunFolder::Fresh)
+}
+
+fn read_state(path: &Path, search: &Search) -> Result<SearchState, RunFolderError> {
+    let shown = path.display().to_string();
+    let text = files::read_text_up_to(path, STATE_MAX_BYTES)?;
+    let file: StateFile = files::parse(&text, Format::Ron).map_err(|e| FileError::new(path, e))?;
+    if file.format != STATE_FORMAT {
+        return Err(RunFolderError::Format(shown, file.format));
+    }
+    if let Some(argument) = RunArguments::of(search).first_difference(&file.arguments) {
+        return Err(RunFolderError::OtherRun(shown, argument));
+    }
+    if file.lines.is_empty() || file.survivors.is_empty() {
+        return Err(RunFolderError::Empty(shown));
+    }
+    Ok(SearchState {
+        lines: file.lines,
+        survivors: file.survivors.into_iter().map(Evaluated::from).collect(),
+        archive: file.archive,
+    })
+}
+
+fn read_curve(path: &Path) -> Result<Vec<GenerationLine>, RunFolderError> {
+    let text = files::read_text(path)?;
+    csv::Reader::from_reader(text.as_bytes())
+        .deserialize()
+        .collect::<Result<Vec<GenerationLine>, _>>()
+        .map_err(|e| RunFolderError::Curve(path.display().to_string(), e.to_string()))
+}
+
+/// Replaces the run's state in `folder` (created if missing) with `state`.
+pub fn write_state(folder: &Path, search: &Search, state: &SearchState) -> Result<(), RunFolderError> {
+    crate::files::saved_genomes::create_dir(folder)?;
+    let file = StateFile {
+        format: STATE_FORMAT,
+        arguments: RunArguments::of(search),
+        lines: state.lines.clone(),
+        survivors: state.survivors.iter().map(SavedSurvivor::from).collect(),
+        archive: state.archive.clone(),
+    };
+    files::write_replacing(&folder.join(STATE_FILE), to_text(&file, Format::Ron).as_bytes())?;
+    Ok(())
+}
+
+/// Writes a finished run's results into `folder`, replacing what a run killed while writing
+/// them left, then removes its state: `evolution.csv`, `best.ron` (the best genome, its
+/// provenance naming the run) and `session.ron` (a session whose current generation is the
+/// run's best nine distinct bodies). Returns the paths written.
+pub fn finish(
+    folder: &Path,
+    name: &str,
+    search: &Search,
+    finished: &SearchState,
+) -> Result<Vec<PathBuf>, RunFolderError> {
+    crate::files::saved_genomes::create_dir(folder)?;
+    let mut csv = csv::Writer::from_writer(Vec::new());
+    for line in &finished.lines {
+        // Numbers and words into memory: this cannot fail.
+        let _ = csv.serialize(line);
+    }
+    let mut written = vec![folder.join(CURVE_FILE)];
+    files::write_replacing(&written[0], &csv.into_inner().unwrap_or_default())?;
+    if let Some(first) = finished.survivors.first() {
+        let best = best_genome(name, search, first);
+        written.push(folder.join(BEST_FILE));
+        files::write_replacing(&written[1], to_text(&best, Format::Ron).as_bytes())?;
+    }
+    let session = session_of(search, finished.record(search, name));
+    written.push(folder.join(SESSION_FILE));
+    files::save_session(written.last().expect("just pushed"), &session)?;
+    match std::fs::remove_file(folder.join(STATE_FILE)) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(FileError::io(folder.join(STATE_FILE), &e).into());
+        }
+        _ => {}
+    }
+    Ok(written)
+}
+
+/// The genome file of robot `r`, its provenance naming run `name` and its fitness.
+fn best_genome(name: &str, search: &Search, r: &Evaluated) -> crate::files::SavedGenome {
+    let s = &search.settings;
+    let solved = match search.effort {
+        SolverEffort::ByRobot => String::new(),
+        SolverEffort::Fixed(_) => format!(", solver {}", solver_name(search.effort)),
+    };
+    let provenance = crate::files::Provenance {
+        seed: Some(s.seed),
+        generation: Some(r.born),
+        slot: Some(r.slot as u32),
+        parent: Some(format!(
+            "{name}: evolve, fitness {} {:.4}{solved}",
+            search.plan.fitness.name(),
+            r.fitness,
+        )),
+        mutation_rate: Some(s.rate.get()),
+        draws: Some(r.individual.draws),
+        ..crate::files::Provenance::new()
+    };
+    crate::files::SavedGenome::new(
+        r.individual.genome.genotype(),
+        r.individual.genome.params(),
+        s.controller,
+        provenance,
+    )
+}
+
+/// A session whose root is generation 0 of the run's seed and whose current generation is
+/// the run's best, recorded as an automated run.
+fn session_of(search: &Search, run: SearchRecord) -> crate::breeding::Session {
+    use crate::breeding::{Origin, Session};
+    let mut population = Population::random(search.settings);
+    let mut session = Session::start(&population);
+    if population.adopt_search(None, run.genomes.clone()).is_ok() {
+        let origin = Origin::Searched {
+            from: 0,
+            robot: None,
+            run,
+        };
+        session.record(origin, &population);
+    }
+    session
+}
