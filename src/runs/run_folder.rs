@@ -164,6 +164,10 @@ pub enum RunFolderError {
     NotARun(String),
     #[error("{0}: {1}")]
     Curve(String, String),
+    #[error("{0}: a run solved by {1:?}, which is not a solver this version knows")]
+    Solver(String, String),
+    #[error("{0}: its plan: {1}")]
+    Plan(String, crate::breeding::PlanError),
 }
 
 /// What a run's folder holds.
@@ -193,23 +197,59 @@ pub fn open(folder: &Path, search: &Search) -> Result<RunFolder, RunFolderError>
 }
 
 fn read_state(path: &Path, search: &Search) -> Result<SearchState, RunFolderError> {
+    let file = read_state_file(path)?;
+    if let Some(argument) = RunArguments::of(search).first_difference(&file.arguments) {
+        return Err(RunFolderError::OtherRun(path.display().to_string(), argument));
+    }
+    Ok(file.into_state())
+}
+
+/// The run whose state is in `folder`, rebuilt from the arguments it was started with (to
+/// run on `threads`), and its state: what the window resumes.
+pub fn open_stopped(folder: &Path, threads: usize) -> Result<(Search, SearchState), RunFolderError> {
+    let path = folder.join(STATE_FILE);
+    let file = read_state_file(&path)?;
+    let a = &file.arguments;
+    let solver: super::effort::Candidate = a
+        .solver
+        .parse()
+        .map_err(|_| RunFolderError::Solver(path.display().to_string(), a.solver.clone()))?;
+    let search = Search {
+        settings: a.settings,
+        plan: a.plan,
+        from: a.from.clone(),
+        threads,
+        effort: solver.effort(),
+    };
+    Ok((search, file.into_state()))
+}
+
+/// A state file read and checked for what any resume needs.
+fn read_state_file(path: &Path) -> Result<StateFile, RunFolderError> {
     let shown = path.display().to_string();
     let text = files::read_text_up_to(path, STATE_MAX_BYTES)?;
     let file: StateFile = files::parse(&text, Format::Ron).map_err(|e| FileError::new(path, e))?;
     if file.format != STATE_FORMAT {
         return Err(RunFolderError::Format(shown, file.format));
     }
-    if let Some(argument) = RunArguments::of(search).first_difference(&file.arguments) {
-        return Err(RunFolderError::OtherRun(shown, argument));
-    }
     if file.lines.is_empty() || file.survivors.is_empty() {
         return Err(RunFolderError::Empty(shown));
     }
-    Ok(SearchState {
-        lines: file.lines,
-        survivors: file.survivors.into_iter().map(Evaluated::from).collect(),
-        archive: file.archive,
-    })
+    file.arguments
+        .plan
+        .validate()
+        .map_err(|e| RunFolderError::Plan(shown, e))?;
+    Ok(file)
+}
+
+impl StateFile {
+    fn into_state(self) -> SearchState {
+        SearchState {
+            lines: self.lines,
+            survivors: self.survivors.into_iter().map(Evaluated::from).collect(),
+            archive: self.archive,
+        }
+    }
 }
 
 fn read_curve(path: &Path) -> Result<Vec<GenerationLine>, RunFolderError> {

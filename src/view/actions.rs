@@ -194,6 +194,10 @@ pub enum SearchAction {
     Cancel,
     /// The plan of the next run.
     Plan(SearchPlan),
+    /// Go on with the run found stopped beside the reopened session (Shift+A).
+    Resume,
+    /// Forget that run: its state is removed.
+    Discard,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

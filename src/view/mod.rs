@@ -85,7 +85,7 @@ pub fn app(options: GuiOptions) -> App {
     .insert_resource(options.session_file)
     .insert_resource(search::Searches {
         plan: options.search_plan,
-        running: None,
+        ..Default::default()
     })
     .add_plugins(crate::sim::plugin);
     controls(&mut app, options.saved_genomes, options.select);

@@ -173,6 +173,13 @@ impl Window {
 
     /// `watchmaker gui --seed 1` and `extra` in `dir`, on a display of its own.
     fn open_with(dir: &Path, extra: &[&str]) -> Window {
+        let mut args = vec!["--seed", "1"];
+        args.extend_from_slice(extra);
+        Window::launch(dir, &args)
+    }
+
+    /// `watchmaker gui` and `args` in `dir`, on a display of its own.
+    fn launch(dir: &Path, args: &[&str]) -> Window {
         let display = format!(":{}", 90 + std::process::id() % 400);
         let size = format!("{}x{}x24", WINDOW_SIZE.0, WINDOW_SIZE.1);
         let xvfb = Command::new("Xvfb")
@@ -182,8 +189,8 @@ impl Window {
             .unwrap();
         std::thread::sleep(Duration::from_secs(2));
         let mut app = Command::new(env!("CARGO_BIN_EXE_watchmaker"))
-            .args(["gui", "--seed", "1"])
-            .args(extra)
+            .arg("gui")
+            .args(args)
             .env("DISPLAY", &display)
             .env("NO_COLOR", "1")
             .current_dir(dir)
@@ -621,4 +628,108 @@ fn evolve_automatically_makes_a_generation_that_a_kill_does_not_lose() {
     assert_eq!((node.generation, run.curve.len()), (1, 3));
     let regrown = session.regrow(session.current).unwrap();
     assert_eq!(regrown.robots()[0].genome, run.genomes[0].genome);
+}
+
+/// The folder of the run kept beside the window's autosaved session, once its state holds
+/// generation `generation`.
+fn run_folder_after(sessions: &Path, generation: u32) -> std::path::PathBuf {
+    let wanted = format!("generation: {generation},");
+    let end = Instant::now() + Duration::from_secs(900);
+    loop {
+        let found = std::fs::read_dir(sessions)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .find(|e| {
+                let path = e.path();
+                path.extension().is_some_and(|x| x == "automated")
+                    && std::fs::read_to_string(path.join("state.ron")).is_ok_and(|s| s.contains(&wanted))
+            });
+        if let Some(entry) = found {
+            return entry.path();
+        }
+        assert!(Instant::now() < end, "no run state of generation {generation}");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// An automated run killed (SIGKILL) with its window: the window reopened on the session
+/// offers the run, Shift+A resumes it, and it makes the generation an uninterrupted run from
+/// that robot makes.
+#[test]
+fn an_automated_run_killed_with_its_window_resumes_when_the_session_is_reopened() {
+    use watchmaker::runs::search::{self, Search, Watch};
+    if !display_available() {
+        return;
+    }
+    let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = Scratch::new("gui-search-resume");
+    let plan = [
+        "--auto-generations",
+        "2",
+        "--auto-population",
+        "3",
+        "--auto-seconds",
+        "6",
+    ];
+    let mut window = Window::open_with(dir.path(), &plan);
+    let id = window.rendering();
+    window.press(&id, "5", "selected robot 5");
+    window.press(&id, "a", "automated run from robot 5 started: 9 evaluations");
+    let folder = run_folder_after(&dir.path().join("saved_genomes/sessions"), 0);
+    drop(window);
+    let file = folder.with_extension("ron");
+    let mut args = plan.to_vec();
+    let shown = file.display().to_string();
+    args.extend(["--session", shown.as_str()]);
+    let mut window = Window::launch(dir.path(), &args);
+    let id = window.rendering();
+    assert!(
+        window.wait_for("Shift+A resumes it", Duration::from_secs(30)),
+        "no offer: {:?}",
+        window.seen
+    );
+    window.press(
+        &id,
+        "shift+a",
+        "automated run from robot 5 of gen 0, stopped after generation",
+    );
+    assert!(
+        window.wait_for(
+            "the best of an automated run from robot 5",
+            Duration::from_secs(900)
+        ),
+        "the resumed run never ended: {:?}",
+        window.seen
+    );
+    window.titled(&id, "Watchmaker - generation 1 (seed 1)");
+    drop(window);
+    assert!(!folder.exists(), "the finished run took its state away");
+    let session = watchmaker::files::load_session(&file).unwrap();
+    let generation_0 = session.regrow(0).unwrap();
+    let record = generation_0.current();
+    let uninterrupted = Search {
+        settings: watchmaker::breeding::Settings {
+            seed: search::run_seed(record.seed, 4),
+            ..record.settings
+        },
+        plan: watchmaker::breeding::SearchPlan {
+            population: 3,
+            generations: 2,
+            seconds: 6.0,
+            ..Default::default()
+        },
+        from: Some(generation_0.robots()[4].genome.genotype()),
+        threads: 2,
+        effort: watchmaker::sim::physics::SolverEffort::ByRobot,
+    };
+    let finished = search::run(&uninterrupted, &Watch::default(), None, |_| {}).unwrap();
+    let expected = finished.record(&uninterrupted, "gen 0 robot 5 automated");
+    let watchmaker::breeding::Origin::Searched {
+        robot: Some(4), run, ..
+    } = &session.nodes[session.current].origin
+    else {
+        panic!("the current generation is not the run's");
+    };
+    assert_eq!(*run, expected, "the generation an uninterrupted run makes");
 }

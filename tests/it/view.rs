@@ -46,14 +46,20 @@ fn controls_app_saving(dir: &Path, session_file: SessionPath) -> App {
 /// As [`controls_app_saving`], generation 0 drawn with `settings`.
 fn controls_app_of(dir: &Path, session_file: SessionPath, settings: Settings) -> App {
     let mut app = App::new();
+    app.insert_resource(Current(Population::random(settings)));
+    controls_app_on(app, dir, session_file, None)
+}
+
+/// The window's controls on `app` (which holds the population, and the session if not a new
+/// one), autosaving as `session_file` says, robot `select` selected.
+fn controls_app_on(mut app: App, dir: &Path, session_file: SessionPath, select: Option<usize>) -> App {
     app.insert_resource(session_file);
     app.add_plugins((MinimalPlugins, bevy::transform::TransformPlugin, StatesPlugin))
         .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
-        .insert_resource(Current(Population::random(settings)))
         .insert_resource(EguiGlobalSettings::default())
         .init_resource::<ButtonInput<MouseButton>>()
         .add_plugins(watchmaker::sim::plugin);
-    watchmaker::view::controls(&mut app, dir.to_path_buf(), None);
+    watchmaker::view::controls(&mut app, dir.to_path_buf(), select);
     app.init_resource::<Outbox>()
         .add_systems(Update, ask.in_set(ActionSet::Ask));
     app.finish();
@@ -227,7 +233,7 @@ fn walk(dir: &Path) -> usize {
 
 /// The name of each kind of action that can arrive in the live arena, and of the replay's
 /// own controls; `kind`'s match keeps the lists whole when a kind is added.
-const LIVE_KINDS: [&str; 28] = [
+const LIVE_KINDS: [&str; 30] = [
     "Select",
     "Focus",
     "Overview",
@@ -255,6 +261,8 @@ const LIVE_KINDS: [&str; 28] = [
     "StartSearch",
     "CancelSearch",
     "SearchPlan",
+    "ResumeSearch",
+    "DiscardSearch",
     "TogglePlots",
 ];
 const REPLAY_CONTROLS: [&str; 8] = [
@@ -297,6 +305,8 @@ fn kind(action: &UiAction) -> &'static str {
         UiAction::Search(SearchAction::Start) => "StartSearch",
         UiAction::Search(SearchAction::Cancel) => "CancelSearch",
         UiAction::Search(SearchAction::Plan(_)) => "SearchPlan",
+        UiAction::Search(SearchAction::Resume) => "ResumeSearch",
+        UiAction::Search(SearchAction::Discard) => "DiscardSearch",
         UiAction::Plots(PlotAction::Toggle) => "TogglePlots",
         UiAction::Replay(ReplayControl::First) => "First",
         UiAction::Replay(ReplayControl::Back) => "Back",
@@ -398,6 +408,12 @@ fn live_cases(genome: &Path) -> Vec<(UiAction, Check)> {
             })),
             |_, a| a.search_population == 3,
         ),
+        (UiAction::Search(SearchAction::Resume), |_, a| {
+            a.status.error && a.status.text.contains("no stopped automated run to resume")
+        }),
+        (UiAction::Search(SearchAction::Discard), |_, a| {
+            a.status.error && a.status.text.contains("no stopped automated run to discard")
+        }),
         (UiAction::Plots(PlotAction::Toggle), |b, a| {
             a.plots_open != b.plots_open
         }),
@@ -888,6 +904,85 @@ fn an_automated_run_makes_a_generation_from_the_selected_robot() {
         regrown.robots().iter().map(|r| &r.genome).collect::<Vec<_>>(),
         population.robots().iter().map(|r| &r.genome).collect::<Vec<_>>()
     );
+}
+
+/// The plan of the runs cut and resumed below.
+const SHORT_PLAN: SearchPlan = SearchPlan {
+    population: 3,
+    generations: 2,
+    seconds: 6.0,
+    fitness: Fitness::Distance,
+    drops: 1,
+};
+
+/// A new session autosaved as `dir/session.ron` with an automated run from robot 5 under way.
+fn run_from_robot_5(dir: &Path) -> App {
+    let file = dir.join("session.ron");
+    let mut app = controls_app_saving(dir, SessionPath::new_file(file));
+    send(&mut app, UiAction::Search(SearchAction::Plan(SHORT_PLAN)));
+    send(&mut app, UiAction::View(ViewAction::Select(4)));
+    send(&mut app, UiAction::Search(SearchAction::Start));
+    assert!(app.world().resource::<Searches>().running.is_some());
+    app
+}
+
+/// The generation an automated run made, as the session records it.
+fn searched(session: &Session) -> watchmaker::breeding::Origin {
+    session.nodes[session.current].origin.clone()
+}
+
+/// The window closed during an automated run (its app dropped: the run stops at its next
+/// evaluation) keeps the run's state beside the session; the session reopened offers it, and
+/// resumed it makes the generation an uninterrupted run makes, and takes its state away.
+#[test]
+fn an_automated_run_cut_by_closing_the_window_resumes_to_the_same_generation() {
+    let dir = Scratch::new("view-search-resume");
+    let (whole, cut) = (dir.path().join("whole"), dir.path().join("cut"));
+    let mut app = run_from_robot_5(&whole);
+    wait_for_search(&mut app);
+    app.update();
+    let uninterrupted = searched(&app.world().resource::<Current<Session>>().0);
+    assert!(
+        !whole.join("session.automated").exists(),
+        "a finished run leaves no state"
+    );
+
+    let app = run_from_robot_5(&cut);
+    let state = cut.join("session.automated/state.ron");
+    let started = std::time::Instant::now();
+    while !std::fs::read_to_string(&state).is_ok_and(|s| s.contains("generation: 0,")) {
+        assert!(started.elapsed().as_secs() < 900, "no state after generation 0");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    drop(app);
+    let reopened = GuiRequest {
+        session: Some(cut.join("session.ron")),
+        ..gui_request(&cut)
+    }
+    .check()
+    .unwrap();
+    let mut app = App::new();
+    app.insert_resource(Current(reopened.population))
+        .insert_resource(Current(reopened.session));
+    let mut app = controls_app_on(app, &cut, reopened.session_file, reopened.select);
+    let offer = app.world().resource::<Status>().text.clone();
+    assert!(
+        offer.contains("automated run from robot 5 of gen 0, stopped after generation")
+            && offer.contains("Shift+A resumes it"),
+        "{offer}"
+    );
+    send(&mut app, UiAction::Search(SearchAction::Resume));
+    assert!(app.world().resource::<Status>().text.contains("resumed"));
+    wait_for_search(&mut app);
+    app.update();
+    let session = app.world().resource::<Current<Session>>().0.clone();
+    assert_eq!((session.nodes.len(), session.current), (2, 1));
+    assert_eq!(
+        searched(&session),
+        uninterrupted,
+        "the same generation, its run's record whole"
+    );
+    assert!(!cut.join("session.automated").exists(), "its state is gone");
 }
 
 /// Runs frames until the automated run is taken in; the most steps the arena's clock showed

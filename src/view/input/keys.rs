@@ -62,9 +62,13 @@ fn live(keys: Res<ButtonInput<KeyCode>>, mut actions: MessageWriter<UiAction>) {
         (KeyCode::KeyA, UiAction::Search(SearchAction::Start)),
         (KeyCode::KeyL, UiAction::Plots(PlotAction::Toggle)),
     ];
+    let shift = held(&keys, [KeyCode::ShiftLeft, KeyCode::ShiftRight]);
     for (key, action) in bindings {
         if keys.just_pressed(key) {
-            actions.write(action);
+            actions.write(match action {
+                UiAction::Search(SearchAction::Start) if shift => UiAction::Search(SearchAction::Resume),
+                action => action,
+            });
         }
     }
 }

@@ -1,20 +1,25 @@
 //! "Evolve automatically" (A): an automated run (SPEC 10, `runs::search`) from the
 //! selected robot, on a thread of its own as a trial is, the live arena running on. Its best
 //! nine distinct bodies then become a new generation made from that robot, recorded whole in
-//! the session; the panel's part is `panel.rs`.
+//! the session; the panel's part is `panel.rs`, and a run that outlives its window
+//! `stopped.rs`.
 
 mod panel;
+mod stopped;
 
 pub use panel::{search_row, series};
+pub use stopped::{StartedFrom, StoppedRun};
 
 use crate::breeding::{Population, SearchPlan, Session};
 use crate::runs::search::{self, Cancelled, GenerationLine, Search, SearchState, Watch};
 use crate::sim::breed::{Breed, Current};
 use crate::sim::physics::SolverEffort;
 use crate::view::actions::{ActionSet, SearchAction, Status, UiAction};
+use crate::view::history::SessionPath;
 use crate::view::{Mode, Selection};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
+use std::path::PathBuf;
 use std::sync::atomic::Ordering;
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
@@ -22,11 +27,13 @@ use std::thread::JoinHandle;
 /// A run under way.
 #[derive(Debug)]
 pub struct RunningSearch {
-    /// The session node and the robot (0-based) it started from.
-    pub node: usize,
-    pub robot: usize,
-    pub generation: u32,
+    /// The session node, robot (0-based) and generation it started from.
+    pub from: StartedFrom,
     pub search: Search,
+    /// Where its state is kept beside the session's file (none for a session not saved).
+    folder: Option<PathBuf>,
+    /// Evaluations made before it was resumed.
+    resumed_at: u64,
     pub watch: Arc<Watch>,
     /// Each generation's line as it is done.
     pub lines: Arc<Mutex<Vec<GenerationLine>>>,
@@ -35,10 +42,14 @@ pub struct RunningSearch {
 }
 
 impl RunningSearch {
+    /// Evaluations done so far, those before a resume included.
+    pub fn evaluated(&self) -> u64 {
+        self.resumed_at + self.watch.evaluated.load(Ordering::Relaxed)
+    }
+
     /// Done so far, 0..=1.
     pub fn fraction(&self) -> f32 {
-        let done = self.watch.evaluated.load(Ordering::Relaxed);
-        done as f32 / self.search.plan.evaluations().max(1) as f32
+        self.evaluated() as f32 / self.search.plan.evaluations().max(1) as f32
     }
 
     /// The lines so far (a copy, so the run's thread is never kept waiting).
@@ -59,16 +70,20 @@ pub struct Searches {
     /// The next run's plan.
     pub plan: SearchPlan,
     pub running: Option<RunningSearch>,
+    /// A run found stopped beside the reopened session, on offer to resume.
+    pub stopped: Option<StoppedRun>,
 }
 
 pub(in crate::view) fn plugin(app: &mut App) {
-    app.init_resource::<Searches>().add_systems(
-        Update,
-        (carry_out, collect)
-            .chain()
-            .run_if(in_state(Mode::Live))
-            .in_set(ActionSet::CarryOut),
-    );
+    app.init_resource::<Searches>()
+        .add_systems(
+            Update,
+            (carry_out, collect)
+                .chain()
+                .run_if(in_state(Mode::Live))
+                .in_set(ActionSet::CarryOut),
+        )
+        .add_systems(Last, offer_stopped.run_if(resource_changed::<SessionPath>));
 }
 
 /// What starting a run reads.
@@ -79,6 +94,7 @@ struct Start<'w> {
     session: Res<'w, Current<Session>>,
     selection: Res<'w, Selection>,
     status: ResMut<'w, Status>,
+    session_file: Res<'w, SessionPath>,
 }
 
 fn carry_out(mut actions: MessageReader<UiAction>, mut s: Start) {
@@ -87,6 +103,10 @@ fn carry_out(mut actions: MessageReader<UiAction>, mut s: Start) {
             SearchAction::Start if s.searches.running.is_some() => {
                 s.status.fail("an automated run is already under way")
             }
+            // Its state would be written over.
+            SearchAction::Start if s.searches.stopped.is_some() => s
+                .status
+                .fail("a stopped automated run is on offer: Shift+A resumes it, or Discard it first"),
             SearchAction::Start => match s.selection.selected {
                 None => s
                     .status
@@ -101,8 +121,29 @@ fn carry_out(mut actions: MessageReader<UiAction>, mut s: Start) {
                 Ok(()) => s.searches.plan = plan,
                 Err(e) => s.status.fail(e.to_string()),
             },
+            SearchAction::Resume if s.searches.running.is_some() => {
+                s.status.fail("an automated run is already under way")
+            }
+            SearchAction::Resume => match s.searches.stopped.take() {
+                Some(run) => resume(&mut s, run),
+                None => s.status.fail("no stopped automated run to resume"),
+            },
+            SearchAction::Discard => match s.searches.stopped.take() {
+                Some(run) => match stopped::end(&run.folder) {
+                    Ok(()) => s
+                        .status
+                        .ok(format!("discarded the automated run from {}", run.summary())),
+                    Err(e) => s.status.fail(format!("could not discard the stopped run: {e}")),
+                },
+                None => s.status.fail("no stopped automated run to discard"),
+            },
         }
     }
+}
+
+/// A core is left to the live arena.
+fn search_threads() -> usize {
+    crate::sim::cores().saturating_sub(1).max(1)
 }
 
 /// Starts a run from robot `robot` of the live generation: mutants of its genome, with the
@@ -120,33 +161,108 @@ fn start(s: &mut Start, robot: usize) {
         },
         plan: s.searches.plan,
         from: Some(individual.genome.genotype()),
-        // A core is left to the live arena.
-        threads: crate::sim::cores().saturating_sub(1).max(1),
+        threads: search_threads(),
         effort: SolverEffort::ByRobot,
     };
+    let from = StartedFrom {
+        node: s.session.current,
+        robot,
+        generation: s.population.generation(),
+    };
+    let folder = s
+        .session_file
+        .path
+        .as_deref()
+        .filter(|_| s.session_file.claimed)
+        .map(stopped::folder_of);
+    if let Some(Err(e)) = folder.as_deref().map(|f| stopped::begin(f, from)) {
+        s.status
+            .fail(format!("the automated run cannot keep its state: {e}"));
+        return;
+    }
+    let started = format!(
+        "automated run from robot {} started: {} evaluations",
+        robot + 1,
+        search.plan.evaluations()
+    );
+    launch(s, from, search, None, folder);
+    s.status.ok(started);
+}
+
+/// Resumes a stopped run from its state, in its folder.
+fn resume(s: &mut Start, run: StoppedRun) {
+    if run.from.node >= s.session.nodes.len() {
+        s.status
+            .fail("the stopped run starts from a generation this session does not have");
+        return;
+    }
+    s.status
+        .ok(format!("automated run from {} resumed", run.summary()));
+    launch(s, run.from, run.search, Some(run.state), Some(run.folder));
+}
+
+/// The run on a thread of its own, its state written into `folder` after every generation.
+fn launch(
+    s: &mut Start,
+    from: StartedFrom,
+    search: Search,
+    resumed: Option<SearchState>,
+    folder: Option<PathBuf>,
+) {
     let (watch, lines) = (Arc::new(Watch::default()), Arc::new(Mutex::new(Vec::new())));
-    let (w, l, job) = (watch.clone(), lines.clone(), search.clone());
+    if let Some(state) = &resumed
+        && let Ok(mut l) = lines.lock()
+    {
+        l.clone_from(&state.lines);
+    }
+    let resumed_at = resumed.as_ref().map_or(0, SearchState::evaluations);
+    let (w, l, job, kept) = (watch.clone(), lines.clone(), search.clone(), folder.clone());
     let handle = std::thread::spawn(move || {
-        search::run(&job, &w, None, |state| {
+        search::run(&job, &w, resumed, |state| {
+            if let Some(folder) = &kept
+                && let Err(e) = crate::runs::run_folder::write_state(folder, &job, state)
+            {
+                warn!("the automated run's state was not written: {e}");
+            }
             if let (Ok(mut lines), Some(line)) = (l.lock(), state.lines.last()) {
                 lines.push(line.clone());
             }
         })
     });
-    s.status.ok(format!(
-        "automated run from robot {} started: {} evaluations",
-        robot + 1,
-        search.plan.evaluations()
-    ));
     s.searches.running = Some(RunningSearch {
-        node: s.session.current,
-        robot,
-        generation: s.population.generation(),
+        from,
         search,
+        folder,
+        resumed_at,
         watch,
         lines,
         handle: Some(handle),
     });
+}
+
+/// A run stopped beside the session just opened is offered; nothing is offered while a run
+/// is under way.
+fn offer_stopped(file: Res<SessionPath>, mut searches: ResMut<Searches>, mut status: ResMut<Status>) {
+    if searches.running.is_some() || !file.claimed {
+        return;
+    }
+    let Some(folder) = file.path.as_deref().map(stopped::folder_of) else {
+        return;
+    };
+    if searches.stopped.as_ref().is_some_and(|r| r.folder == folder) {
+        return;
+    }
+    match stopped::find(&folder, search_threads()) {
+        None => searches.stopped = None,
+        Some(Ok(run)) => {
+            status.ok(format!(
+                "an automated run from {}: Shift+A resumes it",
+                run.summary()
+            ));
+            searches.stopped = Some(run);
+        }
+        Some(Err(e)) => status.fail(format!("a stopped automated run cannot be resumed: {e}")),
+    }
 }
 
 /// Takes in a finished run: its best become a generation made from the robot it started
@@ -168,24 +284,34 @@ fn collect(
     let Some(handle) = running.handle.take() else {
         return;
     };
+    let ended = |status: &mut Status| {
+        if let Some(Err(e)) = running.folder.as_deref().map(stopped::end) {
+            status.fail(format!("the automated run's state was not removed: {e}"));
+        }
+    };
     match handle.join() {
         Ok(Ok(finished)) => {
-            let name = format!("gen {} robot {} automated", running.generation, running.robot + 1);
+            let from = running.from;
+            let name = format!("gen {} robot {} automated", from.generation, from.robot + 1);
             let run = finished.record(&running.search, &name);
-            if session.current != running.node {
-                requests.write(Breed::Revisit(running.node));
+            if session.current != from.node {
+                requests.write(Breed::Revisit(from.node));
             }
             requests.write(Breed::Searched {
-                robot: Some(running.robot),
+                robot: Some(from.robot),
                 run: Box::new(run),
             });
+            ended(&mut status);
             // As after Evolve: nothing is picked in the new generation yet.
             selection.selected = None;
         }
-        Ok(Err(Cancelled)) => status.ok(format!(
-            "automated run cancelled after {} evaluations; nothing recorded",
-            running.watch.evaluated.load(Ordering::Relaxed)
-        )),
+        Ok(Err(Cancelled)) => {
+            status.ok(format!(
+                "automated run cancelled after {} evaluations; nothing recorded",
+                running.evaluated()
+            ));
+            ended(&mut status);
+        }
         Err(_) => status.fail("the automated run failed (its thread panicked)"),
     }
 }

@@ -63,6 +63,17 @@ pub fn search_row(
     if let Some(running) = &searches.running {
         progress(ui, running, actions);
     }
+    if let Some(stopped) = searches.stopped.as_ref().filter(|_| idle) {
+        ui.horizontal_wrapped(|ui| {
+            ui.label(format!("Stopped run: {}", stopped.summary()));
+            if ui.button("Resume (Shift+A)").clicked() {
+                actions.write(UiAction::Search(SearchAction::Resume));
+            }
+            if ui.button("Discard").clicked() {
+                actions.write(UiAction::Search(SearchAction::Discard));
+            }
+        });
+    }
 }
 
 /// The run under way: its progress bar, Cancel, and its curve so far.
@@ -71,10 +82,10 @@ fn progress(ui: &mut egui::Ui, running: &RunningSearch, actions: &mut MessageWri
     let plan = &running.search.plan;
     let text = format!(
         "robot {}: gen {}/{}, {}/{} evaluated",
-        running.robot + 1,
+        running.from.robot + 1,
         lines.last().map_or(0, |l| l.generation),
         plan.generations,
-        running.watch.evaluated.load(std::sync::atomic::Ordering::Relaxed),
+        running.evaluated(),
         plan.evaluations()
     );
     ui.horizontal(|ui| {
