@@ -12,7 +12,7 @@ use crate::files::{self, Format, SAVED_GENOMES_DIR, SavedGenome, to_text, utc_ti
 use crate::model::DevParams;
 use crate::runs::compare::{self, Checkpoint};
 use crate::runs::run_folder::{self, RunFolder};
-use crate::runs::search::{self, Cancelled, GenerationLine, Search, SearchError, Watch};
+use crate::runs::search::{self, Cancelled, GenerationLine, Search, SearchError, SearchState, Watch};
 use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -73,9 +73,14 @@ pub fn evolve(args: &EvolveArgs, out: &mut impl Write) -> Result<(), CliError> {
     let mut document = EvolveDocument { runs: Vec::new() };
     for (run, search) in &searches {
         let folder = dir.join(format!("run-{run}"));
-        document
-            .runs
-            .push(one_run(args.json, *run, search, &folder, &progress, out)?);
+        let job = OneRun {
+            run: *run,
+            search,
+            folder: &folder,
+            json: args.json,
+            progress: &progress,
+        };
+        document.runs.push(job.carry_out(out)?);
     }
     progress.finish();
     if args.json {
@@ -105,81 +110,110 @@ fn settings_of(args: &EvolveArgs, from: Option<&SavedGenome>) -> Result<Settings
     })
 }
 
-/// Run `run` of `evolve` in `folder`: left alone when finished, resumed from its state when
-/// unfinished, else started; its state written after every generation, its lines printed
-/// as they come (a resumed run's earlier ones first) and its results written at the end.
-fn one_run(
-    json: bool,
+/// Run `run` of `evolve`, in `folder`.
+struct OneRun<'a> {
     run: u64,
-    search: &Search,
-    folder: &Path,
-    progress: &Progress,
-    out: &mut impl Write,
-) -> Result<RunDocument, CliError> {
-    let document = |generations| RunDocument {
-        run,
-        seed: search.settings.seed,
-        folder: folder.to_path_buf(),
-        generations,
-    };
-    let resumed = match run_folder::open(folder, search).map_err(SearchError::from)? {
-        RunFolder::Finished(lines) => {
-            progress.run_begins(run, search.plan.evaluations());
-            progress.run_ends(search.plan.evaluations());
-            progress.note(&format!(
-                "run {run}: finished in {}, left alone",
-                folder.display()
-            ));
-            return Ok(document(lines));
+    search: &'a Search,
+    folder: &'a Path,
+    json: bool,
+    progress: &'a Progress,
+}
+
+impl OneRun<'_> {
+    /// Left alone when finished, resumed from its state when unfinished, else started; its
+    /// state written after every generation, its lines printed as they come (a resumed run's
+    /// earlier ones first) and its results written at the end.
+    fn carry_out(&self, out: &mut impl Write) -> Result<RunDocument, CliError> {
+        let OneRun {
+            run,
+            search,
+            folder,
+            progress,
+            ..
+        } = *self;
+        let document = |generations| RunDocument {
+            run,
+            seed: search.settings.seed,
+            folder: folder.to_path_buf(),
+            generations,
+        };
+        let evaluations = search.plan.evaluations();
+        let resumed = match run_folder::open(folder, search).map_err(SearchError::from)? {
+            RunFolder::Finished(lines) => {
+                progress.run_begins(run, evaluations);
+                progress.run_ends(evaluations);
+                progress.note(&format!(
+                    "run {run}: finished in {}, left alone",
+                    folder.display()
+                ));
+                return Ok(document(lines));
+            }
+            RunFolder::Unfinished(state) => {
+                let after = state.lines.last().map_or(0, |l| l.generation);
+                progress.note(&format!(
+                    "run {run}: resuming after generation {after} from {}",
+                    folder.display()
+                ));
+                Some(state)
+            }
+            RunFolder::Fresh => None,
+        };
+        progress.run_begins(run, resumed.as_ref().map_or(0, |s| s.evaluations()));
+        let state = self.go(resumed, out)?;
+        for path in
+            run_folder::finish(folder, &format!("run-{run}"), search, &state).map_err(SearchError::from)?
+        {
+            progress.note(&format!("wrote {}", path.display()));
         }
-        RunFolder::Unfinished(state) => {
-            let after = state.lines.last().map_or(0, |l| l.generation);
-            progress.note(&format!(
-                "run {run}: resuming after generation {after} from {}",
-                folder.display()
-            ));
-            Some(state)
-        }
-        RunFolder::Fresh => None,
-    };
-    progress.run_begins(run, resumed.as_ref().map_or(0, |s| s.evaluations()));
-    let mut lines = resumed.as_ref().map_or_else(Vec::new, |s| s.lines.clone());
-    if !json {
-        for line in &lines {
-            writeln!(out, "{}", line_text(run, line))?;
-        }
+        progress.run_ends(evaluations);
+        Ok(document(state.lines))
     }
-    let mut failed = None;
-    let watch = Watch::default();
-    let result = progress.follow(&watch, || {
-        search::run(search, &watch, resumed, |state| {
-            let line = state.lines.last().expect("a state has a line per generation");
-            if let Err(e) = run_folder::write_state(folder, search, state) {
-                failed.get_or_insert(e);
-                watch.cancel.store(true, Ordering::Relaxed);
+
+    /// The search from `resumed` (or from the start) to its end, its state written after
+    /// every generation and its lines printed; a signal stops it with its state kept.
+    fn go(&self, resumed: Option<SearchState>, out: &mut impl Write) -> Result<SearchState, CliError> {
+        let OneRun {
+            run,
+            search,
+            folder,
+            json,
+            progress,
+        } = *self;
+        if !json {
+            for line in resumed.iter().flat_map(|s| &s.lines) {
+                writeln!(out, "{}", line_text(run, line))?;
             }
-            if !json {
-                let _ = writeln!(out, "{}", line_text(run, line));
-            }
-            progress.generation(run, line, search.plan.evaluations());
-            lines.push(line.clone());
+        }
+        let mut done = resumed
+            .as_ref()
+            .and_then(|s| s.lines.last())
+            .map(|l| l.generation);
+        let (mut failed, watch) = (None, Watch::default());
+        let result = progress.follow(&watch, || {
+            search::run(search, &watch, resumed, |state| {
+                let line = state.lines.last().expect("a state has a line per generation");
+                match run_folder::write_state(folder, search, state) {
+                    Ok(()) => done = Some(line.generation),
+                    Err(e) => {
+                        failed.get_or_insert(e);
+                        watch.cancel.store(true, Ordering::Relaxed);
+                    }
+                }
+                if !json {
+                    let _ = writeln!(out, "{}", line_text(run, line));
+                }
+                progress.generation(run, line, search.plan.evaluations());
+            })
+        });
+        if let Some(e) = failed {
+            return Err(SearchError::from(e).into());
+        }
+        result.map_err(|Cancelled| CliError::Interrupted {
+            run,
+            done,
+            folder: folder.display().to_string(),
         })
-    });
-    if let Some(e) = failed {
-        return Err(SearchError::from(e).into());
     }
-    let state = result.map_err(|Cancelled| CliError::Interrupted {
-        run,
-        done: lines.last().map(|l| l.generation),
-        folder: folder.display().to_string(),
-    })?;
-    for path in
-        run_folder::finish(folder, &format!("run-{run}"), search, &state).map_err(SearchError::from)?
-    {
-        progress.note(&format!("wrote {}", path.display()));
-    }
-    progress.run_ends(search.plan.evaluations());
-    Ok(document(lines))
 }
 
 fn line_text(run: u64, l: &GenerationLine) -> String {

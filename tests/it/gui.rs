@@ -576,6 +576,26 @@ fn a_quick_ctrl_z_goes_back_to_the_previous_generation() {
     window.titled(&id, "Watchmaker - generation 0 (seed 1)");
 }
 
+/// The plan of the automated runs below.
+const SHORT_PLAN: [&str; 6] = [
+    "--auto-generations",
+    "2",
+    "--auto-population",
+    "3",
+    "--auto-seconds",
+    "6",
+];
+
+/// The window on generation 0 of seed 1 with an automated run from robot 5 started, and its
+/// X id.
+fn run_from_robot_5(dir: &Path) -> (Window, String) {
+    let mut window = Window::open_with(dir, &SHORT_PLAN);
+    let id = window.rendering();
+    window.press(&id, "5", "selected robot 5");
+    window.press(&id, "a", "automated run from robot 5 started: 9 evaluations");
+    (window, id)
+}
+
 /// Evolve automatically (A) from robot 5 runs while the window goes on, and its best nine
 /// become generation 1 made from robot 5; killed with SIGKILL right after, the autosaved
 /// session holds that generation whole and regrows it.
@@ -586,18 +606,7 @@ fn evolve_automatically_makes_a_generation_that_a_kill_does_not_lose() {
     }
     let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let dir = Scratch::new("gui-search");
-    let plan = [
-        "--auto-generations",
-        "2",
-        "--auto-population",
-        "3",
-        "--auto-seconds",
-        "6",
-    ];
-    let mut window = Window::open_with(dir.path(), &plan);
-    let id = window.rendering();
-    window.press(&id, "5", "selected robot 5");
-    window.press(&id, "a", "automated run from robot 5 started: 9 evaluations");
+    let (mut window, id) = run_from_robot_5(dir.path());
     assert!(
         window.wait_for(
             "the best of an automated run from robot 5",
@@ -664,22 +673,11 @@ fn an_automated_run_killed_with_its_window_resumes_when_the_session_is_reopened(
     }
     let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let dir = Scratch::new("gui-search-resume");
-    let plan = [
-        "--auto-generations",
-        "2",
-        "--auto-population",
-        "3",
-        "--auto-seconds",
-        "6",
-    ];
-    let mut window = Window::open_with(dir.path(), &plan);
-    let id = window.rendering();
-    window.press(&id, "5", "selected robot 5");
-    window.press(&id, "a", "automated run from robot 5 started: 9 evaluations");
+    let (window, _) = run_from_robot_5(dir.path());
     let folder = run_folder_after(&dir.path().join("saved_genomes/sessions"), 0);
     drop(window);
     let file = folder.with_extension("ron");
-    let mut args = plan.to_vec();
+    let mut args = SHORT_PLAN.to_vec();
     let shown = file.display().to_string();
     args.extend(["--session", shown.as_str()]);
     let mut window = Window::launch(dir.path(), &args);
