@@ -21,8 +21,9 @@ const BEST_FILE: &str = "best.ron";
 const SESSION_FILE: &str = "session.ron";
 /// Written by this version; others are refused.
 const STATE_FORMAT: u32 = 1;
-/// A state holds a genome (~200 KB) per survivor: far more than a genome file's limit.
-const STATE_MAX_BYTES: u64 = 1 << 30;
+/// A state holds a genome (~300 KB of RON) per survivor, so up to 10 000 survivors reach
+/// gigabytes: far more than a document's limit.
+const STATE_MAX_BYTES: u64 = 8 << 30;
 
 /// What a run was asked for: a state resumes only the run that wrote it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
