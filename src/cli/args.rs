@@ -150,8 +150,8 @@ pub struct EffortArgs {
     #[arg(long)]
     pub max_joints: Option<usize>,
     /// Only robot K of generation G, as G.K (repeatable).
-    #[arg(long = "robot", value_name = "G.K", value_parser = parse_robot_ref)]
-    pub robots: Vec<(u32, usize)>,
+    #[arg(long = "robot", value_name = "G.K")]
+    pub robots: Vec<RobotAddress>,
     /// Runs at a time (their wall times then share the machine).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=256))]
     pub jobs: u64,
@@ -316,11 +316,19 @@ pub struct SessionArgs {
     pub json: bool,
 }
 
-/// Robot `robot` (from 1) of generation `generation`, written `G.K`.
+/// Robot `robot` (from 1) of generation `generation`, written `G.K` ("7.3": generation 7,
+/// robot 3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RobotAddress {
     pub generation: u32,
     pub robot: usize,
+}
+
+impl RobotAddress {
+    /// Its place in the generation, from 0.
+    pub fn slot(self) -> usize {
+        self.robot - 1
+    }
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -518,21 +526,6 @@ fn parse_control_seconds(text: &str) -> Result<f64, SecondsError> {
 #[derive(Debug, thiserror::Error)]
 #[error("'{0}' is not WxH with each side 16..=4096")]
 pub struct SizeError(String);
-
-#[derive(Debug, thiserror::Error)]
-#[error("'{0}' is not G.K, a generation and a robot 1..=9")]
-pub struct RobotRefError(String);
-
-/// "7.3" as generation 7, robot 3 (0-based slot 2).
-fn parse_robot_ref(text: &str) -> Result<(u32, usize), RobotRefError> {
-    let bad = || RobotRefError(text.to_string());
-    let (g, k) = text.split_once('.').ok_or_else(bad)?;
-    let g = g.parse::<u32>().map_err(|_| bad())?;
-    match k.parse::<usize>() {
-        Ok(k @ 1..=9) => Ok((g, k - 1)),
-        _ => Err(bad()),
-    }
-}
 
 /// "480x360" as (480, 360), each side 16..=4096.
 fn parse_size(text: &str) -> Result<(u32, u32), SizeError> {

@@ -115,7 +115,7 @@ fn export(
 ) -> Result<(PathBuf, PathBuf), CliError> {
     let node = node_of(session, address.generation, node)?;
     let population = session.regrow(node)?;
-    let slot = address.robot - 1;
+    let slot = address.slot();
     let asked = dir.join(saved_genomes::robot_file_name(address.generation, slot));
     let written = saved_genomes::save_robot(dir, &population, slot)?;
     Ok((asked, written))

@@ -22,7 +22,11 @@ pub fn effort(args: &EffortArgs, out: &mut impl Write) -> Result<(), CliError> {
     let joints = args.min_joints.unwrap_or(0)..=args.max_joints.unwrap_or(usize::MAX);
     subjects.retain(|s| joints.contains(&s.joints()));
     if !args.robots.is_empty() {
-        subjects.retain(|s| args.robots.contains(&(s.generation, s.slot)));
+        subjects.retain(|s| {
+            args.robots
+                .iter()
+                .any(|a| (a.generation, a.slot()) == (s.generation, s.slot))
+        });
     }
     let candidates = if args.solvers.is_empty() {
         effort::CANDIDATES.to_vec()
