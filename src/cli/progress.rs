@@ -146,9 +146,12 @@ impl Progress {
 
     /// A line on stderr, above the bar.
     pub fn note(&self, text: &str) {
-        self.bar.suspend(|| {
-            let _ = writeln!(std::io::stderr(), "{text}");
-        });
+        let _ = self.above(|| writeln!(std::io::stderr(), "{text}"));
+    }
+
+    /// `print` with the bar cleared, then drawn again under what it printed.
+    pub fn above<R>(&self, print: impl FnOnce() -> R) -> R {
+        self.bar.suspend(print)
     }
 
     pub fn finish(&self) {

@@ -181,7 +181,7 @@ impl OneRun<'_> {
         } = *self;
         if !json {
             for line in resumed.iter().flat_map(|s| &s.lines) {
-                writeln!(out, "{}", line_text(run, line))?;
+                progress.above(|| writeln!(out, "{}", line_text(run, line)))?;
             }
         }
         let mut done = resumed
@@ -200,7 +200,7 @@ impl OneRun<'_> {
                     }
                 }
                 if !json {
-                    let _ = writeln!(out, "{}", line_text(run, line));
+                    let _ = progress.above(|| writeln!(out, "{}", line_text(run, line)));
                 }
                 progress.generation(run, line, search.plan.evaluations());
             })
