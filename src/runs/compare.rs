@@ -23,40 +23,42 @@ pub enum CompareError {
 /// Every `run-<k>/evolution.csv` below `dir`, by k.
 pub fn read_group(dir: &Path) -> Result<Vec<Curve>, CompareError> {
     let shown = || dir.display().to_string();
-    let entries = std::fs::read_dir(dir).map_err(|e| CompareError::Folder(shown(), e))?;
-    let mut runs: Vec<(u64, PathBuf)> = entries
+    let runs: Vec<PathBuf> = runs_in(dir)
+        .map_err(|e| CompareError::Folder(shown(), e))?
+        .into_iter()
+        .map(|run| run.join(super::run_folder::CURVE_FILE))
+        .filter(|p| p.is_file())
+        .collect();
+    if runs.is_empty() {
+        return Err(CompareError::NoRuns(shown()));
+    }
+    runs.iter().map(|p| read_curve(p)).collect()
+}
+
+/// The `run-<k>` folders of `dir`, by k.
+fn runs_in(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut runs: Vec<(u64, PathBuf)> = std::fs::read_dir(dir)?
         .flatten()
         .filter_map(|e| {
             let name = e.file_name().to_string_lossy().into_owned();
             let k = name.strip_prefix("run-")?.parse::<u64>().ok()?;
-            Some((k, e.path().join("evolution.csv")))
+            Some((k, e.path()))
         })
-        .filter(|(_, p)| p.is_file())
         .collect();
     runs.sort();
-    if runs.is_empty() {
-        return Err(CompareError::NoRuns(shown()));
-    }
-    runs.iter().map(|(_, p)| read_curve(p)).collect()
+    Ok(runs.into_iter().map(|(_, p)| p).collect())
 }
 
 /// What the runs of `dir` selected for, as the session of its first run records it; none
 /// when that cannot be read (a folder of curves alone).
 pub fn fitness_of(dir: &Path) -> Option<crate::breeding::Fitness> {
-    let mut runs: Vec<(u64, PathBuf)> = std::fs::read_dir(dir)
-        .ok()?
-        .flatten()
-        .filter_map(|e| {
-            let name = e.file_name().to_string_lossy().into_owned();
-            let k = name.strip_prefix("run-")?.parse::<u64>().ok()?;
-            Some((k, e.path().join("session.ron")))
-        })
-        .collect();
-    runs.sort();
-    let session = crate::files::load_session(&runs.first()?.1).ok()?;
+    let first = runs_in(dir).ok()?.into_iter().next()?;
+    let session = crate::files::load_session(&first.join("session.ron")).ok()?;
     session.nodes.iter().rev().find_map(|n| match &n.origin {
         crate::breeding::Origin::Searched { run, .. } => Some(run.plan.fitness),
-        _ => None,
+        crate::breeding::Origin::Random
+        | crate::breeding::Origin::Evolved { .. }
+        | crate::breeding::Origin::Loaded { .. } => None,
     })
 }
 
