@@ -65,12 +65,12 @@ impl Candidate {
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "'{0}' is not a solver: PxS with optional mb before and, after it, w (warm start), p (speculative limits), f (fast rotation), cN (corrective speed), sN (substeps) and aPxS (escalation) in that order, as 8x4, mb8x1, 12x12w, 8x8pc30, 8x4s2 or 8x4pc30a16x16; or rule"
+    "'{0}' is not a solver: PxS with optional mb before and, after it, w (warm start), p (speculative limits), f (fast rotation), cN (corrective speed), sN (substeps), aPxS (escalation) and r (redo) in that order, as 8x4, mb8x1, 12x12w, 8x8pc30, 8x4s2, 8x4pc30a16x16 or 24x24pc30a32x32r; or rule"
 )]
 pub struct CandidateError(String);
 
-/// `rule`, or `[mb]PxS[w][p][f][cN][sN][aPxS]`: `8x4`, `mb8x1`, `12x12w`, `8x8pfc30`,
-/// `8x4ws2`, `8x4pc30a16x16`.
+/// `rule`, or `[mb]PxS[w][p][f][cN][sN][aPxS][r]`: `8x4`, `mb8x1`, `12x12w`, `8x8pfc30`,
+/// `8x4ws2`, `8x4pc30a16x16`, `24x24pc30a32x32r`.
 impl FromStr for Candidate {
     type Err = CandidateError;
 
@@ -101,6 +101,10 @@ impl FromStr for Candidate {
             None => Solver::RAPIER_CORRECTIVE_RAD_S,
         };
         solver.substeps = take_number(&mut rest, 's').map_err(|_| bad())?.unwrap_or(1);
+        if let Some(before) = rest.strip_suffix('r') {
+            solver.redo = true;
+            rest = before;
+        }
         if let Some(escalation) = rest.strip_prefix('a') {
             let (p, s) = escalation.split_once('x').ok_or_else(bad)?;
             let (passes, sweeps) = count(p).zip(count(s)).ok_or_else(bad)?;
@@ -163,7 +167,7 @@ impl fmt::Display for Candidate {
         if let Some(e) = s.escalation {
             write!(f, "a{}x{}", e.passes, e.sweeps)?;
         }
-        Ok(())
+        f.write_str(flag(s.redo, "r"))
     }
 }
 
@@ -213,6 +217,10 @@ pub struct EffortRow {
     pub escalation: Option<String>,
     pub escalated_share: f64,
     pub doubled_share: f64,
+    /// Whether an overstrained step is taken again ([`Solver::redo`]), and the share of
+    /// steps that were.
+    pub redo: bool,
+    pub redone_share: f64,
     /// Wall time of the run, milliseconds (this build, this machine).
     pub wall_ms: f64,
     pub worst_stop_excess_rad: f32,
@@ -348,6 +356,8 @@ fn run(subject: &Subject, candidate: Candidate, dropping: Dropping, seconds: f64
         escalation: solver.escalation.map(|e| format!("{}x{}", e.passes, e.sweeps)),
         escalated_share: share(escalated.escalated_steps),
         doubled_share: share(escalated.doubled_steps),
+        redo: solver.redo,
+        redone_share: share(escalated.redone_steps),
         wall_ms,
         worst_stop_excess_rad: m.worst_stop_excess_rad(),
         widest_anchor_gap_m: m.widest_anchor_gap_m,
@@ -373,11 +383,13 @@ mod tests {
             "8x6pc30a16x16",
             "8x4ws2",
             "16x16pfc100s4a32x16",
+            "24x24pc30a32x32r",
+            "16x16pc30s4r",
         ] {
             let candidate: Candidate = text.parse().unwrap();
             assert_eq!(candidate.to_string(), text);
         }
-        let Ok(Candidate::Fixed(s)) = "8x6pfc30s2a16x16".parse() else {
+        let Ok(Candidate::Fixed(s)) = "8x6pfc30s2a16x16r".parse() else {
             panic!("not a solver");
         };
         let expected = Solver::impulse(8, 6)
@@ -385,7 +397,8 @@ mod tests {
             .spinning_fast()
             .correcting_at(30)
             .substepped(2)
-            .escalating_to(16, 16);
+            .escalating_to(16, 16)
+            .redoing();
         assert_eq!(s, expected);
         assert_eq!("rule".parse(), Ok(Candidate::Rule));
     }
@@ -423,6 +436,8 @@ mod tests {
             "8x4a16",
             "8x4a16x16p",
             "8x4fp",
+            "8x4rr",
+            "8x4ra16x16",
             "rules",
         ] {
             assert!(text.parse::<Candidate>().is_err(), "{text:?} was taken");

@@ -255,6 +255,16 @@ impl Strain {
         }
     }
 
+    /// A step that went from `before` to this strain gave way: it left the joints
+    /// overstrained ([`Pace::Doubled`]) and a hinge further past its stop, or an anchor
+    /// further apart, than before by more than [`STRAINED_STOP_RAD`] or
+    /// [`STRAINED_ANCHOR_M`]. A hinge resting past its stop does not count; one pushed on does.
+    pub fn gave_way_from(self, before: Strain) -> bool {
+        self.pace() == Pace::Doubled
+            && (self.stop_excess_rad > before.stop_excess_rad + STRAINED_STOP_RAD
+                || self.anchor_gap_m > before.anchor_gap_m + STRAINED_ANCHOR_M)
+    }
+
     /// The pace a solver's escalation (`physics::Escalation`) answers this strain with.
     pub fn pace(self) -> Pace {
         let beyond = |rad: f32, m: f32| self.stop_excess_rad > rad || self.anchor_gap_m > m;
@@ -293,6 +303,27 @@ pub fn hinge_angle(base: Quat, moving: Quat, axis: Vec3) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_step_gave_way_when_it_pushed_a_joint_on_past_the_overstrained_mark() {
+        let at = |stop_excess_rad, anchor_gap_m| Strain {
+            stop_excess_rad,
+            anchor_gap_m,
+            axis_error_rad: 0.0,
+        };
+        let inside = at(0.0, 0.0);
+        assert!(at(0.03, 0.0).gave_way_from(inside));
+        assert!(at(0.0, 0.006).gave_way_from(inside));
+        assert!(
+            !at(0.02, 0.004).gave_way_from(inside),
+            "strained, not overstrained"
+        );
+        assert!(
+            !at(0.034, 0.0).gave_way_from(at(0.03, 0.0)),
+            "resting past its stop"
+        );
+        assert!(at(0.045, 0.0).gave_way_from(at(0.03, 0.0)), "pushed on past it");
+    }
 
     #[test]
     fn a_hinge_turned_about_its_axis_is_on_line_and_one_bent_off_it_is_not() {

@@ -88,6 +88,13 @@ pub struct Solver {
     pub fast_rotation: bool,
     /// The passes and sweeps the world takes instead while its joints are strained.
     pub escalation: Option<Escalation>,
+    /// A step in which the joints gave way ([`Strain::gave_way_from`]) is taken again from
+    /// the world as it was before it, with twice the passes and twice the sweeps it was taken
+    /// at: the one step in which a heavy segment carries its hinge past the stop, before any
+    /// escalation can answer. It depends only on the world's state, as the escalation does.
+    ///
+    /// [`Strain::gave_way_from`]: super::monitor::Strain::gave_way_from
+    pub redo: bool,
 }
 
 /// More solving for a world whose joints were strained: from the step after a step that
@@ -137,6 +144,7 @@ impl Solver {
             corrective_rad_s: Solver::RAPIER_CORRECTIVE_RAD_S,
             fast_rotation: false,
             escalation: None,
+            redo: false,
         }
     }
 
@@ -190,6 +198,11 @@ impl Solver {
             escalation: Some(Escalation { passes, sweeps }),
             ..self
         }
+    }
+
+    /// The same, taking an overstrained step again harder ([`Solver::redo`]).
+    pub const fn redoing(self) -> Solver {
+        Solver { redo: true, ..self }
     }
 
     /// The same with twice the passes, its escalation's too: a second opinion on a
@@ -293,8 +306,9 @@ impl SolverEffort {
 
     /// The solver that keeps a robot's hinges within 0.05 rad of their stops and 1 cm of their
     /// anchors, as `watchmaker effort` and bred lineages measured it on robots that move and
-    /// hit the ground (docs/benchmarks.md, "Solver effort"): speculative limits and a corrective speed of
-    /// [`HELD_CORRECTIVE_RAD_S`] for every robot with joints; up to 40 joints, 12 passes of 12
+    /// hit the ground (docs/benchmarks.md, "Solver effort"): speculative limits, a corrective speed of
+    /// [`HELD_CORRECTIVE_RAD_S`] and a step taken again where a joint gave way
+    /// ([`Solver::redo`]) for every robot with joints; up to 40 joints, 12 passes of 12
     /// sweeps escalating to 16 x 16 (and 32 x 32) while the joints are strained, or, weighing
     /// [`HEAVY_ROBOT_KG`] or more, 24 x 24 escalating to 32 x 32 (and 64 x 64): heavy segments on
     /// few joints are what pass the stops, not the joint count; more than 40 joints, 16 x 16
@@ -304,6 +318,7 @@ impl SolverEffort {
             Solver::impulse(passes, sweeps)
                 .speculative()
                 .correcting_at(HELD_CORRECTIVE_RAD_S)
+                .redoing()
         };
         let heavy = assembly.mass_kg() >= HEAVY_ROBOT_KG;
         match assembly.joints.len() {

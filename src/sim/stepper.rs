@@ -18,9 +18,11 @@ use bevy::prelude::*;
 use bevy::tasks::ComputeTaskPool;
 use bevy_rapier3d::prelude::*;
 use bevy_rapier3d::rapier::dynamics::{
-    ImpulseJointHandle, IntegrationParameters, MultibodyJointHandle, RigidBodyHandle,
+    CCDSolver, ImpulseJointHandle, ImpulseJointSet, IntegrationParameters, IslandManager,
+    MultibodyJointHandle, MultibodyJointSet, RigidBodyHandle, RigidBodySet,
 };
-use bevy_rapier3d::rapier::geometry::ColliderHandle;
+use bevy_rapier3d::rapier::geometry::{ColliderHandle, ColliderSet, DefaultBroadPhase, NarrowPhase};
+use bevy_rapier3d::rapier::pipeline::PhysicsPipeline;
 use std::collections::{HashMap, HashSet};
 use std::ops::Range;
 
@@ -71,6 +73,8 @@ pub struct Escalated {
     until_step: u64,
     pub escalated_steps: u64,
     pub doubled_steps: u64,
+    /// Steps taken again ([`Solver::redo`]).
+    pub redone_steps: u64,
 }
 
 impl Escalated {
@@ -312,24 +316,128 @@ fn step_world(item: WorldItem, mut controls: Vec<Mut<HingeControl>>, steps: Rang
         }
         drive_hinges(&mut joints, links, &mut controls, step);
         e.set_pace(*solver, &mut world.integration_parameters, step);
-        world.step_simulation(
-            &mut colliders,
-            &mut joints,
-            &mut bodies,
-            config.gravity,
-            solver.timestep(),
-            None,
-            &(),
+        let mut rapier = RapierWorld {
+            simulation: &mut world,
+            colliders: &mut colliders,
+            joints: &mut joints,
+            bodies: &mut bodies,
+            lag: &mut lag,
+            config,
+            solver: *solver,
             time,
-            &mut lag,
-            None,
-        );
+        };
+        if rapier.step_held(robot, links) {
+            e.redone_steps += 1;
+        }
         let after = (step + 1) as f64 / PHYSICS_HZ;
         if !healthy(&bodies, links) {
             return m.freeze(&mut bodies.bodies, &links.bodies, after);
         }
         let strain = m.record(robot, monitor::poses(&bodies.bodies, &links.bodies), after);
         e.strained(step, strain);
+    }
+}
+
+/// One robot's Rapier world as a step changes it, and how it is stepped.
+struct RapierWorld<'a> {
+    simulation: &'a mut RapierContextSimulation,
+    colliders: &'a mut RapierContextColliders,
+    joints: &'a mut RapierContextJoints,
+    bodies: &'a mut RapierRigidBodySet,
+    lag: &'a mut SimulationToRenderTime,
+    config: &'a RapierConfiguration,
+    solver: Solver,
+    time: &'a Time,
+}
+
+/// What a step changes of a world, as it was before the step.
+struct Snapshot {
+    islands: IslandManager,
+    broad_phase: DefaultBroadPhase,
+    narrow_phase: NarrowPhase,
+    ccd_solver: CCDSolver,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    bodies: RigidBodySet,
+    lag: f32,
+}
+
+impl RapierWorld<'_> {
+    /// One step; with [`Solver::redo`], taken again harder if a joint of `robot` gave way in
+    /// it. Says whether it was.
+    fn step_held(&mut self, robot: &Robot, links: &Links) -> bool {
+        let before = self
+            .solver
+            .redo
+            .then(|| (self.snapshot(), self.strain(robot, links)));
+        self.step();
+        let Some((snapshot, strain)) = before else {
+            return false;
+        };
+        let gave_way = healthy(self.bodies, links) && self.strain(robot, links).gave_way_from(strain);
+        if gave_way {
+            self.redo(snapshot);
+        }
+        gave_way
+    }
+
+    fn step(&mut self) {
+        self.simulation.step_simulation(
+            self.colliders,
+            self.joints,
+            self.bodies,
+            self.config.gravity,
+            self.solver.timestep(),
+            None,
+            &(),
+            self.time,
+            self.lag,
+            None,
+        );
+    }
+
+    fn strain(&self, robot: &Robot, links: &Links) -> Strain {
+        Strain::of(
+            &robot.assembly,
+            &monitor::poses(&self.bodies.bodies, &links.bodies),
+        )
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            islands: self.simulation.islands.clone(),
+            broad_phase: self.simulation.broad_phase.clone(),
+            narrow_phase: self.simulation.narrow_phase.clone(),
+            ccd_solver: self.simulation.ccd_solver.clone(),
+            colliders: self.colliders.colliders.clone(),
+            impulse_joints: self.joints.impulse_joints.clone(),
+            multibody_joints: self.joints.multibody_joints.clone(),
+            bodies: self.bodies.bodies.clone(),
+            lag: self.lag.diff,
+        }
+    }
+
+    /// Puts the world back as `before` and takes the step again with twice the passes and
+    /// twice the sweeps ([`Solver::redo`]). The pipeline is a new one: its caches were of the
+    /// step undone.
+    fn redo(&mut self, before: Snapshot) {
+        self.simulation.islands = before.islands;
+        self.simulation.broad_phase = before.broad_phase;
+        self.simulation.narrow_phase = before.narrow_phase;
+        self.simulation.ccd_solver = before.ccd_solver;
+        self.simulation.pipeline = PhysicsPipeline::new();
+        self.colliders.colliders = before.colliders;
+        self.joints.impulse_joints = before.impulse_joints;
+        self.joints.multibody_joints = before.multibody_joints;
+        self.bodies.bodies = before.bodies;
+        self.lag.diff = before.lag;
+        let parameters = self.simulation.integration_parameters;
+        let harder = &mut self.simulation.integration_parameters;
+        harder.num_solver_iterations *= 2;
+        harder.num_internal_pgs_iterations *= 2;
+        self.step();
+        self.simulation.integration_parameters = parameters;
     }
 }
 

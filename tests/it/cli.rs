@@ -364,12 +364,12 @@ fn headless_prints_the_same_tables_twice_and_saves_each_pick() {
         files.sort();
         assert_eq!(
             files,
-            ["gen0-robot6.ron", "gen1-robot5.ron", "session.ron"],
+            ["gen0-robot6.ron", "gen1-robot7.ron", "session.ron"],
             "two picks and the lineage"
         );
     }
     // A saved pick loads back and grows.
-    ok(&watchmaker(&["develop", "a/gen1-robot5.ron"], dir.path()));
+    ok(&watchmaker(&["develop", "a/gen1-robot7.ron"], dir.path()));
 }
 
 #[test]

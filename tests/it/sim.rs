@@ -17,6 +17,7 @@ use watchmaker::sim::clock::SimClock;
 use watchmaker::sim::controller::HingeControl;
 use watchmaker::sim::monitor::{RobotMeasure, hinge_angle, measured_robots};
 use watchmaker::sim::physics::{MOTOR_TORQUE_NM, Solver, SolverEffort};
+use watchmaker::sim::stepper::Escalated;
 use watchmaker::sim::{headless_app, run_steps};
 
 const SETTLED: u64 = 300; // 5 s
@@ -172,6 +173,7 @@ fn the_rule_weighs_the_body_not_only_its_joints() {
         Solver::impulse(passes, sweeps)
             .speculative()
             .correcting_at(watchmaker::sim::physics::HELD_CORRECTIVE_RAD_S)
+            .redoing()
     };
     let rule = |plan: &BodyPlan| SolverEffort::needed(&Assembly::of(plan));
     assert_eq!(Assembly::of(&heavy).joints.len(), 1);
@@ -366,12 +368,11 @@ fn a_free_hinge_holds_straight_then_swings_to_both_limits() {
     assert!(high >= 0.8 * FRAC_PI_3, "second half-cycle reached {high} rad");
 }
 
-#[test]
-fn every_third_hinge_moves_opposite_to_the_others() {
-    // Three hinges about +y in a line: hinge 2 is inverted.
+/// Three hinges about +y in a line, each beside its motor: hinge 2 is inverted (SPEC 6).
+fn line_of_three_hinges() -> BodyPlan {
     let y = v(0, 1, 0);
     let x = v(1, 0, 0);
-    let three = BodyPlan {
+    BodyPlan {
         blocks: vec![
             noop(0, 0, 0),
             hinge(v(1, 0, 0), y, x),
@@ -381,8 +382,31 @@ fn every_third_hinge_moves_opposite_to_the_others() {
             hinge(v(5, 0, 0), y, x),
             motor(6, 0, 0),
         ],
-    };
-    let mut app = app_with(vec![three]);
+    }
+}
+
+/// Rapier solves the joints of one colour (joints that share no body) four to a SIMD lane;
+/// as published only colours of 64 joints or more, and never a joint with a motor, so no
+/// robot's hinges used the lanes (vendor/rapier3d.patch lets them). In a line of three
+/// hinges the outer two share a colour and are solved together, the middle one alone: all
+/// three follow their servos to their stops and hold them.
+#[test]
+fn hinges_solved_together_in_simd_lanes_follow_their_servos_as_one_solved_alone() {
+    let mut app = app_with(vec![line_of_three_hinges()]);
+    run_steps(&mut app, RUN);
+    let m = measures(&mut app).remove(0);
+    assert_eq!(m.max_abs_angle.len(), 3);
+    for (n, a) in m.max_abs_angle.iter().enumerate() {
+        let a = a.expect("no hinge of the line is locked");
+        assert!(a >= 0.9 * FRAC_PI_3, "hinge {n} swung only to {a} rad");
+        assert!(a <= FRAC_PI_3 + 0.02, "hinge {n} passed its stop: {a} rad");
+    }
+    assert!(m.widest_anchor_gap_m < 0.001, "{} m apart", m.widest_anchor_gap_m);
+}
+
+#[test]
+fn every_third_hinge_moves_opposite_to_the_others() {
+    let mut app = app_with(vec![line_of_three_hinges()]);
     run_steps(&mut app, SETTLED + 170);
     let (a0, a1, a2) = (
         angle_of(&mut app, 0, 0),
@@ -1090,6 +1114,28 @@ fn a_speculative_limit_stops_a_falling_arm_at_its_stop() {
     assert!(
         speculative < 0.01,
         "the speculative limit let it pass by {speculative} rad"
+    );
+}
+
+/// A step in which a hinge is carried past its stop is taken again from the world as it was,
+/// with twice the passes and sweeps (`Solver::redo`): the falling arm at one pass of one
+/// sweep, without speculative limits, passes its stop by far less.
+#[test]
+fn a_step_that_carries_a_hinge_past_its_stop_is_taken_again_harder() {
+    let cheap = Solver::impulse(1, 1);
+    let run = |solver: Solver| {
+        let mut app = app_solved_by(vec![falling_arm(1)], SolverEffort::Fixed(solver));
+        run_steps(&mut app, SETTLED);
+        let mut escalated = app.world_mut().query::<&Escalated>();
+        let redone = escalated.single(app.world()).unwrap().redone_steps;
+        (measures(&mut app)[0].worst_stop_excess_rad(), redone)
+    };
+    let ((plain, none), (redoing, redone)) = (run(cheap), run(cheap.redoing()));
+    assert_eq!(none, 0, "a solver without the lever took a step again");
+    assert!(redone > 0, "no step was taken again");
+    assert!(
+        redoing < plain / 2.0,
+        "taken again it passed by {redoing} rad, against {plain} rad"
     );
 }
 
