@@ -217,8 +217,8 @@ pub struct EffortRow {
     pub escalation: Option<String>,
     pub escalated_share: f64,
     pub doubled_share: f64,
-    /// Whether an overstrained step is taken again ([`Solver::redo`]), and the share of
-    /// steps that were.
+    /// Whether a step in which a joint gave way is taken again ([`Solver::redo`]), and the
+    /// share of steps that were.
     pub redo: bool,
     pub redone_share: f64,
     /// Wall time of the run, milliseconds (this build, this machine).

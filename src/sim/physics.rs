@@ -200,7 +200,7 @@ impl Solver {
         }
     }
 
-    /// The same, taking an overstrained step again harder ([`Solver::redo`]).
+    /// The same, taking a step in which a joint gave way again, harder ([`Solver::redo`]).
     pub const fn redoing(self) -> Solver {
         Solver { redo: true, ..self }
     }

@@ -1094,6 +1094,16 @@ fn falling_arm(arm: i32) -> BodyPlan {
     plan
 }
 
+/// The falling arm solved by `solver` until it has settled: how far it passed its stop, and
+/// how many steps were taken again.
+fn falling_arm_held_by(solver: Solver) -> (f32, u64) {
+    let mut app = app_solved_by(vec![falling_arm(1)], SolverEffort::Fixed(solver));
+    run_steps(&mut app, SETTLED);
+    let mut escalated = app.world_mut().query::<&Escalated>();
+    let redone = escalated.single(app.world()).unwrap().redone_steps;
+    (measures(&mut app)[0].worst_stop_excess_rad(), redone)
+}
+
 /// Rapier's limit row acts only once a hinge has crossed its stop, so a hinge that reaches
 /// its stop at speed passes it by about its speed times the solver's substep; the speculative
 /// limit (vendor/rapier3d.patch) stops it at the stop. One pass of one sweep, so a substep is
@@ -1101,12 +1111,10 @@ fn falling_arm(arm: i32) -> BodyPlan {
 #[test]
 fn a_speculative_limit_stops_a_falling_arm_at_its_stop() {
     let cheap = Solver::impulse(1, 1);
-    let worst = |solver: Solver| {
-        let mut app = app_solved_by(vec![falling_arm(1)], SolverEffort::Fixed(solver));
-        run_steps(&mut app, SETTLED);
-        measures(&mut app)[0].worst_stop_excess_rad()
-    };
-    let (plain, speculative) = (worst(cheap), worst(cheap.speculative()));
+    let ((plain, _), (speculative, _)) = (
+        falling_arm_held_by(cheap),
+        falling_arm_held_by(cheap.speculative()),
+    );
     assert!(
         plain > 0.1,
         "without speculation the arm passed its stop by only {plain} rad"
@@ -1123,14 +1131,8 @@ fn a_speculative_limit_stops_a_falling_arm_at_its_stop() {
 #[test]
 fn a_step_that_carries_a_hinge_past_its_stop_is_taken_again_harder() {
     let cheap = Solver::impulse(1, 1);
-    let run = |solver: Solver| {
-        let mut app = app_solved_by(vec![falling_arm(1)], SolverEffort::Fixed(solver));
-        run_steps(&mut app, SETTLED);
-        let mut escalated = app.world_mut().query::<&Escalated>();
-        let redone = escalated.single(app.world()).unwrap().redone_steps;
-        (measures(&mut app)[0].worst_stop_excess_rad(), redone)
-    };
-    let ((plain, none), (redoing, redone)) = (run(cheap), run(cheap.redoing()));
+    let ((plain, none), (redoing, redone)) =
+        (falling_arm_held_by(cheap), falling_arm_held_by(cheap.redoing()));
     assert_eq!(none, 0, "a solver without the lever took a step again");
     assert!(redone > 0, "no step was taken again");
     assert!(
