@@ -18,7 +18,8 @@ pub const STATE_FILE: &str = "state.ron";
 /// A finished run's curve; its presence without a state marks the run finished.
 pub const CURVE_FILE: &str = "evolution.csv";
 const BEST_FILE: &str = "best.ron";
-const SESSION_FILE: &str = "session.ron";
+/// The run's lineage, named as a headless lineage's.
+pub use super::headless::SESSION_FILE;
 /// Written by this version; others are refused.
 const STATE_FORMAT: u32 = 1;
 /// A state holds a genome (~300 KB of RON) per survivor, so up to 10 000 survivors reach

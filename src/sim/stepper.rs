@@ -66,7 +66,8 @@ struct Drive {
 }
 
 /// Where a world stands with its solver's escalation: its pace, the step from which it goes
-/// back to its base effort, and how many steps it has taken at each escalated pace.
+/// back to its base effort, how many steps it has taken at each escalated pace, and the
+/// strain its last step ended under (what a redone step is measured against).
 #[derive(Component, Clone, Copy, Debug, Default)]
 pub struct Escalated {
     pace: Pace,
@@ -75,6 +76,7 @@ pub struct Escalated {
     pub doubled_steps: u64,
     /// Steps taken again ([`Solver::redo`]).
     pub redone_steps: u64,
+    last: Strain,
 }
 
 impl Escalated {
@@ -101,6 +103,7 @@ impl Escalated {
 
     /// Step `step` ended under `strain`.
     pub fn strained(&mut self, step: u64, strain: Strain) {
+        self.last = strain;
         let pace = strain.pace();
         if pace > Pace::Base {
             self.pace = self.pace.max(pace);
@@ -326,7 +329,7 @@ fn step_world(item: WorldItem, mut controls: Vec<Mut<HingeControl>>, steps: Rang
             solver: *solver,
             time,
         };
-        if rapier.step_held(robot, links) {
+        if rapier.step_held(robot, links, e.last) {
             e.redone_steps += 1;
         }
         let after = (step + 1) as f64 / PHYSICS_HZ;
@@ -364,18 +367,15 @@ struct Snapshot {
 }
 
 impl RapierWorld<'_> {
-    /// One step; with [`Solver::redo`], taken again harder if a joint of `robot` gave way in
-    /// it. Says whether it was.
-    fn step_held(&mut self, robot: &Robot, links: &Links) -> bool {
-        let before = self
-            .solver
-            .redo
-            .then(|| (self.snapshot(), self.strain(robot, links)));
+    /// One step from a world whose joints are under `before`; with [`Solver::redo`], taken
+    /// again harder if a joint of `robot` gave way in it. Says whether it was.
+    fn step_held(&mut self, robot: &Robot, links: &Links, before: Strain) -> bool {
+        let snapshot = self.solver.redo.then(|| self.snapshot());
         self.step();
-        let Some((snapshot, strain)) = before else {
+        let Some(snapshot) = snapshot else {
             return false;
         };
-        let gave_way = healthy(self.bodies, links) && self.strain(robot, links).gave_way_from(strain);
+        let gave_way = healthy(self.bodies, links) && self.strain(robot, links).gave_way_from(before);
         if gave_way {
             self.redo(snapshot);
         }
