@@ -68,7 +68,7 @@ pub fn stats(args: &StatsArgs, out: &mut impl Write) -> Result<(), CliError> {
 pub fn write_table(out: &mut impl Write, rows: &[EffortRow], seconds: f64) -> io::Result<()> {
     writeln!(
         out,
-        "gen  robot  blocks  segments  boxes  joints  turn  solver          wall ms  x real time  past stop rad  anchor gap mm  axis off rad  unstable  displacement"
+        "gen  robot  blocks  segments  boxes  joints  turn  solver                  wall ms  x real time  past stop rad  anchor gap mm  axis off rad  escalated %  redone %  unstable  displacement"
     )?;
     for r in rows {
         let solver = if r.rule {
@@ -78,7 +78,7 @@ pub fn write_table(out: &mut impl Write, rows: &[EffortRow], seconds: f64) -> io
         };
         writeln!(
             out,
-            "{:>3}  {:>5}  {:>6}  {:>8}  {:>5}  {:>6}  {:>3.0}°  {:<14}  {:>7.0}  {:>11.1}  {:>13.3}  {:>13.2}  {:>12.3}  {:<8}  {:>10.4} m",
+            "{:>3}  {:>5}  {:>6}  {:>8}  {:>5}  {:>6}  {:>3.0}°  {:<22}  {:>7.0}  {:>11.1}  {:>13.3}  {:>13.2}  {:>12.3}  {:>11.1}  {:>8.2}  {:<8}  {:>10.4} m",
             r.generation,
             r.robot,
             r.blocks,
@@ -92,6 +92,8 @@ pub fn write_table(out: &mut impl Write, rows: &[EffortRow], seconds: f64) -> io
             r.worst_stop_excess_rad,
             r.widest_anchor_gap_m * 1e3,
             r.widest_axis_error_rad,
+            100.0 * r.escalated_share,
+            100.0 * r.redone_share,
             if r.unstable { "yes" } else { "no" },
             r.displacement_m,
         )?;

@@ -85,7 +85,7 @@ impl FromStr for Candidate {
         };
         let (p, rest) = rest.split_once('x').ok_or_else(bad)?;
         let (s, mut rest) = split_number(rest);
-        let count = |n: &str| n.parse::<usize>().ok().filter(|n| (1..=64).contains(n));
+        let count = |n: &str| n.parse::<usize>().ok().filter(|n| (1..=128).contains(n));
         let (passes, sweeps) = count(p).zip(count(s)).ok_or_else(bad)?;
         let mut solver = Solver::impulse(passes, sweeps);
         solver.multibody = multibody;
@@ -385,6 +385,7 @@ mod tests {
             "16x16pfc100s4a32x16",
             "24x24pc30a32x32r",
             "16x16pc30s4r",
+            "96x96pc30a128x128r",
         ] {
             let candidate: Candidate = text.parse().unwrap();
             assert_eq!(candidate.to_string(), text);
@@ -425,7 +426,7 @@ mod tests {
             "8x",
             "x8",
             "0x4",
-            "8x65",
+            "8x129",
             "8x4q",
             "8x4c",
             "8x4c0",
