@@ -47,6 +47,10 @@ pub const CANDIDATES: [Candidate; 16] = [
     Candidate::Rule,
 ];
 
+/// The most passes or sweeps a candidate may name: enough for sixteen times every tier of the
+/// rule (the heavy tier's escalation, 32 x 32, becomes 128 x 128), the exploit check's effort.
+const MOST_PASSES_OR_SWEEPS: usize = 128;
+
 /// One way to solve a robot's world: a given solver, or the rule's choice for the robot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Candidate {
@@ -85,7 +89,11 @@ impl FromStr for Candidate {
         };
         let (p, rest) = rest.split_once('x').ok_or_else(bad)?;
         let (s, mut rest) = split_number(rest);
-        let count = |n: &str| n.parse::<usize>().ok().filter(|n| (1..=128).contains(n));
+        let count = |n: &str| {
+            n.parse::<usize>()
+                .ok()
+                .filter(|n| (1..=MOST_PASSES_OR_SWEEPS).contains(n))
+        };
         let (passes, sweeps) = count(p).zip(count(s)).ok_or_else(bad)?;
         let mut solver = Solver::impulse(passes, sweeps);
         solver.multibody = multibody;
