@@ -5,6 +5,7 @@
 //! generation comes from the run's seed and the generation's number: no generator carries
 //! over, and the survivors, the archive and the lines are the whole state.
 
+use super::headless::SESSION_FILE;
 use super::search::{Evaluated, GenerationLine, Search, SearchState};
 use crate::breeding::{Population, SearchPlan, SearchRecord, Settings};
 use crate::files::{self, FileError, Format, to_text};
@@ -18,8 +19,6 @@ pub const STATE_FILE: &str = "state.ron";
 /// A finished run's curve; its presence without a state marks the run finished.
 pub const CURVE_FILE: &str = "evolution.csv";
 const BEST_FILE: &str = "best.ron";
-/// The run's lineage, named as a headless lineage's.
-pub use super::headless::SESSION_FILE;
 /// Written by this version; others are refused.
 const STATE_FORMAT: u32 = 1;
 /// A state holds a genome (~300 KB of RON) per survivor, so up to 10 000 survivors reach

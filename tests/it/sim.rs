@@ -1094,14 +1094,22 @@ fn falling_arm(arm: i32) -> BodyPlan {
     plan
 }
 
-/// The falling arm solved by `solver` until it has settled: how far it passed its stop, and
-/// how many steps were taken again.
-fn falling_arm_held_by(solver: Solver) -> (f32, u64) {
+/// How the falling arm held once it had settled.
+struct ArmHeld {
+    past_stop_rad: f32,
+    redone_steps: u64,
+}
+
+/// The falling arm solved by `solver` until it has settled.
+fn falling_arm_held_by(solver: Solver) -> ArmHeld {
     let mut app = app_solved_by(vec![falling_arm(1)], SolverEffort::Fixed(solver));
     run_steps(&mut app, SETTLED);
     let mut escalated = app.world_mut().query::<&Escalated>();
-    let redone = escalated.single(app.world()).unwrap().redone_steps;
-    (measures(&mut app)[0].worst_stop_excess_rad(), redone)
+    let redone_steps = escalated.single(app.world()).unwrap().redone_steps;
+    ArmHeld {
+        past_stop_rad: measures(&mut app)[0].worst_stop_excess_rad(),
+        redone_steps,
+    }
 }
 
 /// Rapier's limit row acts only once a hinge has crossed its stop, so a hinge that reaches
@@ -1111,10 +1119,8 @@ fn falling_arm_held_by(solver: Solver) -> (f32, u64) {
 #[test]
 fn a_speculative_limit_stops_a_falling_arm_at_its_stop() {
     let cheap = Solver::impulse(1, 1);
-    let ((plain, _), (speculative, _)) = (
-        falling_arm_held_by(cheap),
-        falling_arm_held_by(cheap.speculative()),
-    );
+    let plain = falling_arm_held_by(cheap).past_stop_rad;
+    let speculative = falling_arm_held_by(cheap.speculative()).past_stop_rad;
     assert!(
         plain > 0.1,
         "without speculation the arm passed its stop by only {plain} rad"
@@ -1131,13 +1137,17 @@ fn a_speculative_limit_stops_a_falling_arm_at_its_stop() {
 #[test]
 fn a_step_that_carries_a_hinge_past_its_stop_is_taken_again_harder() {
     let cheap = Solver::impulse(1, 1);
-    let ((plain, none), (redoing, redone)) =
-        (falling_arm_held_by(cheap), falling_arm_held_by(cheap.redoing()));
-    assert_eq!(none, 0, "a solver without the lever took a step again");
-    assert!(redone > 0, "no step was taken again");
+    let (plain, redoing) = (falling_arm_held_by(cheap), falling_arm_held_by(cheap.redoing()));
+    assert_eq!(
+        plain.redone_steps, 0,
+        "a solver without the lever took a step again"
+    );
+    assert!(redoing.redone_steps > 0, "no step was taken again");
     assert!(
-        redoing < plain / 2.0,
-        "taken again it passed by {redoing} rad, against {plain} rad"
+        redoing.past_stop_rad < plain.past_stop_rad / 2.0,
+        "taken again it passed by {} rad, against {} rad",
+        redoing.past_stop_rad,
+        plain.past_stop_rad
     );
 }
 
