@@ -210,13 +210,14 @@ fn select(
     Ok(())
 }
 
-/// Until the best of the ranked `robots` is one whose distance was confirmed: the best
+/// Until the best of the ranked `robots` is one whose distance was confirmed (or one kept
+/// non-viable, which scores 0 unrun and so leads only robots that all score 0): the best
 /// measured again on the same drops at four times the effort ([`SolverEffort::fourfold`]),
 /// that measure its distance from then on, and the robots ranked again. A gait that only an
 /// unconverged solve gives loses its lead here instead of winning the run; the choice
 /// depends only on the robots, so the run stays the same on any number of threads.
 fn confirm_leader(search: &Search, watch: &Watch, robots: &mut [Evaluated]) -> Result<(), Cancelled> {
-    while let Some(leader) = robots.first_mut().filter(|r| !r.confirmed) {
+    while let Some(leader) = robots.first_mut().filter(|r| !r.confirmed && r.individual.viable) {
         if watch.cancel.load(Ordering::Relaxed) {
             return Err(Cancelled);
         }
@@ -289,8 +290,17 @@ fn ranking(a: &Evaluated, b: &Evaluated) -> std::cmp::Ordering {
 /// The robot alone in its own world for the search's seconds, once per drop of the plan
 /// ([`Dropping`]: turned, every second one solved harder; the same app, plugins and pad as
 /// `effort` runs a robot alone): its distance the smallest of them, flagged if any drop was.
+/// A robot kept after every draw failed the viability filter is not run and goes nowhere, so
+/// the filter's limits (such as `--max-body-modules`) hold for every robot that can lead.
 pub fn evaluate(search: &Search, individual: Individual, born: u32, slot: usize) -> Evaluated {
-    let measured = measure(search, search.effort, &individual);
+    let measured = if individual.viable {
+        measure(search, search.effort, &individual)
+    } else {
+        Measured {
+            distance_m: 0.0,
+            flagged: false,
+        }
+    };
     Evaluated {
         individual,
         distance_m: measured.distance_m,
@@ -336,8 +346,9 @@ fn distance_fitness(r: &Evaluated) -> f64 {
     if r.flagged { 0.0 } else { r.distance_m }
 }
 
-/// Every robot's fitness: its distance (0 when flagged), or its novelty against the others
-/// and the archive, the most novel of the newest generation joining the archive.
+/// Every robot's fitness: its distance (0 when flagged), or its novelty against the other
+/// viable robots and the archive, the most novel viable one of the newest generation joining
+/// the archive; a robot kept non-viable scores 0 either way.
 fn score(fitness: Fitness, robots: &mut [Evaluated], archive: &mut Vec<[f64; 8]>) {
     match fitness {
         Fitness::Distance => {
@@ -347,22 +358,23 @@ fn score(fitness: Fitness, robots: &mut [Evaluated], archive: &mut Vec<[f64; 8]>
         }
         Fitness::Novelty => {
             let points: Vec<[f64; 8]> = robots.iter().map(|r| behaviour(&r.individual)).collect();
+            let viable: Vec<bool> = robots.iter().map(|r| r.individual.viable).collect();
             for (k, r) in robots.iter_mut().enumerate() {
-                r.fitness = novelty(
-                    &points[k],
-                    points
-                        .iter()
-                        .enumerate()
-                        .filter(|&(j, _)| j != k)
-                        .map(|(_, p)| p)
-                        .chain(archive.iter()),
-                );
+                let others = points
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != k && viable[j])
+                    .map(|(_, p)| p);
+                r.fitness = match viable[k] {
+                    true => novelty(&points[k], others.chain(archive.iter())),
+                    false => 0.0,
+                };
             }
             let newest = robots.iter().map(|r| r.born).max().unwrap_or(0);
             let most_novel = robots
                 .iter()
                 .enumerate()
-                .filter(|(_, r)| r.born == newest)
+                .filter(|(_, r)| r.born == newest && r.individual.viable)
                 .max_by(|(_, a), (_, b)| a.fitness.total_cmp(&b.fitness).then(b.slot.cmp(&a.slot)));
             if let Some((k, _)) = most_novel {
                 archive.push(points[k]);

@@ -239,3 +239,38 @@ fn a_sensing_evolution_is_the_same_on_one_thread_and_two() {
     );
     assert!(one.survivors[0].fitness > 0.0, "{:?}", one.lines);
 }
+
+/// A robot kept after every draw failed the viability filter (here none can pass: no body of
+/// these parameters reaches 1 000 blocks) is not run and scores nothing, so it can neither
+/// lead a distance search nor join a novelty search's archive.
+#[test]
+fn a_robot_kept_non_viable_is_not_run_and_leads_no_search() {
+    use watchmaker::model::Viability;
+    use watchmaker::runs::search::{Fitness, Watch, run};
+    let settings = Settings {
+        seed: 2,
+        viability: Viability {
+            min_blocks: 1000,
+            ..Viability::default()
+        },
+        ..Settings::default()
+    };
+    for fitness in [Fitness::Distance, Fitness::Novelty] {
+        let mut search = small_distance_search(settings, 1, 8.0, 1);
+        search.plan.fitness = fitness;
+        let done = run(&search, &Watch::default(), None, |_| {}).unwrap();
+        for r in &done.survivors {
+            assert!(!r.individual.viable, "{fitness:?}: every draw fails the filter");
+            assert_eq!(
+                (r.distance_m, r.fitness, r.confirmed),
+                (0.0, 0.0, false),
+                "{fitness:?}: a robot kept non-viable ran or scored"
+            );
+        }
+        assert!(
+            done.lines.iter().all(|l| l.best == 0.0 && l.archive == 0),
+            "{fitness:?}: {:?}",
+            done.lines
+        );
+    }
+}
