@@ -357,27 +357,31 @@ fn score(fitness: Fitness, robots: &mut [Evaluated], archive: &mut Vec<[f64; 8]>
             }
         }
         Fitness::Novelty => {
-            let points: Vec<[f64; 8]> = robots.iter().map(|r| behaviour(&r.individual)).collect();
-            let viable: Vec<bool> = robots.iter().map(|r| r.individual.viable).collect();
+            // A robot kept non-viable has no place in the space: it is nobody's neighbour.
+            let points: Vec<Option<[f64; 8]>> = robots
+                .iter()
+                .map(|r| r.individual.viable.then(|| behaviour(&r.individual)))
+                .collect();
             for (k, r) in robots.iter_mut().enumerate() {
                 let others = points
                     .iter()
                     .enumerate()
-                    .filter(|&(j, _)| j != k && viable[j])
-                    .map(|(_, p)| p);
-                r.fitness = match viable[k] {
-                    true => novelty(&points[k], others.chain(archive.iter())),
-                    false => 0.0,
+                    .filter(|&(j, _)| j != k)
+                    .filter_map(|(_, p)| p.as_ref());
+                r.fitness = match &points[k] {
+                    Some(p) => novelty(p, others.chain(archive.iter())),
+                    None => 0.0,
                 };
             }
             let newest = robots.iter().map(|r| r.born).max().unwrap_or(0);
             let most_novel = robots
                 .iter()
-                .enumerate()
-                .filter(|(_, r)| r.born == newest && r.individual.viable)
-                .max_by(|(_, a), (_, b)| a.fitness.total_cmp(&b.fitness).then(b.slot.cmp(&a.slot)));
-            if let Some((k, _)) = most_novel {
-                archive.push(points[k]);
+                .zip(&points)
+                .filter(|(r, _)| r.born == newest)
+                .filter_map(|(r, p)| p.map(|p| (r, p)))
+                .max_by(|(a, _), (b, _)| a.fitness.total_cmp(&b.fitness).then(b.slot.cmp(&a.slot)));
+            if let Some((_, p)) = most_novel {
+                archive.push(p);
             }
         }
     }
