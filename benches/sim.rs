@@ -7,6 +7,9 @@
 //! for everyone, merged boxes, the per-robot solver effort, and the nine worlds on every
 //! core. Also the Bevy app with no robots, for the schedule's own cost.
 //!
+//! Then what users run: generation 0 of a default `evolve` (seed 21's 36 random robots, at
+//! 3 drops and at one), and one robot of each size class alone, per 1/60 s step.
+//!
 //! `cargo bench --bench sim`; real-time factor = 11 s / the measured time.
 
 use bevy_rapier3d::rapier::prelude::*;
@@ -313,6 +316,7 @@ fn evaluations(c: &mut Criterion) {
         from: None,
         threads: cores(),
         effort: watchmaker::sim::physics::SolverEffort::ByRobot,
+        prune: watchmaker::runs::search::Prune::Hopeless,
     };
     let mut group = c.benchmark_group("9 evaluations of gen0 seed1, 20 s each, every core");
     group.sample_size(10);
@@ -357,5 +361,83 @@ fn evaluations(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, simulation, evaluations);
+/// What a default `evolve` does first: generation 0 of `evolve --seed 21`'s run 0, 36 random
+/// robots, each scored on its drops for 20 s, the leader confirmed at four times the effort
+/// (the search's own pool on every core); at the default 3 drops and at one.
+fn default_evolve(c: &mut Criterion) {
+    use watchmaker::breeding::{DROPS_DEFAULT, SearchPlan};
+    use watchmaker::runs::search::{Prune, Search, Watch, run, run_seed};
+    let search = |drops| Search {
+        settings: Settings {
+            seed: run_seed(21, 0),
+            ..Settings::default()
+        },
+        plan: SearchPlan {
+            population: 36,
+            generations: 0,
+            seconds: 20.0,
+            fitness: watchmaker::breeding::Fitness::Distance,
+            drops,
+        },
+        from: None,
+        threads: cores(),
+        effort: SolverEffort::ByRobot,
+        prune: Prune::Hopeless,
+    };
+    let mut group = c.benchmark_group("evolve --seed 21, generation 0 (36 random robots, 20 s)");
+    group.sample_size(10);
+    for (name, drops) in [
+        ("3 drops and the confirmation", DROPS_DEFAULT),
+        ("1 drop and the confirmation", 1),
+    ] {
+        let search = search(drops);
+        group.bench_function(name, |b| {
+            b.iter(|| black_box(run(&search, &Watch::default(), None, |_| {}).map(|s| s.lines)))
+        });
+    }
+    group.finish();
+}
+
+/// One robot of each size class alone for 20 s at the rule, as `evolve` scores one drop:
+/// criterion's throughput is its physics steps, so its time per element is the time of one
+/// 1/60 s step. The robots are of seed 21's default `evolve` (benches/data/).
+fn robots_alone(c: &mut Criterion) {
+    use watchmaker::sim::{Dropping, alone_app};
+    let mut group = c.benchmark_group("one robot alone, 20 s at the rule");
+    group.sample_size(10);
+    group.throughput(criterion::Throughput::Elements(steps_in(20.0)));
+    for (name, file) in SIZE_CLASSES {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("benches/data")
+            .join(file);
+        let saved = watchmaker::files::load(&path).expect("the bench's genome");
+        let settings = Settings {
+            params: saved.params(),
+            controller: saved.controller,
+            ..Settings::default()
+        };
+        let individual = watchmaker::model::Individual::grow(saved.genome.clone(), saved.params());
+        let dropping = Dropping::nth(SolverEffort::ByRobot, &individual, 0, 1);
+        group.bench_function(name, |b| {
+            b.iter_batched(
+                || alone_app(settings, individual.clone(), dropping),
+                |mut app| {
+                    run_steps(&mut app, steps_in(20.0));
+                    black_box(app)
+                },
+                BatchSize::PerIteration,
+            )
+        });
+    }
+    group.finish();
+}
+
+/// The size classes' robots: a name for the row and its genome file in benches/data/.
+const SIZE_CLASSES: [(&str, &str); 3] = [
+    ("2 joints", "robot-2-joints.ron"),
+    ("about 20 joints", "robot-20-joints.ron"),
+    ("about 60 joints", "robot-60-joints.ron"),
+];
+
+criterion_group!(benches, simulation, evaluations, default_evolve, robots_alone);
 criterion_main!(benches);

@@ -5,7 +5,7 @@
 //! - `breeding`: populations, the session's tree of generations and the pick rules, plain data.
 //! - `sim`: Bevy plugins without a window (generations, physics, arena, controller, measures).
 //! - `files`: genome and session files on disk, and the `saved_genomes/` folder.
-//! - `export`: the build bundle, the one block palette, and pictures rendered offscreen.
+//! - `export`: the build bundle, the MuJoCo model, the block palette, offscreen pictures.
 //! - `runs`: batch work on the sim: headless runs, trials, solver effort, statistics.
 //! - `view`: the window: meshes, camera, picking, the egui panels, growth replay.
 //! - `cli`: clap and dispatch, and everything the commands print.

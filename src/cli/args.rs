@@ -164,6 +164,9 @@ pub struct ExportArgs {
     pub genome: PathBuf,
     #[arg(long)]
     pub out: PathBuf,
+    /// Write only the robot as a MuJoCo model (MJCF), `<name>-mujoco.xml`.
+    #[arg(long)]
+    pub mjcf: bool,
 }
 
 #[derive(Args, Debug)]

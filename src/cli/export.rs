@@ -1,10 +1,10 @@
-//! The commands that take a robot out of the app: `export` (everything to build it) and
-//! `render` (pictures of it).
+//! The commands that take a robot out of the app: `export` (everything to build it, or its
+//! MuJoCo model alone) and `render` (pictures of it).
 
 use super::CliError;
 use super::args::{ExportArgs, RenderArgs};
 use crate::export::picture::{self, DrawnBody};
-use crate::export::write_bundle;
+use crate::export::{write_bundle, write_mjcf};
 use crate::files::saved_genomes::create_dir;
 use crate::files::{self, FileError};
 use std::io::Write;
@@ -18,6 +18,10 @@ pub fn export(args: &ExportArgs, out: &mut impl Write) -> Result<(), CliError> {
         .and_then(|s| s.to_str())
         .unwrap_or("robot");
     let (grown, plan) = saved.genome.grow(saved.params());
+    if args.mjcf {
+        writeln!(out, "{}", write_mjcf(&args.out, name, &plan)?.display())?;
+        return Ok(());
+    }
     for path in write_bundle(&args.out, name, &saved, (&grown, &plan))? {
         writeln!(out, "{}", path.display())?;
     }

@@ -41,6 +41,10 @@ struct ProgressLine {
     per_second: f64,
     /// At that rate, the seconds until the command is done.
     seconds_left: f64,
+    /// Drops this process has run in the run under way, its leaders' confirmations included:
+    /// fewer than evaluations x drops where children that could no longer survive were
+    /// stopped early.
+    drops: u64,
 }
 
 pub struct Progress {
@@ -119,9 +123,9 @@ impl Progress {
         })
     }
 
-    /// Run `run` has done generation `line`, of `run_evaluations` in all: a JSON line with
-    /// `--json`.
-    pub fn generation(&self, run: u64, line: &GenerationLine, run_evaluations: u64) {
+    /// Run `run` has done generation `line`, of `run_evaluations` in all, `watch` counting
+    /// its drops: a JSON line with `--json`.
+    pub fn generation(&self, run: u64, line: &GenerationLine, run_evaluations: u64, watch: &Watch) {
         if !self.json {
             return;
         }
@@ -138,6 +142,7 @@ impl Progress {
             total: self.total,
             per_second,
             seconds_left: if per_second > 0.0 { left / per_second } else { 0.0 },
+            drops: watch.drops.load(Ordering::Relaxed),
         };
         if let Ok(text) = serde_json::to_string(&progress) {
             let _ = writeln!(std::io::stderr(), "{text}");

@@ -65,6 +65,7 @@ pub fn evolve(args: &EvolveArgs, out: &mut impl Write) -> Result<(), CliError> {
                 from: from.as_ref().map(|f| f.genome.clone()),
                 threads: args.threads.map_or_else(crate::sim::cores, |t| t as usize),
                 effort: args.solver.effort(),
+                prune: search::Prune::Hopeless,
             };
             (run, search)
         })
@@ -202,7 +203,7 @@ impl OneRun<'_> {
                 if !json {
                     let _ = progress.above(|| writeln!(out, "{}", line_text(run, line)));
                 }
-                progress.generation(run, line, search.plan.evaluations());
+                progress.generation(run, line, search.plan.evaluations(), &watch);
             })
         });
         if let Some(e) = failed {

@@ -1,12 +1,14 @@
 //! The build bundle of one robot (`watchmaker export`, and each robot of Export chosen): the
 //! blueprint tables as JSON and CSV, the parts list, the assembly steps, and the robot as
-//! glTF and STL, next to its genome; and the window's export folder of chosen robots.
+//! glTF and STL and as a MuJoCo model, next to its genome; and the window's export folder
+//! of chosen robots.
 
 use super::blueprint::{self, Blueprint, HingeRow};
 use super::mesh;
 use crate::files::saved_genomes::{Chosen, SavedGenomesError, create_dir};
 use crate::files::{self, Development, FileError, Format, SavedGenome, to_text};
 use crate::model::{self, BodyPlan, Controller, Developed, HingeDrive};
+use crate::sim::assembly::Assembly;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
@@ -106,11 +108,11 @@ fn targets_csv(plan: &BodyPlan, drives: Vec<HingeDrive>) -> Vec<u8> {
 
 /// Writes the whole bundle for `saved` into `folder` as `<name>.ron`, `<name>.json`,
 /// `<name>-blueprint.json`, `<name>-blocks.csv`, `<name>-hinges.csv`, `<name>-latches.csv`,
-/// `<name>-parts.txt`, `<name>-steps.txt`, `<name>.glb` and `<name>.stl`, and for a robot not
-/// driven by sinusoids (whose amplitudes and phases are in the hinge rows) nor by its senses
-/// (whose targets depend on its motion) `<name>-targets.csv`,
-/// never replacing a file; returns the paths written. `growth` and `plan` are what `saved`
-/// grows into.
+/// `<name>-parts.txt`, `<name>-steps.txt`, `<name>.glb`, `<name>.stl` and `<name>-mujoco.xml`
+/// ([`write_mjcf`]), and for a robot not driven by sinusoids (whose amplitudes and phases
+/// are in the hinge rows) nor by its senses (whose targets depend on its motion)
+/// `<name>-targets.csv`, never replacing a file; returns the paths written. `growth` and
+/// `plan` are what `saved` grows into.
 pub fn write_bundle(
     folder: &Path,
     name: &str,
@@ -143,6 +145,7 @@ pub fn write_bundle(
         ),
         (format!("{name}.glb"), glb),
         (format!("{name}.stl"), mesh::stl(plan)),
+        (mjcf_file(name), mjcf_text(name, plan)),
     ];
     // The sinusoids are in the hinge rows; Sensing's targets exist only in a run.
     if saved.controller != Controller::Sine && !blueprint::reads_body(saved.controller) {
@@ -152,6 +155,24 @@ pub fn write_bundle(
         .into_iter()
         .map(|(file, bytes)| Ok(files::write_new(&folder.join(file), &bytes)?))
         .collect()
+}
+
+/// The MuJoCo model's file name in a bundle named `name`.
+fn mjcf_file(name: &str) -> String {
+    format!("{name}-mujoco.xml")
+}
+
+/// The MuJoCo model of `plan`, as its file's bytes.
+fn mjcf_text(name: &str, plan: &BodyPlan) -> Vec<u8> {
+    super::mjcf(name, &Assembly::of(plan)).into_bytes()
+}
+
+/// Writes `plan` as a MuJoCo model, `<name>-mujoco.xml` in `folder`, never replacing a file.
+pub fn write_mjcf(folder: &Path, name: &str, plan: &BodyPlan) -> Result<PathBuf, ExportError> {
+    Ok(files::write_new(
+        &folder.join(mjcf_file(name)),
+        &mjcf_text(name, plan),
+    )?)
 }
 
 /// What Export chosen wrote: its folder and the files in it.

@@ -131,6 +131,8 @@ impl From<SavedSurvivor> for Evaluated {
             confirmed: s.confirmed,
             born: s.born,
             slot: s.slot,
+            // Only robots that ran every drop survive a selection.
+            cut_short: false,
         }
     }
 }
@@ -221,6 +223,7 @@ pub fn open_stopped(folder: &Path, threads: usize) -> Result<(Search, SearchStat
         from: a.from.clone(),
         threads,
         effort: solver.effort(),
+        prune: super::search::Prune::Hopeless,
     };
     Ok((search, file.into_state()))
 }

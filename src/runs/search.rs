@@ -30,6 +30,19 @@ pub struct Search {
     pub threads: usize,
     /// How each evaluation's world is solved (the rule, or one candidate for every robot).
     pub effort: SolverEffort,
+    /// Whether a child's drops stop once it cannot survive.
+    pub prune: Prune,
+}
+
+/// Whether a search stops a child's drops once it can no longer survive ([`survival_bar`]):
+/// the survivors, the lines and every file are the same either way, bit for bit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Prune {
+    /// Stop them: the default.
+    #[default]
+    Hopeless,
+    /// Run every drop of every robot.
+    Never,
 }
 
 /// A robot of the search with what it scored.
@@ -47,6 +60,10 @@ pub struct Evaluated {
     /// The generation it was born in and its place among that generation's births.
     pub born: u32,
     pub slot: usize,
+    /// Its drops stopped once one scored at or below the survival bar ([`survival_bar`]):
+    /// `distance_m` is the smallest of those run, at or above that of all its drops, and the
+    /// selection runs the rest before it could keep it ([`select`]).
+    pub cut_short: bool,
 }
 
 /// One line of `evolution.csv`: the survivors after a generation's selection.
@@ -89,6 +106,8 @@ pub struct SearchState {
 pub struct Watch {
     /// Evaluations finished so far.
     pub evaluated: AtomicU64,
+    /// Drops run so far, a leader's confirmation included.
+    pub drops: AtomicU64,
     /// Set to stop the run before its next evaluation.
     pub cancel: AtomicBool,
 }
@@ -109,11 +128,11 @@ pub fn run(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(search.threads.max(1))
         .build();
-    let evaluate_all = |robots| on_pool(&pool, || evaluate_each(search, watch, robots));
+    let evaluate_all = |robots, bar| on_pool(&pool, || evaluate_each(search, watch, robots, bar));
     let mut state = match resumed {
         Some(state) => state,
         None => {
-            let survivors = evaluate_all(first_generation(search))?;
+            let survivors = evaluate_all(first_generation(search), None)?;
             let born = survivors.len() as u64;
             let mut state = SearchState {
                 lines: Vec::new(),
@@ -127,7 +146,11 @@ pub fn run(
     };
     let next = state.lines.last().map_or(1, |l| l.generation + 1);
     for generation in next..=search.plan.generations {
-        let children = evaluate_all(children(search, &state.survivors, generation))?;
+        let bar = match search.prune {
+            Prune::Hopeless => survival_bar(search, &state.survivors),
+            Prune::Never => None,
+        };
+        let children = evaluate_all(children(search, &state.survivors, generation), bar)?;
         let born = children.len() as u64;
         state.survivors.extend(children);
         state.select_and_log(search, watch, &pool, generation, born)?;
@@ -172,11 +195,27 @@ fn on_pool<R: Send>(
     }
 }
 
-/// Every robot evaluated, in parallel, each counted in `watch` as it is done.
+/// What a child must score above to survive, as far as the search knows before the child
+/// is run: the mu-th parent's distance fitness. A tie goes to the older, so a child at or
+/// below it is kept only if a parent's confirmation takes it below too, and then the
+/// selection runs the child's remaining drops first. Novelty is scored against the children
+/// themselves, so it has no bar.
+fn survival_bar(search: &Search, parents: &[Evaluated]) -> Option<f64> {
+    match search.plan.fitness {
+        Fitness::Distance => parents
+            .get(search.plan.population.checked_sub(1)?)
+            .map(|r| r.fitness),
+        Fitness::Novelty => None,
+    }
+}
+
+/// Every robot evaluated, in parallel, each counted in `watch` as it is done; with a `bar`
+/// ([`survival_bar`]), a robot's drops stop once one scores at or below it ([`measure`]).
 fn evaluate_each(
     search: &Search,
     watch: &Watch,
     robots: Vec<(Individual, u32, usize)>,
+    bar: Option<f64>,
 ) -> Result<Vec<Evaluated>, Cancelled> {
     robots
         .into_par_iter()
@@ -184,7 +223,7 @@ fn evaluate_each(
             if watch.cancel.load(Ordering::Relaxed) {
                 return None;
             }
-            let done = evaluate(search, i, born, slot);
+            let done = evaluate_counted(Scoring { search, watch }, i, born, slot, bar);
             watch.evaluated.fetch_add(1, Ordering::Relaxed);
             Some(done)
         })
@@ -203,29 +242,53 @@ fn select(
     score(search.plan.fitness, robots, archive);
     robots.sort_by(ranking);
     match search.plan.fitness {
-        Fitness::Distance => confirm_leader(search, watch, robots)?,
+        Fitness::Distance => loop {
+            confirm_leader(search, watch, robots)?;
+            let kept = &robots[..search.plan.population.min(robots.len())];
+            if !kept.iter().any(|r| r.cut_short) {
+                break;
+            }
+            finish_cut_short(search, watch, robots)?;
+        },
         Fitness::Novelty => {}
     }
     robots.truncate(search.plan.population);
     Ok(())
 }
 
+/// Every robot whose drops were cut short run on its remaining drops, scored and ranked
+/// again: the selection then sees what it would have, had every drop been run. Its distance
+/// can only fall, so the robots ranked above it stay where they were.
+fn finish_cut_short(search: &Search, watch: &Watch, robots: &mut [Evaluated]) -> Result<(), Cancelled> {
+    for r in robots.iter_mut().filter(|r| r.cut_short) {
+        if watch.cancel.load(Ordering::Relaxed) {
+            return Err(Cancelled);
+        }
+        let measured = measure(Scoring { search, watch }, search.effort, &r.individual, None);
+        r.measured_again(measured);
+        r.cut_short = false;
+    }
+    robots.sort_by(ranking);
+    Ok(())
+}
+
 /// Until the best of the ranked `robots` is one whose distance was confirmed (or one kept
-/// non-viable, which scores 0 unrun and so leads only robots that all score 0): the best
-/// measured again on the same drops at four times the effort ([`SolverEffort::fourfold`]),
-/// that measure its distance from then on, and the robots ranked again. A gait that only an
+/// non-viable, which scores 0 unrun and so leads only robots that all score 0, or one cut
+/// short, which the selection runs on first): the best measured again on the same drops at
+/// four times the effort ([`SolverEffort::fourfold`]), that measure its distance from then
+/// on, and the robots ranked again. A gait that only an
 /// unconverged solve gives loses its lead here instead of winning the run; the choice
 /// depends only on the robots, so the run stays the same on any number of threads.
 fn confirm_leader(search: &Search, watch: &Watch, robots: &mut [Evaluated]) -> Result<(), Cancelled> {
-    while let Some(leader) = robots.first_mut().filter(|r| !r.confirmed && r.individual.viable) {
+    let unconfirmed = |r: &&mut Evaluated| !r.confirmed && !r.cut_short && r.individual.viable;
+    while let Some(leader) = robots.first_mut().filter(unconfirmed) {
         if watch.cancel.load(Ordering::Relaxed) {
             return Err(Cancelled);
         }
         let body = crate::sim::assembly::Assembly::of(&leader.individual.body_plan);
-        let measured = measure(search, search.effort.fourfold(&body), &leader.individual);
-        leader.distance_m = measured.distance_m;
-        leader.flagged = measured.flagged;
-        leader.fitness = distance_fitness(leader);
+        let scoring = Scoring { search, watch };
+        let measured = measure(scoring, search.effort.fourfold(&body), &leader.individual, None);
+        leader.measured_again(measured);
         leader.confirmed = true;
         robots.sort_by(ranking);
     }
@@ -293,52 +356,131 @@ fn ranking(a: &Evaluated, b: &Evaluated) -> std::cmp::Ordering {
 /// A robot kept after every draw failed the viability filter is not run and goes nowhere, so
 /// the filter's limits (such as `--max-body-modules`) hold for every robot that can lead.
 pub fn evaluate(search: &Search, individual: Individual, born: u32, slot: usize) -> Evaluated {
-    let measured = if individual.viable {
-        measure(search, search.effort, &individual)
-    } else {
-        Measured {
-            distance_m: 0.0,
-            flagged: false,
-        }
-    };
-    Evaluated {
+    let watch = Watch::default();
+    evaluate_counted(
+        Scoring {
+            search,
+            watch: &watch,
+        },
         individual,
-        distance_m: measured.distance_m,
-        flagged: measured.flagged,
-        fitness: 0.0,
-        confirmed: false,
         born,
         slot,
+        None,
+    )
+}
+
+/// [`evaluate`], its drops counted in the scoring's watch and cut short at `bar` ([`measure`]).
+fn evaluate_counted(
+    scoring: Scoring,
+    individual: Individual,
+    born: u32,
+    slot: usize,
+    bar: Option<f64>,
+) -> Evaluated {
+    let measured = if individual.viable {
+        measure(scoring, scoring.search.effort, &individual, bar)
+    } else {
+        Measured::NOT_RUN
+    };
+    Evaluated::new(individual, measured, born, slot)
+}
+
+impl Evaluated {
+    /// A robot as its drops measured it, not yet scored.
+    fn new(individual: Individual, measured: Measured, born: u32, slot: usize) -> Evaluated {
+        Evaluated {
+            individual,
+            distance_m: measured.distance_m,
+            flagged: measured.flagged,
+            fitness: 0.0,
+            confirmed: false,
+            born,
+            slot,
+            cut_short: measured.cut_short,
+        }
+    }
+
+    /// Its distance as a new measure gives it, and its distance fitness from that.
+    fn measured_again(&mut self, measured: Measured) {
+        self.distance_m = measured.distance_m;
+        self.flagged = measured.flagged;
+        self.fitness = distance_fitness(self);
     }
 }
 
-/// The plan's drops of `individual` solved at `effort` (in parallel): the smallest distance,
-/// flagged if any drop was.
-fn measure(search: &Search, effort: SolverEffort, individual: &Individual) -> Measured {
-    let n = search.plan.drops_run();
-    let drops: Vec<Measured> = (0..n)
+/// The plan's drops of `individual` solved at `effort`, in parallel, the even (cheaper) ones
+/// first: the smallest distance, flagged if any drop was. With a `bar`, the drops not yet
+/// begun are skipped once one scores at or below it or is flagged: the robot's fitness, the
+/// smallest of all its drops, is then at or below the bar whatever the others give.
+fn measure(scoring: Scoring, effort: SolverEffort, individual: &Individual, bar: Option<f64>) -> Measured {
+    let n = scoring.search.plan.drops_run();
+    let hopeless = AtomicBool::new(false);
+    let order: Vec<u32> = (0..n).step_by(2).chain((1..n).step_by(2)).collect();
+    let drops: Vec<Measured> = order
         .into_par_iter()
-        .map(|k| {
-            let dropping = Dropping::nth(effort, individual, k, n);
-            let mut app = alone_app(search.settings, individual.clone(), dropping);
-            run_steps(&mut app, steps_in(search.plan.seconds));
-            let (_, m) = measured_robots(app.world_mut())[0];
-            Measured {
-                distance_m: f64::from(m.displacement_m),
-                flagged: m.unstable() || m.joints_gave_way(),
+        .filter_map(|k| {
+            if hopeless.load(Ordering::Relaxed) {
+                return None;
             }
+            let drop = drop_run(scoring, effort, individual, k);
+            if bar.is_some_and(|bar| drop.flagged || drop.distance_m <= bar) {
+                hopeless.store(true, Ordering::Relaxed);
+            }
+            Some(drop)
         })
         .collect();
     Measured {
-        distance_m: drops.iter().map(|d| d.distance_m).fold(f64::INFINITY, f64::min),
-        flagged: drops.iter().any(|d| d.flagged),
+        cut_short: drops.len() < n as usize,
+        ..Measured::worst(&drops)
     }
 }
 
-/// What the drops of an evaluation measured: each one's, or the smallest distance of all.
+/// Drop `k` of the plan's drops of `individual`, solved at `effort`, counted in the watch.
+fn drop_run(scoring: Scoring, effort: SolverEffort, individual: &Individual, k: u32) -> Measured {
+    let Scoring { search, watch } = scoring;
+    watch.drops.fetch_add(1, Ordering::Relaxed);
+    let dropping = Dropping::nth(effort, individual, k, search.plan.drops_run());
+    let mut app = alone_app(search.settings, individual.clone(), dropping);
+    run_steps(&mut app, steps_in(search.plan.seconds));
+    let (_, m) = measured_robots(app.world_mut())[0];
+    Measured {
+        distance_m: f64::from(m.displacement_m),
+        flagged: m.unstable() || m.joints_gave_way(),
+        cut_short: false,
+    }
+}
+
+/// A search and its watch, as an evaluation needs them.
+#[derive(Clone, Copy)]
+struct Scoring<'a> {
+    search: &'a Search,
+    watch: &'a Watch,
+}
+
+/// What the drops of an evaluation measured: each one's, or the smallest distance of all
+/// (of those run, if it was cut short).
 struct Measured {
     distance_m: f64,
     flagged: bool,
+    cut_short: bool,
+}
+
+impl Measured {
+    /// A robot kept after every draw failed the viability filter: not run, it goes nowhere.
+    const NOT_RUN: Measured = Measured {
+        distance_m: 0.0,
+        flagged: false,
+        cut_short: false,
+    };
+
+    /// The smallest distance of `drops`, flagged if any was.
+    fn worst(drops: &[Measured]) -> Measured {
+        Measured {
+            distance_m: drops.iter().map(|d| d.distance_m).fold(f64::INFINITY, f64::min),
+            flagged: drops.iter().any(|d| d.flagged),
+            cut_short: false,
+        }
+    }
 }
 
 /// A distance search's fitness: the distance, 0 when flagged.
@@ -501,4 +643,59 @@ pub fn run_seed(seed: u64, run: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A distance search of `population` survivors on 2 drops of 6 s.
+    fn short_search(population: usize) -> Search {
+        Search {
+            settings: Settings {
+                seed: 2,
+                ..Settings::default()
+            },
+            plan: SearchPlan {
+                population,
+                generations: 1,
+                seconds: 6.0,
+                fitness: Fitness::Distance,
+                drops: 2,
+            },
+            from: None,
+            threads: 1,
+            effort: SolverEffort::ByRobot,
+            prune: Prune::Hopeless,
+        }
+    }
+
+    /// A parent whose confirmation falls below a child cut short: the selection runs the
+    /// child's remaining drops before it could keep it, and keeps it, if at all, as all its
+    /// drops measure it.
+    #[test]
+    fn a_child_cut_short_is_run_on_before_the_selection_can_keep_it() {
+        let search = short_search(2);
+        let drawn = first_generation(&short_search(3));
+        let full: Vec<Evaluated> = drawn
+            .into_iter()
+            .map(|(i, _, slot)| evaluate(&search, i, u32::from(slot == 2), slot % 2))
+            .collect();
+        let mut robots = full.clone();
+        // The leader's distance was lucky and is unconfirmed; the second parent's confirmed.
+        (robots[0].distance_m, robots[0].confirmed) = (100.0, false);
+        (robots[1].distance_m, robots[1].confirmed) = (10.0, true);
+        // The child stopped after a drop at or below the second parent's 10 m.
+        (robots[2].distance_m, robots[2].cut_short) = (5.0, true);
+        let watch = Watch::default();
+        select(&search, &watch, &mut robots, &mut Vec::new()).unwrap();
+        assert_eq!(robots.len(), 2);
+        assert!(robots.iter().all(|r| !r.cut_short));
+        assert_eq!(robots[0].distance_m, 10.0, "the confirmed parent leads");
+        // The leader's confirmation and the child's two drops.
+        assert_eq!(watch.drops.into_inner(), 4);
+        if robots[1].born == 1 {
+            assert_eq!(robots[1].distance_m.to_bits(), full[2].distance_m.to_bits());
+        }
+    }
 }

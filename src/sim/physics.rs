@@ -33,7 +33,7 @@ pub const HINGE_LIMIT_RAD: f32 = FRAC_PI_3;
 /// solver let the limit give way, and what the robot did is not to be trusted.
 pub const STOP_TOLERANCE_RAD: f32 = 0.05;
 /// Likewise a robot one of whose hinges came apart at its anchor by more than this: the
-/// solver did not hold the joint together (docs/benchmarks.md, "Solver effort").
+/// solver did not hold the joint together (docs/performance.md, "Solver effort").
 pub const ANCHOR_TOLERANCE_M: f32 = 0.01;
 /// Servo gain of an actuated hinge. With Rapier's force-based motor model the servo torque is
 /// `stiffness x error - damping x angular velocity`, clamped to the hinge's maximum torque:
@@ -68,7 +68,7 @@ pub struct Ground;
 /// How one robot's world is solved: solver passes of Gauss-Seidel sweeps each, its joints as
 /// impulse joints or as a multibody (reduced coordinates, held exactly), whether joint
 /// impulses carry over from one step to the next (warm start), how many Rapier steps make
-/// one 1/60 s step, and three levers on how a hinge's stop is held (docs/benchmarks.md, "Solver
+/// one 1/60 s step, and three levers on how a hinge's stop is held (docs/performance.md, "Solver
 /// effort"): speculative limits, the speed at which a hinge past its stop is brought back,
 /// and whether a body may spin faster than Rapier's CCD cap. It is a component of the robot,
 /// which the stepper reads.
@@ -306,7 +306,7 @@ impl SolverEffort {
 
     /// The solver that keeps a robot's hinges within 0.05 rad of their stops and 1 cm of their
     /// anchors, as `watchmaker effort` and bred lineages measured it on robots that move and
-    /// hit the ground (docs/benchmarks.md, "Solver effort"): speculative limits, a corrective speed of
+    /// hit the ground (docs/performance.md, "Solver effort"): speculative limits, a corrective speed of
     /// [`HELD_CORRECTIVE_RAD_S`] and a step taken again where a joint gave way
     /// ([`Solver::redo`]) for every robot with joints; up to 40 joints, 12 passes of 12
     /// sweeps escalating to 16 x 16 (and 32 x 32) while the joints are strained, or, weighing
@@ -331,11 +331,11 @@ impl SolverEffort {
 }
 
 /// From this mass a robot of up to 40 joints gets the rule's heavy tier, a margin below the
-/// lightest robot that 12 x 12 let pass its stops (docs/benchmarks.md, "The heavy tier").
+/// lightest robot that 12 x 12 let pass its stops (docs/performance.md, "The heavy tier").
 pub const HEAVY_ROBOT_KG: f32 = 3.0;
 
 /// The rule's corrective speed: ten times Rapier's 3, at which a hinge past its stop under a
-/// servo's full torque kept creeping further (docs/benchmarks.md, "Solver effort").
+/// servo's full torque kept creeping further (docs/performance.md, "Solver effort").
 pub const HELD_CORRECTIVE_RAD_S: u16 = 30;
 
 /// The revolute joint of one hinge, in Rapier's own terms so the bare-Rapier benchmark builds

@@ -719,6 +719,7 @@ fn export_writes_the_build_bundle_of_robot_8_readable_by_csv_and_json_readers() 
         "gen0-robot8-steps.txt",
         "gen0-robot8.glb",
         "gen0-robot8.stl",
+        "gen0-robot8-mujoco.xml",
         "gen0-robot8-targets.csv",
     ];
     for name in names {
@@ -1464,6 +1465,7 @@ fn an_evolve_run_stopped_by_ctrl_c_resumes_to_the_same_bytes() {
         (Some(12), Some(12))
     );
     assert!(last["per_second"].as_f64().unwrap() > 0.0);
+    assert!(last["drops"].as_u64().is_some_and(|d| d > 0), "{last}");
     let cut = run_folder(&dir.path().join("cut/run-0"));
     assert!(
         cut == run_folder(&dir.path().join("whole/run-0")),
@@ -1545,4 +1547,47 @@ fn session_prints_the_tree_and_exports_a_robot_that_develops_into_its_body() {
         let e = stderr(&out);
         assert!(!out.status.success() && e.contains(says), "{bad}: {e}");
     }
+}
+
+/// Whether Python can import MuJoCo (`pip install mujoco`).
+fn mujoco_installed() -> bool {
+    Command::new("python3")
+        .args(["-c", "import mujoco"])
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+#[test]
+fn export_mjcf_writes_a_model_that_mujoco_loads_with_the_robots_bodies_and_servos() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    ok(&watchmaker(
+        &["population", "--seed", "1", "--out", "gen"],
+        dir.path(),
+    ));
+    let listed = ok(&watchmaker(
+        &["export", "gen/gen0-robot1.ron", "--out", "mj", "--mjcf"],
+        dir.path(),
+    ));
+    assert_eq!(listed.trim(), "mj/gen0-robot1-mujoco.xml");
+    let model = dir.path().join("mj/gen0-robot1-mujoco.xml");
+    assert_eq!(fs::read_dir(dir.path().join("mj")).unwrap().count(), 1);
+    let xml = fs::read_to_string(&model).unwrap();
+    let doc = roxmltree::Document::parse(&xml).unwrap();
+    let count = |tag: &str| doc.descendants().filter(|n| n.has_tag_name(tag)).count();
+    let saved = watchmaker::files::load(&dir.path().join("gen/gen0-robot1.ron")).unwrap();
+    let assembly = watchmaker::sim::assembly::Assembly::of(&saved.body_plan());
+    assert_eq!(count("body"), assembly.segments.len());
+    if !mujoco_installed() {
+        eprintln!("skipped loading into MuJoCo: python3 cannot import mujoco (pip install mujoco)");
+        return;
+    }
+    let check = format!(
+        "import mujoco; m = mujoco.MjModel.from_xml_path({:?}); print(m.nbody - 1, m.njnt - 1, m.nu)",
+        model.display().to_string()
+    );
+    let loaded = Command::new("python3").args(["-c", &check]).output().unwrap();
+    let printed = ok(&loaded);
+    let actuated = assembly.joints.iter().filter(|j| j.actuated()).count();
+    let expected = format!("{} {} {actuated}", assembly.segments.len(), assembly.joints.len());
+    assert_eq!(printed.trim(), expected);
 }

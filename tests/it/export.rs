@@ -16,7 +16,7 @@ use watchmaker::files::{self, Development};
 use watchmaker::model::{
     Block, BlockKind, BodyPlan, Controller, GenotypeDiff, HingeDrive, Voxel, tick_targets,
 };
-use watchmaker::sim::assembly::Assembly;
+use watchmaker::sim::assembly::{Assembly, Linkage};
 
 /// What Export chosen writes for robots `slots` of `p`.
 fn export_of(
@@ -57,6 +57,7 @@ fn export_writes_ron_json_and_the_body_plan_of_each_chosen_robot() {
             "-steps.txt",
             ".glb",
             ".stl",
+            "-mujoco.xml",
             "-targets.csv",
             "-body.json",
         ]
@@ -98,7 +99,7 @@ fn an_export_of_mutants_says_what_mutated_in_each() {
         ["robot2-body.json", "robot2-diff.json"],
         "after the build bundle"
     );
-    assert_eq!(names.len(), 13);
+    assert_eq!(names.len(), 14);
     let diff: serde_json::Value =
         serde_json::from_str(&fs::read_to_string(export.files.last().unwrap()).unwrap()).unwrap();
     assert_eq!(diff["parent"], "generation 0 robot 5");
@@ -267,6 +268,111 @@ fn the_bundle_carries_the_servo_program_of_each_controller() {
                     "{controller} tick {n} hinge {k}"
                 );
             }
+        }
+    }
+}
+
+/// The robots the MuJoCo model is checked on: generation 0 of seeds 1 to 3 and the bred large
+/// bodies of `large-gen7.json` (41 to 288 blocks), each with the robot's own assembly.
+fn mjcf_subjects() -> Vec<(String, Assembly)> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/large-gen7.json");
+    let saved = files::load(Path::new(path)).unwrap();
+    let mut large = population();
+    large.adopt(saved.genome.clone(), saved.params(), "large-gen7.json");
+    let seeds = (1..=3).map(|seed| {
+        Population::random(Settings {
+            seed,
+            ..Settings::default()
+        })
+    });
+    seeds
+        .chain([large])
+        .flat_map(|p| {
+            let seed = p.settings.seed;
+            let robots: Vec<_> = p.robots().iter().map(|r| Assembly::of(&r.body_plan)).collect();
+            robots
+                .into_iter()
+                .enumerate()
+                .map(move |(k, a)| (format!("seed{seed}-{k}"), a))
+        })
+        .collect()
+}
+
+/// A number attribute of an XML element.
+fn number(node: roxmltree::Node, name: &str) -> f64 {
+    node.attribute(name).unwrap().parse().unwrap()
+}
+
+fn numbers(node: roxmltree::Node, name: &str) -> Vec<f64> {
+    let text = node.attribute(name).unwrap();
+    text.split(' ').map(|v| v.parse().unwrap()).collect()
+}
+
+#[test]
+fn the_mujoco_model_has_the_assemblys_bodies_joints_stops_masses_and_servos() {
+    use watchmaker::export::{body_name, hinge_name, mjcf};
+    use watchmaker::sim::physics::{HINGE_LIMIT_RAD, MOTOR_STIFFNESS_NM_PER_RAD};
+    let subjects = mjcf_subjects();
+    assert!(subjects.iter().any(|(_, a)| a.joints.len() > 40));
+    for (name, a) in &subjects {
+        let xml = mjcf(name, a);
+        let doc = roxmltree::Document::parse(&xml).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let elements = |tag: &'static str| doc.descendants().filter(move |n| n.has_tag_name(tag));
+        let bodies: Vec<_> = elements("body").collect();
+        assert_eq!(bodies.len(), a.segments.len(), "{name}");
+        for (s, segment) in a.segments.iter().enumerate() {
+            let body = bodies
+                .iter()
+                .find(|b| b.attribute("name") == Some(&body_name(s)))
+                .unwrap();
+            let inertial = body.children().find(|c| c.has_tag_name("inertial")).unwrap();
+            let mass: f32 = segment.parts.iter().map(|p| p.mass_kg).sum();
+            assert!(
+                (number(inertial, "mass") - f64::from(mass)).abs() < 1e-6,
+                "{name} {s}"
+            );
+            let boxes = body.children().filter(|c| c.has_tag_name("geom")).count();
+            assert_eq!(boxes, segment.collision_boxes().len(), "{name} {s}");
+        }
+        let total: f64 = elements("inertial").map(|i| number(i, "mass")).sum();
+        let mass = f64::from(a.mass_kg());
+        assert!(
+            (total - mass).abs() < 1e-5 * mass,
+            "{name}: {total} kg against {mass}"
+        );
+        let hinges: Vec<_> = elements("joint")
+            .filter(|j| j.attribute("type") == Some("hinge"))
+            .collect();
+        let loops = elements("connect").count() / 2;
+        assert_eq!(hinges.len() + loops, a.joints.len(), "{name}");
+        for hinge in &hinges {
+            let range = numbers(*hinge, "range");
+            let limit = f64::from(HINGE_LIMIT_RAD);
+            assert!((range[0] + limit).abs() < 1e-6 && (range[1] - limit).abs() < 1e-6);
+            let number_of = |n: &str| n.trim_start_matches("hinge_").parse::<usize>().unwrap();
+            let joint = a
+                .joints
+                .iter()
+                .find(|j| j.hinge == number_of(hinge.attribute("name").unwrap()));
+            let joint = joint.unwrap();
+            // The hinge sits in its child body: the base or the moving segment.
+            let body = hinge.parent().unwrap().attribute("name").unwrap();
+            assert!(body == body_name(joint.base) || body == body_name(joint.moving));
+        }
+        let servos: Vec<_> = elements("position").collect();
+        let links = a.linkages();
+        let in_tree = |k: usize| links[k] != Linkage::ClosesLoop;
+        let actuated = (0..a.joints.len()).filter(|&k| a.joints[k].actuated() && in_tree(k));
+        assert_eq!(servos.len(), actuated.count(), "{name}");
+        for servo in servos {
+            let joint = a
+                .joints
+                .iter()
+                .find(|j| hinge_name(j.hinge) == servo.attribute("joint").unwrap());
+            let torque = f64::from(joint.unwrap().max_torque_nm());
+            let range = numbers(servo, "forcerange");
+            assert!((range[0] + torque).abs() < 1e-6 && (range[1] - torque).abs() < 1e-6);
+            assert_eq!(number(servo, "kp"), f64::from(MOTOR_STIFFNESS_NM_PER_RAD));
         }
     }
 }

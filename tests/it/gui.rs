@@ -720,6 +720,7 @@ fn an_automated_run_killed_with_its_window_resumes_when_the_session_is_reopened(
         from: Some(generation_0.robots()[4].genome.genotype()),
         threads: 2,
         effort: watchmaker::sim::physics::SolverEffort::ByRobot,
+        prune: watchmaker::runs::search::Prune::Hopeless,
     };
     let finished = search::run(&uninterrupted, &Watch::default(), None, |_| {}).unwrap();
     let expected = finished.record(&uninterrupted, "gen 0 robot 5 automated");

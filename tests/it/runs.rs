@@ -145,6 +145,7 @@ fn small_distance_search(
         from: None,
         threads,
         effort: SolverEffort::ByRobot,
+        prune: watchmaker::runs::search::Prune::Hopeless,
     }
 }
 
@@ -158,6 +159,52 @@ fn on_one_thread_and_two(
     use watchmaker::runs::search::{Watch, run};
     let finished = |threads| run(&search(threads), &Watch::default(), None, |_| {}).unwrap();
     (finished(1), finished(2))
+}
+
+/// A child whose drops so far score at or below the mu-th parent is not run on: the search
+/// runs fewer drops and keeps the very survivors, lines and files of one that runs every drop.
+#[test]
+fn stopping_a_hopeless_childs_drops_keeps_every_survivor_bit_for_bit() {
+    use watchmaker::breeding::SearchPlan;
+    use watchmaker::runs::search::{Prune, Watch, run};
+    let settings = Settings {
+        seed: 3,
+        ..Settings::default()
+    };
+    let search = |prune| {
+        let s = small_distance_search(settings, 3, 7.0, 2);
+        let plan = SearchPlan { drops: 3, ..s.plan };
+        watchmaker::runs::search::Search { plan, prune, ..s }
+    };
+    let finished = |prune| {
+        let watch = Watch::default();
+        let state = run(&search(prune), &watch, None, |_| {}).unwrap();
+        (state, watch.drops.into_inner())
+    };
+    let (pruned, pruned_drops) = finished(Prune::Hopeless);
+    let (every, every_drops) = finished(Prune::Never);
+    assert!(
+        pruned_drops < every_drops,
+        "{pruned_drops} drops against {every_drops}"
+    );
+    assert_eq!(pruned.lines, every.lines);
+    assert_eq!(pruned.archive, every.archive);
+    let kept = |state: &watchmaker::runs::search::SearchState| -> Vec<_> {
+        let survivors = state.survivors.iter();
+        survivors
+            .map(|r| {
+                (
+                    r.individual.genome.fingerprint(),
+                    r.fitness.to_bits(),
+                    r.distance_m.to_bits(),
+                    r.born,
+                )
+            })
+            .collect()
+    };
+    assert_eq!(kept(&pruned), kept(&every));
+    let record = |state: &watchmaker::runs::search::SearchState, prune| state.record(&search(prune), "run");
+    assert_eq!(record(&pruned, Prune::Hopeless), record(&every, Prune::Never));
 }
 
 /// A search gives the same curve and survivors on one thread and on two; its leader's

@@ -163,6 +163,7 @@ fn start(s: &mut Start, robot: usize) {
         from: Some(individual.genome.genotype()),
         threads: search_threads(),
         effort: SolverEffort::ByRobot,
+        prune: crate::runs::search::Prune::Hopeless,
     };
     let from = StartedFrom {
         node: s.session.current,
