@@ -21,7 +21,7 @@ use std::fmt::Write;
 /// 0.2 to 1.0 rad past there; 1/960 s with stiff stops holds them within 0.05 rad
 /// (docs/performance.md, "Against MuJoCo"), and `scripts/mujoco_compare.py` chooses both
 /// per robot.
-pub const MJCF_TIMESTEP_S: f64 = 1.0 / 240.0;
+const MJCF_TIMESTEP_S: f64 = 1.0 / 240.0;
 
 /// The MJCF text of the robot `assembly`, named `name`, dropped as the app drops it: its
 /// footprint centred on the origin and its lowest point [`DROP_HEIGHT_M`] above the ground.

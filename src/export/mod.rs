@@ -10,4 +10,4 @@ pub mod palette;
 pub mod picture;
 
 pub use bundle::{ExportError, ExportFolder, export_chosen, write_bundle, write_mjcf};
-pub use mjcf::{MJCF_TIMESTEP_S, body_name, hinge_name, mjcf};
+pub use mjcf::{body_name, hinge_name, mjcf};
