@@ -16,7 +16,7 @@ use bevy_rapier3d::rapier::prelude::*;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use watchmaker::breeding::{Population, Settings};
-use watchmaker::model::square_wave;
+use watchmaker::model::{Task, square_wave};
 use watchmaker::sim::arena::Layout;
 use watchmaker::sim::assembly::Assembly;
 use watchmaker::sim::monitor::{Strain, poses};
@@ -218,19 +218,22 @@ fn run_all(worlds: &mut [World], steps: u64, threads: usize) {
     });
 }
 
+/// `population` in the headless app for 11 s, every core.
+fn bench_headless(b: &mut criterion::Bencher, population: &Population) {
+    b.iter_batched(
+        || headless_app(population.clone()),
+        |mut app| {
+            run_steps(&mut app, STEPS);
+            black_box(app)
+        },
+        BatchSize::PerIteration,
+    )
+}
+
 fn population_group(c: &mut Criterion, name: &str, population: &Population) {
     let mut group = c.benchmark_group(format!("{name}, 11 s"));
     group.sample_size(10);
-    group.bench_function("bevy headless", |b| {
-        b.iter_batched(
-            || headless_app(population.clone()),
-            |mut app| {
-                run_steps(&mut app, STEPS);
-                black_box(app)
-            },
-            BatchSize::PerIteration,
-        )
-    });
+    group.bench_function("bevy headless", |b| bench_headless(b, population));
     let candidates = [
         (
             "bare, per-block colliders, 8x8, 1 thread",
@@ -439,5 +442,28 @@ const SIZE_CLASSES: [(&str, &str); 3] = [
     ("about 60 joints", "robot-60-joints.ron"),
 ];
 
-criterion_group!(benches, simulation, evaluations, default_evolve, robots_alone);
+/// Each task's arena under generation 0 of seed 1: the nine robots in the app, 11 s, every
+/// core (flat is the `gen0 seed1` group's `bevy headless` row, run again here beside them).
+fn tasks(c: &mut Criterion) {
+    let mut group = c.benchmark_group("gen0 seed1 on each task, 11 s");
+    group.sample_size(10);
+    for task in Task::ALL {
+        let population = Population::random(Settings {
+            seed: 1,
+            task,
+            ..Settings::default()
+        });
+        group.bench_function(task.name(), |b| bench_headless(b, &population));
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    simulation,
+    evaluations,
+    default_evolve,
+    robots_alone,
+    tasks
+);
 criterion_main!(benches);

@@ -11,7 +11,8 @@ use std::str::FromStr;
 pub enum Pick {
     /// Robot 1..=9 (stored 0-based).
     Slot(usize),
-    /// The largest displacement since the oscillation began; unstable robots never win, and
+    /// The largest distance since the oscillation began, of what the task scores (the robot,
+    /// or on the push arena its ball); unstable robots never win, and
     /// one whose joints gave way (past a stop, or apart) wins only when every robot's did.
     Farthest,
     /// Uniformly, from a stream of the generation's seed.
@@ -49,8 +50,9 @@ impl fmt::Display for Pick {
 
 /// What the rules read of a robot's run.
 pub trait Performance {
-    /// Horizontal travel of the centre of mass since the gait began, metres.
-    fn displacement_m(&self) -> f32;
+    /// Horizontal travel since the gait began of what the task scores, metres: the robot's
+    /// centre of mass, or on the push arena its ball.
+    fn scored_m(&self) -> f32;
     /// The solver blew it up, and it was frozen.
     fn unstable(&self) -> bool;
     /// A joint passed its stop or came apart: the run is not to be trusted.
@@ -79,7 +81,7 @@ pub fn farthest_first(robots: &[impl Performance]) -> Vec<usize> {
     slots.sort_by(|&a, &b| {
         key(b)
             .cmp(&key(a))
-            .then(robots[b].displacement_m().total_cmp(&robots[a].displacement_m()))
+            .then(robots[b].scored_m().total_cmp(&robots[a].scored_m()))
             .then(a.cmp(&b))
     });
     slots

@@ -4,7 +4,7 @@
 
 use crate::model::{
     self, Compared, Controller, DevParams, Difference, DirectGenome, Encoding, GENERATION_SIZE, Genotype,
-    GrnGenome, Individual, MutationRate, Nursery, Viability,
+    GrnGenome, Individual, MutationRate, Nursery, Task, Viability,
 };
 use serde::{Deserialize, Serialize};
 
@@ -23,6 +23,10 @@ pub struct Settings {
     /// What a random generation is drawn as (SPEC 11); files without one mean the GRN.
     #[serde(default, skip_serializing_if = "Encoding::is_grn")]
     pub encoding: Encoding,
+    /// What the generation's robots are dropped on and scored for (SPEC 13); files without
+    /// one mean flat ground.
+    #[serde(default, skip_serializing_if = "Task::is_flat")]
+    pub task: Task,
 }
 
 /// A setting out of its range, as a file or the command line would be refused.
@@ -63,6 +67,7 @@ impl Default for Settings {
             seed: 1,
             controller: Controller::Oscillator,
             encoding: Encoding::Grn,
+            task: Task::Flat,
         }
     }
 }
@@ -91,7 +96,8 @@ pub struct GenerationRecord {
 }
 
 /// A genome from outside the lineage (a loaded file): the file's name, the genome, the
-/// development parameters it grows with and the controller it ran with.
+/// development parameters it grows with, the controller it ran with and the task it was
+/// bred on.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "OutsiderRepr", into = "OutsiderRepr")]
 pub struct Outsider {
@@ -99,6 +105,7 @@ pub struct Outsider {
     pub genome: Genotype,
     pub params: DevParams,
     pub controller: Controller,
+    pub task: Task,
 }
 
 /// An outsider on disk: a GRN genome under `genome` as before SPEC 11, a direct one under
@@ -113,6 +120,8 @@ struct OutsiderRepr {
     params: DevParams,
     #[serde(default)]
     controller: Controller,
+    #[serde(default, skip_serializing_if = "Task::is_flat")]
+    task: Task,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -132,6 +141,7 @@ impl TryFrom<OutsiderRepr> for Outsider {
             genome,
             params: r.params,
             controller: r.controller,
+            task: r.task,
         })
     }
 }
@@ -148,6 +158,7 @@ impl From<Outsider> for OutsiderRepr {
             direct,
             params: o.params,
             controller: o.controller,
+            task: o.task,
         }
     }
 }
@@ -298,6 +309,7 @@ impl Population {
             genome,
             params,
             controller: self.settings.controller,
+            task: self.settings.task,
         };
         self.adopt_outsider(outsider);
     }
@@ -310,7 +322,8 @@ impl Population {
 
     /// A new generation around genomes from outside, each unchanged in its slot and grown
     /// with its own parameters; the slots left are viable mutants of the first, grown with
-    /// its parameters. The generation runs the first one's controller (a lineage has one).
+    /// its parameters. The generation runs the first one's controller and task (a lineage
+    /// has one of each).
     pub fn adopt_all(&mut self, outsiders: Vec<Outsider>) -> Result<(), PopulationError> {
         if outsiders.len() > GENERATION_SIZE {
             return Err(PopulationError::TooManyToAdopt(outsiders.len()));
@@ -326,6 +339,7 @@ impl Population {
         self.settings.params = first.params;
         self.settings.controller = first.genome.controller(first.controller);
         self.settings.encoding = first.genome.encoding();
+        self.settings.task = first.task;
         let generation = self.generation + 1;
         let seed = generation_seed(self.settings.seed, generation);
         let s = self.settings;

@@ -3,6 +3,7 @@
 //! carries a plan out; the session records the result as a generation.
 
 use super::population::Outsider;
+use crate::model::Task;
 use serde::{Deserialize, Serialize};
 
 /// What a search selects for.
@@ -15,21 +16,49 @@ pub enum Fitness {
     Distance,
     /// Mean distance to the 15 nearest in the space of the morphology measures.
     Novelty,
+    /// As `Distance`, of the push arena's ball (SPEC 13): how far the robot pushed it.
+    Push,
 }
 
 impl Fitness {
-    pub const ALL: [Fitness; 2] = [Fitness::Distance, Fitness::Novelty];
+    pub const ALL: [Fitness; 3] = [Fitness::Distance, Fitness::Novelty, Fitness::Push];
 
     pub fn name(self) -> &'static str {
         match self {
             Fitness::Distance => "distance",
             Fitness::Novelty => "novelty",
+            Fitness::Push => "push",
         }
+    }
+
+    /// What a search on `task` selects for unless told: the ball's distance on the push
+    /// arena, the robot's everywhere else.
+    pub fn default_for(task: Task) -> Fitness {
+        match task.has_ball() {
+            true => Fitness::Push,
+            false => Fitness::Distance,
+        }
+    }
+
+    /// Scored by running the robot and measuring how far something went (so its drops, its
+    /// survival bar and its leader's confirmation apply), not by its body alone.
+    pub fn is_run(self) -> bool {
+        match self {
+            Fitness::Distance | Fitness::Push => true,
+            Fitness::Novelty => false,
+        }
+    }
+
+    /// The fitnesses that `task` can score: push only where there is a ball.
+    pub fn for_task(task: Task) -> impl Iterator<Item = Fitness> {
+        Fitness::ALL
+            .into_iter()
+            .filter(move |f| *f != Fitness::Push || task.has_ball())
     }
 }
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown fitness {0:?} (distance or novelty)")]
+#[error("unknown fitness {0:?} (distance, novelty or push)")]
 pub struct UnknownFitness(pub String);
 
 impl std::str::FromStr for Fitness {
@@ -86,6 +115,8 @@ pub enum PlanError {
     WithinSettle(String),
     #[error("a search's distance is measured on {lo}..={hi} drops, not {0}", lo = DROPS_RANGE.0, hi = DROPS_RANGE.1)]
     Drops(u32),
+    #[error("the push fitness scores the push task's ball, and the task is {0}")]
+    PushWithoutBall(Task),
     #[error(
         "a search of population {population} makes {population} evaluations in its first generation alone, so {evaluations} evaluations cannot be run"
     )]
@@ -96,9 +127,9 @@ impl SearchPlan {
     /// Drops each robot is run on: the plan's for a distance, one for a novelty (which
     /// needs no physics; its one drop gives the distance shown beside it).
     pub fn drops_run(&self) -> u32 {
-        match self.fitness {
-            Fitness::Distance => self.drops,
-            Fitness::Novelty => 1,
+        match self.fitness.is_run() {
+            true => self.drops,
+            false => 1,
         }
     }
 
@@ -135,6 +166,14 @@ impl SearchPlan {
             return Err(PlanError::Drops(self.drops));
         }
         Ok(())
+    }
+
+    /// The plan's fitness can be scored on `task`.
+    pub fn validate_on(&self, task: Task) -> Result<(), PlanError> {
+        match Fitness::for_task(task).any(|f| f == self.fitness) {
+            true => Ok(()),
+            false => Err(PlanError::PushWithoutBall(task)),
+        }
     }
 
     /// As [`SearchPlan::validate`] (what a file may record), for a run about to start: its
@@ -189,9 +228,9 @@ impl SearchRecord {
     /// "distance (smallest of 3 drops), 10 generations of 9, 20 s: best 0.412".
     pub fn summary(&self) -> String {
         let p = &self.plan;
-        let unit = match p.fitness {
-            Fitness::Distance => " m",
-            Fitness::Novelty => "",
+        let unit = match p.fitness.is_run() {
+            true => " m",
+            false => "",
         };
         let drops = match p.drops_run() {
             1 => String::new(),
@@ -222,6 +261,32 @@ mod tests {
         assert_eq!(now.drops, DROPS_DEFAULT);
         let back: SearchPlan = ron::from_str(&ron::to_string(&now).unwrap()).unwrap();
         assert_eq!(back, now);
+    }
+
+    #[test]
+    fn the_push_fitness_is_only_for_the_arena_with_a_ball_and_its_default_there() {
+        let push = SearchPlan {
+            fitness: Fitness::Push,
+            ..SearchPlan::default()
+        };
+        assert_eq!(
+            push.drops_run(),
+            DROPS_DEFAULT,
+            "a ball's distance is run on every drop"
+        );
+        assert_eq!(push.validate_on(Task::Push), Ok(()));
+        for task in [Task::Flat, Task::Steps, Task::Rough { seed: 3 }] {
+            assert_eq!(push.validate_on(task), Err(PlanError::PushWithoutBall(task)));
+            assert_eq!(Fitness::default_for(task), Fitness::Distance);
+            assert!(!Fitness::for_task(task).any(|f| f == Fitness::Push));
+        }
+        assert_eq!(Fitness::default_for(Task::Push), Fitness::Push);
+        assert_eq!("push".parse::<Fitness>(), Ok(Fitness::Push));
+        assert_eq!(
+            SearchPlan::default().validate_on(Task::Push),
+            Ok(()),
+            "a walker may be bred there too"
+        );
     }
 
     #[test]

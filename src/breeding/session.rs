@@ -8,7 +8,7 @@
 
 use super::population::{Outsider, Population, Settings, SettingsError};
 use super::search::{PlanError, SearchRecord};
-use crate::model::{Controller, GENERATION_SIZE};
+use crate::model::{Controller, GENERATION_SIZE, Task};
 use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, VecDeque};
 
@@ -54,6 +54,15 @@ impl Origin {
             Origin::Evolved { from, .. } | Origin::Loaded { from, .. } | Origin::Searched { from, .. } => {
                 Some(*from)
             }
+        }
+    }
+
+    /// The genomes from outside it holds: a load's files, a run's best bodies.
+    pub fn outsiders(&self) -> &[Outsider] {
+        match self {
+            Origin::Loaded { genomes, .. } => genomes,
+            Origin::Searched { run, .. } => &run.genomes,
+            Origin::Random | Origin::Evolved { .. } => &[],
         }
     }
 }
@@ -207,12 +216,16 @@ impl Session {
     /// Every controller the session names: its generations' and its outsiders'.
     pub fn controllers(&self) -> impl Iterator<Item = Controller> + '_ {
         self.nodes.iter().flat_map(|node| {
-            let outsiders = match &node.origin {
-                Origin::Loaded { genomes, .. } => genomes.as_slice(),
-                Origin::Searched { run, .. } => run.genomes.as_slice(),
-                Origin::Random | Origin::Evolved { .. } => &[],
-            };
-            std::iter::once(node.settings.controller).chain(outsiders.iter().map(|o| o.controller))
+            let outsiders = node.origin.outsiders().iter();
+            std::iter::once(node.settings.controller).chain(outsiders.map(|o| o.controller))
+        })
+    }
+
+    /// The task of every generation and of every genome it adopted.
+    pub fn tasks(&self) -> impl Iterator<Item = Task> + '_ {
+        self.nodes.iter().flat_map(|node| {
+            let outsiders = node.origin.outsiders().iter();
+            std::iter::once(node.settings.task).chain(outsiders.map(|o| o.task))
         })
     }
 

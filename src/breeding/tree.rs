@@ -67,5 +67,9 @@ pub fn row_text(session: &Session, node: usize) -> String {
     } else {
         String::new()
     };
-    format!("gen {} · {origin}{picked}{fork}", n.generation)
+    let task = match n.settings.task {
+        crate::model::Task::Flat => String::new(),
+        task => format!(" · {task}"),
+    };
+    format!("gen {}{task} · {origin}{picked}{fork}", n.generation)
 }

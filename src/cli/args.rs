@@ -4,7 +4,7 @@
 use crate::breeding::{Pick, SearchPlan};
 use crate::files::SAVED_GENOMES_DIR;
 use crate::model::{
-    Controller, DEFAULT_RATE, DevParams, Encoding, MutationRate, ParamsError, RateError, Viability,
+    Controller, DEFAULT_RATE, DevParams, Encoding, MutationRate, ParamsError, RateError, Task, Viability,
     ViabilityError,
 };
 use crate::runs::effort::Candidate;
@@ -155,6 +155,24 @@ pub struct EffortArgs {
     /// Runs at a time (their wall times then share the machine).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=256))]
     pub jobs: u64,
+    #[command(flatten)]
+    pub task: TaskArgs,
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct ArenaCommandArgs {
+    pub genome: PathBuf,
+    #[command(flatten)]
+    pub task: TaskArgs,
+    /// Drop K of N (`--drops N`, default 1): turned by K/N of a turn about the vertical, as
+    /// `evolve` drops a robot (K from 0).
+    #[arg(long, default_value_t = 0)]
+    pub drop: u32,
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=16))]
+    pub drops: u32,
+    /// Print the arena whole, as JSON (else a summary).
     #[arg(long)]
     pub json: bool,
 }
@@ -238,9 +256,10 @@ pub struct GuiArgs {
     /// Evolve automatically (A): simulated seconds per evaluation.
     #[arg(long, default_value_t = SearchPlan::default().seconds, value_parser = parse_evaluation_seconds)]
     pub auto_seconds: f64,
-    /// Evolve automatically (A): distance or novelty.
-    #[arg(long, default_value = "distance")]
-    pub auto_fitness: crate::breeding::Fitness,
+    /// Evolve automatically (A): distance, novelty or push (the push task only; its
+    /// default there).
+    #[arg(long)]
+    pub auto_fitness: Option<crate::breeding::Fitness>,
     /// Evolve automatically (A): drops a distance is measured on, each turned about the
     /// vertical, every second one solved twice as hard, the smallest scored.
     #[arg(long, default_value_t = SearchPlan::default().drops, value_parser = clap::value_parser!(u32).range(1..=16))]
@@ -269,9 +288,10 @@ pub struct EvolveArgs {
     /// Simulated seconds per evaluation (5 s settling, then the controller: more than 5).
     #[arg(long, default_value_t = 20.0, value_parser = parse_evaluation_seconds)]
     pub seconds: f64,
-    /// distance (from t = 5 s to the end, 0 when the joints gave way) or novelty.
-    #[arg(long, default_value = "distance")]
-    pub fitness: crate::runs::search::Fitness,
+    /// distance (from t = 5 s to the end, 0 when the joints gave way), novelty, or push (how
+    /// far the ball went; the push task only). Default: push on the push task, else distance.
+    #[arg(long)]
+    pub fitness: Option<crate::runs::search::Fitness>,
     /// Drops a distance is measured on, drop k turned by k/N of a turn about the vertical and
     /// every odd one solved with twice the passes: a robot scores its smallest distance (the
     /// same experiment on isotropic ground, so a gait that wins by a solver error does not).
@@ -380,6 +400,25 @@ pub struct ControlArgs {
     /// modules, whose servos are always sine-driven by their own parameters).
     #[arg(long, default_value_t = Encoding::Grn)]
     pub encoding: Encoding,
+    #[command(flatten)]
+    pub task: TaskArgs,
+}
+
+/// The task the robots run on.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct TaskArgs {
+    /// What the robots are dropped on and scored for: flat (the default), steps (terraces
+    /// rising 2 cm every 20 cm), rough[:SEED] (bumps up to 3 cm) or push (a ball to push).
+    /// A genome or session file keeps its own unless this is given.
+    #[arg(long, value_name = "TASK")]
+    pub task: Option<Task>,
+}
+
+impl TaskArgs {
+    /// The task asked for, else `file`'s (a genome or session read), else flat ground.
+    pub fn or_file(self, file: Option<Task>) -> Task {
+        self.task.or(file).unwrap_or_default()
+    }
 }
 
 /// A direct genome's servos run their own sinusoids: no other controller drives them.
@@ -415,6 +454,9 @@ pub struct ControlCommandArgs {
     /// about the horizontal x axis before it drops).
     #[arg(long, default_value_t = DropSide::Upright, requires = "sim")]
     pub drop: DropSide,
+    /// What the robot runs on with --sim (default: the file's task).
+    #[command(flatten)]
+    pub task: TaskArgs,
     #[arg(long)]
     pub json: bool,
 }

@@ -3,10 +3,11 @@
 //! as a row of bars per hinge.
 
 use super::CliError;
-use super::args::ControlCommandArgs;
+use super::args::{ArenaCommandArgs, ControlCommandArgs};
 use crate::files::{self, Format, to_text};
 use crate::model::{Individual, TARGET_LIMIT_RAD};
 use crate::runs::control::ControlDocument;
+use crate::sim::arena::{DropTurn, arena_alone};
 use std::io::Write;
 
 pub fn control(args: &ControlCommandArgs, out: &mut impl Write) -> Result<(), CliError> {
@@ -14,7 +15,8 @@ pub fn control(args: &ControlCommandArgs, out: &mut impl Write) -> Result<(), Cl
     let controller = args.controller.unwrap_or(saved.controller);
     let document = if args.sim {
         let robot = Individual::grow(saved.genome.clone(), saved.params());
-        ControlDocument::simulated(controller, &robot, args.seconds, args.drop)
+        let task = args.task.or_file(Some(saved.task));
+        ControlDocument::simulated(controller, task, &robot, args.seconds, args.drop)
     } else {
         let (grown, plan) = saved.genome.grow(saved.params());
         ControlDocument::of(controller, &grown, &plan, args.seconds)
@@ -23,6 +25,48 @@ pub fn control(args: &ControlCommandArgs, out: &mut impl Write) -> Result<(), Cl
         out.write_all(to_text(&document, Format::Json).as_bytes())?;
     } else {
         write_rows(out, &document)?;
+    }
+    Ok(())
+}
+
+pub fn arena(args: &ArenaCommandArgs, out: &mut impl Write) -> Result<(), CliError> {
+    let saved = files::load(&args.genome)?;
+    if args.drop >= args.drops {
+        return Err(CliError::NoSuchDrop {
+            drop: args.drop,
+            drops: args.drops,
+        });
+    }
+    let task = args.task.or_file(Some(saved.task));
+    let turn = DropTurn::nth(args.drop, args.drops);
+    let arena = arena_alone(&saved.body_plan(), task, turn);
+    if args.json {
+        out.write_all(to_text(&arena, Format::Json).as_bytes())?;
+        return Ok(());
+    }
+    let [x, _, z] = arena.p;
+    writeln!(
+        out,
+        "{task}: dropped at x {x:.3} m, z {z:.3} m, level within {:.3} m of it; the arena reaches {:.3} m",
+        arena.r_m,
+        arena.half_side_m()
+    )?;
+    writeln!(out, "{} terrace boxes", arena.cuboids.len())?;
+    if let Some(field) = &arena.height_field {
+        writeln!(
+            out,
+            "a height field of {0} x {0} nodes every {1} m",
+            field.side(),
+            field.spacing_m
+        )?;
+    }
+    if let Some(ball) = &arena.ball {
+        let [bx, by, bz] = ball.centre;
+        writeln!(
+            out,
+            "a ball of {} m and {} kg at ({bx:.3}, {by:.3}, {bz:.3})",
+            ball.radius_m, ball.mass_kg
+        )?;
     }
     Ok(())
 }

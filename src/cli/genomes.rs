@@ -58,7 +58,7 @@ pub fn mutate(args: &MutateArgs, out: &mut impl Write) -> Result<(), CliError> {
     };
     emit(
         out,
-        &SavedGenome::new(child, parent.params(), parent.controller, provenance),
+        &SavedGenome::new(child, parent.params(), parent.controller, provenance).on(parent.task),
         &args.output,
     )
 }
@@ -68,7 +68,7 @@ pub fn convert(args: &ConvertArgs) -> Result<(), CliError> {
     let format = Format::from_path(output).ok_or_else(|| CliError::NoFormat(output.display().to_string()))?;
     let mut saved = files::load(&args.input)?;
     // The copy is written in today's format; the file read is left as it is.
-    saved.format_version = files::written_version(saved.controller);
+    saved.format_version = files::written_version(saved.controller, saved.task);
     let written = files::save_new(output, &saved, format)?;
     note_written(output, &written);
     Ok(())

@@ -5,7 +5,7 @@ use super::CliError;
 use super::args::HeadlessArgs;
 use crate::breeding::Settings;
 use crate::files::{Format, SAVED_GENOMES_DIR, to_text, utc_timestamp};
-use crate::model::{Controller, DevParams};
+use crate::model::{Controller, DevParams, Task};
 use crate::runs::headless::{self, HeadlessRun};
 use crate::runs::rows::RobotRow;
 use std::io::{self, Write};
@@ -14,6 +14,11 @@ use std::time::SystemTime;
 
 pub fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError> {
     let (controller, encoding) = args.control.chosen()?;
+    let first_file = args
+        .genomes
+        .first()
+        .map(|path| crate::files::load(path))
+        .transpose()?;
     let settings = Settings {
         rate: args.rate.rate()?,
         params: args.dev.params(DevParams::default())?,
@@ -21,6 +26,7 @@ pub fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError
         seed: args.seed,
         controller,
         encoding,
+        task: args.control.task.or_file(first_file.map(|f| f.task)),
     };
     let out_dir = args.out.unwrap_or_else(|| {
         Path::new(SAVED_GENOMES_DIR).join(format!("headless-{}", utc_timestamp(SystemTime::now())))
@@ -57,15 +63,25 @@ pub fn controller_note(controller: Controller) -> String {
     }
 }
 
+/// ", task steps" for a lineage not on flat ground (whose header stays as it was before the
+/// tasks).
+pub fn task_note(task: Task) -> String {
+    match task {
+        Task::Flat => String::new(),
+        t => format!(", task {t}"),
+    }
+}
+
 /// The per-generation tables; the same rows `--json` prints. Saved paths are left out, so
 /// two runs of one command print identical text (the paths go to stderr).
 pub fn write_tables(out: &mut impl Write, run: &HeadlessRun) -> io::Result<()> {
     let s = &run.settings;
     writeln!(
         out,
-        "headless: seed {}{}, {:.2} s per generation, pick {}, mutation rate {}, {}",
+        "headless: seed {}{}{}, {:.2} s per generation, pick {}, mutation rate {}, {}",
         run.seed,
         controller_note(s.controller),
+        task_note(s.task),
         run.seconds,
         run.pick,
         s.rate.get(),
@@ -87,12 +103,26 @@ pub fn write_tables(out: &mut impl Write, run: &HeadlessRun) -> io::Result<()> {
 /// The simulated robots, one line each, `picked` (1..=9) starred; rows without a run are
 /// left out.
 pub fn write_runs(out: &mut impl Write, rows: &[RobotRow], picked: usize) -> io::Result<()> {
+    let ball = rows.iter().any(|r| {
+        r.run
+            .as_ref()
+            .is_some_and(|run| run.ball_displacement_m.is_some())
+    });
     writeln!(
         out,
-        "robot  blocks  noop  hinge  motor  hinges  actuated  locked  displacement  joints          unstable"
+        "robot  blocks  noop  hinge  motor  hinges  actuated  locked  displacement  joints          unstable{}",
+        if ball { "  ball moved" } else { "" }
     )?;
     for (r, run) in rows.iter().filter_map(|r| Some((r, r.run.as_ref()?))) {
         let c = r.counts;
+        let unstable = match run.unstable_at_s {
+            Some(t) => format!("yes (at {t:.2} s)"),
+            None => "no".to_string(),
+        };
+        let ball = match run.ball_displacement_m {
+            Some(b) => format!("{unstable:<8}  {b:>8.4} m"),
+            None => unstable,
+        };
         writeln!(
             out,
             "{:>4}{} {:>6}  {:>4}  {:>5}  {:>5}  {:>6}  {:>8}  {:>6}  {:>10.4} m  {:<14}  {}",
@@ -107,10 +137,7 @@ pub fn write_runs(out: &mut impl Write, rows: &[RobotRow], picked: usize) -> io:
             run.locked_hinges.len(),
             run.displacement_m,
             run.joints_text(),
-            match run.unstable_at_s {
-                Some(t) => format!("yes (at {t:.2} s)"),
-                None => "no".to_string(),
-            }
+            ball
         )?;
     }
     Ok(())

@@ -73,6 +73,10 @@ pub enum Command {
     /// symmetry and regularity, over every genome and over those the viability filter keeps,
     /// developed on every core.
     Stats(StatsArgs),
+    /// What a robot is dropped into alone on a task, as `evolve` drops it: its drop point,
+    /// the level square about it, the terraces' boxes, the height field and the ball, as
+    /// JSON.
+    Arena(ArenaCommandArgs),
     /// Every hinge's target at every 20 Hz tick from t = 5 s, from the genome alone (no
     /// physics): the controller's schedule, as rows of bars or as JSON.
     Control(ControlCommandArgs),
@@ -123,6 +127,8 @@ pub enum CliError {
     Session(#[from] crate::breeding::SessionError),
     #[error("{0}")]
     NoSuchGeneration(String),
+    #[error("--drop {drop}: a robot dropped {drops} times has drops 0..{drops}")]
+    NoSuchDrop { drop: u32, drops: u32 },
     #[error("--json conflicts with an output file ending in .ron")]
     JsonToRon,
     #[error("{0}: the output needs a .ron or .json extension")]
@@ -195,6 +201,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
         Command::Render(args) => export::render(&args, out),
         Command::Stats(args) => surveys::stats(&args, out),
         Command::Control(args) => control::control(&args, out),
+        Command::Arena(args) => control::arena(&args, out),
         Command::Evolve(args) => search::evolve(&args, out),
         Command::Compare(args) => search::compare(&args, out),
         Command::Session(args) => sessions::session(&args, out),
@@ -204,6 +211,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
 fn gui(args: GuiArgs, out: &mut impl Write) -> Result<(), CliError> {
     out.flush()?;
     let (controller, encoding) = args.control.chosen()?;
+    let task = args.control.task.or_file(None);
     let request = GuiRequest {
         open: args.file,
         session: args.session,
@@ -215,12 +223,15 @@ fn gui(args: GuiArgs, out: &mut impl Write) -> Result<(), CliError> {
         saved_genomes: args.saved_genomes,
         controller,
         encoding,
+        task,
         min_moving_hinges: args.min_moving_hinges,
         search_plan: crate::breeding::SearchPlan {
             population: args.auto_population as usize,
             generations: args.auto_generations,
             seconds: args.auto_seconds,
-            fitness: args.auto_fitness,
+            fitness: args
+                .auto_fitness
+                .unwrap_or(crate::breeding::Fitness::default_for(task)),
             drops: args.auto_drops,
         },
     };

@@ -40,10 +40,11 @@ pub fn evolve(args: &EvolveArgs, out: &mut impl Write) -> Result<(), CliError> {
         population: args.population as usize,
         generations: 0,
         seconds: args.seconds,
-        fitness: args.fitness,
+        fitness: args.fitness.unwrap_or(Fitness::default_for(settings.task)),
         drops: args.drops,
     };
     plan.validate_to_run().map_err(SearchError::from)?;
+    plan.validate_on(settings.task).map_err(SearchError::from)?;
     let generations = match (args.generations, args.evaluations) {
         (_, Some(e)) => SearchPlan::generations_for(plan.population, e).map_err(SearchError::from)?,
         (Some(g), None) => g,
@@ -108,6 +109,7 @@ fn settings_of(args: &EvolveArgs, from: Option<&SavedGenome>) -> Result<Settings
         seed: args.seed,
         controller,
         encoding,
+        task: args.control.task.or_file(from.map(|f| f.task)),
     })
 }
 
@@ -289,6 +291,7 @@ fn fitness_axis(a: Option<Fitness>, b: Option<Fitness>) -> String {
     let name = |f: Fitness| match f {
         Fitness::Distance => "best distance so far (m)",
         Fitness::Novelty => "best novelty so far (morphology space, no unit)",
+        Fitness::Push => "best push so far (m the ball went)",
     };
     match (a, b) {
         (Some(a), Some(b)) if a == b => name(a).into(),
@@ -316,9 +319,14 @@ fn plot(
         group(&args.a, a, [31, 119, 180]),
         group(&args.b, b, [230, 120, 20]),
     ];
+    let on = match (compare::task_of(&args.a), compare::task_of(&args.b)) {
+        (Some(a), Some(b)) if a == b => format!(" on {a}"),
+        (Some(a), Some(b)) => format!(" (A on {a}, B on {b})"),
+        _ => String::new(),
+    };
     let axes = Axes {
         title: format!(
-            "{} vs {}: median and interquartile range over the runs",
+            "{} vs {}{on}: median and interquartile range over the runs",
             args.a.display(),
             args.b.display()
         ),

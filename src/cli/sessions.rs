@@ -7,6 +7,7 @@ use super::args::{RobotAddress, SessionArgs};
 use super::{CliError, note_written};
 use crate::breeding::{Origin, Session, row_text, rows};
 use crate::files::{self, Format, SAVED_GENOMES_DIR, saved_genomes, to_text};
+use crate::model::Task;
 use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -27,6 +28,8 @@ struct NodeDocument {
     parent: Option<usize>,
     /// Branches deep in the tree.
     depth: usize,
+    /// What its robots were dropped on and scored for.
+    task: Task,
     /// The history window's line.
     text: String,
     /// The robot picked in it (from 1).
@@ -99,6 +102,7 @@ fn node_document(session: &Session, node: usize, depth: usize) -> NodeDocument {
         generation: n.generation,
         parent: n.parent(),
         depth,
+        task: n.settings.task,
         text: row_text(session, node),
         picked: n.picked.map(|k| k + 1),
         sizes: n.sizes.clone(),

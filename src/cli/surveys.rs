@@ -19,6 +19,9 @@ pub fn effort(args: &EffortArgs, out: &mut impl Write) -> Result<(), CliError> {
         Some(path) => effort::session_subjects(path)?,
         None => effort::subjects(&effort::population(args.seed, args.genome.as_deref())?),
     };
+    if let Some(task) = args.task.task {
+        subjects.iter_mut().for_each(|s| s.settings.task = task);
+    }
     let joints = args.min_joints.unwrap_or(0)..=args.max_joints.unwrap_or(usize::MAX);
     subjects.retain(|s| joints.contains(&s.joints()));
     if !args.robots.is_empty() {

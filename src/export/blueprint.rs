@@ -3,7 +3,7 @@
 
 use crate::model::{
     BlockKind, BodyPlan, Controller, HINGE_MASS_KG, HingeDrive, MOTOR_MASS_KG, NOOP_MASS_KG, Segmentation,
-    Voxel, axis_of, face_neighbours,
+    Task, Voxel, axis_of, face_neighbours,
 };
 use serde::Serialize;
 use std::collections::BTreeSet;
@@ -106,6 +106,8 @@ pub struct Step {
 pub struct Blueprint {
     /// What drives the hinges: the servo program a builder writes.
     pub controller: Controller,
+    /// What the robot was bred on and scored for.
+    pub task: Task,
     /// Whether that program reads the body (Sensing: angles, touch, neighbours), so no table
     /// of targets can stand for it.
     pub program_depends_on_body: bool,
@@ -125,6 +127,7 @@ impl Blueprint {
         let pieces = steps.iter().map(|s| s.piece).max().unwrap_or(0);
         Blueprint {
             controller: Controller::Oscillator,
+            task: Task::Flat,
             program_depends_on_body: false,
             blocks: blocks(plan),
             hinges: hinges(plan),
@@ -149,6 +152,13 @@ impl Blueprint {
             }
         }
         self
+    }
+}
+
+impl Blueprint {
+    /// The blueprint of a robot bred on `task`.
+    pub fn on(self, task: Task) -> Blueprint {
+        Blueprint { task, ..self }
     }
 }
 

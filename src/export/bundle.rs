@@ -120,7 +120,9 @@ pub fn write_bundle(
     (grown, plan): (&Developed, &BodyPlan),
 ) -> Result<Vec<PathBuf>, ExportError> {
     let drives = || grown.drives(saved.controller, plan);
-    let b = Blueprint::of(plan).driven_by(saved.controller, &drives());
+    let b = Blueprint::of(plan)
+        .driven_by(saved.controller, &drives())
+        .on(saved.task);
     let glb = mesh::glb(plan).map_err(|source| ExportError::Mesh {
         path: folder.join(format!("{name}.glb")).display().to_string(),
         source,

@@ -3,28 +3,37 @@
 //! and so are the parameters.
 
 use super::disk::{FileError, write_new};
-use super::text::{Format, ParseError, Peek, Versions, load_with, parse, peek, to_text};
+use super::text::{Format, Names, ParseError, Peek, Versions, load_with, parse, peek, to_text};
 use crate::model::{
     Block, BlockCounts, BodyPlan, Controller, DevParams, Developed, DirectGenome, Encoding, Genotype,
-    GrnGenome, GrowthStep, Morphology, default_max_modules,
+    GrnGenome, GrowthStep, Morphology, Task, default_max_modules,
 };
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The newest version of the genome format this app reads. Version 2 added the controller
 /// (a version-1 file means the oscillator), version 3 the encoding and the module limit (a
-/// file without them holds a GRN genome), version 4 the Sensing controller: a genome is
-/// written at 4 only when it names Sensing, at 3 otherwise.
-pub const FORMAT_VERSION: u32 = VERSIONS.sensing;
+/// file without them holds a GRN genome), version 4 the Sensing controller, version 5 the
+/// task: a genome is written at 5 when its task is not flat, else at 4 when it names Sensing,
+/// at 3 otherwise.
+pub const FORMAT_VERSION: u32 = VERSIONS.tasks;
 
 const VERSIONS: Versions = Versions {
     before_sensing: 3,
     sensing: 4,
+    tasks: 5,
 };
 
-/// The version a genome of `controller` is written at.
-pub fn written_version(controller: Controller) -> u32 {
-    VERSIONS.written(std::iter::once(controller))
+fn names(controller: Controller, task: Task) -> Names<std::iter::Once<Controller>, std::iter::Once<Task>> {
+    Names {
+        controllers: std::iter::once(controller),
+        tasks: std::iter::once(task),
+    }
+}
+
+/// The version a genome of `controller` bred on `task` is written at.
+pub fn written_version(controller: Controller, task: Task) -> u32 {
+    VERSIONS.written(names(controller, task))
 }
 
 /// Where a genome came from, so a lineage can be traced and replayed.
@@ -70,6 +79,8 @@ pub struct SavedGenome {
     pub max_modules: usize,
     /// What drove its hinges (SPEC 9); absent in version 1, which means the oscillator.
     pub controller: Controller,
+    /// What it was bred on (SPEC 13); absent before version 5, which means flat ground.
+    pub task: Task,
     pub provenance: Provenance,
     pub genome: Genotype,
 }
@@ -87,6 +98,8 @@ struct GenomeFile<G> {
     max_modules: usize,
     #[serde(default)]
     controller: Controller,
+    #[serde(default, skip_serializing_if = "Task::is_flat")]
+    task: Task,
     provenance: Provenance,
     genome: G,
 }
@@ -102,6 +115,7 @@ impl<G> GenomeFile<G> {
             max_stem_cells: self.max_stem_cells,
             max_modules: self.max_modules,
             controller: genome.controller(self.controller),
+            task: self.task,
             provenance: self.provenance,
             genome,
         }
@@ -121,14 +135,22 @@ impl SavedGenome {
     pub fn new(genome: Genotype, params: DevParams, controller: Controller, provenance: Provenance) -> Self {
         let controller = genome.controller(controller);
         SavedGenome {
-            format_version: written_version(controller),
+            format_version: written_version(controller, Task::Flat),
             max_steps: params.max_steps,
             max_stem_cells: params.max_stem_cells,
             max_modules: params.max_modules,
             controller,
+            task: Task::Flat,
             provenance,
             genome,
         }
+    }
+
+    /// The same genome, bred on `task` (its version follows).
+    pub fn on(mut self, task: Task) -> Self {
+        self.task = task;
+        self.format_version = written_version(self.controller, task);
+        self
     }
 
     fn file<'a, G>(&'a self, genome: &'a G) -> GenomeFile<&'a G> {
@@ -139,6 +161,7 @@ impl SavedGenome {
             max_stem_cells: self.max_stem_cells,
             max_modules: self.max_modules,
             controller: self.controller,
+            task: self.task,
             provenance: self.provenance.clone(),
             genome,
         }
@@ -235,7 +258,7 @@ pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, ParseErro
     if saved.format_version == 0 {
         return Err(ParseError::VersionZero);
     }
-    VERSIONS.check(saved.format_version, std::iter::once(saved.controller))?;
+    VERSIONS.check(saved.format_version, names(saved.controller, saved.task))?;
     // The one place development parameters from outside are checked.
     saved.params().validate()?;
     Ok(saved)
@@ -311,6 +334,30 @@ mod tests {
             assert_eq!(back.genome, g);
             assert_eq!(back.params(), DevParams::default());
         }
+    }
+
+    #[test]
+    fn a_genome_bred_off_flat_ground_is_written_at_version_5_and_refused_below_it() {
+        let flat = to_text(&saved(4), Format::Ron);
+        assert!(flat.contains("format_version: 3") && !flat.contains("task"));
+        assert_eq!(parse_genome(&flat, Format::Ron).unwrap().task, Task::Flat);
+        for task in [Task::Steps, Task::Rough { seed: 12 }, Task::Push] {
+            let on = saved(4).on(task);
+            for format in [Format::Ron, Format::Json] {
+                let text = to_text(&on, format);
+                let back = parse_genome(&text, format).unwrap();
+                assert_eq!((back.format_version, back.task), (5, task));
+                assert!(text.contains(&format!("\"{task}\"")), "{text}");
+            }
+            let older = to_text(&on, Format::Ron).replacen("format_version: 5", "format_version: 4", 1);
+            assert_eq!(
+                parse_genome(&older, Format::Ron).unwrap_err().to_string(),
+                format!("the {task} task needs format_version 5, and this file says 4")
+            );
+        }
+        let unknown = to_text(&saved(4).on(Task::Steps), Format::Ron).replacen("\"steps\"", "\"stairs\"", 1);
+        let error = parse_genome(&unknown, Format::Ron).unwrap_err().to_string();
+        assert!(error.contains("unknown task \"stairs\""), "{error}");
     }
 
     #[test]
@@ -428,9 +475,9 @@ mod tests {
         vec![
             (good[..good.len() / 2].to_string(), Format::Ron, "line "),
             (
-                swap_first(&good, "format_version: 3", "format_version: 5"),
+                swap_first(&good, "format_version: 3", "format_version: 6"),
                 Format::Ron,
-                "format_version 5 is newer",
+                "format_version 6 is newer",
             ),
             (
                 swap_first(&good, "controller: Oscillator", "controller: Sensing"),

@@ -52,12 +52,15 @@ pub fn saved_genome(population: &Population, slot: usize) -> Option<SavedGenome>
         draws: Some(robot.draws),
         ..Provenance::new()
     };
-    Some(SavedGenome::new(
-        robot.genome.genotype(),
-        record.settings.params,
-        record.settings.controller,
-        provenance,
-    ))
+    Some(
+        SavedGenome::new(
+            robot.genome.genotype(),
+            record.settings.params,
+            record.settings.controller,
+            provenance,
+        )
+        .on(record.settings.task),
+    )
 }
 
 /// The name `save_robot` asks for: `gen<g>-robot<k>.ron`, k counted from 1.
@@ -134,6 +137,7 @@ pub fn outsider(saved: SavedGenome, path: &Path) -> Outsider {
     Outsider {
         params: saved.params(),
         controller: saved.controller,
+        task: saved.task,
         genome: saved.genome,
         source: file_name(path),
     }

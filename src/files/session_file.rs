@@ -2,21 +2,31 @@
 //! atomically after every change and checked whole when read.
 
 use super::disk::{FileError, write_new, write_replacing};
-use super::text::{Format, ParseError, Versions, load_with, parse, peek, to_text};
+use super::text::{Format, Names, ParseError, Versions, load_with, parse, peek, to_text};
 use crate::breeding::Session;
+use crate::model::{Controller, Task};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The newest version of the session format this app reads. Version 2 added the controller
 /// and the moving-hinge minimum to the settings (a version-1 file means the oscillator and a
 /// minimum of 1); version 3 the generations of automated runs; version 4 the Sensing
-/// controller: a session is written at 4 only when it names Sensing, at 3 otherwise.
-pub const SESSION_FORMAT_VERSION: u32 = VERSIONS.sensing;
+/// controller; version 5 the tasks. A session is written at 5 when it names a task other
+/// than flat, else at 4 when it names Sensing, at 3 otherwise.
+pub const SESSION_FORMAT_VERSION: u32 = VERSIONS.tasks;
 
 const VERSIONS: Versions = Versions {
     before_sensing: 3,
     sensing: 4,
+    tasks: 5,
 };
+
+fn names(session: &Session) -> Names<impl Iterator<Item = Controller> + '_, impl Iterator<Item = Task> + '_> {
+    Names {
+        controllers: session.controllers(),
+        tasks: session.tasks(),
+    }
+}
 
 /// A session file: the breeding session's tree of generations (see `sim::session`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -36,7 +46,7 @@ pub fn parse_session(text: &str, format: Format) -> Result<Session, ParseError> 
     if file.format_version == 0 {
         return Err(ParseError::VersionZero);
     }
-    VERSIONS.check(file.format_version, file.session.controllers())?;
+    VERSIONS.check(file.format_version, names(&file.session))?;
     file.session.check()?;
     Ok(file.session)
 }
@@ -57,7 +67,7 @@ pub fn save_new_session(path: &Path, session: &Session) -> Result<PathBuf, FileE
 
 fn session_text(session: &Session) -> String {
     let file = SessionFile {
-        format_version: VERSIONS.written(session.controllers()),
+        format_version: VERSIONS.written(names(session)),
         app_version: env!("CARGO_PKG_VERSION").into(),
         session: session.clone(),
     };

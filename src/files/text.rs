@@ -4,7 +4,7 @@
 
 use super::disk::{FileError, read_text};
 use crate::breeding::SessionError;
-use crate::model::{Controller, Encoding, ParamsError};
+use crate::model::{Controller, Encoding, ParamsError, Task};
 use serde::de::{DeserializeOwned, IgnoredAny};
 use serde::{Deserialize, Deserializer, Serialize};
 use std::path::Path;
@@ -51,6 +51,8 @@ pub enum ParseError {
         found: u32,
         needs: u32,
     },
+    #[error("the {task} task needs format_version {needs}, and this file says {found}")]
+    OlderThanTask { task: Task, found: u32, needs: u32 },
     /// A syntax or value error, located by line and column (RON) or field path (JSON).
     #[error("{0}")]
     Invalid(String),
@@ -60,38 +62,69 @@ pub enum ParseError {
     Session(#[from] SessionError),
 }
 
-/// A format's versions around the Sensing controller: a document is written at the older
-/// one unless it names Sensing, so that older Watchmakers still open it, and one read must
-/// not name Sensing below the version that added it.
+/// A format's versions around what older Watchmakers cannot read: the Sensing controller,
+/// and a task other than flat ground. A document is written at the oldest version that holds
+/// what it names, so that older Watchmakers still open it, and one read must not name
+/// anything below the version that added it.
 pub(super) struct Versions {
     pub before_sensing: u32,
     pub sensing: u32,
+    pub tasks: u32,
+}
+
+/// What a document names that decides its version: its controllers and its tasks.
+pub(super) struct Names<C, T> {
+    pub controllers: C,
+    pub tasks: T,
+}
+
+impl<C: Iterator<Item = Controller>, T: Iterator<Item = Task>> Names<C, T> {
+    fn sensing(&mut self) -> bool {
+        self.controllers.any(|c| c == Controller::Sensing)
+    }
+
+    fn task_other_than_flat(&mut self) -> Option<Task> {
+        self.tasks.find(|t| !t.is_flat())
+    }
 }
 
 impl Versions {
-    /// The version a document naming `controllers` is written at.
-    pub fn written(&self, mut controllers: impl Iterator<Item = Controller>) -> u32 {
-        if controllers.any(|c| c == Controller::Sensing) {
+    /// The version a document naming `names` is written at.
+    pub fn written<C, T>(&self, mut names: Names<C, T>) -> u32
+    where
+        C: Iterator<Item = Controller>,
+        T: Iterator<Item = Task>,
+    {
+        if names.task_other_than_flat().is_some() {
+            self.tasks
+        } else if names.sensing() {
             self.sensing
         } else {
             self.before_sensing
         }
     }
 
-    /// A document of version `found` naming `controllers` names none its version lacks.
-    pub fn check(
-        &self,
-        found: u32,
-        mut controllers: impl Iterator<Item = Controller>,
-    ) -> Result<(), ParseError> {
-        if found < self.sensing && controllers.any(|c| c == Controller::Sensing) {
+    /// A document of version `found` naming `names` names none its version lacks.
+    pub fn check<C, T>(&self, found: u32, mut names: Names<C, T>) -> Result<(), ParseError>
+    where
+        C: Iterator<Item = Controller>,
+        T: Iterator<Item = Task>,
+    {
+        if found < self.sensing && names.sensing() {
             return Err(ParseError::OlderThanController {
                 controller: Controller::Sensing,
                 found,
                 needs: self.sensing,
             });
         }
-        Ok(())
+        match names.task_other_than_flat() {
+            Some(task) if found < self.tasks => Err(ParseError::OlderThanTask {
+                task,
+                found,
+                needs: self.tasks,
+            }),
+            _ => Ok(()),
+        }
     }
 }
 

@@ -5,7 +5,8 @@
 //! RNG and the parameters both encodings take; `body` (the grid and what a body plan is made
 //! of); the two encodings side by side, `grn` (the paper's) and `direct` (SPEC 11's), neither
 //! importing the other; `control` (what drives grown hinges); then `genotype`, which joins
-//! the encodings, `difference` and `viability` (the nursery that draws a generation). Every
+//! the encodings, `difference` and `viability` (the nursery that draws a generation); `task`, the ground a
+//! robot is dropped on, stands apart. Every
 //! name other layers use is re-exported here, so their paths survive moves inside.
 
 mod body;
@@ -17,6 +18,7 @@ mod genotype;
 mod grn;
 mod params;
 mod rng;
+mod task;
 mod timing;
 mod viability;
 
@@ -28,6 +30,10 @@ pub use genotype::{Developed, Encoding, Genotype, UnknownEncoding};
 pub use grn::*;
 pub use params::*;
 pub use rng::{SeededRng, seeded_rng, slot_rng};
+pub use task::{
+    ARENA_REACH_M, Arena, BALL_RADIUS_M, Ball, Cuboid, DEFAULT_ROUGH_SEED, FIELD_SPACING_M, Footprint,
+    HeightField, START_MARGIN_M, TERRACE_RISE_M, TERRACE_WIDTH_M, TERRACES, Task, UnknownTask,
+};
 pub use timing::{CYCLE_S, PHYSICS_HZ, SETTLE_S, SETTLE_STEPS, STEPS_PER_TICK, TICK_HZ, seconds};
 pub(crate) use viability::is_zero;
 pub use viability::{

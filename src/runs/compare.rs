@@ -62,6 +62,13 @@ pub fn fitness_of(dir: &Path) -> Option<crate::breeding::Fitness> {
     })
 }
 
+/// The task the runs in `dir` were on, if its first run's session says.
+pub fn task_of(dir: &Path) -> Option<crate::model::Task> {
+    let first = runs_in(dir).ok()?.into_iter().next()?;
+    let session = crate::files::load_session(&first.join(super::headless::SESSION_FILE)).ok()?;
+    session.nodes.last().map(|n| n.settings.task)
+}
+
 #[derive(serde::Deserialize)]
 struct Row {
     evaluations: u64,

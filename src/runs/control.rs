@@ -5,7 +5,7 @@
 
 use crate::breeding::Settings;
 use crate::model::{
-    self, BodyPlan, Controller, Developed, Individual, TICK_HZ, TickRecord, Wiring, reported_ticks,
+    self, BodyPlan, Controller, Developed, Individual, TICK_HZ, Task, TickRecord, Wiring, reported_ticks,
 };
 use crate::sim::arena::{DropSide, DropTurn, Robot};
 use crate::sim::controller::TickLog;
@@ -24,9 +24,21 @@ pub struct ControlDocument {
     /// Whether the ticks ran in the robot's world (`--sim`): then only its jointed actuated
     /// hinges are listed, the others have nothing to drive.
     pub physics: bool,
+    /// The task the robot ran on (`--sim` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub task: Option<Task>,
     /// How the run in the robot's world went (`--sim` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub run: Option<SimulatedRun>,
+    /// Where its centre of mass was before each tick (`--sim` only).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub centre_of_mass_m: Vec<[f32; 3]>,
+    /// Where the push arena's ball was before each tick (`--sim` on push only).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub ball_m: Vec<[f32; 3]>,
+    /// What `evolve` would score this drop (`--sim` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fitness: Option<DropFitness>,
     pub hinges: Vec<HingeTicks>,
 }
 
@@ -39,6 +51,15 @@ pub struct SimulatedRun {
     /// Whether a hinge passed its stop or came apart, or the robot went unstable: then
     /// `evolve` would score it 0.
     pub flagged: bool,
+}
+
+/// A drop as `evolve` scores it under each fitness its task has: 0 when flagged.
+#[derive(Serialize)]
+pub struct DropFitness {
+    pub distance: f64,
+    /// How far the ball went from t = 5 s (the push arena only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub push: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -76,10 +97,17 @@ impl ControlDocument {
     /// The robot alone in its world for 5 s and `seconds` more, dropped as `evolve` drops
     /// it first (unturned, at the rule's effort) but landing `side` up: its jointed actuated
     /// hinges' ticks, and how far it went.
-    pub fn simulated(controller: Controller, individual: &Individual, seconds: f64, side: DropSide) -> Self {
+    pub fn simulated(
+        controller: Controller,
+        task: Task,
+        individual: &Individual,
+        seconds: f64,
+        side: DropSide,
+    ) -> Self {
         let controller = individual.genome.controller(controller);
         let settings = Settings {
             controller,
+            task,
             ..Settings::default()
         };
         let dropping = Dropping {
@@ -108,15 +136,31 @@ impl ControlDocument {
             .unwrap_or(log);
         let ticks = ran.hinges.into_iter().collect();
         let grown = (&individual.genome, &individual.body_plan);
-        let run = measured_robots(app.world_mut())
-            .first()
-            .map(|(_, m)| SimulatedRun {
-                drop: side,
-                distance_m: f64::from(m.displacement_m),
-                flagged: m.unstable() || m.joints_gave_way(),
-            });
+        let measured = measured_robots(app.world_mut());
+        let run = measured.first().map(|(_, m)| SimulatedRun {
+            drop: side,
+            distance_m: f64::from(m.displacement_m),
+            flagged: m.unstable() || m.joints_gave_way(),
+        });
+        let fitness = measured.first().map(|(_, m)| {
+            let scored = |metres: f32| {
+                if run.as_ref().is_some_and(|r| r.flagged) {
+                    0.0
+                } else {
+                    f64::from(metres)
+                }
+            };
+            DropFitness {
+                distance: scored(m.displacement_m),
+                push: m.ball.map(|b| scored(b.displacement_m)),
+            }
+        });
         ControlDocument {
+            task: Some(task),
             run,
+            centre_of_mass_m: ran.centre_of_mass.iter().map(|p| p.to_array()).collect(),
+            ball_m: ran.ball.iter().map(|p| p.to_array()).collect(),
+            fitness,
             ..ControlDocument::with(controller, grown, &ran.wiring, ticks, true)
         }
     }
@@ -152,7 +196,11 @@ impl ControlDocument {
             tick_hz: TICK_HZ,
             start_s: model::SETTLE_S,
             physics,
+            task: None,
             run: None,
+            centre_of_mass_m: Vec::new(),
+            ball_m: Vec::new(),
+            fitness: None,
             hinges,
         }
     }

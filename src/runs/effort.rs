@@ -238,6 +238,9 @@ pub struct EffortRow {
     /// Horizontal distance of the centre of mass from t = 5 s to the end: a distance run's
     /// fitness, as `evolve` scores it.
     pub displacement_m: f32,
+    /// The same of the push arena's ball: a push run's fitness (the push task only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ball_displacement_m: Option<f32>,
 }
 
 /// Generation 0 of `seed`, or with `genome` adopted as Load adopts it.
@@ -372,6 +375,7 @@ fn run(subject: &Subject, candidate: Candidate, dropping: Dropping, seconds: f64
         widest_axis_error_rad: m.widest_axis_error_rad,
         unstable: m.unstable(),
         displacement_m: m.displacement_m,
+        ball_displacement_m: m.ball.map(|b| b.displacement_m),
     }
 }
 

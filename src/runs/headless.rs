@@ -109,11 +109,18 @@ pub fn check_seconds(seconds: f64) -> Result<(), HeadlessError> {
 }
 
 /// The genome files to start from, read before anything is written.
+/// The genome files, each on the run's task (which may not be the one it was bred on).
 fn outsiders(options: &Options) -> Result<Vec<Outsider>, HeadlessError> {
     options
         .genomes
         .iter()
-        .map(|path| Ok(saved_genomes::outsider(files::load(path)?, path)))
+        .map(|path| {
+            let outsider = saved_genomes::outsider(files::load(path)?, path);
+            Ok(Outsider {
+                task: options.settings.task,
+                ..outsider
+            })
+        })
         .collect()
 }
 

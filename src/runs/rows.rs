@@ -37,6 +37,9 @@ pub struct RunRow {
     pub segments: usize,
     /// Horizontal travel of the centre of mass since t = 5 s, metres.
     pub displacement_m: f32,
+    /// The same of the push arena's ball (the push task only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ball_displacement_m: Option<f32>,
     /// Block 0's centre at the end of the run, metres.
     pub core: [f32; 3],
     pub centre_of_mass: [f32; 3],
@@ -111,6 +114,7 @@ impl RunRow {
             locked_hinges: a.locked_hinges.clone(),
             segments: a.segments.len(),
             displacement_m: m.displacement_m,
+            ball_displacement_m: m.ball.map(|b| b.displacement_m),
             core: m.core.to_array(),
             centre_of_mass: m.centre_of_mass.to_array(),
             max_abs_angle_rad: m.max_abs_angle.clone(),
@@ -125,8 +129,8 @@ impl RunRow {
 }
 
 impl Performance for RunRow {
-    fn displacement_m(&self) -> f32 {
-        self.displacement_m
+    fn scored_m(&self) -> f32 {
+        self.ball_displacement_m.unwrap_or(self.displacement_m)
     }
 
     fn unstable(&self) -> bool {

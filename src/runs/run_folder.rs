@@ -339,6 +339,7 @@ fn best_genome(name: &str, search: &Search, r: &Evaluated) -> crate::files::Save
         s.controller,
         provenance,
     )
+    .on(s.task)
 }
 
 /// A session whose root is generation 0 of the run's seed and whose current generation is

@@ -49,7 +49,8 @@ pub enum Prune {
 #[derive(Clone, Debug)]
 pub struct Evaluated {
     pub individual: Individual,
-    /// Horizontal distance since t = 5 s (whatever the fitness), metres.
+    /// Horizontal distance since t = 5 s, metres: of the ball under the push fitness, of the
+    /// robot's centre of mass under the others.
     pub distance_m: f64,
     /// The joints gave way or the robot was unstable.
     pub flagged: bool,
@@ -201,11 +202,11 @@ fn on_pool<R: Send>(
 /// selection runs the child's remaining drops first. Novelty is scored against the children
 /// themselves, so it has no bar.
 fn survival_bar(search: &Search, parents: &[Evaluated]) -> Option<f64> {
-    match search.plan.fitness {
-        Fitness::Distance => parents
+    match search.plan.fitness.is_run() {
+        true => parents
             .get(search.plan.population.checked_sub(1)?)
             .map(|r| r.fitness),
-        Fitness::Novelty => None,
+        false => None,
     }
 }
 
@@ -241,16 +242,15 @@ fn select(
 ) -> Result<(), Cancelled> {
     score(search.plan.fitness, robots, archive);
     robots.sort_by(ranking);
-    match search.plan.fitness {
-        Fitness::Distance => loop {
+    if search.plan.fitness.is_run() {
+        loop {
             confirm_leader(search, watch, robots)?;
             let kept = &robots[..search.plan.population.min(robots.len())];
             if !kept.iter().any(|r| r.cut_short) {
                 break;
             }
             finish_cut_short(search, watch, robots)?;
-        },
-        Fitness::Novelty => {}
+        }
     }
     robots.truncate(search.plan.population);
     Ok(())
@@ -443,8 +443,12 @@ fn drop_run(scoring: Scoring, effort: SolverEffort, individual: &Individual, k: 
     let mut app = alone_app(search.settings, individual.clone(), dropping);
     run_steps(&mut app, steps_in(search.plan.seconds));
     let (_, m) = measured_robots(app.world_mut())[0];
+    let went = match search.plan.fitness {
+        Fitness::Push => m.ball.map_or(0.0, |b| b.displacement_m),
+        Fitness::Distance | Fitness::Novelty => m.displacement_m,
+    };
     Measured {
-        distance_m: f64::from(m.displacement_m),
+        distance_m: f64::from(went),
         flagged: m.unstable() || m.joints_gave_way(),
         cut_short: false,
     }
@@ -493,7 +497,7 @@ fn distance_fitness(r: &Evaluated) -> f64 {
 /// the archive; a robot kept non-viable scores 0 either way.
 fn score(fitness: Fitness, robots: &mut [Evaluated], archive: &mut Vec<[f64; 8]>) {
     match fitness {
-        Fitness::Distance => {
+        Fitness::Distance | Fitness::Push => {
             for r in robots.iter_mut() {
                 r.fitness = distance_fitness(r);
             }
@@ -591,6 +595,7 @@ impl SearchState {
                 genome: r.individual.genome.genotype(),
                 params: r.individual.genome.params(),
                 controller: s.controller,
+                task: s.task,
             })
             .collect();
         let curve = self.lines.iter().map(CurvePoint::from).collect();

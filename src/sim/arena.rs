@@ -1,5 +1,6 @@
 //! The arena (SPEC 5): nine robots on a 3 x 3 grid of pads, spaced by their reach so they can
-//! never touch, each dropped with its lowest point 1 cm above the ground. A robot is an
+//! never touch, each dropped with its lowest point 1 cm above the ground, into its own world
+//! with the ground of the generation's task (SPEC 13, `terrain`). A robot is an
 //! entity holding its assembly; its rigid segments are [`PartOf`] it (and go with it), its
 //! block colliders and hinge joints are children of those segments. On every
 //! [`GenerationStarted`] the old robots are despawned and the population's spawned.
@@ -10,8 +11,9 @@ use super::breed::{Current, GenerationStarted};
 use super::physics::{
     self, CLEARANCE_M, DROP_HEIGHT_M, FRICTION, GROUND_GROUP, Solver, SolverEffort, hinge_joint,
 };
+use super::terrain;
 use crate::breeding::Population;
-use crate::model::{BlockKind, BodyPlan};
+use crate::model::{self, BlockKind, BodyPlan, Footprint, Task};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
@@ -26,12 +28,60 @@ pub struct Robot {
     /// Every segment's rotation at the drop: the arena's [`DropTurn`] about the vertical,
     /// after its [`DropSide`]'s half turn when upside down.
     pub turn: Quat,
+    /// The ground it is dropped on, besides the plane: its task's arena about its footprint.
+    pub arena: model::Arena,
 }
 
 impl Robot {
+    /// Robot `slot`, its block 0 at `origin` and every segment turned by `turn`, in the arena
+    /// of `task` laid about it as dropped.
+    pub fn dropped_on(task: Task, slot: usize, assembly: Assembly, origin: Vec3, turn: Quat) -> Robot {
+        let footprint = footprint(&assembly, origin, turn);
+        Robot {
+            slot,
+            assembly,
+            origin,
+            turn,
+            arena: model::Arena::of(task, footprint),
+        }
+    }
+
     /// Where a segment of this robot is at the drop, nothing moved yet.
     pub fn dropped(&self, segment: &SegmentPlan) -> Transform {
         Transform::from_translation(self.origin + self.turn * segment.origin()).with_rotation(self.turn)
+    }
+}
+
+/// The horizontal box of `assembly`'s blocks with block 0 at `origin`, all turned by `turn`.
+fn footprint(assembly: &Assembly, origin: Vec3, turn: Quat) -> Footprint {
+    let corners = assembly.segments.iter().flat_map(|s| &s.parts).flat_map(|p| {
+        let signs = [-1.0, 1.0];
+        signs.into_iter().flat_map(move |x| {
+            signs.into_iter().flat_map(move |z| {
+                signs
+                    .into_iter()
+                    .map(move |y| origin + turn * (p.centre + Vec3::new(x, y, z) * p.half_extents))
+            })
+        })
+    });
+    let (lo, hi) = corners.fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), c| (lo.min(c), hi.max(c)),
+    );
+    if !lo.is_finite() {
+        return Footprint {
+            centre_x: f64::from(origin.x),
+            centre_z: f64::from(origin.z),
+            half_x: 0.0,
+            half_z: 0.0,
+        };
+    }
+    let (centre, half) = ((lo + hi) / 2.0, (hi - lo) / 2.0);
+    Footprint {
+        centre_x: f64::from(centre.x),
+        centre_z: f64::from(centre.z),
+        half_x: f64::from(half.x),
+        half_z: f64::from(half.z),
     }
 }
 
@@ -160,7 +210,7 @@ pub struct Hinge {
 
 /// Where the current generation stands.
 #[derive(Resource, Debug, Default)]
-pub struct Arena {
+pub struct Pads {
     /// Distance between neighbouring pad centres, metres.
     pub spacing: f32,
     /// Pad centres on the ground, slot order (row-major, slot 0 at -x, -z).
@@ -168,7 +218,7 @@ pub struct Arena {
 }
 
 pub(super) fn plugin(app: &mut App) {
-    app.init_resource::<Arena>()
+    app.init_resource::<Pads>()
         .init_resource::<DropTurn>()
         .init_resource::<DropSide>()
         .add_systems(PreUpdate, respawn.in_set(SimSet::Spawn));
@@ -228,6 +278,18 @@ impl Layout {
     }
 }
 
+/// What the robot of `plan` is dropped into alone, as `evolve` drops it (turned by `turn`,
+/// upright): its task's arena in its own world.
+pub fn arena_alone(plan: &BodyPlan, task: Task, turn: DropTurn) -> model::Arena {
+    let layout = Layout::turned([plan], turn, DropSide::Upright);
+    let (assembly, origin) = layout
+        .robots
+        .into_iter()
+        .next()
+        .unwrap_or_else(|| (Assembly::of(plan), Vec3::ZERO));
+    Robot::dropped_on(task, 0, assembly, origin, layout.turn).arena
+}
+
 /// How the arena drops its robots: the effort each world is solved at, and the turn and side
 /// they land at.
 #[derive(SystemParam)]
@@ -242,7 +304,7 @@ fn respawn(
     mut commands: Commands,
     population: Res<Current<Population>>,
     orders: DropOrders,
-    mut arena: ResMut<Arena>,
+    mut pads: ResMut<Pads>,
     old: Query<Entity, With<Robot>>,
 ) {
     // Several requests in one frame: only the last generation is dropped.
@@ -254,17 +316,14 @@ fn respawn(
     }
     let plans = population.robots().iter().map(|r| &r.body_plan);
     let layout = Layout::turned(plans, *orders.turn, *orders.side);
+    // The task the generation was made on (the settings are the next one's).
+    let task = population.current().settings.task;
     for (slot, (assembly, origin)) in layout.robots.into_iter().enumerate() {
         let solver = orders.effort.solver(&assembly);
-        let robot = Robot {
-            slot,
-            assembly,
-            origin,
-            turn: layout.turn,
-        };
+        let robot = Robot::dropped_on(task, slot, assembly, origin, layout.turn);
         spawn_robot(&mut commands, robot, solver);
     }
-    *arena = Arena {
+    *pads = Pads {
         spacing: layout.spacing,
         pads: layout.pads,
     };
@@ -276,6 +335,7 @@ pub fn spawn_robot(commands: &mut Commands, robot: Robot, solver: Solver) -> Ent
     let slot = robot.slot;
     let poses: Vec<Transform> = robot.assembly.segments.iter().map(|s| robot.dropped(s)).collect();
     let assembly = robot.assembly.clone();
+    let arena = robot.arena.clone();
     // The robot first: observers of its parts (the window's meshes) look it up. It is its
     // own physics world, with its own ground.
     let entity = commands
@@ -288,6 +348,7 @@ pub fn spawn_robot(commands: &mut Commands, robot: Robot, solver: Solver) -> Ent
         ))
         .id();
     commands.spawn((physics::ground(entity), ChildOf(entity)));
+    terrain::spawn(commands, entity, &arena);
     let spawning = Spawning { robot: entity, slot };
     let segments: Vec<Entity> = (0..assembly.segments.len())
         .map(|index| spawn_segment(commands, spawning, &assembly.segments[index], index, poses[index]))

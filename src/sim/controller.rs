@@ -27,11 +27,14 @@ impl HingeControl {
 }
 
 /// Asked for on a robot (`control --sim`): every tick of its jointed actuated hinges as they
-/// ran, by hinge number, and the wiring their senses are reported with.
+/// ran, by hinge number, and the wiring their senses are reported with; where its centre of
+/// mass and the push arena's ball were before each tick.
 #[derive(Component, Clone, Debug, Default)]
 pub struct TickLog {
     pub wiring: Wiring,
     pub hinges: BTreeMap<usize, Vec<TickRecord>>,
+    pub centre_of_mass: Vec<Vec3>,
+    pub ball: Vec<Vec3>,
 }
 
 pub(super) fn plugin(app: &mut App) {

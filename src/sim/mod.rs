@@ -10,6 +10,7 @@ pub mod controller;
 pub mod monitor;
 pub mod physics;
 pub mod stepper;
+pub mod terrain;
 
 use crate::breeding::{Population, Settings};
 use crate::model::Individual;

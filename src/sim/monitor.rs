@@ -39,8 +39,21 @@ pub struct RobotMeasure {
     pub widest_axis_error_rad: f32,
     /// Set when any part's pose or velocity became non-finite or absurd, with the time.
     pub unstable_at_s: Option<f64>,
+    /// The push arena's ball (SPEC 13): where it is, and how far it has gone since the
+    /// oscillation began; None in the other arenas.
+    pub ball: Option<BallMeasure>,
     /// Poses of the segments at the last healthy step, restored when the robot is frozen.
     last_good: Vec<Transform>,
+}
+
+/// Where the push arena's ball is and how far it has gone.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BallMeasure {
+    pub centre: Vec3,
+    /// Where it was when the oscillation began (t = 5 s).
+    pub start: Option<Vec3>,
+    /// Horizontal distance of its centre from `start`, metres (0 before 5 s).
+    pub displacement_m: f32,
 }
 
 impl RobotMeasure {
@@ -81,8 +94,13 @@ impl RobotMeasure {
             max_abs_angle[h] = None;
         }
         let dropped: Vec<Transform> = a.segments.iter().map(|s| robot.dropped(s)).collect();
+        let ball = robot.arena.ball.map(|b| BallMeasure {
+            centre: Vec3::new(b.centre[0] as f32, b.centre[1] as f32, b.centre[2] as f32),
+            ..default()
+        });
         RobotMeasure {
             core: robot.origin,
+            ball,
             centre_of_mass: centre_of_mass(robot, &dropped),
             angle_rad: vec![0.0; max_abs_angle.len()],
             max_abs_angle,
@@ -202,6 +220,18 @@ impl RobotMeasure {
         self.widest_axis_error_rad = self.widest_axis_error_rad.max(strain.axis_error_rad);
         self.last_good = poses;
         strain
+    }
+
+    /// The ball is at `centre` after the step that ended at `t`.
+    pub(super) fn record_ball(&mut self, centre: Vec3, t: f64) {
+        let Some(ball) = &mut self.ball else {
+            return;
+        };
+        ball.centre = centre;
+        if t >= SETTLE_S {
+            let start = *ball.start.get_or_insert(centre);
+            ball.displacement_m = (centre - start).with_y(0.0).length();
+        }
     }
 }
 

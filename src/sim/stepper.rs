@@ -11,9 +11,11 @@ use super::clock::SimClock;
 use super::controller::{HingeControl, TickLog};
 use super::monitor::{self, RobotMeasure, Strain};
 use super::physics::{ESCALATION_HOLD_STEPS, Ground, PHYSICS_HZ, Pace, Solver, aimed_at, drive};
+use super::terrain::BallBody;
 use crate::model::{
     BodyReading, HingeDrive, SETTLE_STEPS, STEPS_PER_TICK, SensingHinge, reported_tick, sense_and_tick,
 };
+use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy::tasks::ComputeTaskPool;
 use bevy_rapier3d::prelude::*;
@@ -46,12 +48,14 @@ impl Default for StepThreads {
 }
 
 /// A robot's Rapier handles, read once its bodies and joints are in its world: its segments'
-/// bodies by segment index, its actuated hinges' joints and its ground's collider.
+/// bodies by segment index, its actuated hinges' joints, its ground's colliders (the plane
+/// and the arena's) and the arena's ball.
 #[derive(Component, Debug)]
 pub struct Links {
     bodies: Vec<RigidBodyHandle>,
     drives: Vec<Drive>,
-    ground: ColliderHandle,
+    grounds: Vec<ColliderHandle>,
+    ball: Option<RigidBodyHandle>,
 }
 
 /// An actuated hinge as the controller drives it.
@@ -139,6 +143,27 @@ type Unlinked = (
     Option<&'static RobotParts>,
 );
 
+/// The handles of the grounds and balls of every world, by its robot.
+#[derive(SystemParam)]
+struct WorldHandles<'w, 's> {
+    grounds: Query<'w, 's, (&'static RapierContextEntityLink, &'static RapierColliderHandle), With<Ground>>,
+    balls: Query<'w, 's, (&'static RapierContextEntityLink, &'static RapierRigidBodyHandle), With<BallBody>>,
+}
+
+impl WorldHandles<'_, '_> {
+    fn grounds(&self) -> HashMap<Entity, Vec<ColliderHandle>> {
+        let mut of: HashMap<Entity, Vec<ColliderHandle>> = HashMap::new();
+        for (world, collider) in &self.grounds {
+            of.entry(world.0).or_default().push(collider.0);
+        }
+        of
+    }
+
+    fn balls(&self) -> HashMap<Entity, RigidBodyHandle> {
+        self.balls.iter().map(|(world, body)| (world.0, body.0)).collect()
+    }
+}
+
 /// The handles of every robot whose bodies and joints bevy_rapier has just put in its world;
 /// its bodies may spin fast if its solver says so.
 fn link(
@@ -147,14 +172,18 @@ fn link(
     hinges: Query<(&Hinge, &ChildOf)>,
     impulse: Query<&RapierImpulseJointHandle>,
     multibody: Query<&RapierMultibodyJointHandle>,
-    grounds: Query<(&RapierContextEntityLink, &RapierColliderHandle), With<Ground>>,
+    handles: WorldHandles,
     mut commands: Commands,
 ) {
-    let ground_of: HashMap<Entity, ColliderHandle> = grounds.iter().map(|(w, c)| (w.0, c.0)).collect();
+    let (mut grounds_of, balls_of) = (handles.grounds(), handles.balls());
     for (entity, robot, solver, mut world_bodies, parts) in &mut robots {
-        let Some(&ground) = ground_of.get(&entity) else {
+        let Some(grounds) = grounds_of.remove(&entity) else {
             continue;
         };
+        let ball = balls_of.get(&entity).copied();
+        if robot.arena.ball.is_some() != ball.is_some() {
+            continue;
+        }
         let parts: Vec<Entity> = parts.map(|p| p.iter().collect()).unwrap_or_default();
         let mut bodies = vec![None; robot.assembly.segments.len()];
         for (segment, handle) in segments.iter_many(&parts) {
@@ -190,7 +219,8 @@ fn link(
                 Links {
                     bodies,
                     drives,
-                    ground,
+                    grounds,
+                    ball,
                 },
                 Escalated::default(),
             ));
@@ -337,6 +367,9 @@ fn step_world(item: WorldItem, mut controls: Vec<Mut<HingeControl>>, steps: Rang
             return m.freeze(&mut bodies.bodies, &links.bodies, after);
         }
         let strain = m.record(robot, monitor::poses(&bodies.bodies, &links.bodies), after);
+        if let Some(ball) = links.ball.and_then(|h| bodies.bodies.get(h)) {
+            m.record_ball(ball.translation(), after);
+        }
         e.strained(step, strain);
     }
 }
@@ -451,12 +484,14 @@ struct Body<'w> {
 
 impl Body<'_> {
     /// Each jointed actuated hinge's angle as the monitor measured it, signed as its targets,
-    /// and whether either of its bodies touches the ground (SPEC 12).
+    /// and whether either of its bodies touches the ground or the arena's (SPEC 12, 13).
     fn readings(&self) -> HashMap<usize, BodyReading> {
+        let phase = &self.world.narrow_phase;
         let touching: HashSet<RigidBodyHandle> = self
-            .world
-            .narrow_phase
-            .contact_pairs_with(self.links.ground)
+            .links
+            .grounds
+            .iter()
+            .flat_map(|&ground| phase.contact_pairs_with(ground))
             .filter(|pair| pair.has_any_active_contact())
             .flat_map(|pair| [pair.collider1, pair.collider2])
             .filter_map(|c| self.colliders.colliders.get(c).and_then(|c| c.parent()))
@@ -504,6 +539,8 @@ fn log_tick(body: &Body, log: &mut TickLog, controls: &mut [Mut<HingeControl>], 
     for ((hinge, _), record) in drives.iter().zip(records) {
         log.hinges.entry(*hinge).or_default().push(record);
     }
+    log.centre_of_mass.push(body.measure.centre_of_mass);
+    log.ball.extend(body.measure.ball.map(|b| b.centre));
 }
 
 /// The robot's drives with their hinge numbers (`controls` are in `Links::drives` order).

@@ -7,7 +7,7 @@ use super::scenery::PAD_FRACTION;
 use super::side_panel::PanelSet;
 use super::theme::SELECTED_MARK;
 use super::{Mode, Selection};
-use crate::sim::arena::Arena;
+use crate::sim::arena::Pads;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 use bevy_panorbit_camera::PanOrbitCamera;
@@ -23,7 +23,7 @@ fn labels(
     mut contexts: EguiContexts,
     area: Res<PanelArea>,
     mode: Res<State<Mode>>,
-    arena: Res<Arena>,
+    arena: Res<Pads>,
     selection: Res<Selection>,
     replay: Option<Res<Replay>>,
     cameras: Query<(&Camera, &GlobalTransform), With<PanOrbitCamera>>,

@@ -19,6 +19,7 @@ pub mod screenshot;
 pub mod search;
 pub mod side_panel;
 pub mod state;
+pub mod terrain;
 pub mod theme;
 pub mod trial;
 
@@ -92,6 +93,7 @@ pub fn app(options: GuiOptions) -> App {
     app.add_plugins((
         input::window_plugin,
         scenery::plugin,
+        terrain::plugin,
         side_panel::plugin,
         history::window_plugin,
         replay::window_plugin,

@@ -8,7 +8,7 @@ use crate::breeding::PlanError;
 use crate::breeding::{Grown, Population, SearchPlan, Session, Settings};
 use crate::files::saved_genomes;
 use crate::files::{self, FileError};
-use crate::model::{Controller, Encoding, Viability, ViabilityError};
+use crate::model::{Controller, Encoding, Task, Viability, ViabilityError};
 use crate::sim::breed::{Breed, BreedRefused, Breeder};
 use std::path::PathBuf;
 use std::time::SystemTime;
@@ -31,6 +31,9 @@ pub struct GuiRequest {
     pub controller: Controller,
     /// Generation 0's encoding, and New random's.
     pub encoding: Encoding,
+    /// Generation 0's task, and New random's until the settings say otherwise (a loaded
+    /// genome or session keeps its own).
+    pub task: Task,
     pub min_moving_hinges: usize,
     /// The first plan of Evolve automatically (A).
     pub search_plan: SearchPlan,
@@ -140,6 +143,7 @@ impl GuiRequest {
             seed: self.seed,
             controller: self.controller,
             encoding: self.encoding,
+            task: self.task,
             viability,
             ..Settings::default()
         });

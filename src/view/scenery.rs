@@ -5,7 +5,7 @@
 use super::Selection;
 use crate::breeding::Population;
 use crate::export::palette::{Highlight, Palette};
-use crate::sim::arena::{Arena, BlockPart, HingeHalf, PartOf, Segment};
+use crate::sim::arena::{BlockPart, HingeHalf, Pads, PartOf, Segment};
 use crate::sim::breed::Current;
 use bevy::light::CascadeShadowConfigBuilder;
 use bevy::prelude::*;
@@ -146,7 +146,7 @@ fn dress_block(
 
 /// Ground and pads follow the arena, whose spacing changes with every generation.
 fn pads_and_ground(
-    arena: Res<Arena>,
+    arena: Res<Pads>,
     palette: Res<Palette>,
     floor: Res<FloorLook>,
     old: Query<Entity, With<Floor>>,
@@ -187,7 +187,7 @@ fn floor_side_m(spacing: f32) -> f32 {
 }
 
 /// Grid lines on the ground, faint, every `GRID_CELL_M`.
-fn grid(arena: Res<Arena>, mut gizmos: Gizmos) {
+fn grid(arena: Res<Pads>, mut gizmos: Gizmos) {
     let cells = (floor_side_m(arena.spacing) / GRID_CELL_M).ceil() as u32;
     gizmos.grid(
         Isometry3d::new(

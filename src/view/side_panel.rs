@@ -4,6 +4,7 @@
 //! nothing itself.
 
 use crate::breeding::{Population, Session};
+use crate::model::Task;
 use crate::runs::trial::TRIAL_RANGE_S;
 use crate::sim::arena::DropSide;
 use crate::sim::breed::Current;
@@ -104,7 +105,12 @@ fn side_panel(
 }
 
 fn header(ui: &mut egui::Ui, frame: &Frame, actions: &mut MessageWriter<UiAction>) {
-    ui.heading(format!("Generation {}", frame.population.generation()));
+    let task = frame.population.current().settings.task;
+    let on = match task {
+        Task::Flat => String::new(),
+        task => format!(" · {task}"),
+    };
+    ui.heading(format!("Generation {}{on}", frame.population.generation()));
     ui.label(RichText::new(lineage(&frame.population)).small());
     ui.add_space(4.0);
     ui.label(clock::clock_line(
@@ -124,7 +130,7 @@ fn header(ui: &mut egui::Ui, frame: &Frame, actions: &mut MessageWriter<UiAction
         action_buttons(ui, frame, actions);
         trial_row(ui, &frame.trials, actions);
         let chosen = frame.selection.selected.is_some();
-        search_row(ui, &frame.searches, chosen, actions);
+        search_row(ui, &frame.searches, chosen, task, actions);
     });
 }
 

@@ -732,3 +732,119 @@ fn an_automated_run_killed_with_its_window_resumes_when_the_session_is_reopened(
     };
     assert_eq!(*run, expected, "the generation an uninterrupted run makes");
 }
+
+/// The ground of a terrace or the rough field, beige, not the grey plane nor an orange hinge.
+fn beige([r, g, b]: [i32; 3]) -> bool {
+    r > 110 && (16..70).contains(&(r - b)) && g - b > 5
+}
+
+/// The push arena's red ball.
+fn ball_red([r, g, b]: [i32; 3]) -> bool {
+    r > 150 && g < 90 && b < 100
+}
+
+/// Where the Settings rows are once the side panel is scrolled to its foot: the header
+/// (when closed), the controller's box (grey, 60, on the panel's 27, when open) and the
+/// task's row of buttons, flat, steps, rough and push.
+const SETTINGS_HEADER: (u32, u32) = (1010, 689);
+const CONTROLLER_BOX: (u32, u32) = (1120, 500);
+const TASK_ROW_Y: u32 = 521;
+const STEPS_X: u32 = 1140;
+const PUSH_X: u32 = 1236;
+
+impl Window {
+    /// The side panel scrolled down as far as it goes, and still (egui scrolls smoothly);
+    /// the pointer is left on the empty ground, where a click that egui places at its last
+    /// position (its frames are slow under load) does no harm.
+    fn to_panel_foot(&self, id: &str) {
+        self.xdotool(&["mousemove", "--window", id, "1100", "300"]);
+        std::thread::sleep(Duration::from_millis(500));
+        for _ in 0..40 {
+            self.xdotool(&["click", "5"]);
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        self.xdotool(&["mousemove", "--window", id, "60", "450"]);
+        std::thread::sleep(Duration::from_secs(3));
+    }
+
+    /// The task's row at the panel's foot, if Settings is open: its pixels, whose
+    /// highlighted button says which task is chosen.
+    fn task_row(&mut self, id: &str, dir: &Path) -> Option<Vec<[u8; 3]>> {
+        self.to_panel_foot(id);
+        let (w, _, rgb) = pixels(&dir.join(self.screenshot(id)?));
+        let (x, y) = CONTROLLER_BOX;
+        let open = rgb[(y * w + x) as usize][0] > 45;
+        let y = TASK_ROW_Y;
+        let row = (y - 7..y + 7).flat_map(|py| (1085..1265).map(move |px| (py * w + px) as usize));
+        open.then(|| row.map(|i| rgb[i]).collect())
+    }
+
+    /// Opens Settings and clicks the task's button at `x` until the row shows another
+    /// task chosen; then clicks the empty ground, so egui lets the keys through to the
+    /// window again.
+    fn choose_task(&mut self, id: &str, dir: &Path, x: u32) {
+        for _ in 0..8 {
+            let Some(before) = self.task_row(id, dir) else {
+                self.click(id, SETTINGS_HEADER.0, SETTINGS_HEADER.1);
+                continue;
+            };
+            self.click(id, x, TASK_ROW_Y);
+            if self.task_row(id, dir).is_some_and(|after| after != before) {
+                self.click(id, 60, 450);
+                return;
+            }
+        }
+        panic!("the task was never chosen: {:?}", self.seen);
+    }
+
+    /// The scene's pixels that pass `test`, a few seconds on (a new generation's arenas are
+    /// drawn by then).
+    fn scene_count(&mut self, id: &str, dir: &Path, test: impl Fn([i32; 3]) -> bool) -> usize {
+        std::thread::sleep(Duration::from_secs(8));
+        let shot = self.screenshot(id).expect("a screenshot");
+        let (w, _, rgb) = pixels(&dir.join(shot));
+        count_in_scene(w, &rgb, test)
+    }
+}
+
+#[test]
+fn steps_and_push_chosen_in_settings_drop_new_random_robots_on_their_arenas_and_trials_rank_them() {
+    if !display_available() {
+        return;
+    }
+    let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = Scratch::new("gui-tasks");
+    let mut window = Window::open(dir.path());
+    let id = window.rendering();
+    let flat = window.scene_count(&id, dir.path(), beige);
+    window.choose_task(&id, dir.path(), STEPS_X);
+    window.press(&id, "r", "new random generation 0 from seed 2");
+    let terraces = window.scene_count(&id, dir.path(), beige);
+    let no_balls = window.scene_count(&id, dir.path(), ball_red);
+    assert!(
+        flat < 5_000 && terraces > 100_000,
+        "beige pixels on flat ground {flat}, on steps {terraces}"
+    );
+    window.press(&id, "t", "trial of 30 s");
+    assert!(
+        window.wait_for("went farthest", Duration::from_secs(240)),
+        "no ranking: {:?}",
+        window.seen
+    );
+    assert!(!window.seen.iter().any(|l| l.contains("pushed its ball")));
+    window.choose_task(&id, dir.path(), PUSH_X);
+    window.press(&id, "r", "new random generation 0 from seed 3");
+    // Nine balls a few pixels across each (seed 3's largest robot spreads the pads wide),
+    // where steps had none.
+    let balls = window.scene_count(&id, dir.path(), ball_red);
+    assert!(
+        no_balls < 5 && balls > 20,
+        "red ball pixels on steps {no_balls}, on push {balls}"
+    );
+    window.press(&id, "t", "trial of 30 s");
+    assert!(
+        window.wait_for("pushed its ball farthest", Duration::from_secs(240)),
+        "no ranking by the ball: {:?}",
+        window.seen
+    );
+}

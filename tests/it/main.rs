@@ -13,6 +13,7 @@ mod gui;
 mod layers;
 mod runs;
 mod sim;
+mod tasks;
 mod view;
 
 use std::fs;

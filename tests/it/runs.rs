@@ -13,6 +13,7 @@ fn run_row(displacement_m: f32, worst_stop_excess_rad: f32) -> watchmaker::runs:
         locked_hinges: vec![],
         segments: 2,
         displacement_m,
+        ball_displacement_m: None,
         core: [0.0; 3],
         centre_of_mass: [0.0; 3],
         max_abs_angle_rad: vec![Some(FRAC_PI_3 + worst_stop_excess_rad)],

@@ -13,7 +13,7 @@ use watchmaker::breeding::{Fitness, Population, SearchPlan, Settings};
 use watchmaker::files::saved_genomes;
 use watchmaker::model::MutationRate;
 use watchmaker::runs::trial::TrialResult;
-use watchmaker::sim::arena::{Arena, DropSide, Layout, Robot};
+use watchmaker::sim::arena::{DropSide, Layout, Pads, Robot};
 use watchmaker::sim::breed::Current;
 use watchmaker::sim::clock::SimClock;
 use watchmaker::sim::monitor::measured_robots;
@@ -97,7 +97,7 @@ fn a_new_generation_reaches_the_respawn_before_the_camera_and_the_measurements_r
     let dir = Scratch::new("view-order");
     let mut app = controls_app(dir.path());
     watchmaker::sim::run_steps(&mut app, 30);
-    let old_spacing = app.world().resource::<Arena>().spacing;
+    let old_spacing = app.world().resource::<Pads>().spacing;
     // A parent whose mutants need other spacing, so a camera that ran before the respawn
     // would frame the old arena.
     let parent = (0..9)
@@ -115,7 +115,7 @@ fn a_new_generation_reaches_the_respawn_before_the_camera_and_the_measurements_r
     send(&mut app, UiAction::View(ViewAction::Focus(parent)));
     send(&mut app, UiAction::Breed(BreedAction::Evolve));
 
-    let new_spacing = app.world().resource::<Arena>().spacing;
+    let new_spacing = app.world().resource::<Pads>().spacing;
     assert_ne!(new_spacing, old_spacing);
     assert!(
         old.iter().all(|&e| app.world().get_entity(e).is_err()),
@@ -541,6 +541,7 @@ pub(crate) fn gui_request(dir: &Path) -> GuiRequest {
         saved_genomes: dir.to_path_buf(),
         controller: watchmaker::model::Controller::Oscillator,
         encoding: watchmaker::model::Encoding::Grn,
+        task: watchmaker::model::Task::Flat,
         min_moving_hinges: 1,
         search_plan: SearchPlan::default(),
     }

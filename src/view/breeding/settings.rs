@@ -1,11 +1,11 @@
 //! The settings for the next generation, at the foot of the side panel: the encoding, the
-//! controller, mutation rate, development limits, viability and the seed New random uses next.
+//! controller, the task, mutation rate, development limits, viability and the seed New random uses next.
 
 use super::NextSeed;
 use crate::breeding::{Population, Settings};
 use crate::model::{
     Controller, DevParams, Encoding, MAX_NODES, MAX_STEM_CELLS_LIMIT, MAX_STEPS_LIMIT, MutationRate,
-    RATE_RANGE,
+    RATE_RANGE, Task,
 };
 use crate::sim::breed::Current;
 use crate::view::Mode;
@@ -104,6 +104,41 @@ fn genome_rows(ui: &mut egui::Ui, settings: &mut Settings) {
             .on_hover_text("what drives the hinges of New random and Evolve's robots");
     });
     ui.end_row();
+    task_rows(ui, &mut settings.task);
+}
+
+/// The task of the next generation and of New random, one button each (four, all in view),
+/// and the rough ground's seed.
+fn task_rows(ui: &mut egui::Ui, task: &mut Task) {
+    ui.label("task");
+    ui.horizontal(|ui| {
+        for t in Task::ALL {
+            let chosen = task.name() == t.name();
+            if ui
+                .selectable_label(chosen, t.name())
+                .on_hover_text(task_hint(t))
+                .clicked()
+                && !chosen
+            {
+                *task = t;
+            }
+        }
+    });
+    ui.end_row();
+    if let Task::Rough { seed } = task {
+        ui.label("seed of the rough ground");
+        ui.add(egui::DragValue::new(seed));
+        ui.end_row();
+    }
+}
+
+fn task_hint(task: Task) -> &'static str {
+    match task {
+        Task::Flat => "flat ground; scored by how far the robot goes",
+        Task::Steps => "terraces rising 2 cm every 20 cm from the start; scored by how far the robot goes",
+        Task::Rough { .. } => "bumps up to 3 cm on a 10 cm grid; scored by how far the robot goes",
+        Task::Push => "a 10 cm ball beside the robot; scored by how far the ball goes",
+    }
 }
 
 /// Development's limits: steps and stem cells for a GRN, modules for a direct genome.

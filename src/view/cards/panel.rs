@@ -62,6 +62,9 @@ fn robot_card(ui: &mut egui::Ui, view: &CardsView, slot: usize, actions: &mut Me
             }
             Some(m) if view.clock.seconds() > SETTLE_S => {
                 ui.label(format!("moved {:.1} cm", 100.0 * m.displacement_m));
+                if let Some(ball) = m.ball {
+                    ui.label(format!("· ball {:.1} cm", 100.0 * ball.displacement_m));
+                }
             }
             _ => {
                 ui.label("moved –");
@@ -74,8 +77,12 @@ fn robot_card(ui: &mut egui::Ui, view: &CardsView, slot: usize, actions: &mut Me
     measures_line(ui, &card.morphology);
     // A line of its own: beside the export box it ran under the box and took its clicks.
     let controller = format!(
-        "{} genome · {} controller · {} of {} actuated hinges move",
-        card.encoding, card.controller, card.moving_hinges, card.morphology.actuated_hinges
+        "{} genome · {} controller · {} of {} actuated hinges move · {}",
+        card.encoding,
+        card.controller,
+        card.moving_hinges,
+        card.morphology.actuated_hinges,
+        view.population.current().settings.task
     );
     ui.label(RichText::new(controller).small());
     if let Some((_, m)) = spawned.filter(|(_, m)| m.joints_gave_way()) {

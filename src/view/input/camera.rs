@@ -3,7 +3,7 @@
 //! new generation brings the overview back. A second camera draws only egui; the 3D one
 //! renders into the space the panels leave.
 
-use crate::sim::arena::{Arena, Robot};
+use crate::sim::arena::{Pads, Robot};
 use crate::sim::breed::{Cause, GenerationStarted};
 use crate::sim::monitor::RobotMeasure;
 use crate::view::actions::{ActionSet, UiAction, ViewAction};
@@ -145,7 +145,7 @@ impl Aim {
     }
 }
 
-fn overview(camera: &mut PanOrbitCamera, arena: &Arena) {
+fn overview(camera: &mut PanOrbitCamera, arena: &Pads) {
     Aim {
         focus: Vec3::ZERO,
         // All three rows and columns of pads in view, with some ground around them.
@@ -162,7 +162,7 @@ fn look(
     mut follow: ResMut<Follow>,
     mut cameras: Query<&mut PanOrbitCamera>,
     robots: Query<&Robot>,
-    arena: Res<Arena>,
+    arena: Res<Pads>,
 ) {
     for action in actions.read().filter_map(UiAction::view) {
         match *action {
@@ -206,7 +206,7 @@ fn focus_on(camera: &mut PanOrbitCamera, robot: &Robot) {
 /// does the very first generation when the command line asked to follow a robot.
 fn overview_on_new_generation(
     mut started: MessageReader<GenerationStarted>,
-    arena: Res<Arena>,
+    arena: Res<Pads>,
     mut follow: ResMut<Follow>,
     mut cameras: Query<&mut PanOrbitCamera>,
 ) {

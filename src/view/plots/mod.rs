@@ -68,7 +68,9 @@ fn trace(
     let t = clock.seconds();
     for (robot, m) in &robots {
         if let Some(card) = cards.robots.get_mut(&robot.slot) {
-            card.trace.push([t, f64::from(m.displacement_m)]);
+            // What the task scores: the robot's distance, or on the push arena its ball's.
+            let scored = m.ball.map_or(m.displacement_m, |b| b.displacement_m);
+            card.trace.push([t, f64::from(scored)]);
         }
     }
     for (hinge, control, link) in hinges.iter().filter(|(h, ..)| h.actuated) {

@@ -6,7 +6,7 @@
 //! those hinges sensed.
 
 use super::Plots;
-use crate::breeding::{Origin, SearchRecord, Session};
+use crate::breeding::{Origin, Performance, SearchRecord, Session};
 use crate::sim::breed::Current;
 use crate::view::cards::Cards;
 use crate::view::search::series;
@@ -45,7 +45,7 @@ fn lineage_points(session: &Session, cards: &Cards, trials: &Trials) -> Vec<Pick
                 t.ranking
                     .iter()
                     .find(|r| r.slot == picked)
-                    .map(|r| f64::from(r.run.displacement_m))
+                    .map(|r| f64::from(r.run.scored_m()))
             });
             Some(Picked {
                 generation: f64::from(n.generation),
@@ -136,7 +136,9 @@ fn marked_line(plot: &mut egui_plot::PlotUi, name: &str, values: Vec<[f64; 2]>) 
 }
 
 fn live(ui: &mut egui::Ui, cards: &Cards) {
-    ui.label("This generation: displacement of each robot's centre of mass since t = 5 s");
+    ui.label(
+        "This generation: displacement since t = 5 s of each robot's centre of mass (on push, of its ball)",
+    );
     Plot::new("live displacement")
         .height(PLOT_HEIGHT)
         .legend(Legend::default())

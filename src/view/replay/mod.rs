@@ -8,7 +8,7 @@ mod panel;
 
 use crate::breeding::Population;
 use crate::model::{ActionTable, BLOCK_EDGE_M, BodyPlan, Cell, Developed, Organism, Voxel};
-use crate::sim::arena::{Arena, Segment};
+use crate::sim::arena::{Pads, Segment};
 use crate::sim::assembly::grid_offset_m;
 use crate::sim::breed::Current;
 use crate::sim::clock::SimClock;
@@ -242,7 +242,7 @@ fn enter(
     mut commands: Commands,
     selection: Res<Selection>,
     population: Res<Current<Population>>,
-    arena: Res<Arena>,
+    arena: Res<Pads>,
     mut start: ResMut<ReplayStart>,
     mut live: LiveScene,
     mut next: ResMut<NextState<Mode>>,

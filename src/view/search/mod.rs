@@ -154,6 +154,10 @@ fn start(s: &mut Start, robot: usize) {
         s.status.fail(format!("there is no robot {}", robot + 1));
         return;
     };
+    if let Err(e) = s.searches.plan.validate_on(current.settings.task) {
+        s.status.fail(e.to_string());
+        return;
+    }
     let search = Search {
         settings: crate::breeding::Settings {
             seed: search::run_seed(current.seed, robot as u64),

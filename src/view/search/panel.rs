@@ -4,6 +4,7 @@
 
 use super::{RunningSearch, Searches};
 use crate::breeding::{CurvePoint, DROPS_RANGE, Fitness, POPULATION_RANGE};
+use crate::model::Task;
 use crate::view::actions::{SearchAction, UiAction};
 use bevy::prelude::*;
 use bevy_egui::egui;
@@ -21,10 +22,14 @@ pub fn search_row(
     ui: &mut egui::Ui,
     searches: &Searches,
     chosen: bool,
+    task: Task,
     actions: &mut MessageWriter<UiAction>,
 ) {
     let idle = searches.running.is_none();
     let mut plan = searches.plan;
+    if plan.validate_on(task).is_err() {
+        plan.fitness = Fitness::default_for(task);
+    }
     ui.horizontal(|ui| {
         let start = egui::Button::new("Evolve automatically (A)");
         if ui.add_enabled(chosen && idle, start).clicked() {
@@ -34,7 +39,7 @@ pub fn search_row(
             egui::ComboBox::from_id_salt("fitness")
                 .selected_text(plan.fitness.name())
                 .show_ui(ui, |ui| {
-                    for f in Fitness::ALL {
+                    for f in Fitness::for_task(task) {
                         ui.selectable_value(&mut plan.fitness, f, f.name());
                     }
                 });
@@ -51,7 +56,7 @@ pub fn search_row(
                 .range(SECONDS_SHOWN.0..=SECONDS_SHOWN.1)
                 .speed(1.0);
             ui.add(seconds.suffix(" s"));
-            if plan.fitness == Fitness::Distance {
+            if plan.fitness.is_run() {
                 let drops = egui::DragValue::new(&mut plan.drops).range(DROPS_RANGE.0..=DROPS_RANGE.1);
                 ui.add(drops.suffix(" drops")).on_hover_text(DROPS_HINT);
             }

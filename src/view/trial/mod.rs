@@ -114,9 +114,14 @@ fn collect(mut trials: ResMut<Trials>, mut status: ResMut<Status>) {
     };
     match running.handle.join() {
         Ok(result) => {
-            let winner = result.ranking.first().map_or(0, |r| r.slot + 1);
+            let first = result.ranking.first();
+            let winner = first.map_or(0, |r| r.slot + 1);
+            let went = match first.and_then(|r| r.run.ball_displacement_m) {
+                Some(_) => "pushed its ball farthest",
+                None => "went farthest",
+            };
             status.ok(format!(
-                "trial of generation {} done: robot {winner} went farthest",
+                "trial of generation {} done: robot {winner} {went}",
                 result.generation
             ));
             trials.by_node.insert(running.node, result.clone());

@@ -34,14 +34,21 @@ fn ranking_window(
     .open(&mut open)
     .default_width(300.0)
     .show(&ctx, |ui| {
-        ui.label("Displacement of the centre of mass since t = 5 s, farthest first");
+        let pushed = result
+            .ranking
+            .iter()
+            .any(|row| row.run.ball_displacement_m.is_some());
+        ui.label(match pushed {
+            true => "How far each robot pushed its ball since t = 5 s, farthest first",
+            false => "Displacement of the centre of mass since t = 5 s, farthest first",
+        });
         for (rank, row) in result.ranking.iter().enumerate() {
-            let text = format!(
-                "{}. robot {}: {:.1} cm",
-                rank + 1,
-                row.slot + 1,
-                100.0 * row.run.displacement_m
-            );
+            let moved = 100.0 * row.run.displacement_m;
+            let went = match row.run.ball_displacement_m {
+                Some(ball) => format!("ball {:.1} cm (itself {moved:.1} cm)", 100.0 * ball),
+                None => format!("{moved:.1} cm"),
+            };
+            let text = format!("{}. robot {}: {went}", rank + 1, row.slot + 1);
             ui.horizontal(|ui| {
                 let select = UiAction::View(ViewAction::Select(row.slot));
                 action_button(ui, live, &text, select, &mut actions);
