@@ -9,7 +9,7 @@ use crate::model::{
 };
 use crate::sim::arena::{DropSide, DropTurn, Robot};
 use crate::sim::controller::TickLog;
-use crate::sim::monitor::measured_robots;
+use crate::sim::monitor::{RobotMeasure, measured_robots};
 use crate::sim::physics::{SolverEffort, steps_in};
 use crate::sim::{Dropping, alone_app, run_steps};
 use bevy::prelude::{Entity, With};
@@ -116,45 +116,11 @@ impl ControlDocument {
             side,
         };
         let mut app = alone_app(settings, individual.clone(), dropping);
-        app.update();
-        let robot = app
-            .world_mut()
-            .query_filtered::<Entity, With<Robot>>()
-            .iter(app.world())
-            .next();
-        let wiring = Wiring::of(&individual.body_plan, individual.genome.growth());
-        let log = TickLog {
-            wiring,
-            ..TickLog::default()
-        };
-        if let Some(robot) = robot {
-            app.world_mut().entity_mut(robot).insert(log.clone());
-        }
-        run_steps(&mut app, model::SETTLE_STEPS + steps_in(seconds));
-        let ran = robot
-            .and_then(|r| app.world_mut().entity_mut(r).take::<TickLog>())
-            .unwrap_or(log);
+        let ran = run_logged(&mut app, individual, seconds);
         let ticks = ran.hinges.into_iter().collect();
         let grown = (&individual.genome, &individual.body_plan);
         let measured = measured_robots(app.world_mut());
-        let run = measured.first().map(|(_, m)| SimulatedRun {
-            drop: side,
-            distance_m: f64::from(m.displacement_m),
-            flagged: m.unstable() || m.joints_gave_way(),
-        });
-        let fitness = measured.first().map(|(_, m)| {
-            let scored = |metres: f32| {
-                if run.as_ref().is_some_and(|r| r.flagged) {
-                    0.0
-                } else {
-                    f64::from(metres)
-                }
-            };
-            DropFitness {
-                distance: scored(m.displacement_m),
-                push: m.ball.map(|b| scored(b.displacement_m)),
-            }
-        });
+        let (run, fitness) = measured.first().map(|(_, m)| scored(m, side)).unzip();
         ControlDocument {
             task: Some(task),
             run,
@@ -204,6 +170,43 @@ impl ControlDocument {
             hinges,
         }
     }
+}
+
+/// `app`'s robot run for 5 s and `seconds` more with a tick log on it: the log.
+fn run_logged(app: &mut bevy::app::App, individual: &Individual, seconds: f64) -> TickLog {
+    app.update();
+    let robot = app
+        .world_mut()
+        .query_filtered::<Entity, With<Robot>>()
+        .iter(app.world())
+        .next();
+    let log = TickLog {
+        wiring: Wiring::of(&individual.body_plan, individual.genome.growth()),
+        ..TickLog::default()
+    };
+    if let Some(robot) = robot {
+        app.world_mut().entity_mut(robot).insert(log.clone());
+    }
+    run_steps(app, model::SETTLE_STEPS + steps_in(seconds));
+    robot
+        .and_then(|r| app.world_mut().entity_mut(r).take::<TickLog>())
+        .unwrap_or(log)
+}
+
+/// How the drop landed `side` up went, and what `evolve` would score it (0 when flagged).
+fn scored(m: &RobotMeasure, side: DropSide) -> (SimulatedRun, DropFitness) {
+    let flagged = m.unstable() || m.joints_gave_way();
+    let score = |metres: f32| if flagged { 0.0 } else { f64::from(metres) };
+    let run = SimulatedRun {
+        drop: side,
+        distance_m: f64::from(m.displacement_m),
+        flagged,
+    };
+    let fitness = DropFitness {
+        distance: score(m.displacement_m),
+        push: m.ball.map(|b| score(b.displacement_m)),
+    };
+    (run, fitness)
 }
 
 fn senses_row(s: model::Senses) -> [f64; 4] {

@@ -175,6 +175,10 @@ fn link(
     handles: WorldHandles,
     mut commands: Commands,
 ) {
+    // Every frame runs this; only a new drop has robots to link.
+    if robots.is_empty() {
+        return;
+    }
     let (mut grounds_of, balls_of) = (handles.grounds(), handles.balls());
     for (entity, robot, solver, mut world_bodies, parts) in &mut robots {
         let Some(grounds) = grounds_of.remove(&entity) else {

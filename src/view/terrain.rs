@@ -2,13 +2,13 @@
 //! field, drawn within the robot's square of the floor (each arena reaches metres out, and
 //! nine side by side would overlap), and the push arena's ball wherever it rolls.
 
+use crate::export::palette::Palette;
 use crate::model;
 use crate::sim::arena::{Pads, Robot};
 use crate::sim::terrain::BallBody;
 use bevy::asset::RenderAssetUsages;
 use bevy::mesh::{Indices, PrimitiveTopology};
 use bevy::prelude::*;
-use bevy_rapier3d::prelude::Collider;
 
 /// Terrace colour at the start's height and at the top one, sRGB: they lighten as they rise.
 const LOW_SRGB: [f32; 3] = [0.52, 0.50, 0.46];
@@ -16,7 +16,43 @@ const HIGH_SRGB: [f32; 3] = [0.80, 0.74, 0.62];
 const BALL_SRGB: [f32; 3] = [0.86, 0.22, 0.26];
 
 pub(in crate::view) fn plugin(app: &mut App) {
-    app.add_observer(draw_arena).add_observer(draw_ball);
+    app.init_resource::<TerrainLook>()
+        .add_observer(draw_arena)
+        .add_observer(draw_ball);
+}
+
+/// The arenas' materials and the ball's mesh, made once: a material per terrace height (so
+/// they lighten as they rise), the field's, the ball's.
+#[derive(Resource)]
+struct TerrainLook {
+    terraces: Vec<Handle<StandardMaterial>>,
+    field: Handle<StandardMaterial>,
+    ball: (Handle<Mesh>, Handle<StandardMaterial>),
+}
+
+impl FromWorld for TerrainLook {
+    fn from_world(world: &mut World) -> Self {
+        let ball_mesh = world
+            .resource_mut::<Assets<Mesh>>()
+            .add(Sphere::new(model::BALL_RADIUS_M as f32));
+        let mut materials = world.resource_mut::<Assets<StandardMaterial>>();
+        let terraces = (1..=model::TERRACES)
+            .map(|k| materials.add(look(k as f32 / model::TERRACES as f32)))
+            .collect();
+        let [r, g, b] = BALL_SRGB;
+        TerrainLook {
+            terraces,
+            field: materials.add(look(0.4)),
+            ball: (
+                ball_mesh,
+                materials.add(StandardMaterial {
+                    base_color: Color::srgb(r, g, b),
+                    perceptual_roughness: 0.5,
+                    ..default()
+                }),
+            ),
+        }
+    }
 }
 
 /// An arena's square of floor around its pad: the half of the spacing each side.
@@ -51,8 +87,9 @@ fn draw_arena(
     add: On<Add, Robot>,
     robots: Query<&Robot>,
     pads: Res<Pads>,
+    look: Res<TerrainLook>,
+    palette: Res<Palette>,
     mut meshes: ResMut<Assets<Mesh>>,
-    mut materials: ResMut<Assets<StandardMaterial>>,
     mut commands: Commands,
 ) {
     let Ok(robot) = robots.get(add.entity) else {
@@ -64,26 +101,29 @@ fn draw_arena(
     };
     let cell = Cell::around(pad, pads.spacing);
     let mut parts: Vec<(Mesh3d, MeshMaterial3d<StandardMaterial>, Transform)> = Vec::new();
-    let cube = meshes.add(Cuboid::new(1.0, 1.0, 1.0));
     for c in &arena.cuboids {
         let half = Vec2::new(c.half_extents[0] as f32, c.half_extents[2] as f32);
         let Some((centre, half)) = cell.clip(Vec2::new(c.centre[0] as f32, c.centre[2] as f32), half) else {
             continue;
         };
         let top = (c.centre[1] + c.half_extents[1]) as f32;
-        let rise = top / (model::TERRACE_RISE_M * f64::from(model::TERRACES)) as f32;
-        let material = materials.add(look(rise));
+        // Terrace k stands k rises high.
+        let k = (f64::from(top) / model::TERRACE_RISE_M).round() as usize;
+        let material = look.terraces[k.clamp(1, look.terraces.len()) - 1].clone();
         let transform = Transform::from_xyz(centre.x, top / 2.0, centre.y).with_scale(Vec3::new(
             2.0 * half.x,
             top,
             2.0 * half.y,
         ));
-        parts.push((Mesh3d(cube.clone()), MeshMaterial3d(material), transform));
+        parts.push((Mesh3d(palette.cube.clone()), MeshMaterial3d(material), transform));
     }
     if let Some(field) = &arena.height_field {
         let mesh = meshes.add(field_mesh(field, cell));
-        let material = materials.add(look(0.4));
-        parts.push((Mesh3d(mesh), MeshMaterial3d(material), Transform::default()));
+        parts.push((
+            Mesh3d(mesh),
+            MeshMaterial3d(look.field.clone()),
+            Transform::default(),
+        ));
     }
     // What is drawn under the robot (terraces, field, ball) inherits its visibility.
     commands.entity(add.entity).insert(Visibility::default());
@@ -132,26 +172,11 @@ fn field_mesh(field: &model::HeightField, cell: Cell) -> Mesh {
 }
 
 /// The push arena's ball, a red sphere that rolls with its body.
-fn draw_ball(
-    add: On<Add, BallBody>,
-    balls: Query<&Collider>,
-    mut meshes: ResMut<Assets<Mesh>>,
-    mut materials: ResMut<Assets<StandardMaterial>>,
-    mut commands: Commands,
-) {
-    let radius = balls
-        .get(add.entity)
-        .ok()
-        .and_then(|c| c.as_ball().map(|b| b.radius()))
-        .unwrap_or(model::BALL_RADIUS_M as f32);
-    let [r, g, b] = BALL_SRGB;
+fn draw_ball(add: On<Add, BallBody>, look: Res<TerrainLook>, mut commands: Commands) {
+    let (mesh, material) = look.ball.clone();
     commands.entity(add.entity).insert((
-        Mesh3d(meshes.add(Sphere::new(radius))),
-        MeshMaterial3d(materials.add(StandardMaterial {
-            base_color: Color::srgb(r, g, b),
-            perceptual_roughness: 0.5,
-            ..default()
-        })),
+        Mesh3d(mesh),
+        MeshMaterial3d(material),
         Visibility::default(),
         Pickable::IGNORE,
     ));

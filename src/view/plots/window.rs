@@ -243,9 +243,7 @@ fn senses(ui: &mut egui::Ui, cards: &Cards, selected: Option<usize>) {
     if shown.iter().all(|(_, trace)| trace.senses.angle.is_empty()) {
         return;
     }
-    ui.label(
-        "What they sensed (SPEC 12), 0 to 1: angle (solid), touch (dotted), neighbours' signals (dashed)",
-    );
+    ui.label("What they sensed, 0 to 1: angle (solid), touch (dotted), neighbours' signals (dashed)");
     Plot::new("hinge senses")
         .height(PLOT_HEIGHT)
         .legend(Legend::default())
