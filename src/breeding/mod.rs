@@ -2,12 +2,14 @@
 //! lineage, the session's tree of generations, and the rules that pick a parent without a
 //! person.
 
+mod learning;
 mod pick;
 mod population;
 mod search;
 mod session;
 mod tree;
 
+pub use learning::{LEARN_EVALUATIONS_MAX, LearnPlan, LearnPlanError, LearnRecord};
 pub use pick::{Performance, Pick, farthest_first, pick};
 pub use population::{Outsider, Population, PopulationError, Settings, generation_seed};
 pub use search::{

@@ -3,8 +3,8 @@
 //! sim's `Breed` messages (`sim::breed`), so every change is announced.
 
 use crate::model::{
-    self, Compared, Controller, DevParams, Difference, DirectGenome, Encoding, GENERATION_SIZE, Genotype,
-    GrnGenome, Individual, MutationRate, Nursery, Task, Viability,
+    self, Compared, Controller, DevParams, Difference, DirectGenome, Encoding, GENERATION_SIZE, Gait,
+    Genotype, GrnGenome, Individual, MutationRate, Nursery, Task, Viability,
 };
 use serde::{Deserialize, Serialize};
 
@@ -106,6 +106,8 @@ pub struct Outsider {
     pub params: DevParams,
     pub controller: Controller,
     pub task: Task,
+    /// A gait learned for its body (SPEC 14), which drives it in its slot.
+    pub gait: Option<Gait>,
 }
 
 /// An outsider on disk: a GRN genome under `genome` as before SPEC 11, a direct one under
@@ -122,6 +124,8 @@ struct OutsiderRepr {
     controller: Controller,
     #[serde(default, skip_serializing_if = "Task::is_flat")]
     task: Task,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    gait: Option<Gait>,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -142,6 +146,7 @@ impl TryFrom<OutsiderRepr> for Outsider {
             params: r.params,
             controller: r.controller,
             task: r.task,
+            gait: r.gait,
         })
     }
 }
@@ -159,6 +164,7 @@ impl From<Outsider> for OutsiderRepr {
             params: o.params,
             controller: o.controller,
             task: o.task,
+            gait: o.gait,
         }
     }
 }
@@ -310,6 +316,7 @@ impl Population {
             params,
             controller: self.settings.controller,
             task: self.settings.task,
+            gait: None,
         };
         self.adopt_outsider(outsider);
     }
@@ -345,7 +352,7 @@ impl Population {
         let s = self.settings;
         let mut robots: Vec<Individual> = std::iter::once(&first)
             .chain(&others)
-            .map(|o| Individual::grow(o.genome.clone(), o.params))
+            .map(|o| Individual::grow(o.genome.clone(), o.params).with_gait(o.gait.clone()))
             .collect();
         // Slot 0 is the parent itself, so a mutant repeating it is "same body as its parent".
         let mut taken = model::Taken::with_parent(&robots[0].body_plan);
@@ -391,6 +398,20 @@ impl Population {
             });
             record.outsiders = 0;
         }
+        Ok(())
+    }
+
+    /// A new generation of the same nine, robot `slot` (0-based) now driven by `gait`: a
+    /// learning's result. Its mutants go back to the lineage's controller.
+    pub fn learned(&mut self, slot: usize, gait: Gait) -> Result<(), PopulationError> {
+        let robot = self
+            .robots
+            .get_mut(slot)
+            .ok_or(PopulationError::NoSuchRobot(slot))?;
+        robot.gait = Some(gait);
+        let seed = self.current().seed;
+        self.parent = None;
+        self.push_generation(seed, Some(slot), Some("learned gait".into()));
         Ok(())
     }
 

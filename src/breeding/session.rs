@@ -6,6 +6,7 @@
 //! fingerprint of each node's nine genomes proves the regrown ones bit-identical. The sim
 //! keeps the app's session and records every generation its `Breeder` makes.
 
+use super::learning::LearnRecord;
 use super::population::{Outsider, Population, Settings, SettingsError};
 use super::search::{PlanError, SearchRecord};
 use crate::model::{Controller, GENERATION_SIZE, Task};
@@ -27,6 +28,12 @@ pub enum Origin {
         from: usize,
         robot: Option<usize>,
         run: SearchRecord,
+    },
+    /// Node `from`'s nine again, robot `robot` (0-based) driven by the gait learned for it.
+    Learned {
+        from: usize,
+        robot: usize,
+        learning: LearnRecord,
     },
 }
 
@@ -51,9 +58,10 @@ impl Origin {
     pub fn made_from(&self) -> Option<usize> {
         match self {
             Origin::Random => None,
-            Origin::Evolved { from, .. } | Origin::Loaded { from, .. } | Origin::Searched { from, .. } => {
-                Some(*from)
-            }
+            Origin::Evolved { from, .. }
+            | Origin::Loaded { from, .. }
+            | Origin::Searched { from, .. }
+            | Origin::Learned { from, .. } => Some(*from),
         }
     }
 
@@ -62,7 +70,7 @@ impl Origin {
         match self {
             Origin::Loaded { genomes, .. } => genomes,
             Origin::Searched { run, .. } => &run.genomes,
-            Origin::Random | Origin::Evolved { .. } => &[],
+            Origin::Random | Origin::Evolved { .. } | Origin::Learned { .. } => &[],
         }
     }
 }
@@ -146,7 +154,8 @@ impl Session {
                 from,
                 robot: Some(robot),
                 ..
-            } => self.nodes[from].picked = Some(robot),
+            }
+            | Origin::Learned { from, robot, .. } => self.nodes[from].picked = Some(robot),
             _ => {}
         }
         self.visit(id);
@@ -229,6 +238,14 @@ impl Session {
         })
     }
 
+    /// Whether it holds a learned gait: a learning's generation, or a genome that carries one.
+    pub fn has_gait(&self) -> bool {
+        self.nodes.iter().any(|node| {
+            matches!(node.origin, Origin::Learned { .. })
+                || node.origin.outsiders().iter().any(|o| o.gait.is_some())
+        })
+    }
+
     /// Every node's parent comes before it, and `current` and every pick exist.
     pub fn check(&self) -> Result<(), SessionError> {
         if self.nodes.is_empty() {
@@ -245,9 +262,9 @@ impl Session {
                 return Err(SessionError::BadParent { node: id, from });
             }
             let evolved = match node.origin {
-                Origin::Evolved { robot, .. } => Some(robot),
+                Origin::Evolved { robot, .. } | Origin::Learned { robot, .. } => Some(robot),
                 Origin::Searched { robot, .. } => robot,
-                _ => None,
+                Origin::Random | Origin::Loaded { .. } => None,
             };
             if node
                 .picked
@@ -318,6 +335,12 @@ impl Session {
                 (Origin::Searched { robot, run, .. }, Some(mut p)) => {
                     p.settings = n.settings;
                     p.adopt_search(*robot, run.genomes.clone())
+                        .map_err(|_| SessionError::NoSuchRobot(id))?;
+                    p
+                }
+                (Origin::Learned { robot, learning, .. }, Some(mut p)) => {
+                    p.settings = n.settings;
+                    p.learned(*robot, learning.gait.clone())
                         .map_err(|_| SessionError::NoSuchRobot(id))?;
                     p
                 }

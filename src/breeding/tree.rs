@@ -52,6 +52,16 @@ pub fn row_text(session: &Session, node: usize) -> String {
             ),
             None => format!("automated run ({})", run.summary()),
         },
+        Origin::Learned {
+            from,
+            robot,
+            learning,
+        } => format!(
+            "gait learned for robot {} of gen {} ({})",
+            robot + 1,
+            session.nodes[*from].generation,
+            learning.summary()
+        ),
     };
     let picked = match n.picked {
         Some(k) => format!(

@@ -1,7 +1,7 @@
 //! The command line's arguments as clap parses them: each command's own, and the groups
 //! several commands share (development parameters, mutation rate, viability, output file).
 
-use crate::breeding::{Pick, SearchPlan};
+use crate::breeding::{LearnPlan, Pick, SearchPlan};
 use crate::files::SAVED_GENOMES_DIR;
 use crate::model::{
     Controller, DEFAULT_RATE, DevParams, Encoding, MutationRate, ParamsError, RateError, Task, Viability,
@@ -264,6 +264,15 @@ pub struct GuiArgs {
     /// vertical, every second one solved twice as hard, the smallest scored.
     #[arg(long, default_value_t = SearchPlan::default().drops, value_parser = clap::value_parser!(u32).range(1..=16))]
     pub auto_drops: u32,
+    /// Learn a gait (W): gaits tried (rounded up to whole generations of CMA-ES).
+    #[arg(long, default_value_t = LearnPlan::default().evaluations, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    pub learn_tries: u64,
+    /// Learn a gait (W): simulated seconds per try.
+    #[arg(long, default_value_t = LearnPlan::default().seconds, value_parser = parse_evaluation_seconds)]
+    pub learn_seconds: f64,
+    /// Learn a gait (W): drops each try is scored on.
+    #[arg(long, default_value_t = LearnPlan::default().drops, value_parser = clap::value_parser!(u32).range(1..=16))]
+    pub learn_drops: u32,
 }
 
 #[derive(Args, Debug)]
@@ -320,6 +329,38 @@ pub struct EvolveArgs {
     pub viability: ViabilityArgs,
     #[command(flatten)]
     pub dev: DevArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct LearnArgs {
+    /// A genome file, or with --robot a session file.
+    pub file: PathBuf,
+    /// Learn for robot K (from 1) of generation G of the session FILE.
+    #[arg(long, value_name = "G.K")]
+    pub robot: Option<RobotAddress>,
+    /// The generation's node when generation G is in several branches (the tree's numbers).
+    #[arg(long, requires = "robot")]
+    pub node: Option<usize>,
+    /// Gaits tried in all (rounded up to whole generations of CMA-ES).
+    #[arg(long, default_value_t = LearnPlan::default().evaluations, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    pub evaluations: u64,
+    /// Simulated seconds per try (5 s settling, then the gait: more than 5).
+    #[arg(long, default_value_t = LearnPlan::default().seconds, value_parser = parse_evaluation_seconds)]
+    pub seconds: f64,
+    /// Drops each try is scored on, as `evolve --drops`: the smallest distance counts.
+    #[arg(long, default_value_t = LearnPlan::default().drops, value_parser = clap::value_parser!(u32).range(1..=16))]
+    pub drops: u32,
+    #[command(flatten)]
+    pub task: TaskArgs,
+    /// Seed of the learning's draws.
+    #[arg(long, default_value_t = LearnPlan::default().seed)]
+    pub seed: u64,
+    /// Threads the tries run on (default: every core); the results are the same.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=256))]
+    pub threads: Option<u64>,
+    /// Folder of the learning (default saved_genomes/learn-<UTC timestamp>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]

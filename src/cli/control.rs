@@ -13,13 +13,12 @@ use std::io::Write;
 pub fn control(args: &ControlCommandArgs, out: &mut impl Write) -> Result<(), CliError> {
     let saved = files::load(&args.genome)?;
     let controller = args.controller.unwrap_or(saved.controller);
+    let robot = Individual::grow(saved.genome.clone(), saved.params()).with_gait(saved.gait.clone());
     let document = if args.sim {
-        let robot = Individual::grow(saved.genome.clone(), saved.params());
         let task = args.task.or_file(Some(saved.task));
         ControlDocument::simulated(controller, task, &robot, args.seconds, args.drop)
     } else {
-        let (grown, plan) = saved.genome.grow(saved.params());
-        ControlDocument::of(controller, &grown, &plan, args.seconds)
+        ControlDocument::of(controller, &robot, args.seconds)
     };
     if args.json {
         out.write_all(to_text(&document, Format::Json).as_bytes())?;

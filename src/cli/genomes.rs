@@ -68,7 +68,7 @@ pub fn convert(args: &ConvertArgs) -> Result<(), CliError> {
     let format = Format::from_path(output).ok_or_else(|| CliError::NoFormat(output.display().to_string()))?;
     let mut saved = files::load(&args.input)?;
     // The copy is written in today's format; the file read is left as it is.
-    saved.format_version = files::written_version(saved.controller, saved.task);
+    saved.format_version = files::written_version(saved.written());
     let written = files::save_new(output, &saved, format)?;
     note_written(output, &written);
     Ok(())

@@ -7,6 +7,7 @@ pub mod control;
 pub mod export;
 pub mod genomes;
 pub mod headless;
+mod learn;
 pub mod population;
 mod progress;
 pub mod search;
@@ -84,6 +85,10 @@ pub enum Command {
     /// evaluation the robot alone in its world, on every core; one folder per run with its
     /// curve (evolution.csv), its best genome and a session of its best nine bodies.
     Evolve(EvolveArgs),
+    /// Learn a gait for one body with CMA-ES: a period and an amplitude and phase per
+    /// actuated hinge, tried in the robot's own world; writes learned.ron (the genome with its
+    /// gait) and learning.csv, and resumes where it was stopped.
+    Learn(LearnArgs),
     /// Two folders of runs compared at checkpoints of evaluations: medians, quartiles, the
     /// Mann-Whitney U test and the Vargha-Delaney A12.
     Compare(CompareArgs),
@@ -140,6 +145,16 @@ pub enum CliError {
         done: Option<u32>,
         folder: String,
     },
+    #[error("{}", learning_interrupted(.done, .folder))]
+    LearningInterrupted {
+        /// CMA-ES generations whose state was written.
+        done: usize,
+        folder: String,
+    },
+    #[error(transparent)]
+    Learn(#[from] crate::breeding::LearnPlanError),
+    #[error(transparent)]
+    LearnFolder(#[from] crate::runs::learn_folder::LearnFolderError),
     #[error("writing output: {0}")]
     Io(#[from] io::Error),
 }
@@ -155,17 +170,26 @@ fn interrupted(run: &u64, done: &Option<u32>, folder: &str) -> String {
     }
 }
 
+fn learning_interrupted(done: &usize, folder: &str) -> String {
+    match done {
+        0 => "interrupted: the learning stopped before its first generation was done; the same command starts it again".into(),
+        g => format!(
+            "interrupted: the learning stopped; its state after generation {g} is in {folder}: give the same command again to resume it"
+        ),
+    }
+}
+
 /// Runs the command line; the binary's `main` is just this.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     // The window keeps Bevy's own Ctrl-C handler; a process has one.
-    if matches!(cli.command, Some(Command::Evolve(_))) {
+    if matches!(cli.command, Some(Command::Evolve(_) | Command::Learn(_))) {
         progress::stop_on_signals();
     }
     let mut out = io::stdout().lock();
     match run(cli, &mut out) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e @ CliError::Interrupted { .. }) => {
+        Err(e @ (CliError::Interrupted { .. } | CliError::LearningInterrupted { .. })) => {
             let _ = writeln!(io::stderr(), "watchmaker: {e}");
             // The shell's code for a process ended by SIGINT.
             ExitCode::from(130)
@@ -204,6 +228,7 @@ pub fn run(cli: Cli, out: &mut impl Write) -> Result<(), CliError> {
         Command::Arena(args) => control::arena(&args, out),
         Command::Evolve(args) => search::evolve(&args, out),
         Command::Compare(args) => search::compare(&args, out),
+        Command::Learn(args) => learn::learn(&args, out),
         Command::Session(args) => sessions::session(&args, out),
     }
 }
@@ -233,6 +258,12 @@ fn gui(args: GuiArgs, out: &mut impl Write) -> Result<(), CliError> {
                 .auto_fitness
                 .unwrap_or(crate::breeding::Fitness::default_for(task)),
             drops: args.auto_drops,
+        },
+        learn_plan: crate::breeding::LearnPlan {
+            evaluations: args.learn_tries,
+            seconds: args.learn_seconds,
+            drops: args.learn_drops,
+            ..crate::breeding::LearnPlan::default()
         },
     };
     Ok(crate::view::run(request.check()?)?)

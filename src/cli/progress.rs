@@ -62,17 +62,26 @@ pub struct Progress {
 
 impl Progress {
     pub fn new(total: u64, json: bool) -> Progress {
+        let template = "run {msg} [{wide_bar}] {pos}/{len} evaluations, {per_sec}, {eta} left (all runs)";
+        Progress::with_template(total, json, template)
+    }
+
+    /// A learning's bar: its tries, their rate and the time left.
+    pub fn learning(total: u64) -> Progress {
+        let template = "learning [{wide_bar}] {pos}/{len} tries, {per_sec}, {eta} left";
+        Progress::with_template(total, false, template)
+    }
+
+    fn with_template(total: u64, json: bool, template: &str) -> Progress {
         let bar = if json {
             ProgressBar::hidden()
         } else {
             ProgressBar::new(total)
         };
         bar.set_style(
-            ProgressStyle::with_template(
-                "run {msg} [{wide_bar}] {pos}/{len} evaluations, {per_sec}, {eta} left (all runs)",
-            )
-            .expect("a valid template")
-            .progress_chars("=> "),
+            ProgressStyle::with_template(template)
+                .expect("a valid template")
+                .progress_chars("=> "),
         );
         Progress {
             bar,

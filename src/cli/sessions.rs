@@ -5,7 +5,7 @@
 
 use super::args::{RobotAddress, SessionArgs};
 use super::{CliError, note_written};
-use crate::breeding::{Origin, Session, row_text, rows};
+use crate::breeding::{LearnRecord, Origin, Session, row_text, rows};
 use crate::files::{self, Format, SAVED_GENOMES_DIR, saved_genomes, to_text};
 use crate::model::Task;
 use serde::Serialize;
@@ -36,6 +36,16 @@ struct NodeDocument {
     picked: Option<usize>,
     sizes: Vec<usize>,
     run: Option<RunDocument>,
+    /// A learning's generation: the robot (from 1), the plan, the gait and its distances.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    learned: Option<LearnDocument>,
+}
+
+#[derive(Serialize)]
+struct LearnDocument {
+    robot: usize,
+    #[serde(flatten)]
+    record: LearnRecord,
 }
 
 /// An automated run recorded in a node.
@@ -95,7 +105,14 @@ fn node_document(session: &Session, node: usize, depth: usize) -> NodeDocument {
             evaluations: run.curve.last().map_or(0, |p| p.evaluations),
             best: run.best(),
         }),
-        Origin::Random | Origin::Evolved { .. } | Origin::Loaded { .. } => None,
+        Origin::Random | Origin::Evolved { .. } | Origin::Loaded { .. } | Origin::Learned { .. } => None,
+    };
+    let learned = match &n.origin {
+        Origin::Learned { robot, learning, .. } => Some(LearnDocument {
+            robot: robot + 1,
+            record: learning.clone(),
+        }),
+        Origin::Random | Origin::Evolved { .. } | Origin::Loaded { .. } | Origin::Searched { .. } => None,
     };
     NodeDocument {
         node,
@@ -107,6 +124,7 @@ fn node_document(session: &Session, node: usize, depth: usize) -> NodeDocument {
         picked: n.picked.map(|k| k + 1),
         sizes: n.sizes.clone(),
         run,
+        learned,
     }
 }
 
@@ -126,7 +144,7 @@ fn export(
 }
 
 /// The node of generation `generation`: the one given, or the only one.
-fn node_of(session: &Session, generation: u32, node: Option<usize>) -> Result<usize, CliError> {
+pub(super) fn node_of(session: &Session, generation: u32, node: Option<usize>) -> Result<usize, CliError> {
     let of_generation: Vec<usize> = (0..session.nodes.len())
         .filter(|&n| session.nodes[n].generation == generation)
         .collect();

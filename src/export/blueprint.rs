@@ -2,8 +2,8 @@
 //! tables, the parts list, an order to latch the blocks in, and what drives the hinges.
 
 use crate::model::{
-    BlockKind, BodyPlan, Controller, HINGE_MASS_KG, HingeDrive, MOTOR_MASS_KG, NOOP_MASS_KG, Segmentation,
-    Task, Voxel, axis_of, face_neighbours,
+    BlockKind, BodyPlan, Controller, Gait, HINGE_MASS_KG, HingeDrive, MOTOR_MASS_KG, NOOP_MASS_KG,
+    Segmentation, Task, Voxel, axis_of, face_neighbours,
 };
 use serde::Serialize;
 use std::collections::BTreeSet;
@@ -111,6 +111,10 @@ pub struct Blueprint {
     /// Whether that program reads the body (Sensing: angles, touch, neighbours), so no table
     /// of targets can stand for it.
     pub program_depends_on_body: bool,
+    /// A gait learned for this body, which drives it instead of the controller: its period
+    /// here, its amplitudes and phases in the hinge rows.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gait: Option<Gait>,
     pub blocks: Vec<BlockRow>,
     pub hinges: Vec<HingeRow>,
     pub latches: Vec<LatchRow>,
@@ -129,6 +133,7 @@ impl Blueprint {
             controller: Controller::Oscillator,
             task: Task::Flat,
             program_depends_on_body: false,
+            gait: None,
             blocks: blocks(plan),
             hinges: hinges(plan),
             parts: parts(plan, latches.len()),
@@ -146,9 +151,14 @@ impl Blueprint {
         self.controller = controller;
         self.program_depends_on_body = reads_body(controller);
         for (row, drive) in self.hinges.iter_mut().zip(drives) {
-            if let HingeDrive::Sine(s) = drive {
-                row.amplitude_rad = Some(s.amplitude_rad);
-                row.phase_rad = Some(s.phase_rad);
+            let wave = match drive {
+                HingeDrive::Sine(s) => Some((s.amplitude_rad, s.phase_rad)),
+                HingeDrive::Gait(w) => Some((w.amplitude_rad, w.phase_rad)),
+                HingeDrive::Oscillator { .. } | HingeDrive::Grn(_) | HingeDrive::Sensing(_) => None,
+            };
+            if let Some((amplitude, phase)) = wave {
+                row.amplitude_rad = Some(amplitude);
+                row.phase_rad = Some(phase);
             }
         }
         self
@@ -156,6 +166,16 @@ impl Blueprint {
 }
 
 impl Blueprint {
+    /// The blueprint of a robot driven by `gait`, when it has one (its hinge rows come from
+    /// [`Blueprint::driven_by`] with the gait's drives).
+    pub fn with_gait(self, gait: Option<Gait>) -> Blueprint {
+        Blueprint {
+            program_depends_on_body: self.program_depends_on_body && gait.is_none(),
+            gait,
+            ..self
+        }
+    }
+
     /// The blueprint of a robot bred on `task`.
     pub fn on(self, task: Task) -> Blueprint {
         Blueprint { task, ..self }

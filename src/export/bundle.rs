@@ -119,9 +119,13 @@ pub fn write_bundle(
     saved: &SavedGenome,
     (grown, plan): (&Developed, &BodyPlan),
 ) -> Result<Vec<PathBuf>, ExportError> {
-    let drives = || grown.drives(saved.controller, plan);
+    let drives = || match &saved.gait {
+        Some(gait) => HingeDrive::of_gait(gait, plan.motors_per_hinge().len()),
+        None => grown.drives(saved.controller, plan),
+    };
     let b = Blueprint::of(plan)
         .driven_by(saved.controller, &drives())
+        .with_gait(saved.gait.clone())
         .on(saved.task);
     let glb = mesh::glb(plan).map_err(|source| ExportError::Mesh {
         path: folder.join(format!("{name}.glb")).display().to_string(),
@@ -149,8 +153,10 @@ pub fn write_bundle(
         (format!("{name}.stl"), mesh::stl(plan)),
         (mjcf_file(name), mjcf_text(name, plan)),
     ];
-    // The sinusoids are in the hinge rows; Sensing's targets exist only in a run.
-    if saved.controller != Controller::Sine && !blueprint::reads_body(saved.controller) {
+    // The 6 s sinusoids are in the hinge rows; a learned gait has its own period, so its
+    // targets are tabled; Sensing's targets exist only in a run.
+    let tabled = saved.controller != Controller::Sine && !blueprint::reads_body(saved.controller);
+    if tabled || saved.gait.is_some() {
         files.push((format!("{name}-targets.csv"), targets_csv(plan, drives())));
     }
     files

@@ -5,7 +5,7 @@
 use super::disk::{FileError, write_new};
 use super::text::{Format, Names, ParseError, Peek, Versions, load_with, parse, peek, to_text};
 use crate::model::{
-    Block, BlockCounts, BodyPlan, Controller, DevParams, Developed, DirectGenome, Encoding, Genotype,
+    Block, BlockCounts, BodyPlan, Controller, DevParams, Developed, DirectGenome, Encoding, Gait, Genotype,
     GrnGenome, GrowthStep, Morphology, Task, default_max_modules,
 };
 use serde::{Deserialize, Serialize};
@@ -14,26 +14,36 @@ use std::path::{Path, PathBuf};
 /// The newest version of the genome format this app reads. Version 2 added the controller
 /// (a version-1 file means the oscillator), version 3 the encoding and the module limit (a
 /// file without them holds a GRN genome), version 4 the Sensing controller, version 5 the
-/// task: a genome is written at 5 when its task is not flat, else at 4 when it names Sensing,
-/// at 3 otherwise.
-pub const FORMAT_VERSION: u32 = VERSIONS.tasks;
+/// task, version 6 a learned gait: a genome is written at 6 when it carries a gait, else at 5
+/// when its task is not flat, else at 4 when it names Sensing, at 3 otherwise.
+pub const FORMAT_VERSION: u32 = VERSIONS.gaits;
 
 const VERSIONS: Versions = Versions {
     before_sensing: 3,
     sensing: 4,
     tasks: 5,
+    gaits: 6,
 };
 
-fn names(controller: Controller, task: Task) -> Names<std::iter::Once<Controller>, std::iter::Once<Task>> {
+/// What decides a genome file's version.
+#[derive(Clone, Copy, Debug)]
+pub struct Written {
+    pub controller: Controller,
+    pub task: Task,
+    pub gait: bool,
+}
+
+fn names(w: Written) -> Names<std::iter::Once<Controller>, std::iter::Once<Task>> {
     Names {
-        controllers: std::iter::once(controller),
-        tasks: std::iter::once(task),
+        controllers: std::iter::once(w.controller),
+        tasks: std::iter::once(w.task),
+        gait: w.gait,
     }
 }
 
-/// The version a genome of `controller` bred on `task` is written at.
-pub fn written_version(controller: Controller, task: Task) -> u32 {
-    VERSIONS.written(names(controller, task))
+/// The version a genome file holding `written` is written at.
+pub fn written_version(written: Written) -> u32 {
+    VERSIONS.written(names(written))
 }
 
 /// Where a genome came from, so a lineage can be traced and replayed.
@@ -58,6 +68,9 @@ pub struct Provenance {
     /// Draws the viability filter needed for this genome.
     #[serde(default)]
     pub draws: Option<u32>,
+    /// How its gait was learned, when it carries one (SPEC 14).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub learned: Option<String>,
 }
 
 impl Provenance {
@@ -83,6 +96,8 @@ pub struct SavedGenome {
     pub task: Task,
     pub provenance: Provenance,
     pub genome: Genotype,
+    /// A gait learned for its body (SPEC 14); absent before version 6.
+    pub gait: Option<Gait>,
 }
 
 /// A genome file's fields, `genome` being a GRN genome or a direct one.
@@ -102,6 +117,8 @@ struct GenomeFile<G> {
     task: Task,
     provenance: Provenance,
     genome: G,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    gait: Option<Gait>,
 }
 
 impl<G> GenomeFile<G> {
@@ -118,6 +135,7 @@ impl<G> GenomeFile<G> {
             task: self.task,
             provenance: self.provenance,
             genome,
+            gait: self.gait,
         }
     }
 }
@@ -135,7 +153,11 @@ impl SavedGenome {
     pub fn new(genome: Genotype, params: DevParams, controller: Controller, provenance: Provenance) -> Self {
         let controller = genome.controller(controller);
         SavedGenome {
-            format_version: written_version(controller, Task::Flat),
+            format_version: written_version(Written {
+                controller,
+                task: Task::Flat,
+                gait: false,
+            }),
             max_steps: params.max_steps,
             max_stem_cells: params.max_stem_cells,
             max_modules: params.max_modules,
@@ -143,14 +165,31 @@ impl SavedGenome {
             task: Task::Flat,
             provenance,
             genome,
+            gait: None,
         }
     }
 
     /// The same genome, bred on `task` (its version follows).
     pub fn on(mut self, task: Task) -> Self {
         self.task = task;
-        self.format_version = written_version(self.controller, task);
+        self.format_version = written_version(self.written());
         self
+    }
+
+    /// The same genome driven by `gait` (its version follows).
+    pub fn with_gait(mut self, gait: Option<Gait>) -> Self {
+        self.gait = gait;
+        self.format_version = written_version(self.written());
+        self
+    }
+
+    /// What decides its version.
+    pub fn written(&self) -> Written {
+        Written {
+            controller: self.controller,
+            task: self.task,
+            gait: self.gait.is_some(),
+        }
     }
 
     fn file<'a, G>(&'a self, genome: &'a G) -> GenomeFile<&'a G> {
@@ -164,6 +203,7 @@ impl SavedGenome {
             task: self.task,
             provenance: self.provenance.clone(),
             genome,
+            gait: self.gait.clone(),
         }
     }
 
@@ -258,9 +298,12 @@ pub fn parse_genome(text: &str, format: Format) -> Result<SavedGenome, ParseErro
     if saved.format_version == 0 {
         return Err(ParseError::VersionZero);
     }
-    VERSIONS.check(saved.format_version, names(saved.controller, saved.task))?;
+    VERSIONS.check(saved.format_version, names(saved.written()))?;
     // The one place development parameters from outside are checked.
     saved.params().validate()?;
+    if let Some(gait) = &saved.gait {
+        gait.validate(saved.body_plan().motors_per_hinge().len())?;
+    }
     Ok(saved)
 }
 
@@ -358,6 +401,36 @@ mod tests {
         let unknown = to_text(&saved(4).on(Task::Steps), Format::Ron).replacen("\"steps\"", "\"stairs\"", 1);
         let error = parse_genome(&unknown, Format::Ron).unwrap_err().to_string();
         assert!(error.contains("unknown task \"stairs\""), "{error}");
+    }
+
+    #[test]
+    fn a_genome_with_a_gait_is_written_at_version_6_and_refused_below_it_or_out_of_range() {
+        let hinges = |s: &SavedGenome| s.body_plan().motors_per_hinge().len();
+        let plain = (1..).map(saved).find(|s| hinges(s) > 0).unwrap();
+        let hinges = hinges(&plain);
+        let gait = crate::model::Gait::start(&[0]);
+        let with = plain.clone().on(Task::Steps).with_gait(Some(gait.clone()));
+        let text = to_text(&with, Format::Ron);
+        assert!(text.contains("format_version: 6") && text.contains("period_s: 6.0"));
+        let back = parse_genome(&text, Format::Ron).unwrap();
+        assert_eq!((back.gait.as_ref(), back.task), (Some(&gait), Task::Steps));
+        assert_eq!(
+            parse_genome(&to_text(&with, Format::Json), Format::Json).unwrap(),
+            back
+        );
+        assert!(
+            !to_text(&plain, Format::Ron).contains("gait"),
+            "no gait, no field"
+        );
+        let older = text.replacen("format_version: 6", "format_version: 5", 1);
+        let e = parse_genome(&older, Format::Ron).unwrap_err().to_string();
+        assert_eq!(e, "a learned gait needs format_version 6, and this file says 5");
+        let slow = text.replacen("period_s: 6.0", "period_s: 30.0", 1);
+        let e = parse_genome(&slow, Format::Ron).unwrap_err().to_string();
+        assert!(e.contains("period must be 1..=12 s, not 30"), "{e}");
+        let beyond = text.replacen("hinge: 0,", &format!("hinge: {hinges},"), 1);
+        let e = parse_genome(&beyond, Format::Ron).unwrap_err().to_string();
+        assert!(e.contains(&format!("names hinge {hinges}")), "{e}");
     }
 
     #[test]
@@ -475,9 +548,9 @@ mod tests {
         vec![
             (good[..good.len() / 2].to_string(), Format::Ron, "line "),
             (
-                swap_first(&good, "format_version: 3", "format_version: 6"),
+                swap_first(&good, "format_version: 3", "format_version: 7"),
                 Format::Ron,
-                "format_version 6 is newer",
+                "format_version 7 is newer",
             ),
             (
                 swap_first(&good, "controller: Oscillator", "controller: Sensing"),

@@ -14,7 +14,8 @@ pub use disk::{
     write_new, write_replacing,
 };
 pub use genome_file::{
-    Development, FORMAT_VERSION, Provenance, SavedGenome, load, parse_genome, save_new, written_version,
+    Development, FORMAT_VERSION, Provenance, SavedGenome, Written, load, parse_genome, save_new,
+    written_version,
 };
 pub use saved_genomes::SAVED_GENOMES_DIR;
 pub use session_file::{SESSION_FORMAT_VERSION, load_session, parse_session, save_new_session, save_session};

@@ -59,7 +59,8 @@ pub fn saved_genome(population: &Population, slot: usize) -> Option<SavedGenome>
             record.settings.controller,
             provenance,
         )
-        .on(record.settings.task),
+        .on(record.settings.task)
+        .with_gait(robot.gait.clone()),
     )
 }
 
@@ -139,6 +140,7 @@ pub fn outsider(saved: SavedGenome, path: &Path) -> Outsider {
         controller: saved.controller,
         task: saved.task,
         genome: saved.genome,
+        gait: saved.gait,
         source: file_name(path),
     }
 }

@@ -11,20 +11,23 @@ use std::path::{Path, PathBuf};
 /// The newest version of the session format this app reads. Version 2 added the controller
 /// and the moving-hinge minimum to the settings (a version-1 file means the oscillator and a
 /// minimum of 1); version 3 the generations of automated runs; version 4 the Sensing
-/// controller; version 5 the tasks. A session is written at 5 when it names a task other
-/// than flat, else at 4 when it names Sensing, at 3 otherwise.
-pub const SESSION_FORMAT_VERSION: u32 = VERSIONS.tasks;
+/// controller; version 5 the tasks; version 6 learned gaits. A session is written at 6 when
+/// it holds a gait, else at 5 when it names a task other than flat, else at 4 when it names
+/// Sensing, at 3 otherwise.
+pub const SESSION_FORMAT_VERSION: u32 = VERSIONS.gaits;
 
 const VERSIONS: Versions = Versions {
     before_sensing: 3,
     sensing: 4,
     tasks: 5,
+    gaits: 6,
 };
 
 fn names(session: &Session) -> Names<impl Iterator<Item = Controller> + '_, impl Iterator<Item = Task> + '_> {
     Names {
         controllers: session.controllers(),
         tasks: session.tasks(),
+        gait: session.has_gait(),
     }
 }
 

@@ -53,11 +53,15 @@ pub enum ParseError {
     },
     #[error("the {task} task needs format_version {needs}, and this file says {found}")]
     OlderThanTask { task: Task, found: u32, needs: u32 },
+    #[error("a learned gait needs format_version {needs}, and this file says {found}")]
+    OlderThanGait { found: u32, needs: u32 },
     /// A syntax or value error, located by line and column (RON) or field path (JSON).
     #[error("{0}")]
     Invalid(String),
     #[error(transparent)]
     Params(#[from] ParamsError),
+    #[error(transparent)]
+    Gait(#[from] crate::model::GaitError),
     #[error(transparent)]
     Session(#[from] SessionError),
 }
@@ -70,12 +74,15 @@ pub(super) struct Versions {
     pub before_sensing: u32,
     pub sensing: u32,
     pub tasks: u32,
+    pub gaits: u32,
 }
 
-/// What a document names that decides its version: its controllers and its tasks.
+/// What a document names that decides its version: its controllers, its tasks and whether
+/// it holds a learned gait.
 pub(super) struct Names<C, T> {
     pub controllers: C,
     pub tasks: T,
+    pub gait: bool,
 }
 
 impl<C: Iterator<Item = Controller>, T: Iterator<Item = Task>> Names<C, T> {
@@ -95,7 +102,9 @@ impl Versions {
         C: Iterator<Item = Controller>,
         T: Iterator<Item = Task>,
     {
-        if names.task_other_than_flat().is_some() {
+        if names.gait {
+            self.gaits
+        } else if names.task_other_than_flat().is_some() {
             self.tasks
         } else if names.sensing() {
             self.sensing
@@ -115,6 +124,12 @@ impl Versions {
                 controller: Controller::Sensing,
                 found,
                 needs: self.sensing,
+            });
+        }
+        if found < self.gaits && names.gait {
+            return Err(ParseError::OlderThanGait {
+                found,
+                needs: self.gaits,
             });
         }
         match names.task_other_than_flat() {

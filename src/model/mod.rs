@@ -6,10 +6,11 @@
 //! of); the two encodings side by side, `grn` (the paper's) and `direct` (SPEC 11's), neither
 //! importing the other; `control` (what drives grown hinges); then `genotype`, which joins
 //! the encodings, `difference` and `viability` (the nursery that draws a generation); `task`, the ground a
-//! robot is dropped on, stands apart. Every
+//! robot is dropped on, and `cmaes`, the learning of SPEC 14, stand apart. Every
 //! name other layers use is re-exported here, so their paths survive moves inside.
 
 mod body;
+mod cmaes;
 mod control;
 mod difference;
 mod direct;
@@ -23,6 +24,7 @@ mod timing;
 mod viability;
 
 pub use body::*;
+pub use cmaes::{CmaError, CmaEs, CmaState, Samples, Strategy};
 pub use control::*;
 pub use difference::{Compared, Difference, GenotypeDiff};
 pub use direct::*;

@@ -5,7 +5,7 @@
 //! shift another's draws (though they decide which bodies a later slot must differ from).
 
 use super::body::BodyPlan;
-use super::control::{Controller, HingeDrive, moving};
+use super::control::{Controller, Gait, HingeDrive, moving};
 use super::genotype::{Developed, Encoding, Genotype};
 use super::params::{DevParams, MutationRate};
 use super::rng::slot_rng;
@@ -161,6 +161,9 @@ pub struct Individual {
     pub viable: bool,
     /// Set when the draw that was kept has the body of its parent or of an earlier robot.
     pub same_body_as: Option<SameBodyAs>,
+    /// A gait learned for this body (SPEC 14): it drives the hinges whatever the lineage's
+    /// controller. Mutants are drawn from the genome alone, so they have none.
+    pub gait: Option<Gait>,
 }
 
 /// Whose body plan a robot repeats.
@@ -181,14 +184,32 @@ impl Individual {
             draws: 1,
             viable: true,
             same_body_as: None,
+            gait: None,
         }
+    }
+
+    /// The same robot driven by `gait`.
+    pub fn with_gait(self, gait: Option<Gait>) -> Self {
+        Individual { gait, ..self }
+    }
+
+    /// Its actuated hinges (those a motor touches), by number in birth order: the hinges a
+    /// gait drives.
+    pub fn actuated(&self) -> Vec<usize> {
+        let motors = self.body_plan.motors_per_hinge();
+        motors
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| **m > 0)
+            .map(|(h, _)| h)
+            .collect()
     }
 
     /// Actuated hinges whose target moves under `controller` (SPEC 9.2); under the oscillator
     /// every actuated hinge moves.
     pub fn moving_hinges(&self, controller: Controller) -> usize {
         let actuated = self.body_plan.motors_per_hinge().into_iter().map(|m| m > 0);
-        if self.genome.controller(controller) == Controller::Oscillator {
+        if self.gait.is_none() && self.genome.controller(controller) == Controller::Oscillator {
             return actuated.filter(|&a| a).count();
         }
         actuated
@@ -197,9 +218,13 @@ impl Individual {
             .count()
     }
 
-    /// The drive of each of its hinges (body-plan order) when `controller` is chosen.
+    /// The drive of each of its hinges (body-plan order) when `controller` is chosen: its
+    /// gait's, if it has one.
     pub fn drives(&self, controller: Controller) -> Vec<HingeDrive> {
-        self.genome.drives(controller, &self.body_plan)
+        match &self.gait {
+            Some(gait) => HingeDrive::of_gait(gait, self.body_plan.motors_per_hinge().len()),
+            None => self.genome.drives(controller, &self.body_plan),
+        }
     }
 }
 

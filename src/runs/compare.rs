@@ -58,7 +58,8 @@ pub fn fitness_of(dir: &Path) -> Option<crate::breeding::Fitness> {
         crate::breeding::Origin::Searched { run, .. } => Some(run.plan.fitness),
         crate::breeding::Origin::Random
         | crate::breeding::Origin::Evolved { .. }
-        | crate::breeding::Origin::Loaded { .. } => None,
+        | crate::breeding::Origin::Loaded { .. }
+        | crate::breeding::Origin::Learned { .. } => None,
     })
 }
 

@@ -4,9 +4,7 @@
 //! it. What `control` prints and what an export gives a builder to program.
 
 use crate::breeding::Settings;
-use crate::model::{
-    self, BodyPlan, Controller, Developed, Individual, TICK_HZ, Task, TickRecord, Wiring, reported_ticks,
-};
+use crate::model::{self, Controller, Gait, Individual, TICK_HZ, Task, TickRecord, Wiring, reported_ticks};
 use crate::sim::arena::{DropSide, DropTurn, Robot};
 use crate::sim::controller::TickLog;
 use crate::sim::monitor::{RobotMeasure, measured_robots};
@@ -19,6 +17,9 @@ use serde::Serialize;
 #[derive(Serialize)]
 pub struct ControlDocument {
     pub controller: Controller,
+    /// The learned gait that drives the hinges instead, when the robot has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gait: Option<Gait>,
     pub tick_hz: u64,
     pub start_s: f64,
     /// Whether the ticks ran in the robot's world (`--sim`): then only its jointed actuated
@@ -85,13 +86,14 @@ pub struct HingeTicks {
 }
 
 impl ControlDocument {
-    /// Every hinge of `grown`'s body at every tick of `seconds` from t = 5 s, without physics.
-    pub fn of(controller: Controller, grown: &Developed, plan: &BodyPlan, seconds: f64) -> Self {
-        let controller = grown.controller(controller);
-        let wiring = Wiring::of(plan, grown.growth());
-        let records = reported_ticks(grown.drives(controller, plan), &wiring, seconds);
+    /// Every hinge of `individual`'s body at every tick of `seconds` from t = 5 s, without
+    /// physics.
+    pub fn of(controller: Controller, individual: &Individual, seconds: f64) -> Self {
+        let controller = individual.genome.controller(controller);
+        let wiring = Wiring::of(&individual.body_plan, individual.genome.growth());
+        let records = reported_ticks(individual.drives(controller), &wiring, seconds);
         let ticks = records.into_iter().enumerate().collect();
-        ControlDocument::with(controller, (grown, plan), &wiring, ticks, false)
+        ControlDocument::with(controller, individual, &wiring, ticks, false)
     }
 
     /// The robot alone in its world for 5 s and `seconds` more, dropped as `evolve` drops
@@ -118,7 +120,6 @@ impl ControlDocument {
         let mut app = alone_app(settings, individual.clone(), dropping);
         let ran = run_logged(&mut app, individual, seconds);
         let ticks = ran.hinges.into_iter().collect();
-        let grown = (&individual.genome, &individual.body_plan);
         let measured = measured_robots(app.world_mut());
         let (run, fitness) = measured.first().map(|(_, m)| scored(m, side)).unzip();
         ControlDocument {
@@ -127,18 +128,19 @@ impl ControlDocument {
             centre_of_mass_m: ran.centre_of_mass.iter().map(|p| p.to_array()).collect(),
             ball_m: ran.ball.iter().map(|p| p.to_array()).collect(),
             fitness,
-            ..ControlDocument::with(controller, grown, &ran.wiring, ticks, true)
+            ..ControlDocument::with(controller, individual, &ran.wiring, ticks, true)
         }
     }
 
     fn with(
         controller: Controller,
-        (grown, plan): (&Developed, &BodyPlan),
+        individual: &Individual,
         wiring: &Wiring,
         ticks: Vec<(usize, Vec<TickRecord>)>,
         physics: bool,
     ) -> Self {
-        let moving = model::moving(grown.drives(controller, plan));
+        let (grown, plan) = (&individual.genome, &individual.body_plan);
+        let moving = model::moving(individual.drives(controller));
         let motors = plan.motors_per_hinge();
         let blocks = plan.hinges();
         let neighbours = &wiring.neighbours;
@@ -159,6 +161,7 @@ impl ControlDocument {
             .collect();
         ControlDocument {
             controller,
+            gait: individual.gait.clone(),
             tick_hz: TICK_HZ,
             start_s: model::SETTLE_S,
             physics,

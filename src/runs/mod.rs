@@ -7,6 +7,8 @@ pub mod compare;
 pub mod control;
 pub mod effort;
 pub mod headless;
+pub mod learn_folder;
+pub mod learning;
 pub mod rows;
 pub mod run_folder;
 pub mod search;

@@ -74,7 +74,7 @@ impl RunArguments {
 }
 
 /// "rule", or the candidate every evaluation is solved with.
-fn solver_name(effort: SolverEffort) -> String {
+pub(super) fn solver_name(effort: SolverEffort) -> String {
     match effort {
         SolverEffort::ByRobot => "rule".into(),
         SolverEffort::Fixed(solver) => super::effort::Candidate::Fixed(solver).to_string(),

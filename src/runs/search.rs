@@ -186,7 +186,7 @@ impl SearchState {
 }
 
 /// `work` on the search's own pool, or on the caller's thread if it could not be built.
-fn on_pool<R: Send>(
+pub(super) fn on_pool<R: Send>(
     pool: &Result<rayon::ThreadPool, rayon::ThreadPoolBuildError>,
     work: impl FnOnce() -> R + Send,
 ) -> R {
@@ -367,6 +367,30 @@ pub fn evaluate(search: &Search, individual: Individual, born: u32, slot: usize)
         slot,
         None,
     )
+}
+
+/// What a robot's drops measured: the smallest distance, and whether any drop was flagged.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Score {
+    pub distance_m: f64,
+    pub flagged: bool,
+}
+
+impl Score {
+    /// A run's fitness: the distance, 0 when flagged.
+    pub fn fitness(&self) -> f64 {
+        if self.flagged { 0.0 } else { self.distance_m }
+    }
+}
+
+/// The plan's drops of `individual` solved at `effort` (as a search measures a robot, but
+/// never cut short), counted in `watch`.
+pub fn scored(search: &Search, effort: SolverEffort, individual: &Individual, watch: &Watch) -> Score {
+    let measured = measure(Scoring { search, watch }, effort, individual, None);
+    Score {
+        distance_m: measured.distance_m,
+        flagged: measured.flagged,
+    }
 }
 
 /// [`evaluate`], its drops counted in the scoring's watch and cut short at `bar` ([`measure`]).
@@ -596,6 +620,7 @@ impl SearchState {
                 params: r.individual.genome.params(),
                 controller: s.controller,
                 task: s.task,
+                gait: None,
             })
             .collect();
         let curve = self.lines.iter().map(CurvePoint::from).collect();

@@ -7,7 +7,7 @@
 use super::SimSet;
 use crate::breeding::PopulationError;
 use crate::breeding::SessionError;
-use crate::breeding::{Grown, Origin, Outsider, Population, SearchRecord, Session, Settings};
+use crate::breeding::{Grown, LearnRecord, Origin, Outsider, Population, SearchRecord, Session, Settings};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 
@@ -32,6 +32,11 @@ pub enum Breed {
     Searched {
         robot: Option<usize>,
         run: Box<SearchRecord>,
+    },
+    /// The same nine again, robot `robot` (0-based) driven by the gait a learning found.
+    Learned {
+        robot: usize,
+        learning: Box<LearnRecord>,
     },
     /// Drop the same robots again.
     Restart,
@@ -71,6 +76,11 @@ pub enum Cause {
     /// The best of an automated run ([`SearchRecord::summary`]).
     Searched {
         robot: Option<usize>,
+        summary: String,
+    },
+    /// The same nine, robot `robot` driven by a learned gait ([`LearnRecord::summary`]).
+    Learned {
+        robot: usize,
         summary: String,
     },
     /// The same robots, dropped again.
@@ -203,6 +213,16 @@ impl Breeder<'_> {
                     run: *run,
                 };
                 (origin, Cause::Searched { robot, summary })
+            }
+            Breed::Learned { robot, learning } => {
+                self.population.learned(robot, learning.gait.clone())?;
+                let summary = learning.summary();
+                let origin = Origin::Learned {
+                    from,
+                    robot,
+                    learning: *learning,
+                };
+                (origin, Cause::Learned { robot, summary })
             }
             Breed::Restart => return Ok(Cause::Restart),
             Breed::Back => {

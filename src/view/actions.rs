@@ -3,7 +3,7 @@
 //! mode it works in; what arrives in the wrong mode is answered here.
 
 use super::Mode;
-use crate::breeding::{SearchPlan, Settings};
+use crate::breeding::{LearnPlan, SearchPlan, Settings};
 use crate::sim::arena::DropSide;
 use bevy::prelude::*;
 use std::path::PathBuf;
@@ -26,6 +26,8 @@ pub enum UiAction {
     Trial(TrialAction),
     /// Automated runs from the selected robot (search/, in Live).
     Search(SearchAction),
+    /// Learning a gait for the selected robot (learning/, in Live).
+    Learn(LearnAction),
     /// The plots window (plots/, in any mode).
     Plots(PlotAction),
     /// Open the selected robot's growth replay (replay/, in Live).
@@ -88,6 +90,13 @@ impl UiAction {
     pub fn search(&self) -> Option<&SearchAction> {
         match self {
             UiAction::Search(a) => Some(a),
+            _ => None,
+        }
+    }
+
+    pub fn learn(&self) -> Option<&LearnAction> {
+        match self {
+            UiAction::Learn(a) => Some(a),
             _ => None,
         }
     }
@@ -184,6 +193,20 @@ pub enum TrialAction {
     SetSide(DropSide),
     /// Close the ranking.
     Close,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LearnAction {
+    /// A learning for the selected robot, off the frame loop (W).
+    Start,
+    /// Stop the learning under way; nothing is recorded.
+    Cancel,
+    /// The plan of the next learning.
+    Plan(LearnPlan),
+    /// Go on with the learning found stopped beside the reopened session (Shift+W).
+    Resume,
+    /// Forget that learning: its state is removed.
+    Discard,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -330,6 +353,7 @@ fn refuse_in_replay(mut actions: MessageReader<UiAction>, mut status: ResMut<Sta
             | UiAction::History(_)
             | UiAction::Trial(_)
             | UiAction::Search(_)
+            | UiAction::Learn(_)
             | UiAction::EnterReplay => {
                 status.fail("leave the replay first (Esc)");
             }

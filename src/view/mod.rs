@@ -11,6 +11,7 @@ pub mod files;
 pub mod history;
 pub mod input;
 pub mod labels;
+pub mod learning;
 pub mod options;
 pub mod plots;
 pub mod replay;
@@ -55,6 +56,7 @@ pub fn controls(app: &mut App, saved_genomes: PathBuf, select: Option<usize>) {
             replay::plugin,
             trial::plugin,
             search::plugin,
+            learning::plugin,
             plots::plugin,
         ));
 }
@@ -86,6 +88,10 @@ pub fn app(options: GuiOptions) -> App {
     .insert_resource(options.session_file)
     .insert_resource(search::Searches {
         plan: options.search_plan,
+        ..Default::default()
+    })
+    .insert_resource(learning::Learnings {
+        plan: options.learn_plan,
         ..Default::default()
     })
     .add_plugins(crate::sim::plugin);

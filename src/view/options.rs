@@ -5,7 +5,7 @@ use super::breeding::request;
 use super::history::SessionPath;
 use super::screenshot;
 use crate::breeding::PlanError;
-use crate::breeding::{Grown, Population, SearchPlan, Session, Settings};
+use crate::breeding::{Grown, LearnPlan, Population, SearchPlan, Session, Settings};
 use crate::files::saved_genomes;
 use crate::files::{self, FileError};
 use crate::model::{Controller, Encoding, Task, Viability, ViabilityError};
@@ -37,6 +37,8 @@ pub struct GuiRequest {
     pub min_moving_hinges: usize,
     /// The first plan of Evolve automatically (A).
     pub search_plan: SearchPlan,
+    /// The first plan of Learn a gait (W).
+    pub learn_plan: LearnPlan,
 }
 
 /// What the window starts with, checked.
@@ -58,6 +60,8 @@ pub struct GuiOptions {
     pub replay_step: Option<usize>,
     /// The first plan of Evolve automatically (A).
     pub search_plan: SearchPlan,
+    /// The first plan of Learn a gait (W).
+    pub learn_plan: LearnPlan,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -97,6 +101,8 @@ pub enum GuiError {
     Viability(#[from] ViabilityError),
     #[error(transparent)]
     Plan(#[from] PlanError),
+    #[error(transparent)]
+    LearnPlan(#[from] crate::breeding::LearnPlanError),
 }
 
 impl GuiRequest {
@@ -105,6 +111,7 @@ impl GuiRequest {
             return Err(GuiError::NotAFolder(self.saved_genomes.display().to_string()));
         }
         self.search_plan.validate_to_run()?;
+        self.learn_plan.validate_to_run()?;
         let screenshot = self.screenshot()?;
         let (population, session, reopened) = self.opening()?;
         let select = match self.selected(&population)? {
@@ -128,6 +135,7 @@ impl GuiRequest {
             select,
             replay_step: self.replay_step,
             search_plan: self.search_plan,
+            learn_plan: self.learn_plan,
         })
     }
 

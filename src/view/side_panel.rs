@@ -19,6 +19,7 @@ use crate::view::cards::{CardsView, robot_cards};
 use crate::view::clock::{self, RunningSpeed};
 use crate::view::files::{LoadView, load_list};
 use crate::view::input::PanelArea;
+use crate::view::learning::{Learnings, learn_row};
 use crate::view::search::Searches;
 use crate::view::search::search_row;
 use crate::view::state::Selection;
@@ -63,6 +64,7 @@ struct Frame<'w, 's> {
     cards: Res<'w, Cards>,
     trials: Res<'w, Trials>,
     searches: Res<'w, Searches>,
+    learnings: Res<'w, Learnings>,
     card_view: CardsView<'w, 's>,
     load_view: LoadView<'w>,
     settings_view: SettingsView<'w>,
@@ -131,6 +133,7 @@ fn header(ui: &mut egui::Ui, frame: &Frame, actions: &mut MessageWriter<UiAction
         trial_row(ui, &frame.trials, actions);
         let chosen = frame.selection.selected.is_some();
         search_row(ui, &frame.searches, chosen, task, actions);
+        learn_row(ui, &frame.learnings, chosen, actions);
     });
 }
 

@@ -297,8 +297,8 @@ fn bad_files_give_one_line_naming_the_problem_and_no_panic() {
         ),
         (
             "newer.json",
-            edited(&|d| d["format_version"] = 6.into()),
-            "format_version 6 is newer than this Watchmaker reads (5)",
+            edited(&|d| d["format_version"] = 7.into()),
+            "format_version 7 is newer than this Watchmaker reads (6)",
         ),
         (
             "tag300.json",

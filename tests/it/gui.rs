@@ -848,3 +848,79 @@ fn steps_and_push_chosen_in_settings_drop_new_random_robots_on_their_arenas_and_
         window.seen
     );
 }
+
+/// Learn a gait (W) for robot 1 of seed 1 (19 actuated hinges) with a plan of one
+/// generation: the window goes on meanwhile, then generation 1 is the same nine with robot 1
+/// on its learned gait, the status saying before -> after, and the autosaved session holding
+/// it (the card's picture is docs/learned-gait.png).
+#[test]
+fn learn_a_gait_makes_the_same_nine_with_the_robot_on_its_gait() {
+    if !display_available() {
+        return;
+    }
+    let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = Scratch::new("gui-learn");
+    let plan = [
+        "--seed",
+        "1",
+        "--learn-tries",
+        "15",
+        "--learn-seconds",
+        "8",
+        "--learn-drops",
+        "1",
+    ];
+    let mut window = Window::launch(dir.path(), &plan);
+    let id = window.rendering();
+    window.press(&id, "1", "selected robot 1");
+    window.press(&id, "w", "learning a gait for robot 1: 15 tries");
+    assert!(
+        window.wait_for("robot 1 with its learned gait", Duration::from_secs(900)),
+        "the learning never ended: {:?}",
+        window.seen
+    );
+    assert!(
+        window
+            .seen
+            .iter()
+            .any(|l| l.contains(" m, 15 tries of 8 s on 1 drop)"))
+    );
+    window.titled(&id, "Watchmaker - generation 1 (seed 1)");
+    if let Some(picture) = window.screenshot(&id) {
+        let _ = std::fs::copy(
+            dir.path().join(picture),
+            std::env::temp_dir().join("watchmaker-learned-gait.png"),
+        );
+    }
+    let _ = window.app.kill();
+    let _ = window.app.wait();
+    let sessions = dir.path().join("saved_genomes/sessions");
+    let file = std::fs::read_dir(&sessions)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .find(|p| p.extension().is_some_and(|x| x == "ron"))
+        .unwrap();
+    let session = watchmaker::files::load_session(&file).unwrap();
+    let node = &session.nodes[session.current];
+    let watchmaker::breeding::Origin::Learned {
+        robot: 0, learning, ..
+    } = &node.origin
+    else {
+        panic!("the current generation is not the learning's: {:?}", node.origin);
+    };
+    assert_eq!((node.generation, learning.evaluations), (1, 15));
+    let regrown = session.regrow(session.current).unwrap();
+    let before = session.regrow(0).unwrap();
+    assert_eq!(regrown.robots()[0].gait.as_ref(), Some(&learning.gait));
+    for (a, b) in regrown.robots().iter().zip(before.robots()) {
+        assert_eq!(a.genome, b.genome, "the same nine");
+    }
+    assert!(
+        regrown
+            .robots()
+            .iter()
+            .enumerate()
+            .all(|(k, r)| (k == 0) == r.gait.is_some())
+    );
+}

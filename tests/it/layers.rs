@@ -1,6 +1,6 @@
 //! The model's folders import only the parts before them (docs/architecture.md): the clock,
 //! the RNG and the parameters; `body`; the two encodings, neither importing the other;
-//! `control`; `genotype`; then `difference` and `viability`; `task` beside `body`, on the RNG. And no two files of a folder
+//! `control`; `genotype`; then `difference` and `viability`; `task` and `cmaes` beside `body`, on the RNG. And no two files of a folder
 //! import each other. Read from the source, so a move that breaks the order fails here.
 
 use std::collections::BTreeSet;
@@ -8,13 +8,14 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 /// Each part of the model and its place in the order (equal places may not import each other).
-const ORDER: [(&str, u8); 12] = [
+const ORDER: [(&str, u8); 13] = [
     ("rng", 0),
     ("timing", 0),
     ("params", 0),
     ("fingerprint", 0),
     ("body", 1),
     ("task", 1),
+    ("cmaes", 1),
     ("grn", 2),
     ("direct", 2),
     ("control", 3),

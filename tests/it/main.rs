@@ -11,6 +11,7 @@ mod export;
 mod files;
 mod gui;
 mod layers;
+mod learning;
 mod runs;
 mod sim;
 mod tasks;

@@ -9,7 +9,7 @@ use bevy_egui::EguiGlobalSettings;
 use bevy_panorbit_camera::PanOrbitCamera;
 use std::path::Path;
 use watchmaker::breeding::Session;
-use watchmaker::breeding::{Fitness, Population, SearchPlan, Settings};
+use watchmaker::breeding::{Fitness, LearnPlan, Population, SearchPlan, Settings};
 use watchmaker::files::saved_genomes;
 use watchmaker::model::MutationRate;
 use watchmaker::runs::trial::TrialResult;
@@ -19,14 +19,15 @@ use watchmaker::sim::clock::SimClock;
 use watchmaker::sim::monitor::measured_robots;
 use watchmaker::view::actions::SortBy;
 use watchmaker::view::actions::{
-    ActionSet, BreedAction, CardAction, ClockAction, FileAction, HistoryAction, PlotAction, ReplayControl,
-    SearchAction, Status, TrialAction, UiAction, ViewAction,
+    ActionSet, BreedAction, CardAction, ClockAction, FileAction, HistoryAction, LearnAction, PlotAction,
+    ReplayControl, SearchAction, Status, TrialAction, UiAction, ViewAction,
 };
 use watchmaker::view::breeding::NextSeed;
 use watchmaker::view::cards::Cards;
 use watchmaker::view::files::SavedList;
 use watchmaker::view::history::{HistoryWindow, SessionPath};
 use watchmaker::view::input::Follow;
+use watchmaker::view::learning::Learnings;
 use watchmaker::view::plots::Plots;
 use watchmaker::view::replay::Replay;
 use watchmaker::view::search::Searches;
@@ -168,6 +169,8 @@ struct Seen {
     trial_shown: bool,
     search_running: bool,
     search_population: usize,
+    learn_running: bool,
+    learn_tries: u64,
     plots_open: bool,
 }
 
@@ -216,6 +219,8 @@ fn seen(app: &App, dir: &Path) -> Seen {
         trial_running: w.resource::<Trials>().running.is_some(),
         trial_shown: w.resource::<Trials>().shown.is_some(),
         search_running: w.resource::<Searches>().running.is_some(),
+        learn_running: w.resource::<Learnings>().running.is_some(),
+        learn_tries: w.resource::<Learnings>().plan.evaluations,
         search_population: w.resource::<Searches>().plan.population,
         plots_open: w.resource::<Plots>().open,
     }
@@ -233,7 +238,7 @@ fn walk(dir: &Path) -> usize {
 
 /// The name of each kind of action that can arrive in the live arena, and of the replay's
 /// own controls; `kind`'s match keeps the lists whole when a kind is added.
-const LIVE_KINDS: [&str; 30] = [
+const LIVE_KINDS: [&str; 35] = [
     "Select",
     "Focus",
     "Overview",
@@ -263,6 +268,11 @@ const LIVE_KINDS: [&str; 30] = [
     "SearchPlan",
     "ResumeSearch",
     "DiscardSearch",
+    "StartLearning",
+    "CancelLearning",
+    "LearnPlan",
+    "ResumeLearning",
+    "DiscardLearning",
     "TogglePlots",
 ];
 const REPLAY_CONTROLS: [&str; 8] = [
@@ -307,6 +317,11 @@ fn kind(action: &UiAction) -> &'static str {
         UiAction::Search(SearchAction::Plan(_)) => "SearchPlan",
         UiAction::Search(SearchAction::Resume) => "ResumeSearch",
         UiAction::Search(SearchAction::Discard) => "DiscardSearch",
+        UiAction::Learn(LearnAction::Start) => "StartLearning",
+        UiAction::Learn(LearnAction::Cancel) => "CancelLearning",
+        UiAction::Learn(LearnAction::Plan(_)) => "LearnPlan",
+        UiAction::Learn(LearnAction::Resume) => "ResumeLearning",
+        UiAction::Learn(LearnAction::Discard) => "DiscardLearning",
         UiAction::Plots(PlotAction::Toggle) => "TogglePlots",
         UiAction::Replay(ReplayControl::First) => "First",
         UiAction::Replay(ReplayControl::Back) => "Back",
@@ -413,6 +428,23 @@ fn live_cases(genome: &Path) -> Vec<(UiAction, Check)> {
         }),
         (UiAction::Search(SearchAction::Discard), |_, a| {
             a.status.error && a.status.text.contains("no stopped automated run to discard")
+        }),
+        (UiAction::Learn(LearnAction::Start), |_, a| a.learn_running),
+        (UiAction::Learn(LearnAction::Cancel), |_, a| {
+            a.status.error && a.status.text.contains("no learning to cancel")
+        }),
+        (
+            UiAction::Learn(LearnAction::Plan(LearnPlan {
+                evaluations: 27,
+                ..LearnPlan::default()
+            })),
+            |_, a| a.learn_tries == 27,
+        ),
+        (UiAction::Learn(LearnAction::Resume), |_, a| {
+            a.status.error && a.status.text.contains("no stopped learning to resume")
+        }),
+        (UiAction::Learn(LearnAction::Discard), |_, a| {
+            a.status.error && a.status.text.contains("no stopped learning to discard")
         }),
         (UiAction::Plots(PlotAction::Toggle), |b, a| {
             a.plots_open != b.plots_open
@@ -544,6 +576,7 @@ pub(crate) fn gui_request(dir: &Path) -> GuiRequest {
         task: watchmaker::model::Task::Flat,
         min_moving_hinges: 1,
         search_plan: SearchPlan::default(),
+        learn_plan: LearnPlan::default(),
     }
 }
 
@@ -1040,4 +1073,64 @@ fn the_plots_trace_the_senses_of_sensing_hinges_only() {
             );
         }
     }
+}
+
+/// A learning's generation: the same nine, the robot that learned selected and driven by its
+/// gait, its card saying before and after; Evolve from it draws mutants without a gait.
+#[test]
+fn a_learned_gait_is_a_generation_of_the_same_nine_whose_card_says_before_and_after() {
+    use watchmaker::breeding::LearnRecord;
+    use watchmaker::model::Gait;
+    use watchmaker::sim::breed::Breed;
+    let dir = Scratch::new("view-learned");
+    let mut app = controls_app(dir.path());
+    let before: Vec<_> = app.world().resource::<Current<Population>>().robots().to_vec();
+    let actuated = before[2].actuated();
+    let learning = LearnRecord {
+        plan: LearnPlan::default(),
+        gait: Gait::start(&actuated),
+        before_m: 0.42,
+        after_m: 1.31,
+        evaluations: 300,
+    };
+    app.world_mut().write_message(Breed::Learned {
+        robot: 2,
+        learning: Box::new(learning.clone()),
+    });
+    app.update();
+    let population = app.world().resource::<Current<Population>>();
+    assert_eq!(population.generation(), 1);
+    for (k, (now, was)) in population.robots().iter().zip(&before).enumerate() {
+        assert_eq!(now.genome, was.genome);
+        assert_eq!(now.gait.is_some(), k == 2);
+    }
+    assert_eq!(app.world().resource::<Selection>().selected, Some(2));
+    let card = &app.world().resource::<Cards>().robots[&2];
+    assert_eq!(
+        card.gait.as_deref(),
+        Some("learned gait: 0.42 -> 1.31 m (period 6.0 s)")
+    );
+    assert_eq!(app.world().resource::<Cards>().robots[&1].gait, None);
+    let session = app.world().resource::<Current<Session>>().0.clone();
+    let path = dir.path().join("learned.ron");
+    watchmaker::files::save_session(&path, &session).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        text.contains("format_version: 6"),
+        "a session with a gait says so"
+    );
+    assert_eq!(watchmaker::files::load_session(&path).unwrap(), session);
+    let older = text.replacen("format_version: 6", "format_version: 5", 1);
+    let e = watchmaker::files::parse_session(&older, watchmaker::files::Format::Ron).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "a learned gait needs format_version 6, and this file says 5"
+    );
+    app.world_mut().write_message(Breed::Evolve(2));
+    app.update();
+    let population = app.world().resource::<Current<Population>>();
+    assert!(
+        population.robots().iter().all(|r| r.gait.is_none()),
+        "mutants go back to the controller"
+    );
 }

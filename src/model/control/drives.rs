@@ -7,6 +7,7 @@
 //! to the bit.
 
 use super::controller::{Controller, MOVING_RANGE_RAD, MOVING_WINDOW_STEPS};
+use super::gait::{Gait, GaitWave};
 use super::grn_hinge::{GrnHinge, Network};
 use super::oscillator::square_wave;
 use super::sensing::{BodyReading, Neighbours, SensingHinge, tick_together};
@@ -17,8 +18,12 @@ use crate::model::timing::{SETTLE_STEPS, STEPS_PER_TICK, TICK_HZ, seconds};
 /// One hinge as its robot's controller drives it.
 #[derive(Clone, Debug)]
 pub enum HingeDrive {
-    Oscillator { hinge: usize },
+    Oscillator {
+        hinge: usize,
+    },
     Sine(Sinusoid),
+    /// A learned gait's sinusoid (SPEC 14).
+    Gait(GaitWave),
     Grn(Box<GrnHinge>),
     Sensing(Box<SensingHinge>),
 }
@@ -58,6 +63,19 @@ impl HingeDrive {
         }
     }
 
+    /// The drive of each of `hinges` hinges under `gait`: its wave, or held at 0 where the
+    /// gait names none.
+    pub fn of_gait(gait: &Gait, hinges: usize) -> Vec<HingeDrive> {
+        let still = GaitWave {
+            amplitude_rad: 0.0,
+            phase_rad: 0.0,
+            period_s: gait.period_s,
+        };
+        (0..hinges)
+            .map(|h| HingeDrive::Gait(gait.wave(h).unwrap_or(still)))
+            .collect()
+    }
+
     /// The drive of every hinge of a robot grown as `growth` records, in birth order.
     pub fn grown(
         controller: Controller,
@@ -80,6 +98,7 @@ impl HingeDrive {
         match self {
             HingeDrive::Oscillator { hinge } => square_wave(seconds(step), *hinge),
             HingeDrive::Sine(s) => s.target(seconds(step)),
+            HingeDrive::Gait(w) => w.target(seconds(step)),
             HingeDrive::Grn(g) => g.target(step),
             HingeDrive::Sensing(s) => s.target(),
         }
@@ -91,21 +110,27 @@ impl HingeDrive {
         match self {
             HingeDrive::Grn(g) => g.signal(),
             HingeDrive::Sensing(s) => s.signal(),
-            HingeDrive::Oscillator { .. } | HingeDrive::Sine(_) => 0.5,
+            HingeDrive::Oscillator { .. } | HingeDrive::Sine(_) | HingeDrive::Gait(_) => 0.5,
         }
     }
 
     pub fn sensing(&self) -> Option<&SensingHinge> {
         match self {
             HingeDrive::Sensing(s) => Some(s),
-            HingeDrive::Oscillator { .. } | HingeDrive::Sine(_) | HingeDrive::Grn(_) => None,
+            HingeDrive::Oscillator { .. }
+            | HingeDrive::Sine(_)
+            | HingeDrive::Gait(_)
+            | HingeDrive::Grn(_) => None,
         }
     }
 
     pub fn sensing_mut(&mut self) -> Option<&mut SensingHinge> {
         match self {
             HingeDrive::Sensing(s) => Some(s),
-            HingeDrive::Oscillator { .. } | HingeDrive::Sine(_) | HingeDrive::Grn(_) => None,
+            HingeDrive::Oscillator { .. }
+            | HingeDrive::Sine(_)
+            | HingeDrive::Gait(_)
+            | HingeDrive::Grn(_) => None,
         }
     }
 }

@@ -128,6 +128,11 @@ fn announce(
                 g.generation,
                 robot.map_or(String::new(), |r| format!(" from robot {}", r + 1))
             ),
+            Cause::Learned { robot, summary } => format!(
+                "generation {}: the same nine, robot {} with its learned gait ({summary})",
+                g.generation,
+                robot + 1
+            ),
             Cause::Revisited { .. } => format!("generation {} again", g.generation),
             Cause::Resumed { .. } => format!("session reopened at generation {}", g.generation),
         };

@@ -8,7 +8,7 @@ mod panel;
 
 pub use panel::{CardsView, robot_cards};
 
-use crate::breeding::{Population, Session};
+use crate::breeding::{Origin, Population, Session};
 use crate::model::{Controller, Difference, Encoding, Morphology};
 use crate::sim::arena::Robot;
 use crate::sim::breed::{Current, GenerationStarted};
@@ -70,6 +70,8 @@ pub struct RobotCard {
     /// Each actuated hinge's (seconds, radians) of target and of measured angle, by hinge
     /// number, for the plots.
     pub hinges: BTreeMap<usize, HingeTrace>,
+    /// "learned gait: 0.42 -> 1.31 m" for a robot driven by a gait learned for it.
+    pub gait: Option<String>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -170,10 +172,24 @@ fn deal_cards(
                 encoding: robot.genome.encoding(),
                 moving_hinges: robot.moving_hinges(controller),
                 hinges: BTreeMap::new(),
+                gait: gait_line(&session, slot, robot),
             };
             (slot, card)
         })
         .collect();
+}
+
+/// What a card says of a robot's learned gait: before and after when its generation is the
+/// learning's, else its period.
+fn gait_line(session: &Session, slot: usize, robot: &crate::model::Individual) -> Option<String> {
+    let gait = robot.gait.as_ref()?;
+    Some(match &session.nodes[session.current].origin {
+        Origin::Learned { robot, learning, .. } if *robot == slot => format!(
+            "learned gait: {:.2} -> {:.2} m (period {:.1} s)",
+            learning.before_m, learning.after_m, gait.period_s
+        ),
+        _ => format!("learned gait (period {:.1} s)", gait.period_s),
+    })
 }
 
 fn sort_cards(mut actions: MessageReader<UiAction>, mut cards: ResMut<Cards>) {

@@ -76,15 +76,21 @@ fn robot_card(ui: &mut egui::Ui, view: &CardsView, slot: usize, actions: &mut Me
     });
     measures_line(ui, &card.morphology);
     // A line of its own: beside the export box it ran under the box and took its clicks.
+    let driver = match card.gait {
+        Some(_) => "learned gait".to_string(),
+        None => format!("{} controller", card.controller),
+    };
     let controller = format!(
-        "{} genome · {} controller · {} of {} actuated hinges move · {}",
+        "{} genome · {driver} · {} of {} actuated hinges move · {}",
         card.encoding,
-        card.controller,
         card.moving_hinges,
         card.morphology.actuated_hinges,
         view.population.current().settings.task
     );
     ui.label(RichText::new(controller).small());
+    if let Some(gait) = &card.gait {
+        ui.label(RichText::new(gait).strong());
+    }
     if let Some((_, m)) = spawned.filter(|(_, m)| m.joints_gave_way()) {
         joints_line(ui, m);
     }

@@ -109,6 +109,8 @@ fn after_breeding(
     for g in started.read() {
         match g.cause {
             Cause::Revisited { node } => selection.selected = session.nodes[node].picked,
+            // The robot that learned stays selected, to be watched or bred from.
+            Cause::Learned { robot, .. } => selection.selected = Some(robot),
             Cause::Resumed { node } => {
                 selection.selected = session.nodes[node].picked;
                 if let Some(path) = file.pending.take() {

@@ -3,8 +3,8 @@
 
 use crate::view::Mode;
 use crate::view::actions::{
-    ActionSet, BreedAction, ClockAction, FileAction, HistoryAction, PlotAction, ReplayControl, SearchAction,
-    TrialAction, UiAction, ViewAction,
+    ActionSet, BreedAction, ClockAction, FileAction, HistoryAction, LearnAction, PlotAction, ReplayControl,
+    SearchAction, TrialAction, UiAction, ViewAction,
 };
 use bevy::prelude::*;
 use bevy_egui::input::egui_wants_any_keyboard_input;
@@ -60,6 +60,7 @@ fn live(keys: Res<ButtonInput<KeyCode>>, mut actions: MessageWriter<UiAction>) {
         (KeyCode::KeyH, UiAction::History(HistoryAction::Toggle)),
         (KeyCode::KeyT, UiAction::Trial(TrialAction::Run)),
         (KeyCode::KeyA, UiAction::Search(SearchAction::Start)),
+        (KeyCode::KeyW, UiAction::Learn(LearnAction::Start)),
         (KeyCode::KeyL, UiAction::Plots(PlotAction::Toggle)),
     ];
     let shift = held(&keys, [KeyCode::ShiftLeft, KeyCode::ShiftRight]);
@@ -67,6 +68,7 @@ fn live(keys: Res<ButtonInput<KeyCode>>, mut actions: MessageWriter<UiAction>) {
         if keys.just_pressed(key) {
             actions.write(match action {
                 UiAction::Search(SearchAction::Start) if shift => UiAction::Search(SearchAction::Resume),
+                UiAction::Learn(LearnAction::Start) if shift => UiAction::Learn(LearnAction::Resume),
                 action => action,
             });
         }

@@ -5,9 +5,9 @@
 //! `stopped.rs`.
 
 mod panel;
-mod stopped;
+pub mod stopped;
 
-pub use panel::{search_row, series};
+pub use panel::{fitness_plot, search_row, series};
 pub use stopped::{StartedFrom, StoppedRun};
 
 use crate::breeding::{Population, SearchPlan, Session};

@@ -113,7 +113,7 @@ pub fn series(curve: &[CurvePoint], f: fn(&CurvePoint) -> f64) -> PlotPoints<'st
 }
 
 /// The survivors' best and median fitness over evaluations.
-fn fitness_plot(ui: &mut egui::Ui, id: &str, curve: &[CurvePoint], height: f32) {
+pub fn fitness_plot(ui: &mut egui::Ui, id: &str, curve: &[CurvePoint], height: f32) {
     let series = |f| series(curve, f);
     Plot::new(id)
         .height(height)

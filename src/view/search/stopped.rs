@@ -48,7 +48,7 @@ pub fn folder_of(session: &Path) -> PathBuf {
     session.with_extension("automated")
 }
 
-/// Makes the run's folder and records where it started.
+/// Makes the folder of a run (or a learning) and records where it started.
 pub fn begin(folder: &Path, from: StartedFrom) -> Result<(), RunFolderError> {
     crate::files::saved_genomes::create_dir(folder)?;
     files::write_replacing(&folder.join(STARTED_FILE), to_text(&from, Format::Ron).as_bytes())?;
@@ -63,10 +63,15 @@ pub fn find(folder: &Path, threads: usize) -> Option<Result<StoppedRun, RunFolde
     Some(read(folder, threads))
 }
 
-fn read(folder: &Path, threads: usize) -> Result<StoppedRun, RunFolderError> {
-    let from: StartedFrom = files::load_with(&folder.join(STARTED_FILE), |text, format| {
+/// Where the run or learning kept in `folder` started from.
+pub fn started_from(folder: &Path) -> Result<StartedFrom, FileError> {
+    files::load_with(&folder.join(STARTED_FILE), |text, format| {
         files::parse(text, format)
-    })?;
+    })
+}
+
+fn read(folder: &Path, threads: usize) -> Result<StoppedRun, RunFolderError> {
+    let from = started_from(folder)?;
     let (search, state) = run_folder::open_stopped(folder, threads)?;
     Ok(StoppedRun {
         folder: folder.to_path_buf(),
@@ -76,7 +81,8 @@ fn read(folder: &Path, threads: usize) -> Result<StoppedRun, RunFolderError> {
     })
 }
 
-/// Removes the run's folder: its state and where it started, nothing else.
+/// Removes the folder of a run (or a learning): its state and where it started, nothing
+/// else.
 pub fn end(folder: &Path) -> Result<(), FileError> {
     for name in [run_folder::STATE_FILE, STARTED_FILE] {
         let path = folder.join(name);

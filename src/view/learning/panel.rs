@@ -1,0 +1,98 @@
+//! The side panel's part for learning a gait: Learn a gait with the next learning's plan
+//! beside it, and while one runs its progress, the live best and median, and Cancel.
+
+use super::{Learnings, RunningLearning};
+use crate::breeding::{CurvePoint, DROPS_RANGE, LearnPlan};
+use crate::view::actions::{LearnAction, UiAction};
+use crate::view::search::fitness_plot;
+use bevy::prelude::*;
+use bevy_egui::egui;
+
+/// The window offers shorter ranges than the command line: a learning here shares the
+/// machine with the live arena.
+const TRIES_SHOWN: (u64, u64) = (1, 5000);
+const SECONDS_SHOWN: (f64, f64) = (6.0, 120.0);
+
+pub fn learn_row(
+    ui: &mut egui::Ui,
+    learnings: &Learnings,
+    chosen: bool,
+    actions: &mut MessageWriter<UiAction>,
+) {
+    let idle = learnings.running.is_none();
+    let mut plan = learnings.plan;
+    ui.horizontal(|ui| {
+        let start = egui::Button::new("Learn a gait (W)");
+        let hint =
+            "CMA-ES tunes the selected robot's hinges: a period, and an amplitude and a phase per hinge";
+        if ui
+            .add_enabled(chosen && idle, start)
+            .on_hover_text(hint)
+            .clicked()
+        {
+            actions.write(UiAction::Learn(LearnAction::Start));
+        }
+        ui.add_enabled_ui(idle, |ui| plan_fields(ui, &mut plan));
+    });
+    if plan != learnings.plan {
+        actions.write(UiAction::Learn(LearnAction::Plan(plan)));
+    }
+    if let Some(running) = &learnings.running {
+        progress(ui, running, actions);
+    }
+    if let Some(stopped) = learnings.stopped.as_ref().filter(|_| idle) {
+        ui.horizontal_wrapped(|ui| {
+            ui.label(format!("Stopped learning: {}", stopped.summary()));
+            if ui.button("Resume (Shift+W)").clicked() {
+                actions.write(UiAction::Learn(LearnAction::Resume));
+            }
+            if ui.button("Discard").clicked() {
+                actions.write(UiAction::Learn(LearnAction::Discard));
+            }
+        });
+    }
+}
+
+fn plan_fields(ui: &mut egui::Ui, plan: &mut LearnPlan) {
+    let tries = egui::DragValue::new(&mut plan.evaluations).range(TRIES_SHOWN.0..=TRIES_SHOWN.1);
+    ui.add(tries.suffix(" tries"));
+    let seconds = egui::DragValue::new(&mut plan.seconds)
+        .range(SECONDS_SHOWN.0..=SECONDS_SHOWN.1)
+        .speed(1.0);
+    ui.add(seconds.suffix(" s"));
+    let drops = egui::DragValue::new(&mut plan.drops).range(DROPS_RANGE.0..=DROPS_RANGE.1);
+    ui.add(drops.suffix(" drops"));
+}
+
+/// The learning under way: its progress bar, Cancel, and its best and median so far.
+fn progress(ui: &mut egui::Ui, running: &RunningLearning, actions: &mut MessageWriter<UiAction>) {
+    let lines = running.lines();
+    let best = lines
+        .last()
+        .map_or(String::new(), |l| format!(", best {:.2} m", l.best));
+    let text = format!(
+        "robot {}: {}/{} tried{best}",
+        running.from.robot + 1,
+        running.tried(),
+        running.learning.evaluations()
+    );
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::ProgressBar::new(running.fraction())
+                .text(text)
+                .desired_width(260.0),
+        );
+        if ui.button("Cancel").clicked() {
+            actions.write(UiAction::Learn(LearnAction::Cancel));
+        }
+    });
+    let curve: Vec<CurvePoint> = lines
+        .iter()
+        .map(|l| CurvePoint {
+            evaluations: l.evaluations,
+            best: l.best,
+            median: l.median,
+        })
+        .collect();
+    fitness_plot(ui, "live learning", &curve, 90.0);
+}
