@@ -246,6 +246,10 @@ pub struct GuiArgs {
     /// minimum).
     #[arg(long, default_value_t = Viability::default().min_moving_hinges)]
     pub min_moving_hinges: usize,
+    /// At most K of the nine of generation 0 and of New random may be lines, bodies one
+    /// block wide (0..=9; 9 is no limit). Mutants are drawn with the same limit.
+    #[arg(long, value_name = "K", default_value_t = crate::view::WINDOW_MAX_LINES)]
+    pub max_lines: usize,
     /// Evolve automatically (A): generations of children after the first, each of
     /// --auto-population (all can be changed in the panel).
     #[arg(long, default_value_t = SearchPlan::default().generations, value_parser = clap::value_parser!(u32).range(1..=1000))]
@@ -554,6 +558,10 @@ pub struct ViabilityArgs {
     /// maximum): GRN bodies held to a direct genome's size.
     #[arg(long, default_value_t = 0)]
     pub max_body_modules: usize,
+    /// At most K of a generation's nine may be lines, bodies one block wide (0..=9; 9, the
+    /// default, is no limit): a line drawn past K is redrawn like a non-viable robot.
+    #[arg(long, value_name = "K", default_value_t = crate::model::GENERATION_SIZE)]
+    pub max_lines: usize,
 }
 
 impl DevArgs {
@@ -584,6 +592,7 @@ impl ViabilityArgs {
                 .min_moving_hinges
                 .unwrap_or(Viability::moving_by_default(self.min_hinges)),
             max_modules: self.max_body_modules,
+            max_lines: self.max_lines,
         };
         v.validate()?;
         Ok(v)

@@ -9,7 +9,8 @@ use crate::files::{self, SAVED_GENOMES_DIR, utc_timestamp};
 use crate::model::Individual;
 use crate::runs::learn_folder::{self, LearnFolder};
 use crate::runs::learning::{LearnLine, LearnState, Learning, learn as run_learning};
-use crate::runs::search::{Cancelled, Watch};
+use crate::runs::run_folder;
+use crate::runs::search::{Cancelled, SearchError, Watch};
 use crate::sim::physics::SolverEffort;
 use std::io::Write;
 use std::path::Path;
@@ -41,8 +42,10 @@ pub fn learn(args: &LearnArgs, out: &mut impl Write) -> Result<(), CliError> {
         Path::new(SAVED_GENOMES_DIR).join(format!("learn-{}", utc_timestamp(SystemTime::now())))
     });
     let progress = Progress::learning(learning.evaluations());
+    let lock = run_folder::lock(&folder).map_err(SearchError::from)?;
     let resumed = match learn_folder::open(&folder, &learning)? {
         LearnFolder::Finished(_) => {
+            lock.release();
             progress.finish();
             writeln!(out, "{}: finished, left alone", folder.display())?;
             return Ok(());
@@ -62,6 +65,7 @@ pub fn learn(args: &LearnArgs, out: &mut impl Write) -> Result<(), CliError> {
     for path in learn_folder::finish(&folder, &learning, &state, &source)? {
         progress.note(&format!("wrote {}", path.display()));
     }
+    lock.release();
     progress.finish();
     let after = state.best.as_ref().map_or(0.0, |b| b.score.fitness());
     writeln!(

@@ -250,6 +250,7 @@ fn gui(args: GuiArgs, out: &mut impl Write) -> Result<(), CliError> {
         encoding,
         task,
         min_moving_hinges: args.min_moving_hinges,
+        max_lines: args.max_lines,
         search_plan: crate::breeding::SearchPlan {
             population: args.auto_population as usize,
             generations: args.auto_generations,

@@ -141,8 +141,17 @@ impl OneRun<'_> {
             generations,
         };
         let evaluations = search.plan.evaluations();
+        let lock = run_folder::lock(folder).map_err(SearchError::from)?;
+        if let crate::files::Lock::Unsupported { path } = &lock {
+            progress.note(&format!(
+                "run {run}: {} cannot be locked on this file system; make sure no other evolve writes into {}",
+                path.display(),
+                folder.display()
+            ));
+        }
         let resumed = match run_folder::open(folder, search).map_err(SearchError::from)? {
             RunFolder::Finished(lines) => {
+                lock.release();
                 progress.run_begins(run, evaluations);
                 progress.run_ends(evaluations);
                 progress.note(&format!(
@@ -168,6 +177,7 @@ impl OneRun<'_> {
         {
             progress.note(&format!("wrote {}", path.display()));
         }
+        lock.release();
         progress.run_ends(evaluations);
         Ok(document(state.lines))
     }

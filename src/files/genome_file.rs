@@ -68,6 +68,10 @@ pub struct Provenance {
     /// Draws the viability filter needed for this genome.
     #[serde(default)]
     pub draws: Option<u32>,
+    /// The line limit of its generation, when it had one (at most this many of the nine
+    /// were lines).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_lines: Option<usize>,
     /// How its gait was learned, when it carries one (SPEC 14).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub learned: Option<String>,

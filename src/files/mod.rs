@@ -5,6 +5,7 @@
 
 pub mod disk;
 pub mod genome_file;
+mod lock;
 pub mod saved_genomes;
 pub mod session_file;
 pub mod text;
@@ -17,6 +18,7 @@ pub use genome_file::{
     Development, FORMAT_VERSION, Provenance, SavedGenome, Written, load, parse_genome, save_new,
     written_version,
 };
+pub use lock::{Lock, LockError};
 pub use saved_genomes::SAVED_GENOMES_DIR;
 pub use session_file::{SESSION_FORMAT_VERSION, load_session, parse_session, save_new_session, save_session};
 pub use text::{Format, ParseError, load_with, parse, to_text};

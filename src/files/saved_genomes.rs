@@ -50,6 +50,7 @@ pub fn saved_genome(population: &Population, slot: usize) -> Option<SavedGenome>
         }),
         mutation_rate: (population.generation() > 0 && !unchanged).then(|| record.settings.rate.get()),
         draws: Some(robot.draws),
+        max_lines: Some(record.settings.viability.max_lines).filter(|&k| k < crate::model::GENERATION_SIZE),
         ..Provenance::new()
     };
     Some(

@@ -4,7 +4,7 @@
 //! nine slots has its own ChaCha stream of the generation's seed, so one slot's redraws never
 //! shift another's draws (though they decide which bodies a later slot must differ from).
 
-use super::body::BodyPlan;
+use super::body::{BodyPlan, Shape};
 use super::control::{Controller, Gait, HingeDrive, moving};
 use super::genotype::{Developed, Encoding, Genotype};
 use super::params::{DevParams, MutationRate};
@@ -20,10 +20,11 @@ pub const MAX_DRAWS: u32 = 200;
 pub const MAX_MINIMUM: usize = 1 + 2 * 200 * 200;
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{field} = {value} is outside 0..={MAX_MINIMUM}")]
-pub struct ViabilityError {
-    pub field: &'static str,
-    pub value: usize,
+pub enum ViabilityError {
+    #[error("{field} = {value} is outside 0..={MAX_MINIMUM}")]
+    Range { field: &'static str, value: usize },
+    #[error("max_lines = {0} is outside 0..={GENERATION_SIZE}")]
+    Lines(usize),
 }
 
 /// Minimums a robot must reach to be kept (0 turns a check off), and whether its body must
@@ -41,6 +42,18 @@ pub struct Viability {
     /// block or a hinge, so that GRN bodies can be held to a direct genome's size.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub max_modules: usize,
+    /// At most this many of a generation's nine may be lines (bodies one block wide);
+    /// [`GENERATION_SIZE`], the default, is no limit.
+    #[serde(default = "no_line_limit", skip_serializing_if = "is_no_line_limit")]
+    pub max_lines: usize,
+}
+
+fn no_line_limit() -> usize {
+    GENERATION_SIZE
+}
+
+fn is_no_line_limit(k: &usize) -> bool {
+    *k == GENERATION_SIZE
 }
 
 pub(crate) fn is_zero(n: &usize) -> bool {
@@ -58,6 +71,8 @@ struct ViabilityFields {
     min_moving_hinges: Option<usize>,
     #[serde(default)]
     max_modules: usize,
+    #[serde(default = "no_line_limit")]
+    max_lines: usize,
 }
 
 /// A number that is there (RON would otherwise want `Some(1)` for an option).
@@ -79,6 +94,7 @@ impl From<ViabilityFields> for Viability {
                 .min_moving_hinges
                 .unwrap_or(Viability::moving_by_default(f.min_hinges)),
             max_modules: f.max_modules,
+            max_lines: f.max_lines,
         }
     }
 }
@@ -91,6 +107,7 @@ impl Default for Viability {
             distinct_bodies: true,
             min_moving_hinges: 1,
             max_modules: 0,
+            max_lines: GENERATION_SIZE,
         }
     }
 }
@@ -102,6 +119,7 @@ impl Viability {
         distinct_bodies: false,
         min_moving_hinges: 0,
         max_modules: 0,
+        max_lines: GENERATION_SIZE,
     };
 
     /// The moving-hinge minimum when none is given: 1, or 0 when actuated hinges are not
@@ -119,10 +137,13 @@ impl Viability {
             ("min_moving_hinges", self.min_moving_hinges),
             ("max_modules", self.max_modules),
         ];
-        match minimums.into_iter().find(|&(_, v)| v > MAX_MINIMUM) {
-            Some((field, value)) => Err(ViabilityError { field, value }),
-            None => Ok(()),
+        if let Some((field, value)) = minimums.into_iter().find(|&(_, v)| v > MAX_MINIMUM) {
+            return Err(ViabilityError::Range { field, value });
         }
+        if self.max_lines > GENERATION_SIZE {
+            return Err(ViabilityError::Lines(self.max_lines));
+        }
+        Ok(())
     }
 
     /// The body's own minimums (blocks, actuated hinges) and its maximum of modules.
@@ -258,6 +279,14 @@ impl Taken {
     pub fn push(&mut self, plan: &BodyPlan) {
         self.siblings.push(plan.clone());
     }
+
+    /// How many of the generation's robots so far are lines.
+    pub fn lines(&self) -> usize {
+        self.siblings
+            .iter()
+            .filter(|p| Shape::of(p) == Shape::Line)
+            .count()
+    }
 }
 
 /// Draws genomes until one passes `viability` (and, with distinct bodies, repeats nobody in
@@ -274,6 +303,8 @@ pub fn draw_until_viable(
         ..
     } = nursery;
     let mut draws = 0;
+    // Lines are refused once the generation holds as many as it may.
+    let lines_full = viability.max_lines < GENERATION_SIZE && taken.lines() >= viability.max_lines;
     loop {
         draws += 1;
         let mut individual = Individual::grow(draw(), params);
@@ -281,8 +312,10 @@ pub fn draw_until_viable(
         individual.same_body_as = taken
             .find(&individual.body_plan)
             .filter(|_| viability.distinct_bodies);
-        individual.viable =
-            individual.same_body_as.is_none() && viability.accepts_robot(&individual, controller);
+        let line_refused = lines_full && Shape::of(&individual.body_plan) == Shape::Line;
+        individual.viable = individual.same_body_as.is_none()
+            && !line_refused
+            && viability.accepts_robot(&individual, controller);
         if individual.viable || draws == MAX_DRAWS {
             taken.push(&individual.body_plan);
             return individual;

@@ -171,6 +171,19 @@ pub enum RunFolderError {
     Solver(String, String),
     #[error("{0}: its plan: {1}")]
     Plan(String, crate::breeding::PlanError),
+    #[error(transparent)]
+    Lock(#[from] crate::files::LockError),
+}
+
+/// The lock file a run holds in its folder while it writes there.
+const LOCK_FILE: &str = "lock";
+
+/// Takes the lock of the run folder `folder` (created if missing), so that no second
+/// process writes into it; release it once the run's files are written.
+pub fn lock(folder: &Path) -> Result<crate::files::Lock, RunFolderError> {
+    crate::files::saved_genomes::create_dir(folder)?;
+    let what = format!("run folder {}", folder.display());
+    Ok(crate::files::Lock::take(&folder.join(LOCK_FILE), &what)?)
 }
 
 /// What a run's folder holds.

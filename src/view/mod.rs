@@ -32,6 +32,10 @@ use bevy::prelude::*;
 use bevy::window::WindowResolution;
 use std::path::PathBuf;
 
+/// Lines a generation of the window may hold unless told: random bodies are mostly lines
+/// (86% of the viable ones), and a first generation of nine sticks leaves little to choose.
+pub const WINDOW_MAX_LINES: usize = 3;
+
 /// The window's size in logical pixels; screenshots have this size at scale factor 1.
 pub const WINDOW_SIZE: (u32, u32) = (1280, 720);
 

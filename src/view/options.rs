@@ -35,6 +35,8 @@ pub struct GuiRequest {
     /// genome or session keeps its own).
     pub task: Task,
     pub min_moving_hinges: usize,
+    /// At most this many lines among the nine of generation 0 and New random.
+    pub max_lines: usize,
     /// The first plan of Evolve automatically (A).
     pub search_plan: SearchPlan,
     /// The first plan of Learn a gait (W).
@@ -144,6 +146,7 @@ impl GuiRequest {
     fn opening(&self) -> Result<(Population, Session, Option<PathBuf>), GuiError> {
         let viability = Viability {
             min_moving_hinges: self.min_moving_hinges,
+            max_lines: self.max_lines,
             ..Viability::default()
         };
         viability.validate()?;

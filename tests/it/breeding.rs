@@ -316,3 +316,54 @@ fn a_session_bred_under_sensing_saves_at_version_4_and_regrows_the_same_robots()
     );
     assert!(!refused.contains('\n'), "{refused}");
 }
+
+/// A line limit of 3 holds on seeds 1 to 20 (at most 3 of the nine are lines), is recorded in
+/// the session and reopens the same nine; without a limit the draws are today's.
+#[test]
+fn at_most_three_lines_hold_on_twenty_seeds_and_a_session_keeps_the_limit() {
+    use watchmaker::model::{GENERATION_SIZE, Shape, Viability};
+    let limited = |seed| Settings {
+        seed,
+        viability: Viability {
+            max_lines: 3,
+            ..Viability::default()
+        },
+        ..Settings::default()
+    };
+    let lines = |p: &Population| {
+        p.robots()
+            .iter()
+            .filter(|r| Shape::of(&r.body_plan) == Shape::Line)
+            .count()
+    };
+    let mut limited_lines = 0;
+    for seed in 1..=20 {
+        let population = Population::random(limited(seed));
+        assert!(
+            lines(&population) <= 3,
+            "seed {seed}: {} lines",
+            lines(&population)
+        );
+        assert!(population.robots().iter().all(|r| r.viable), "seed {seed}");
+        limited_lines += lines(&population);
+        let unlimited = Population::random(Settings {
+            seed,
+            ..Settings::default()
+        });
+        assert_eq!(unlimited.settings.viability.max_lines, GENERATION_SIZE);
+    }
+    assert!(limited_lines > 0, "lines still come, up to the limit");
+    let population = Population::random(limited(7));
+    let session = Session::start(&population);
+    let text = watchmaker::files::to_text(&session, watchmaker::files::Format::Ron);
+    assert!(text.contains("max_lines: 3"), "the session records the limit");
+    let back: Session = watchmaker::files::parse(&text, watchmaker::files::Format::Ron).unwrap();
+    let regrown = back.regrow(0).unwrap();
+    assert_eq!(regrown.robots(), population.robots());
+    let plain = Session::start(&Population::random(Settings::default()));
+    let text = watchmaker::files::to_text(&plain, watchmaker::files::Format::Ron);
+    assert!(
+        !text.contains("max_lines"),
+        "no limit, no field: files stay as they were"
+    );
+}

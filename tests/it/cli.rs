@@ -1591,3 +1591,34 @@ fn export_mjcf_writes_a_model_that_mujoco_loads_with_the_robots_bodies_and_servo
     let expected = format!("{} {} {actuated}", assembly.segments.len(), assembly.joints.len());
     assert_eq!(printed.trim(), expected);
 }
+
+/// A second `evolve` into a run folder another `evolve` is writing is refused in one line
+/// naming the process that holds it, and touches nothing; the first ends with the files of a
+/// run never disturbed, and once it has ended the second leaves the finished run alone.
+#[test]
+fn a_second_evolve_on_a_run_under_way_is_refused_naming_its_process() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    ok(&run_args(&small_evolve("whole"), dir.path()));
+    let child = started_until(&small_evolve("busy"), dir.path(), 1);
+    let second = run_args(&small_evolve("busy"), dir.path());
+    let e = stderr(&second);
+    assert!(!second.status.success(), "the second run was let in: {e}");
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    assert!(
+        e.contains(&format!("is in use by process {}", child.id())) && e.contains("busy/run-0"),
+        "{e}"
+    );
+    let first = child.wait_with_output().unwrap();
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    assert_eq!(
+        run_folder(&dir.path().join("busy/run-0")),
+        run_folder(&dir.path().join("whole/run-0")),
+        "the same files, and no lock left behind"
+    );
+    let third = run_args(&small_evolve("busy"), dir.path());
+    assert!(stderr(&third).contains("left alone"), "{}", stderr(&third));
+}

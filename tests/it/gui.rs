@@ -171,9 +171,11 @@ impl Window {
         Window::open_with(dir, &[])
     }
 
-    /// `watchmaker gui --seed 1` and `extra` in `dir`, on a display of its own.
+    /// `watchmaker gui --seed 1 --max-lines 9` and `extra` in `dir`, on a display of its
+    /// own: seed 1's generation 0 without the window's line limit, the nine these tests
+    /// know (robot 5 a chain along x, robots 2 and 4 with the cards where they click).
     fn open_with(dir: &Path, extra: &[&str]) -> Window {
-        let mut args = vec!["--seed", "1"];
+        let mut args = vec!["--seed", "1", "--max-lines", "9"];
         args.extend_from_slice(extra);
         Window::launch(dir, &args)
     }

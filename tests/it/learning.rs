@@ -220,6 +220,31 @@ mod learn {
             best[6]
         );
 
+        let control = ok(&watchmaker(&["control", "two/learned.ron", "--json"], dir.path()));
+        let control: serde_json::Value = serde_json::from_str(&control).unwrap();
+        assert_eq!(control["gait"]["period_s"].as_f64(), Some(gait.period_s));
+        let tick = |t: f64| (t * 20.0).round() as usize;
+        for h in &gait.hinges {
+            let targets = &control["hinges"][h.hinge]["targets_rad"];
+            let t = 5.0 + 0.35;
+            let want = h.amplitude * (2.0 * std::f64::consts::PI * 0.35 / gait.period_s + h.phase).sin();
+            assert!(
+                (targets[tick(0.35)].as_f64().unwrap() - want).abs() < 1e-9,
+                "hinge {} at {t} s",
+                h.hinge
+            );
+        }
+        ok(&watchmaker(
+            &["export", "two/learned.ron", "--out", "bundle"],
+            dir.path(),
+        ));
+        let blueprint = fs::read_to_string(dir.path().join("bundle/learned-blueprint.json")).unwrap();
+        assert!(blueprint.contains("\"gait\""), "the blueprint names the gait");
+        assert!(
+            dir.path().join("bundle/learned-targets.csv").exists(),
+            "its own period is tabled"
+        );
+
         ok(&watchmaker(&args(&robot, "one", "1"), dir.path()));
         assert_eq!(folder(&dir.path().join("one")), folder(&dir.path().join("two")));
 

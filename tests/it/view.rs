@@ -575,6 +575,7 @@ pub(crate) fn gui_request(dir: &Path) -> GuiRequest {
         encoding: watchmaker::model::Encoding::Grn,
         task: watchmaker::model::Task::Flat,
         min_moving_hinges: 1,
+        max_lines: watchmaker::view::WINDOW_MAX_LINES,
         search_plan: SearchPlan::default(),
         learn_plan: LearnPlan::default(),
     }

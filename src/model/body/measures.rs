@@ -53,6 +53,14 @@ pub struct Morphology {
     pub proportion: f64,
 }
 
+impl Shape {
+    /// The shape of `plan`'s bounding box alone (what [`Morphology::of`] says, for less).
+    pub fn of(plan: &BodyPlan) -> Shape {
+        let e = plan.extent();
+        shape([e.x, e.y, e.z])
+    }
+}
+
 impl Morphology {
     pub fn of(plan: &BodyPlan) -> Morphology {
         let cut = Segmentation::of(plan);

@@ -99,10 +99,26 @@ fn breed(mut actions: MessageReader<UiAction>, mut b: BreedControls) {
     }
 }
 
+/// What a line limit did to a random generation: ", 3 of 9 lines (at most 3)".
+fn line_limit(population: &Population) -> String {
+    let k = population.settings.viability.max_lines;
+    if k >= crate::model::GENERATION_SIZE {
+        return String::new();
+    }
+    let lines = population
+        .robots()
+        .iter()
+        .filter(|r| crate::model::Shape::of(&r.body_plan) == crate::model::Shape::Line)
+        .count();
+    let draws: u32 = population.robots().iter().map(|r| r.draws).sum();
+    format!(", {lines} of 9 lines (at most {k}; {draws} tries)")
+}
+
 /// Says what each new generation is, or why a request was refused.
 fn announce(
     mut started: MessageReader<GenerationStarted>,
     mut refused: MessageReader<BreedRefused>,
+    population: Res<Current<Population>>,
     mut status: ResMut<Status>,
 ) {
     for e in refused.read() {
@@ -111,7 +127,12 @@ fn announce(
     for g in started.read() {
         let text = match &g.cause {
             Cause::First | Cause::Restart => continue,
-            Cause::Random { seed } => format!("new random generation 0 from seed {seed}"),
+            Cause::Random { seed } => {
+                format!(
+                    "new random generation 0 from seed {seed}{}",
+                    line_limit(&population)
+                )
+            }
             Cause::Evolved { parent } => {
                 format!(
                     "generation {}: nine mutants of robot {}",

@@ -4,8 +4,8 @@
 use super::NextSeed;
 use crate::breeding::{Population, Settings};
 use crate::model::{
-    Controller, DevParams, Encoding, MAX_NODES, MAX_STEM_CELLS_LIMIT, MAX_STEPS_LIMIT, MutationRate,
-    RATE_RANGE, Task,
+    Controller, DevParams, Encoding, GENERATION_SIZE, MAX_NODES, MAX_STEM_CELLS_LIMIT, MAX_STEPS_LIMIT,
+    MutationRate, RATE_RANGE, Task,
 };
 use crate::sim::breed::Current;
 use crate::view::Mode;
@@ -70,6 +70,10 @@ fn settings_grid(ui: &mut egui::Ui, settings: &mut Settings, next_seed: &mut u64
     ui.end_row();
     ui.label("seed of New random");
     ui.add(egui::DragValue::new(next_seed));
+    ui.end_row();
+    ui.label("max lines");
+    ui.add(egui::DragValue::new(&mut settings.viability.max_lines).range(0..=GENERATION_SIZE))
+        .on_hover_text("of the nine, bodies one block wide; more are redrawn (9: no limit)");
     ui.end_row();
 }
 

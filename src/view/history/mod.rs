@@ -3,7 +3,10 @@
 //! shown again comes back with its pick selected; and every change of the session is
 //! autosaved, atomically, to its file. The history window itself is `window.rs`.
 
+mod lock;
 mod window;
+
+pub use lock::lock_of;
 
 pub use crate::breeding::{Row, row_text, rows};
 
@@ -27,6 +30,8 @@ pub struct SessionPath {
     pub pending: Option<PathBuf>,
     /// The session as last written (or as opened), so an unchanged one is not rewritten.
     written: Option<Session>,
+    /// The lock the window holds on `path` ([`lock_of`]) once it writes there.
+    lock: Option<crate::files::Lock>,
 }
 
 impl SessionPath {
@@ -73,7 +78,14 @@ pub(in crate::view) fn plugin(app: &mut App) {
                 .chain()
                 .in_set(ActionSet::CarryOut),
         )
-        .add_systems(Last, autosave.run_if(resource_changed::<Current<Session>>));
+        .add_systems(
+            Last,
+            (
+                lock::claim.run_if(resource_changed::<SessionPath>),
+                autosave.run_if(resource_changed::<Current<Session>>),
+            )
+                .chain(),
+        );
 }
 
 fn history(
@@ -163,6 +175,7 @@ fn autosave(session: Res<Current<Session>>, mut file: ResMut<SessionPath>, mut s
             *file = SessionPath {
                 written: Some(session.0.clone()),
                 pending: file.pending.take(),
+                lock: file.lock.take(),
                 ..SessionPath::reopened(path)
             };
         }
