@@ -404,8 +404,8 @@ fn export_chosen_writes_each_ticked_robots_bundle_and_a_labelled_contact_sheet()
     let id = window.rendering();
     // The "export" boxes of robots 2 and 4, then "Export chosen", where the 1280 x 720
     // window's panel puts them.
-    window.tick(&id, dir.path(), 1214, 421);
-    window.tick(&id, dir.path(), 1214, 585);
+    window.tick(&id, dir.path(), 1214, 442);
+    window.tick(&id, dir.path(), 1214, 606);
     assert!(
         window.click_until(&id, dir.path(), 1105, 158, "exported 2 robot(s)"),
         "no export: {:?}",
@@ -749,8 +749,8 @@ fn ball_red([r, g, b]: [i32; 3]) -> bool {
 /// (when closed), the controller's box (grey, 60, on the panel's 27, when open) and the
 /// task's row of buttons, flat, steps, rough and push.
 const SETTINGS_HEADER: (u32, u32) = (1010, 689);
-const CONTROLLER_BOX: (u32, u32) = (1120, 500);
-const TASK_ROW_Y: u32 = 521;
+const CONTROLLER_BOX: (u32, u32) = (1120, 479);
+const TASK_ROW_Y: u32 = 500;
 const STEPS_X: u32 = 1140;
 const PUSH_X: u32 = 1236;
 
