@@ -92,6 +92,8 @@ pub enum LearnFolderError {
     Plan(String, crate::breeding::LearnPlanError),
     #[error("{0}: a learning solved by {1:?}, which is not a solver this version knows")]
     Solver(String, String),
+    #[error("{0}: its distribution is not one of the robot's {1} numbers; remove the state to start again")]
+    Dimension(String, usize),
 }
 
 /// What a learning's folder holds.
@@ -161,7 +163,18 @@ pub fn open_stopped(folder: &Path, threads: usize) -> Result<(Learning, LearnSta
         threads,
         effort: solver.effort(),
     };
+    fits(&path, &learning, &file.state)?;
     Ok((learning, file.state))
+}
+
+/// A state whose distribution has the robot's 2n + 1 numbers, so the learning can go on.
+fn fits(path: &Path, learning: &Learning, state: &LearnState) -> Result<(), LearnFolderError> {
+    let numbers = 2 * learning.robot.actuated().len() + 1;
+    let cma = crate::model::CmaEs::resumed(state.cma.clone(), learning.plan.seed);
+    match cma.is_ok() && state.cma.mean.len() == numbers {
+        true => Ok(()),
+        false => Err(LearnFolderError::Dimension(path.display().to_string(), numbers)),
+    }
 }
 
 /// Replaces the learning's state in `folder` (created if missing) with `state`.
