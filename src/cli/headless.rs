@@ -5,7 +5,7 @@ use super::CliError;
 use super::args::HeadlessArgs;
 use crate::breeding::Settings;
 use crate::files::{Format, SAVED_GENOMES_DIR, to_text, utc_timestamp};
-use crate::model::{Controller, DevParams, Task};
+use crate::model::DevParams;
 use crate::runs::headless::{self, HeadlessRun};
 use crate::runs::rows::RobotRow;
 use std::io::{self, Write};
@@ -54,24 +54,6 @@ pub fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError
     Ok(())
 }
 
-/// ", controller grn" for a lineage not run by the paper's oscillator (whose header stays as
-/// it was before the controllers).
-pub fn controller_note(controller: Controller) -> String {
-    match controller {
-        Controller::Oscillator => String::new(),
-        c => format!(", controller {c}"),
-    }
-}
-
-/// ", task steps" for a lineage not on flat ground (whose header stays as it was before the
-/// tasks).
-pub fn task_note(task: Task) -> String {
-    match task {
-        Task::Flat => String::new(),
-        t => format!(", task {t}"),
-    }
-}
-
 /// The per-generation tables; the same rows `--json` prints. Saved paths are left out, so
 /// two runs of one command print identical text (the paths go to stderr).
 pub fn write_tables(out: &mut impl Write, run: &HeadlessRun) -> io::Result<()> {
@@ -80,12 +62,12 @@ pub fn write_tables(out: &mut impl Write, run: &HeadlessRun) -> io::Result<()> {
         out,
         "headless: seed {}{}{}, {:.2} s per generation, pick {}, mutation rate {}, {}",
         run.seed,
-        controller_note(s.controller),
-        task_note(s.task),
+        super::notes::controller_note(s.controller),
+        super::notes::task_note(s.task),
         run.seconds,
         run.pick,
         s.rate.get(),
-        super::population::limits(&s.params, s.encoding)
+        super::notes::limits(&s.params, s.encoding)
     )?;
     for g in &run.generations {
         let origin = match (g.parent, &g.adopted) {

@@ -10,7 +10,7 @@ use crate::model::Individual;
 use crate::runs::learn_folder::{self, LearnFolder};
 use crate::runs::learning::{LearnLine, LearnState, Learning, learn as run_learning};
 use crate::runs::run_folder;
-use crate::runs::search::{Cancelled, SearchError, Watch};
+use crate::runs::search::{Cancelled, Watch};
 use crate::sim::physics::SolverEffort;
 use std::io::Write;
 use std::path::Path;
@@ -42,7 +42,7 @@ pub fn learn(args: &LearnArgs, out: &mut impl Write) -> Result<(), CliError> {
         Path::new(SAVED_GENOMES_DIR).join(format!("learn-{}", utc_timestamp(SystemTime::now())))
     });
     let progress = Progress::learning(learning.evaluations());
-    let lock = run_folder::lock(&folder).map_err(SearchError::from)?;
+    let lock = run_folder::lock(&folder)?;
     let resumed = match learn_folder::open(&folder, &learning)? {
         LearnFolder::Finished(_) => {
             lock.release();

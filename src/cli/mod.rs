@@ -8,6 +8,7 @@ pub mod export;
 pub mod genomes;
 pub mod headless;
 mod learn;
+mod notes;
 pub mod population;
 mod progress;
 pub mod search;
@@ -121,7 +122,9 @@ pub enum CliError {
     #[error(transparent)]
     Viability(#[from] crate::model::ViabilityError),
     #[error(transparent)]
-    Evolve(#[from] crate::runs::search::SearchError),
+    RunFolder(#[from] crate::runs::run_folder::RunFolderError),
+    #[error(transparent)]
+    Plan(#[from] crate::breeding::PlanError),
     #[error(transparent)]
     Compare(#[from] crate::runs::compare::CompareError),
     #[error("--plot {0}: the figure is a PNG, its name must end in .png")]

@@ -66,8 +66,8 @@ pub fn population(args: &PopulationArgs, out: &mut impl Write) -> Result<(), Cli
         out,
         "generation 0, seed {}{}: {}; redraw below {} blocks, {} actuated hinges or {} moving hinges{}",
         document.seed,
-        super::headless::controller_note(document.controller),
-        limits(&params, document.encoding),
+        super::notes::controller_note(document.controller),
+        super::notes::limits(&params, document.encoding),
         viability.min_blocks,
         viability.min_hinges,
         viability.min_moving_hinges,
@@ -78,14 +78,6 @@ pub fn population(args: &PopulationArgs, out: &mut impl Write) -> Result<(), Cli
         }
     )?;
     Ok(write_bodies(out, &document.robots)?)
-}
-
-/// "20 steps, 10 stem cells", or for direct genomes "direct genomes, at most 20 modules".
-pub fn limits(params: &DevParams, encoding: Encoding) -> String {
-    match encoding {
-        Encoding::Grn => format!("{} steps, {} stem cells", params.max_steps, params.max_stem_cells),
-        Encoding::Direct => format!("direct genomes, at most {} modules", params.max_modules),
-    }
 }
 
 /// The grown robots, one line each.

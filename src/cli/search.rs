@@ -12,7 +12,7 @@ use crate::files::{self, Format, SAVED_GENOMES_DIR, SavedGenome, to_text, utc_ti
 use crate::model::DevParams;
 use crate::runs::compare::{self, Checkpoint};
 use crate::runs::run_folder::{self, RunFolder};
-use crate::runs::search::{self, Cancelled, GenerationLine, Search, SearchError, SearchState, Watch};
+use crate::runs::search::{self, Cancelled, GenerationLine, Search, SearchState, Watch};
 use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -43,15 +43,15 @@ pub fn evolve(args: &EvolveArgs, out: &mut impl Write) -> Result<(), CliError> {
         fitness: args.fitness.unwrap_or(Fitness::default_for(settings.task)),
         drops: args.drops,
     };
-    plan.validate_to_run().map_err(SearchError::from)?;
-    plan.validate_on(settings.task).map_err(SearchError::from)?;
+    plan.validate_to_run()?;
+    plan.validate_on(settings.task)?;
     let generations = match (args.generations, args.evaluations) {
-        (_, Some(e)) => SearchPlan::generations_for(plan.population, e).map_err(SearchError::from)?,
+        (_, Some(e)) => SearchPlan::generations_for(plan.population, e)?,
         (Some(g), None) => g,
         (None, None) => 10,
     };
     let plan = SearchPlan { generations, ..plan };
-    plan.validate_to_run().map_err(SearchError::from)?;
+    plan.validate_to_run()?;
     let dir = args.out.clone().unwrap_or_else(|| {
         Path::new(SAVED_GENOMES_DIR).join(format!("evolve-{}", utc_timestamp(SystemTime::now())))
     });
@@ -141,7 +141,7 @@ impl OneRun<'_> {
             generations,
         };
         let evaluations = search.plan.evaluations();
-        let lock = run_folder::lock(folder).map_err(SearchError::from)?;
+        let lock = run_folder::lock(folder)?;
         if let crate::files::Lock::Unsupported { path } = &lock {
             progress.note(&format!(
                 "run {run}: {} cannot be locked on this file system; make sure no other evolve writes into {}",
@@ -149,7 +149,7 @@ impl OneRun<'_> {
                 folder.display()
             ));
         }
-        let resumed = match run_folder::open(folder, search).map_err(SearchError::from)? {
+        let resumed = match run_folder::open(folder, search)? {
             RunFolder::Finished(lines) => {
                 lock.release();
                 progress.run_begins(run, evaluations);
@@ -173,7 +173,7 @@ impl OneRun<'_> {
         progress.run_begins(run, resumed.as_ref().map_or(0, |s| s.evaluations()));
         let state = self.go(resumed, out)?;
         for path in
-            run_folder::finish(folder, &format!("run-{run}"), search, &state).map_err(SearchError::from)?
+            run_folder::finish(folder, &format!("run-{run}"), search, &state)?
         {
             progress.note(&format!("wrote {}", path.display()));
         }
@@ -219,7 +219,7 @@ impl OneRun<'_> {
             })
         });
         if let Some(e) = failed {
-            return Err(SearchError::from(e).into());
+            return Err(e.into());
         }
         result.map_err(|Cancelled| CliError::Interrupted {
             run,

@@ -2,7 +2,7 @@
 //! writing new files that never replace an existing one, replacing a file atomically, and
 //! the errors a user can act on.
 
-use super::text::ParseError;
+use super::text::{Format, ParseError};
 use std::fs;
 use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
@@ -221,6 +221,13 @@ pub fn utc_timestamp(t: std::time::SystemTime) -> String {
         rem / 60 % 60,
         rem % 60
     )
+}
+
+/// Reads `path` and parses it in the format its extension (or its content) says.
+pub fn load_with<T>(path: &Path, parse: fn(&str, Format) -> Result<T, ParseError>) -> Result<T, FileError> {
+    let text = read_text(path)?;
+    let format = Format::from_path(path).unwrap_or_else(|| Format::sniff(&text));
+    parse(&text, format).map_err(|e| FileError::new(path, e))
 }
 
 #[cfg(test)]

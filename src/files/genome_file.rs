@@ -2,8 +2,8 @@
 //! came from. Every read is validated (the genome checks itself while it is deserialised),
 //! and so are the parameters.
 
-use super::disk::{FileError, write_new};
-use super::text::{Format, Names, ParseError, Peek, Versions, load_with, parse, peek, to_text};
+use super::disk::{load_with, FileError, write_new};
+use super::text::{Format, Names, ParseError, Peek, Versions, parse, peek, to_text};
 use crate::model::{
     Block, BlockCounts, BodyPlan, Controller, DevParams, Developed, DirectGenome, Encoding, Gait, Genotype,
     GrnGenome, GrowthStep, Morphology, Task, default_max_modules,

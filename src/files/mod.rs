@@ -11,7 +11,7 @@ pub mod session_file;
 pub mod text;
 
 pub use disk::{
-    FileError, FileProblem, MAX_FILE_BYTES, create_new_dir, read_text, read_text_up_to, utc_timestamp,
+    FileError, FileProblem, MAX_FILE_BYTES, create_new_dir, load_with, read_text, read_text_up_to, utc_timestamp,
     write_new, write_replacing,
 };
 pub use genome_file::{
@@ -21,7 +21,7 @@ pub use genome_file::{
 pub use lock::{Lock, LockError};
 pub use saved_genomes::SAVED_GENOMES_DIR;
 pub use session_file::{SESSION_FORMAT_VERSION, load_session, parse_session, save_new_session, save_session};
-pub use text::{Format, ParseError, load_with, parse, to_text};
+pub use text::{Format, ParseError, parse, to_text};
 
 use crate::breeding::Session;
 use std::path::Path;

@@ -2,7 +2,6 @@
 //! interchange, one serde model for both. Every read names where it went wrong: the line and
 //! column in RON, the field's path in JSON.
 
-use super::disk::{FileError, read_text};
 use crate::breeding::SessionError;
 use crate::model::{Controller, Encoding, ParamsError, Task};
 use serde::de::{DeserializeOwned, IgnoredAny};
@@ -250,9 +249,3 @@ pub fn to_text<T: Serialize>(value: &T, format: Format) -> String {
     text
 }
 
-/// Reads `path` and parses it in the format its extension (or its content) says.
-pub fn load_with<T>(path: &Path, parse: fn(&str, Format) -> Result<T, ParseError>) -> Result<T, FileError> {
-    let text = read_text(path)?;
-    let format = Format::from_path(path).unwrap_or_else(|| Format::sniff(&text));
-    parse(&text, format).map_err(|e| FileError::new(path, e))
-}

@@ -658,14 +658,6 @@ pub fn best_distinct(survivors: &[Evaluated], n: usize) -> Vec<&Evaluated> {
     kept
 }
 
-#[derive(Debug, thiserror::Error)]
-pub enum SearchError {
-    #[error(transparent)]
-    RunFolder(#[from] super::run_folder::RunFolderError),
-    #[error(transparent)]
-    Plan(#[from] crate::breeding::PlanError),
-}
-
 /// The seed of run `run` of a search seeded `seed` (SplitMix64 of both), so `--runs 12` and
 /// twelve single runs with `--first-run 0..11` draw alike.
 pub fn run_seed(seed: u64, run: u64) -> u64 {

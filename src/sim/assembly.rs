@@ -2,12 +2,14 @@
 //! half-blocks move together, where each revolute joint sits and what torque it may apply.
 //! The Bevy spawning in `arena.rs` and the bare-Rapier benchmark both build from this.
 
-use super::physics::MOTOR_TORQUE_NM;
 use crate::model::{
     BLOCK_EDGE_M, BlockKind, BodyPlan, HINGE_MASS_KG, Segmentation, Voxel, spanning_tree, to_f32,
 };
 use bevy::math::Vec3;
 use std::collections::BTreeSet;
+
+/// Torque one motor block adds to a hinge it touches.
+pub const MOTOR_TORQUE_NM: f32 = 0.4;
 
 /// One collider: a whole block, or one half of a hinge block.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -22,8 +22,7 @@ pub const STEP_S: f64 = 1.0 / PHYSICS_HZ;
 pub fn steps_in(seconds: f64) -> u64 {
     (seconds * PHYSICS_HZ).round().max(1.0) as u64
 }
-/// Torque one motor block adds to a hinge it touches.
-pub const MOTOR_TORQUE_NM: f32 = 0.4;
+pub use super::assembly::MOTOR_TORQUE_NM;
 /// Coulomb friction of every block and of the ground (Rapier averages the two).
 pub const FRICTION: f32 = 0.8;
 pub const GRAVITY_M_S2: f32 = 9.81;
@@ -88,12 +87,10 @@ pub struct Solver {
     pub fast_rotation: bool,
     /// The passes and sweeps the world takes instead while its joints are strained.
     pub escalation: Option<Escalation>,
-    /// A step in which the joints gave way ([`Strain::gave_way_from`]) is taken again from
+    /// A step in which the joints gave way (`Strain::gave_way_from`, in monitor.rs) is taken again from
     /// the world as it was before it, with twice the passes and twice the sweeps it was taken
     /// at: the one step in which a heavy segment carries its hinge past the stop, before any
     /// escalation can answer. It depends only on the world's state, as the escalation does.
-    ///
-    /// [`Strain::gave_way_from`]: super::monitor::Strain::gave_way_from
     pub redo: bool,
 }
 

@@ -672,6 +672,8 @@ fn a_session_opened_from_the_load_list_replaces_the_session_and_is_autosaved_int
     send(&mut app, UiAction::View(ViewAction::Select(3)));
     let bred = genomes(&app);
     let session = app.world().resource::<Current<Session>>().0.clone();
+    // The first window closes (and lets go of its session) before the second opens it.
+    drop(app);
 
     let other = dir.path().join("sessions").join("other.ron");
     let mut app = controls_app_saving(dir.path(), SessionPath::new_file(other.clone()));
