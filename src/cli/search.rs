@@ -172,9 +172,7 @@ impl OneRun<'_> {
         };
         progress.run_begins(run, resumed.as_ref().map_or(0, |s| s.evaluations()));
         let state = self.go(resumed, out)?;
-        for path in
-            run_folder::finish(folder, &format!("run-{run}"), search, &state)?
-        {
+        for path in run_folder::finish(folder, &format!("run-{run}"), search, &state)? {
             progress.note(&format!("wrote {}", path.display()));
         }
         lock.release();

@@ -119,12 +119,9 @@ pub fn write_bundle(
     saved: &SavedGenome,
     (grown, plan): (&Developed, &BodyPlan),
 ) -> Result<Vec<PathBuf>, ExportError> {
-    let drives = || match &saved.gait {
-        Some(gait) => HingeDrive::of_gait(gait, plan.motors_per_hinge().len()),
-        None => grown.drives(saved.controller, plan),
-    };
+    let drives = grown.drives_with(saved.controller, plan, saved.gait.as_ref());
     let b = Blueprint::of(plan)
-        .driven_by(saved.controller, &drives())
+        .driven_by(saved.controller, &drives)
         .with_gait(saved.gait.clone())
         .on(saved.task);
     let glb = mesh::glb(plan).map_err(|source| ExportError::Mesh {
@@ -157,7 +154,7 @@ pub fn write_bundle(
     // targets are tabled; Sensing's targets exist only in a run.
     let tabled = saved.controller != Controller::Sine && !blueprint::reads_body(saved.controller);
     if tabled || saved.gait.is_some() {
-        files.push((format!("{name}-targets.csv"), targets_csv(plan, drives())));
+        files.push((format!("{name}-targets.csv"), targets_csv(plan, drives)));
     }
     files
         .into_iter()

@@ -2,7 +2,7 @@
 //! came from. Every read is validated (the genome checks itself while it is deserialised),
 //! and so are the parameters.
 
-use super::disk::{load_with, FileError, write_new};
+use super::disk::{FileError, load_with, write_new};
 use super::text::{Format, Names, ParseError, Peek, Versions, parse, peek, to_text};
 use crate::model::{
     Block, BlockCounts, BodyPlan, Controller, DevParams, Developed, DirectGenome, Encoding, Gait, Genotype,

@@ -11,8 +11,8 @@ pub mod session_file;
 pub mod text;
 
 pub use disk::{
-    FileError, FileProblem, MAX_FILE_BYTES, create_new_dir, load_with, read_text, read_text_up_to, utc_timestamp,
-    write_new, write_replacing,
+    FileError, FileProblem, MAX_FILE_BYTES, create_new_dir, load_with, read_text, read_text_up_to,
+    utc_timestamp, write_new, write_replacing,
 };
 pub use genome_file::{
     Development, FORMAT_VERSION, Provenance, SavedGenome, Written, load, parse_genome, save_new,

@@ -1,7 +1,7 @@
 //! Session files: a breeding session's tree of generations (`breeding::session`), written
 //! atomically after every change and checked whole when read.
 
-use super::disk::{load_with, FileError, write_new, write_replacing};
+use super::disk::{FileError, load_with, write_new, write_replacing};
 use super::text::{Format, Names, ParseError, Versions, parse, peek, to_text};
 use crate::breeding::Session;
 use crate::model::{Controller, Task};

@@ -248,4 +248,3 @@ pub fn to_text<T: Serialize>(value: &T, format: Format) -> String {
     text.push('\n');
     text
 }
-

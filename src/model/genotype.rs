@@ -4,7 +4,7 @@
 //! its growth.
 
 use super::body::BodyPlan;
-use super::control::{Controller, HingeDrive, Neighbours, Sinusoid};
+use super::control::{Controller, Gait, HingeDrive, Neighbours, Sinusoid};
 use super::direct::{DirectGenome, Laid, mutate_direct};
 use super::grn::{ActionTable, GrnGenome, Growth, GrowthError, Organism, develop, mutate};
 use super::params::{DevParams, MutationRate};
@@ -227,6 +227,15 @@ impl Developed {
             Developed::Direct { genome, .. } => {
                 Genotype::Direct(mutate_direct(genome, rate, params.max_modules, rng))
             }
+        }
+    }
+
+    /// The drive of every hinge of its body `plan`, in body-plan order: a learned `gait`'s if
+    /// there is one (it drives whatever the lineage's controller), else `chosen`'s.
+    pub fn drives_with(&self, chosen: Controller, plan: &BodyPlan, gait: Option<&Gait>) -> Vec<HingeDrive> {
+        match gait {
+            Some(gait) => HingeDrive::of_gait(gait, plan.motors_per_hinge().len()),
+            None => self.drives(chosen, plan),
         }
     }
 

@@ -242,10 +242,8 @@ impl Individual {
     /// The drive of each of its hinges (body-plan order) when `controller` is chosen: its
     /// gait's, if it has one.
     pub fn drives(&self, controller: Controller) -> Vec<HingeDrive> {
-        match &self.gait {
-            Some(gait) => HingeDrive::of_gait(gait, self.body_plan.motors_per_hinge().len()),
-            None => self.genome.drives(controller, &self.body_plan),
-        }
+        self.genome
+            .drives_with(controller, &self.body_plan, self.gait.as_ref())
     }
 }
 

@@ -5,7 +5,7 @@
 //! are scored in parallel in order, so the result does not depend on the number of threads.
 
 use super::search::{Cancelled, Score, Search, Watch, on_pool, scored};
-use crate::breeding::{LearnPlan, LearnPlanError, Settings};
+use crate::breeding::{CurvePoint, LearnPlan, LearnPlanError, Settings};
 use crate::model::{CmaEs, CmaState, Gait, HingeDrive, Individual};
 use crate::sim::assembly::Assembly;
 use crate::sim::physics::SolverEffort;
@@ -46,6 +46,16 @@ pub struct LearnLine {
     pub best: f64,
     pub median: f64,
     pub sigma: f64,
+}
+
+impl From<&LearnLine> for CurvePoint {
+    fn from(l: &LearnLine) -> Self {
+        CurvePoint {
+            evaluations: l.evaluations,
+            best: l.best,
+            median: l.median,
+        }
+    }
 }
 
 /// A learning after its latest generation: the body as it was before, the distribution, a
@@ -97,16 +107,19 @@ impl Learning {
         }
     }
 
+    /// Samples a generation: Hansen's default for the gait's dimension.
+    fn lambda(&self) -> usize {
+        crate::model::Strategy::new(2 * self.robot.actuated().len() + 1).lambda
+    }
+
     /// CMA-ES generations the plan asks for.
     pub fn generations(&self) -> u64 {
-        let lambda = crate::model::Strategy::new(2 * self.robot.actuated().len() + 1).lambda;
-        self.plan.generations(lambda)
+        self.plan.generations(self.lambda())
     }
 
     /// Evaluations the plan makes in all (whole generations).
     pub fn evaluations(&self) -> u64 {
-        let lambda = crate::model::Strategy::new(2 * self.robot.actuated().len() + 1).lambda;
-        self.generations() * lambda as u64
+        self.generations() * self.lambda() as u64
     }
 
     /// How one sample is scored: a search of the plan's drops and seconds for the task's

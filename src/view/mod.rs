@@ -10,6 +10,7 @@ pub mod clock;
 pub mod files;
 pub mod history;
 pub mod input;
+pub mod job;
 pub mod labels;
 pub mod learning;
 pub mod options;

@@ -11,19 +11,17 @@ pub use panel::learn_row;
 use crate::breeding::{LearnPlan, LearnRecord, Population, Session};
 use crate::runs::learn_folder;
 use crate::runs::learning::{LearnLine, LearnState, Learning, learn};
-use crate::runs::search::{Cancelled, Watch};
+use crate::runs::search::Cancelled;
 use crate::sim::breed::{Breed, Current};
 use crate::sim::physics::SolverEffort;
 use crate::view::actions::{ActionSet, LearnAction, Status, UiAction};
 use crate::view::history::SessionPath;
+use crate::view::job::Job;
 use crate::view::search::{StartedFrom, stopped};
 use crate::view::{Mode, Selection};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::Ordering;
-use std::sync::{Arc, Mutex};
-use std::thread::JoinHandle;
 
 /// A learning under way.
 #[derive(Debug)]
@@ -31,30 +29,20 @@ pub struct RunningLearning {
     pub from: StartedFrom,
     pub learning: Learning,
     folder: Option<PathBuf>,
-    /// Tries made before it was resumed.
-    resumed_at: u64,
-    pub watch: Arc<Watch>,
-    pub lines: Arc<Mutex<Vec<LearnLine>>>,
-    handle: Option<JoinHandle<Result<LearnState, Cancelled>>>,
+    pub job: Job<LearnState, LearnLine>,
 }
 
 impl RunningLearning {
     pub fn tried(&self) -> u64 {
-        self.resumed_at + self.watch.evaluated.load(Ordering::Relaxed)
+        self.job.done()
     }
 
     pub fn fraction(&self) -> f32 {
-        self.tried() as f32 / self.learning.evaluations().max(1) as f32
+        self.job.fraction(self.learning.evaluations())
     }
 
     pub fn lines(&self) -> Vec<LearnLine> {
-        self.lines.lock().map(|l| l.clone()).unwrap_or_default()
-    }
-}
-
-impl Drop for RunningLearning {
-    fn drop(&mut self) {
-        self.watch.cancel.store(true, Ordering::Relaxed);
+        self.job.lines()
     }
 }
 
@@ -129,7 +117,7 @@ fn carry_out(mut actions: MessageReader<UiAction>, mut s: Start) {
                 Some(robot) => start(&mut s, robot),
             },
             LearnAction::Cancel => match &s.learnings.running {
-                Some(running) => running.watch.cancel.store(true, Ordering::Relaxed),
+                Some(running) => running.job.cancel(),
                 None => s.status.fail("no learning to cancel"),
             },
             LearnAction::Plan(plan) => match plan.validate_to_run() {
@@ -227,21 +215,20 @@ fn launch(
     resumed: Option<LearnState>,
     folder: Option<PathBuf>,
 ) {
-    let (watch, lines) = (Arc::new(Watch::default()), Arc::new(Mutex::new(Vec::new())));
-    if let (Some(state), Ok(mut l)) = (&resumed, lines.lock()) {
-        l.clone_from(&state.lines);
-    }
+    let earlier = resumed
+        .as_ref()
+        .map_or_else(Vec::new, |state| state.lines.clone());
     let resumed_at = resumed.as_ref().map_or(0, LearnState::evaluations);
-    let (w, l, job, kept) = (watch.clone(), lines.clone(), learning.clone(), folder.clone());
-    let handle = std::thread::spawn(move || {
-        learn(&job, &w, resumed, |state| {
+    let (job, kept) = (learning.clone(), folder.clone());
+    let job = Job::spawn(earlier, resumed_at, move |watch, push| {
+        learn(&job, watch, resumed, |state| {
             if let Some(folder) = &kept
                 && let Err(e) = learn_folder::write_state(folder, &job, state)
             {
                 warn!("the learning's state was not written: {e}");
             }
-            if let (Ok(mut lines), Some(line)) = (l.lock(), state.lines.last()) {
-                lines.push(line.clone());
+            if let Some(line) = state.lines.last() {
+                push(line.clone());
             }
         })
     });
@@ -249,10 +236,7 @@ fn launch(
         from,
         learning,
         folder,
-        resumed_at,
-        watch,
-        lines,
-        handle: Some(handle),
+        job,
     });
 }
 
@@ -300,17 +284,16 @@ fn collect(
     mut requests: MessageWriter<Breed>,
     mut status: ResMut<Status>,
 ) {
-    let finished = |r: &RunningLearning| r.handle.as_ref().is_some_and(JoinHandle::is_finished);
-    let Some(mut running) = learnings.running.take_if(|r| finished(r)) else {
+    let Some(mut running) = learnings.running.take_if(|r| r.job.is_finished()) else {
         return;
     };
-    let Some(handle) = running.handle.take() else {
+    let Some(ended_as) = running.job.join() else {
         return;
     };
     if let Some(Err(e)) = running.folder.as_deref().map(stopped::end) {
         status.fail(format!("the learning's state was not removed: {e}"));
     }
-    match handle.join() {
+    match ended_as {
         Ok(Ok(finished)) => {
             let Some(best) = finished.best else {
                 status.fail("the learning ended without a gait");

@@ -4,7 +4,7 @@
 use super::{Learnings, RunningLearning};
 use crate::breeding::{CurvePoint, DROPS_RANGE, LearnPlan};
 use crate::view::actions::{LearnAction, UiAction};
-use crate::view::search::fitness_plot;
+use crate::view::search::{Offer, fitness_plot, progress_bar, stopped_row};
 use bevy::prelude::*;
 use bevy_egui::egui;
 
@@ -41,15 +41,13 @@ pub fn learn_row(
         progress(ui, running, actions);
     }
     if let Some(stopped) = learnings.stopped.as_ref().filter(|_| idle) {
-        ui.horizontal_wrapped(|ui| {
-            ui.label(format!("Stopped learning: {}", stopped.summary()));
-            if ui.button("Resume (Shift+W)").clicked() {
-                actions.write(UiAction::Learn(LearnAction::Resume));
-            }
-            if ui.button("Discard").clicked() {
-                actions.write(UiAction::Learn(LearnAction::Discard));
-            }
-        });
+        let text = format!("Stopped learning: {}", stopped.summary());
+        if let Some(offer) = stopped_row(ui, &text, "Resume (Shift+W)") {
+            actions.write(UiAction::Learn(match offer {
+                Offer::Resume => LearnAction::Resume,
+                Offer::Discard => LearnAction::Discard,
+            }));
+        }
     }
 }
 
@@ -76,23 +74,9 @@ fn progress(ui: &mut egui::Ui, running: &RunningLearning, actions: &mut MessageW
         running.tried(),
         running.learning.evaluations()
     );
-    ui.horizontal(|ui| {
-        ui.add(
-            egui::ProgressBar::new(running.fraction())
-                .text(text)
-                .desired_width(260.0),
-        );
-        if ui.button("Cancel").clicked() {
-            actions.write(UiAction::Learn(LearnAction::Cancel));
-        }
-    });
-    let curve: Vec<CurvePoint> = lines
-        .iter()
-        .map(|l| CurvePoint {
-            evaluations: l.evaluations,
-            best: l.best,
-            median: l.median,
-        })
-        .collect();
+    if progress_bar(ui, running.fraction(), text) {
+        actions.write(UiAction::Learn(LearnAction::Cancel));
+    }
+    let curve: Vec<CurvePoint> = lines.iter().map(CurvePoint::from).collect();
     fitness_plot(ui, "live learning", &curve, 90.0);
 }

@@ -7,22 +7,20 @@
 mod panel;
 pub mod stopped;
 
-pub use panel::{fitness_plot, search_row, series};
+pub use panel::{Offer, fitness_plot, progress_bar, search_row, series, stopped_row};
 pub use stopped::{StartedFrom, StoppedRun};
 
 use crate::breeding::{Population, SearchPlan, Session};
-use crate::runs::search::{self, Cancelled, GenerationLine, Search, SearchState, Watch};
+use crate::runs::search::{self, Cancelled, GenerationLine, Search, SearchState};
 use crate::sim::breed::{Breed, Current};
 use crate::sim::physics::SolverEffort;
 use crate::view::actions::{ActionSet, SearchAction, Status, UiAction};
 use crate::view::history::SessionPath;
+use crate::view::job::Job;
 use crate::view::{Mode, Selection};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use std::path::PathBuf;
-use std::sync::atomic::Ordering;
-use std::sync::{Arc, Mutex};
-use std::thread::JoinHandle;
 
 /// A run under way.
 #[derive(Debug)]
@@ -32,36 +30,23 @@ pub struct RunningSearch {
     pub search: Search,
     /// Where its state is kept beside the session's file (none for a session not saved).
     folder: Option<PathBuf>,
-    /// Evaluations made before it was resumed.
-    resumed_at: u64,
-    pub watch: Arc<Watch>,
-    /// Each generation's line as it is done.
-    pub lines: Arc<Mutex<Vec<GenerationLine>>>,
-    /// Taken when the run is collected.
-    handle: Option<JoinHandle<Result<SearchState, Cancelled>>>,
+    pub job: Job<SearchState, GenerationLine>,
 }
 
 impl RunningSearch {
     /// Evaluations done so far, those before a resume included.
     pub fn evaluated(&self) -> u64 {
-        self.resumed_at + self.watch.evaluated.load(Ordering::Relaxed)
+        self.job.done()
     }
 
     /// Done so far, 0..=1.
     pub fn fraction(&self) -> f32 {
-        self.evaluated() as f32 / self.search.plan.evaluations().max(1) as f32
+        self.job.fraction(self.search.plan.evaluations())
     }
 
-    /// The lines so far (a copy, so the run's thread is never kept waiting).
+    /// The lines so far.
     pub fn lines(&self) -> Vec<GenerationLine> {
-        self.lines.lock().map(|l| l.clone()).unwrap_or_default()
-    }
-}
-
-/// A run nobody will collect (the window closed) stops at its next evaluation.
-impl Drop for RunningSearch {
-    fn drop(&mut self) {
-        self.watch.cancel.store(true, Ordering::Relaxed);
+        self.job.lines()
     }
 }
 
@@ -114,7 +99,7 @@ fn carry_out(mut actions: MessageReader<UiAction>, mut s: Start) {
                 Some(robot) => start(&mut s, robot),
             },
             SearchAction::Cancel => match &s.searches.running {
-                Some(running) => running.watch.cancel.store(true, Ordering::Relaxed),
+                Some(running) => running.job.cancel(),
                 None => s.status.fail("no automated run to cancel"),
             },
             SearchAction::Plan(plan) => match plan.validate_to_run() {
@@ -214,23 +199,20 @@ fn launch(
     resumed: Option<SearchState>,
     folder: Option<PathBuf>,
 ) {
-    let (watch, lines) = (Arc::new(Watch::default()), Arc::new(Mutex::new(Vec::new())));
-    if let Some(state) = &resumed
-        && let Ok(mut l) = lines.lock()
-    {
-        l.clone_from(&state.lines);
-    }
+    let earlier = resumed
+        .as_ref()
+        .map_or_else(Vec::new, |state| state.lines.clone());
     let resumed_at = resumed.as_ref().map_or(0, SearchState::evaluations);
-    let (w, l, job, kept) = (watch.clone(), lines.clone(), search.clone(), folder.clone());
-    let handle = std::thread::spawn(move || {
-        search::run(&job, &w, resumed, |state| {
+    let (job, kept) = (search.clone(), folder.clone());
+    let job = Job::spawn(earlier, resumed_at, move |watch, push| {
+        search::run(&job, watch, resumed, |state| {
             if let Some(folder) = &kept
                 && let Err(e) = crate::runs::run_folder::write_state(folder, &job, state)
             {
                 warn!("the automated run's state was not written: {e}");
             }
-            if let (Ok(mut lines), Some(line)) = (l.lock(), state.lines.last()) {
-                lines.push(line.clone());
+            if let Some(line) = state.lines.last() {
+                push(line.clone());
             }
         })
     });
@@ -238,10 +220,7 @@ fn launch(
         from,
         search,
         folder,
-        resumed_at,
-        watch,
-        lines,
-        handle: Some(handle),
+        job,
     });
 }
 
@@ -279,14 +258,10 @@ fn collect(
     mut requests: MessageWriter<Breed>,
     mut status: ResMut<Status>,
 ) {
-    let finished = |r: &RunningSearch| r.handle.as_ref().is_some_and(JoinHandle::is_finished);
-    if !searches.running.as_ref().is_some_and(finished) {
-        return;
-    }
-    let Some(mut running) = searches.running.take() else {
+    let Some(mut running) = searches.running.take_if(|r| r.job.is_finished()) else {
         return;
     };
-    let Some(handle) = running.handle.take() else {
+    let Some(ended_as) = running.job.join() else {
         return;
     };
     let ended = |status: &mut Status| {
@@ -294,7 +269,7 @@ fn collect(
             status.fail(format!("the automated run's state was not removed: {e}"));
         }
     };
-    match handle.join() {
+    match ended_as {
         Ok(Ok(finished)) => {
             let from = running.from;
             let name = format!("gen {} robot {} automated", from.generation, from.robot + 1);

@@ -69,16 +69,44 @@ pub fn search_row(
         progress(ui, running, actions);
     }
     if let Some(stopped) = searches.stopped.as_ref().filter(|_| idle) {
-        ui.horizontal_wrapped(|ui| {
-            ui.label(format!("Stopped run: {}", stopped.summary()));
-            if ui.button("Resume (Shift+A)").clicked() {
-                actions.write(UiAction::Search(SearchAction::Resume));
-            }
-            if ui.button("Discard").clicked() {
-                actions.write(UiAction::Search(SearchAction::Discard));
-            }
-        });
+        let text = format!("Stopped run: {}", stopped.summary());
+        if let Some(offer) = stopped_row(ui, &text, "Resume (Shift+A)") {
+            actions.write(UiAction::Search(match offer {
+                Offer::Resume => SearchAction::Resume,
+                Offer::Discard => SearchAction::Discard,
+            }));
+        }
     }
+}
+
+/// What a person did with work found stopped.
+pub enum Offer {
+    Resume,
+    Discard,
+}
+
+/// A stopped run's or learning's line, with Resume (labelled `resume`) and Discard.
+pub fn stopped_row(ui: &mut egui::Ui, text: &str, resume: &str) -> Option<Offer> {
+    ui.horizontal_wrapped(|ui| {
+        ui.label(text);
+        let resumed = ui.button(resume).clicked();
+        let discarded = ui.button("Discard").clicked();
+        match (resumed, discarded) {
+            (true, _) => Some(Offer::Resume),
+            (false, true) => Some(Offer::Discard),
+            (false, false) => None,
+        }
+    })
+    .inner
+}
+
+/// Work under way: its progress bar with `text`; true when Cancel is clicked.
+pub fn progress_bar(ui: &mut egui::Ui, fraction: f32, text: String) -> bool {
+    ui.horizontal(|ui| {
+        ui.add(egui::ProgressBar::new(fraction).text(text).desired_width(260.0));
+        ui.button("Cancel").clicked()
+    })
+    .inner
 }
 
 /// The run under way: its progress bar, Cancel, and its curve so far.
@@ -93,16 +121,9 @@ fn progress(ui: &mut egui::Ui, running: &RunningSearch, actions: &mut MessageWri
         running.evaluated(),
         plan.evaluations()
     );
-    ui.horizontal(|ui| {
-        ui.add(
-            egui::ProgressBar::new(running.fraction())
-                .text(text)
-                .desired_width(260.0),
-        );
-        if ui.button("Cancel").clicked() {
-            actions.write(UiAction::Search(SearchAction::Cancel));
-        }
-    });
+    if progress_bar(ui, running.fraction(), text) {
+        actions.write(UiAction::Search(SearchAction::Cancel));
+    }
     let curve: Vec<CurvePoint> = lines.iter().map(CurvePoint::from).collect();
     fitness_plot(ui, "live fitness", &curve, 110.0);
 }
