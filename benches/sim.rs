@@ -21,6 +21,7 @@ use watchmaker::sim::arena::Layout;
 use watchmaker::sim::assembly::Assembly;
 use watchmaker::sim::monitor::{Strain, poses};
 use watchmaker::sim::physics::*;
+use watchmaker::sim::solver::{Solver, SolverEffort};
 use watchmaker::sim::stepper::Escalated;
 use watchmaker::sim::{cores, headless_app, run_steps};
 
@@ -77,7 +78,7 @@ struct World {
 impl World {
     fn new(a: &Assembly, origin: Vector, c: Candidate) -> World {
         let effort = if c.by_robot {
-            SolverEffort::ByRobot
+            SolverEffort::Rule
         } else {
             SolverEffort::Fixed(Solver::impulse(8, 8))
         };
@@ -125,7 +126,7 @@ impl World {
             let handle = joints.insert(
                 handles[j.base],
                 handles[j.moving],
-                hinge_joint(a, j, solver, false),
+                hinge_joint(a, j, solver.speculative, false),
                 true,
             );
             if j.actuated() {
@@ -318,7 +319,7 @@ fn evaluations(c: &mut Criterion) {
         },
         from: None,
         threads: cores(),
-        effort: watchmaker::sim::physics::SolverEffort::ByRobot,
+        effort: watchmaker::sim::solver::SolverEffort::Rule,
         prune: watchmaker::runs::search::Prune::Hopeless,
     };
     let mut group = c.benchmark_group("9 evaluations of gen0 seed1, 20 s each, every core");
@@ -384,7 +385,7 @@ fn default_evolve(c: &mut Criterion) {
         },
         from: None,
         threads: cores(),
-        effort: SolverEffort::ByRobot,
+        effort: SolverEffort::Rule,
         prune: Prune::Hopeless,
     };
     let mut group = c.benchmark_group("evolve --seed 21, generation 0 (36 random robots, 20 s)");
@@ -420,7 +421,7 @@ fn robots_alone(c: &mut Criterion) {
             ..Settings::default()
         };
         let individual = watchmaker::model::Individual::grow(saved.genome.clone(), saved.params());
-        let dropping = Dropping::nth(SolverEffort::ByRobot, &individual, 0, 1);
+        let dropping = Dropping::nth(SolverEffort::Rule, &individual, 0, 1);
         group.bench_function(name, |b| {
             b.iter_batched(
                 || alone_app(settings, individual.clone(), dropping),

@@ -46,7 +46,7 @@ impl LearnPlan {
     pub fn scoring(&self, task: Task) -> SearchPlan {
         SearchPlan {
             // Never read: each sample is one robot measured on its own.
-            population: POPULATION_RANGE.0,
+            population: *POPULATION_RANGE.start(),
             generations: 0,
             seconds: self.seconds,
             fitness: Fitness::default_for(task),

@@ -1,4 +1,4 @@
-//! Picking a parent by rule instead of by eye (`headless --pick`, and a trial's ranking):
+//! Picking a parent by a pick (farthest, random or a slot) instead of by eye (`headless --pick`, and a trial's ranking):
 //! the robot number, the farthest honest robot, or one at random from the generation's seed.
 
 use crate::model::{GENERATION_SIZE, slot_rng};
@@ -48,7 +48,7 @@ impl fmt::Display for Pick {
     }
 }
 
-/// What the rules read of a robot's run.
+/// What a pick reads of a robot's run.
 pub trait Performance {
     /// Horizontal travel since the gait began of what the task scores, metres: the robot's
     /// centre of mass, or on the push arena its ball.
@@ -59,9 +59,9 @@ pub trait Performance {
     fn joints_gave_way(&self) -> bool;
 }
 
-/// The 0-based slot `rule` picks; `seed` is the generation's.
-pub fn pick(rule: Pick, robots: &[impl Performance], seed: u64) -> usize {
-    match rule {
+/// The 0-based slot `chosen` picks; `seed` is the generation's.
+pub fn pick(chosen: Pick, robots: &[impl Performance], seed: u64) -> usize {
+    match chosen {
         Pick::Slot(k) => k.min(robots.len().saturating_sub(1)),
         Pick::Farthest => farthest_first(robots)
             .into_iter()
@@ -72,7 +72,7 @@ pub fn pick(rule: Pick, robots: &[impl Performance], seed: u64) -> usize {
     }
 }
 
-/// Slots best first by the farthest rule: stable robots before unstable ones, those whose
+/// Slots best first as the farthest pick ranks them: stable robots before unstable ones, those whose
 /// joints held before those whose did not, then the larger displacement, and ties to the
 /// lower number, so the order is reproducible.
 pub fn farthest_first(robots: &[impl Performance]) -> Vec<usize> {

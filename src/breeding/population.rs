@@ -290,8 +290,8 @@ impl Population {
         }];
     }
 
-    /// The next generation: nine viable mutants of robot `slot` (0-based).
-    pub fn evolve(&mut self, slot: usize) -> Result<(), PopulationError> {
+    /// The next generation: nine viable mutants of robot `slot` (0-based), bred from it.
+    pub fn breed(&mut self, slot: usize) -> Result<(), PopulationError> {
         let parent = self
             .robots
             .get(slot)

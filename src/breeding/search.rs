@@ -5,6 +5,7 @@
 use super::population::Outsider;
 use crate::model::Task;
 use serde::{Deserialize, Serialize};
+use std::ops::RangeInclusive;
 
 /// What a search selects for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -95,25 +96,25 @@ fn one_drop() -> u32 {
 pub const DROPS_DEFAULT: u32 = 3;
 
 /// The ranges a plan is held to (the command line's and the window's).
-pub const POPULATION_RANGE: (usize, usize) = (2, 10_000);
+pub const POPULATION_RANGE: RangeInclusive<usize> = 2..=10_000;
 pub const GENERATIONS_MAX: u32 = 100_000;
 /// Seconds a recorded evaluation lasted; a new run's must also outlast the settle
 /// ([`SearchPlan::validate_to_run`]).
-pub const SECONDS_RANGE: (f64, f64) = (0.1, 3600.0);
-pub const DROPS_RANGE: (u32, u32) = (1, 16);
+pub const SECONDS_RANGE: RangeInclusive<f64> = 0.1..=3600.0;
+pub const DROPS_RANGE: RangeInclusive<u32> = 1..=16;
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum PlanError {
-    #[error("a search's population must be {lo}..={hi}, not {0}", lo = POPULATION_RANGE.0, hi = POPULATION_RANGE.1)]
+    #[error("a search's population must be {lo}..={hi}, not {0}", lo = *POPULATION_RANGE.start(), hi = *POPULATION_RANGE.end())]
     Population(usize),
     #[error("a search makes at most {GENERATIONS_MAX} generations, not {0}")]
     Generations(u32),
-    #[error("a search's evaluations last {lo}..={hi} s, not {0}", lo = SECONDS_RANGE.0, hi = SECONDS_RANGE.1)]
+    #[error("a search's evaluations last {lo}..={hi} s, not {0}", lo = *SECONDS_RANGE.start(), hi = *SECONDS_RANGE.end())]
     /// The seconds as given (a float is not `Eq`, and this error is).
     Seconds(String),
     #[error("a search's evaluations must last more than the {settle} s settle, when the controller starts (every robot would score 0), not {0} s", settle = crate::model::SETTLE_S)]
     WithinSettle(String),
-    #[error("a search's distance is measured on {lo}..={hi} drops, not {0}", lo = DROPS_RANGE.0, hi = DROPS_RANGE.1)]
+    #[error("a search's distance is measured on {lo}..={hi} drops, not {0}", lo = *DROPS_RANGE.start(), hi = *DROPS_RANGE.end())]
     Drops(u32),
     #[error("the push fitness scores the push task's ball, and the task is {0}")]
     PushWithoutBall(Task),
@@ -153,16 +154,16 @@ impl SearchPlan {
     }
 
     pub fn validate(&self) -> Result<(), PlanError> {
-        if !(POPULATION_RANGE.0..=POPULATION_RANGE.1).contains(&self.population) {
+        if !POPULATION_RANGE.contains(&self.population) {
             return Err(PlanError::Population(self.population));
         }
         if self.generations > GENERATIONS_MAX {
             return Err(PlanError::Generations(self.generations));
         }
-        if !(SECONDS_RANGE.0..=SECONDS_RANGE.1).contains(&self.seconds) {
+        if !SECONDS_RANGE.contains(&self.seconds) {
             return Err(PlanError::Seconds(self.seconds.to_string()));
         }
-        if !(DROPS_RANGE.0..=DROPS_RANGE.1).contains(&self.drops) {
+        if !DROPS_RANGE.contains(&self.drops) {
             return Err(PlanError::Drops(self.drops));
         }
         Ok(())
@@ -296,7 +297,7 @@ mod tests {
             ..SearchPlan::default()
         };
         assert_eq!(novelty.drops_run(), 1);
-        for drops in [0, DROPS_RANGE.1 + 1] {
+        for drops in [0, *DROPS_RANGE.end() + 1] {
             let plan = SearchPlan {
                 drops,
                 ..SearchPlan::default()

@@ -17,8 +17,10 @@ use std::collections::{HashMap, VecDeque};
 pub enum Origin {
     /// Generation 0 of a lineage from `Settings::seed`.
     Random,
-    /// Mutants of robot `robot` (0-based) of node `from`.
-    Evolved { from: usize, robot: usize },
+    /// Mutants of robot `robot` (0-based) of node `from`, bred by a pick (named `Evolved` in
+    /// session files, as they have always been written).
+    #[serde(rename = "Evolved")]
+    Bred { from: usize, robot: usize },
     /// Genomes from outside (the first one's mutants in the slots left), on top of node
     /// `from`.
     Loaded { from: usize, genomes: Vec<Outsider> },
@@ -58,7 +60,7 @@ impl Origin {
     pub fn made_from(&self) -> Option<usize> {
         match self {
             Origin::Random => None,
-            Origin::Evolved { from, .. }
+            Origin::Bred { from, .. }
             | Origin::Loaded { from, .. }
             | Origin::Searched { from, .. }
             | Origin::Learned { from, .. } => Some(*from),
@@ -70,7 +72,7 @@ impl Origin {
         match self {
             Origin::Loaded { genomes, .. } => genomes,
             Origin::Searched { run, .. } => &run.genomes,
-            Origin::Random | Origin::Evolved { .. } | Origin::Learned { .. } => &[],
+            Origin::Random | Origin::Bred { .. } | Origin::Learned { .. } => &[],
         }
     }
 }
@@ -149,7 +151,7 @@ impl Session {
                 self.nodes.len() - 1
             });
         match node.origin {
-            Origin::Evolved { from, robot }
+            Origin::Bred { from, robot }
             | Origin::Searched {
                 from,
                 robot: Some(robot),
@@ -262,7 +264,7 @@ impl Session {
                 return Err(SessionError::BadParent { node: id, from });
             }
             let evolved = match node.origin {
-                Origin::Evolved { robot, .. } | Origin::Learned { robot, .. } => Some(robot),
+                Origin::Bred { robot, .. } | Origin::Learned { robot, .. } => Some(robot),
                 Origin::Searched { robot, .. } => robot,
                 Origin::Random | Origin::Loaded { .. } => None,
             };
@@ -321,9 +323,9 @@ impl Session {
             let n = &self.nodes[id];
             let p = match (&n.origin, population.take()) {
                 (Origin::Random, _) => Population::random(n.settings),
-                (Origin::Evolved { robot, .. }, Some(mut p)) => {
+                (Origin::Bred { robot, .. }, Some(mut p)) => {
                     p.settings = n.settings;
-                    p.evolve(*robot).map_err(|_| SessionError::NoSuchRobot(id))?;
+                    p.breed(*robot).map_err(|_| SessionError::NoSuchRobot(id))?;
                     p
                 }
                 (Origin::Loaded { genomes, .. }, Some(mut p)) => {

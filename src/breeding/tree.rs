@@ -35,7 +35,7 @@ pub fn row_text(session: &Session, node: usize) -> String {
     let n = &session.nodes[node];
     let origin = match &n.origin {
         Origin::Random => format!("random, seed {}", n.settings.seed),
-        Origin::Evolved { from, robot } => {
+        Origin::Bred { from, robot } => {
             format!("robot {} of gen {}", robot + 1, session.nodes[*from].generation)
         }
         Origin::Loaded { genomes, .. } => match genomes.as_slice() {

@@ -7,8 +7,8 @@ use crate::model::{
     Controller, DEFAULT_RATE, DevParams, Encoding, MutationRate, ParamsError, RateError, Task, Viability,
     ViabilityError,
 };
-use crate::runs::effort::Candidate;
 use crate::sim::arena::DropSide;
+use crate::sim::solver::SolverEffort;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -16,7 +16,7 @@ use std::path::PathBuf;
 pub struct RandomGenomeArgs {
     #[arg(long)]
     pub seed: u64,
-    /// grn (the paper's genome) or direct (SPEC 11's tree of modules).
+    /// grn (the paper's genome) or direct (a tree of cubes and servos, one gene per module).
     #[arg(long, default_value_t = Encoding::Grn)]
     pub encoding: Encoding,
     #[command(flatten)]
@@ -108,7 +108,7 @@ pub struct HeadlessArgs {
     pub threads: Option<usize>,
     /// How every world is solved, as `effort --solver` names it (default: rule).
     #[arg(long, value_name = "SOLVER", default_value = "rule")]
-    pub solver: Candidate,
+    pub solver: SolverEffort,
     #[command(flatten)]
     pub rate: RateArgs,
     #[command(flatten)]
@@ -142,7 +142,7 @@ pub struct EffortArgs {
     /// speculative limits, f for fast rotation, cN for a corrective speed of N rad/s, sN for
     /// N substeps (8x4, mb8x1, 12x12w, 8x8pfc30, 8x4s2); or rule for the rule's choice.
     #[arg(long = "solver", value_name = "SOLVER")]
-    pub solvers: Vec<Candidate>,
+    pub solvers: Vec<SolverEffort>,
     /// Only the robots of at least this many joints.
     #[arg(long)]
     pub min_joints: Option<usize>,
@@ -242,7 +242,7 @@ pub struct GuiArgs {
     /// its own).
     #[command(flatten)]
     pub control: ControlArgs,
-    /// Redraw robots with fewer moving hinges than this in New random and Evolve (0: no
+    /// Redraw robots with fewer moving hinges than this in New random and Breed (0: no
     /// minimum).
     #[arg(long, default_value_t = Viability::default().min_moving_hinges)]
     pub min_moving_hinges: usize,
@@ -321,7 +321,7 @@ pub struct EvolveArgs {
     pub threads: Option<u64>,
     /// How every evaluation's world is solved, as `effort --solver` names it (default: rule).
     #[arg(long, value_name = "SOLVER", default_value = "rule")]
-    pub solver: Candidate,
+    pub solver: SolverEffort,
     /// Folder of the runs (default saved_genomes/evolve-<UTC timestamp>).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -441,8 +441,8 @@ pub struct ControlArgs {
     /// sensing (the GRN reading its hinge's angle, touch and neighbours).
     #[arg(long)]
     pub controller: Option<Controller>,
-    /// The genomes: grn (the paper's, grown by development) or direct (SPEC 11's tree of
-    /// modules, whose servos are always sine-driven by their own parameters).
+    /// The genomes: grn (the paper's, grown by development) or direct (a tree of cubes and
+    /// servos, one gene per module, whose servos are always sine-driven by their own parameters).
     #[arg(long, default_value_t = Encoding::Grn)]
     pub encoding: Encoding,
     #[command(flatten)]

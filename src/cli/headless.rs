@@ -39,7 +39,7 @@ pub fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError
         out: out_dir,
         genomes: args.genomes,
         threads: args.threads.unwrap_or_else(crate::sim::cores),
-        effort: args.solver.effort(),
+        effort: args.solver,
         progress: true,
     };
     let run = headless::run(&options)?;

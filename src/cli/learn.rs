@@ -11,7 +11,7 @@ use crate::runs::learn_folder::{self, LearnFolder};
 use crate::runs::learning::{LearnLine, LearnState, Learning, learn as run_learning};
 use crate::runs::run_folder;
 use crate::runs::search::{Cancelled, Watch};
-use crate::sim::physics::SolverEffort;
+use crate::sim::solver::SolverEffort;
 use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::Ordering;
@@ -35,7 +35,7 @@ pub fn learn(args: &LearnArgs, out: &mut impl Write) -> Result<(), CliError> {
         plan,
         robot,
         threads: args.threads.map_or_else(crate::sim::cores, |t| t as usize),
-        effort: SolverEffort::ByRobot,
+        effort: SolverEffort::Rule,
     };
     learning.actuated()?;
     let folder = args.out.clone().unwrap_or_else(|| {

@@ -82,7 +82,7 @@ pub enum Command {
     /// Every hinge's target at every 20 Hz tick from t = 5 s, from the genome alone (no
     /// physics): the controller's schedule, as rows of bars or as JSON.
     Control(ControlCommandArgs),
-    /// Automated evolution (SPEC 10): a (mu + lambda) search for distance or novelty, every
+    /// Automated evolution: a (mu + lambda) search for distance or novelty, every
     /// evaluation the robot alone in its world, on every core; one folder per run with its
     /// curve (evolution.csv), its best genome and a session of its best nine bodies.
     Evolve(EvolveArgs),

@@ -65,7 +65,7 @@ pub fn evolve(args: &EvolveArgs, out: &mut impl Write) -> Result<(), CliError> {
                 plan,
                 from: from.as_ref().map(|f| f.genome.clone()),
                 threads: args.threads.map_or_else(crate::sim::cores, |t| t as usize),
-                effort: args.solver.effort(),
+                effort: args.solver,
                 prune: search::Prune::Hopeless,
             };
             (run, search)

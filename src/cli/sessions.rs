@@ -105,14 +105,14 @@ fn node_document(session: &Session, node: usize, depth: usize) -> NodeDocument {
             evaluations: run.curve.last().map_or(0, |p| p.evaluations),
             best: run.best(),
         }),
-        Origin::Random | Origin::Evolved { .. } | Origin::Loaded { .. } | Origin::Learned { .. } => None,
+        Origin::Random | Origin::Bred { .. } | Origin::Loaded { .. } | Origin::Learned { .. } => None,
     };
     let learned = match &n.origin {
         Origin::Learned { robot, learning, .. } => Some(LearnDocument {
             robot: robot + 1,
             record: learning.clone(),
         }),
-        Origin::Random | Origin::Evolved { .. } | Origin::Loaded { .. } | Origin::Searched { .. } => None,
+        Origin::Random | Origin::Bred { .. } | Origin::Loaded { .. } | Origin::Searched { .. } => None,
     };
     NodeDocument {
         node,

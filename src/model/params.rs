@@ -3,6 +3,7 @@
 //! them, so neither imports the other.
 
 use serde::{Deserialize, Serialize};
+use std::ops::RangeInclusive;
 
 /// Nodes a direct genome expresses at most, unless a setting says otherwise (seeds/003 used
 /// 5, 10 and 20).
@@ -81,7 +82,7 @@ impl DevParams {
 pub const DEFAULT_RATE: f64 = 0.10;
 /// Allowed rates. The floor keeps "mutate again until it differs" quick: at 1e-4 a whole
 /// genome of ~7800 genes is left untouched with probability e^-0.78 ~ 0.46.
-pub const RATE_RANGE: (f64, f64) = (1e-4, 1.0);
+pub const RATE_RANGE: RangeInclusive<f64> = 1e-4..=1.0;
 
 /// A mutation rate known to be in [`RATE_RANGE`].
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd, Serialize, Deserialize)]
@@ -89,12 +90,12 @@ pub const RATE_RANGE: (f64, f64) = (1e-4, 1.0);
 pub struct MutationRate(f64);
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("mutation rate {0:?} is outside [{lo}, {hi:?}]", lo = RATE_RANGE.0, hi = RATE_RANGE.1)]
+#[error("mutation rate {0:?} is outside [{lo}, {hi:?}]", lo = *RATE_RANGE.start(), hi = *RATE_RANGE.end())]
 pub struct RateError(pub f64);
 
 impl MutationRate {
     pub fn new(rate: f64) -> Result<Self, RateError> {
-        if (RATE_RANGE.0..=RATE_RANGE.1).contains(&rate) {
+        if RATE_RANGE.contains(&rate) {
             Ok(MutationRate(rate))
         } else {
             Err(RateError(rate))

@@ -57,7 +57,7 @@ pub fn fitness_of(dir: &Path) -> Option<crate::breeding::Fitness> {
     session.nodes.iter().rev().find_map(|n| match &n.origin {
         crate::breeding::Origin::Searched { run, .. } => Some(run.plan.fitness),
         crate::breeding::Origin::Random
-        | crate::breeding::Origin::Evolved { .. }
+        | crate::breeding::Origin::Bred { .. }
         | crate::breeding::Origin::Loaded { .. }
         | crate::breeding::Origin::Learned { .. } => None,
     })

@@ -8,7 +8,8 @@ use crate::model::{self, Controller, Gait, Individual, TICK_HZ, Task, TickRecord
 use crate::sim::arena::{DropSide, DropTurn, Robot};
 use crate::sim::controller::TickLog;
 use crate::sim::monitor::{RobotMeasure, measured_robots};
-use crate::sim::physics::{SolverEffort, steps_in};
+use crate::sim::physics::steps_in;
+use crate::sim::solver::SolverEffort;
 use crate::sim::{Dropping, alone_app, run_steps};
 use bevy::prelude::{Entity, With};
 use serde::Serialize;
@@ -113,7 +114,7 @@ impl ControlDocument {
             ..Settings::default()
         };
         let dropping = Dropping {
-            effort: SolverEffort::ByRobot,
+            effort: SolverEffort::Rule,
             turn: DropTurn::default(),
             side,
         };

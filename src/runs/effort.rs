@@ -1,7 +1,7 @@
 //! `watchmaker effort`: what each robot needs from the solver. Every robot runs alone in its
 //! world (as in the arena) once per candidate solver (passes x sweeps, impulse joints or a
 //! multibody, warm-started joints, substeps), and the table gives the wall time of its world
-//! and how well its joints held: the evidence behind `SolverEffort::ByRobot`. The robots are
+//! and how well its joints held: the evidence behind the solver rule (`Solver::by_rule`). The robots are
 //! generation 0 of a seed, a genome adopted as Load adopts it, or every generation of a
 //! session (a bred lineage, robots that move and hit the ground).
 
@@ -10,174 +10,41 @@ use crate::files::{self, FileError, saved_genomes};
 use crate::model::{Individual, Segmentation};
 use crate::sim::arena::Robot;
 use crate::sim::monitor::{RobotMeasure, measured_robots};
-use crate::sim::physics::{Solver, SolverEffort, steps_in};
+use crate::sim::physics::steps_in;
+use crate::sim::solver::{Solver, SolverEffort};
 use crate::sim::stepper::Escalated;
 use crate::sim::{Dropping, alone_app, run_steps};
 use rayon::prelude::*;
 use serde::Serialize;
-use std::fmt;
 use std::path::Path;
-use std::str::FromStr;
 use std::time::Instant;
 
 /// The candidates tried unless others are named: passes x sweeps with impulse joints,
 /// cheapest first, then with the joints as a multibody, then with the levers that hold the
 /// stops, and the rule.
-pub const CANDIDATES: [Candidate; 16] = [
-    Candidate::Fixed(Solver::impulse(4, 1)),
-    Candidate::Fixed(Solver::impulse(8, 1)),
-    Candidate::Fixed(Solver::impulse(8, 2)),
-    Candidate::Fixed(Solver::impulse(8, 4)),
-    Candidate::Fixed(Solver::impulse(16, 2)),
-    Candidate::Fixed(Solver::impulse(8, 8)),
-    Candidate::Fixed(Solver::impulse(16, 8)),
-    Candidate::Fixed(Solver::impulse(12, 12)),
-    Candidate::Fixed(Solver::impulse(16, 16)),
-    Candidate::Fixed(Solver::impulse(32, 8)),
-    Candidate::Fixed(Solver::multibody(4, 1)),
-    Candidate::Fixed(Solver::multibody(8, 1)),
-    Candidate::Fixed(Solver::multibody(8, 4)),
-    Candidate::Fixed(Solver::impulse(8, 8).speculative().correcting_at(30)),
-    Candidate::Fixed(
+pub const CANDIDATES: [SolverEffort; 16] = [
+    SolverEffort::Fixed(Solver::impulse(4, 1)),
+    SolverEffort::Fixed(Solver::impulse(8, 1)),
+    SolverEffort::Fixed(Solver::impulse(8, 2)),
+    SolverEffort::Fixed(Solver::impulse(8, 4)),
+    SolverEffort::Fixed(Solver::impulse(16, 2)),
+    SolverEffort::Fixed(Solver::impulse(8, 8)),
+    SolverEffort::Fixed(Solver::impulse(16, 8)),
+    SolverEffort::Fixed(Solver::impulse(12, 12)),
+    SolverEffort::Fixed(Solver::impulse(16, 16)),
+    SolverEffort::Fixed(Solver::impulse(32, 8)),
+    SolverEffort::Fixed(Solver::multibody(4, 1)),
+    SolverEffort::Fixed(Solver::multibody(8, 1)),
+    SolverEffort::Fixed(Solver::multibody(8, 4)),
+    SolverEffort::Fixed(Solver::impulse(8, 8).speculative().correcting_at(30)),
+    SolverEffort::Fixed(
         Solver::impulse(8, 6)
             .speculative()
             .correcting_at(30)
             .escalating_to(16, 16),
     ),
-    Candidate::Rule,
+    SolverEffort::Rule,
 ];
-
-/// The most passes or sweeps a candidate may name: enough for sixteen times every tier of the
-/// rule (the heavy tier's escalation, 32 x 32, becomes 128 x 128), the exploit check's effort.
-const MOST_PASSES_OR_SWEEPS: usize = 128;
-
-/// One way to solve a robot's world: a given solver, or the rule's choice for the robot.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Candidate {
-    Fixed(Solver),
-    Rule,
-}
-
-impl Candidate {
-    pub fn effort(self) -> SolverEffort {
-        match self {
-            Candidate::Fixed(solver) => SolverEffort::Fixed(solver),
-            Candidate::Rule => SolverEffort::ByRobot,
-        }
-    }
-}
-
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error(
-    "'{0}' is not a solver: PxS with optional mb before and, after it, w (warm start), p (speculative limits), f (fast rotation), cN (corrective speed), sN (substeps), aPxS (escalation) and r (redo) in that order, as 8x4, mb8x1, 12x12w, 8x8pc30, 8x4s2, 8x4pc30a16x16 or 24x24pc30a32x32r; or rule"
-)]
-pub struct CandidateError(String);
-
-/// `rule`, or `[mb]PxS[w][p][f][cN][sN][aPxS][r]`: `8x4`, `mb8x1`, `12x12w`, `8x8pfc30`,
-/// `8x4ws2`, `8x4pc30a16x16`, `24x24pc30a32x32r`.
-impl FromStr for Candidate {
-    type Err = CandidateError;
-
-    fn from_str(text: &str) -> Result<Candidate, CandidateError> {
-        if text == "rule" {
-            return Ok(Candidate::Rule);
-        }
-        let bad = || CandidateError(text.to_string());
-        let (multibody, rest) = match text.strip_prefix("mb") {
-            Some(rest) => (true, rest),
-            None => (false, text),
-        };
-        let (p, rest) = rest.split_once('x').ok_or_else(bad)?;
-        let (s, mut rest) = split_number(rest);
-        let count = |n: &str| {
-            n.parse::<usize>()
-                .ok()
-                .filter(|n| (1..=MOST_PASSES_OR_SWEEPS).contains(n))
-        };
-        let (passes, sweeps) = count(p).zip(count(s)).ok_or_else(bad)?;
-        let mut solver = Solver::impulse(passes, sweeps);
-        solver.multibody = multibody;
-        solver.warmstart = take_flag(&mut rest, 'w');
-        solver.speculative = take_flag(&mut rest, 'p');
-        solver.fast_rotation = take_flag(&mut rest, 'f');
-        let corrective = take_number(&mut rest, 'c').map_err(|_| bad())?;
-        solver.corrective_rad_s = match corrective {
-            Some(c) => u16::try_from(c)
-                .ok()
-                .filter(|c| (1..=1000).contains(c))
-                .ok_or_else(bad)?,
-            None => Solver::RAPIER_CORRECTIVE_RAD_S,
-        };
-        solver.substeps = take_number(&mut rest, 's').map_err(|_| bad())?.unwrap_or(1);
-        if let Some(before) = rest.strip_suffix('r') {
-            solver.redo = true;
-            rest = before;
-        }
-        if let Some(escalation) = rest.strip_prefix('a') {
-            let (p, s) = escalation.split_once('x').ok_or_else(bad)?;
-            let (passes, sweeps) = count(p).zip(count(s)).ok_or_else(bad)?;
-            solver = solver.escalating_to(passes, sweeps);
-            rest = "";
-        }
-        if !rest.is_empty() || !(1..=16).contains(&solver.substeps) {
-            return Err(bad());
-        }
-        Ok(Candidate::Fixed(solver))
-    }
-}
-
-/// Takes `flag` off the front of `rest`, saying whether it was there.
-fn take_flag(rest: &mut &str, flag: char) -> bool {
-    match rest.strip_prefix(flag) {
-        Some(after) => {
-            *rest = after;
-            true
-        }
-        None => false,
-    }
-}
-
-/// Takes `letter` and the number after it off the front of `rest`, if it starts so.
-fn take_number(rest: &mut &str, letter: char) -> Result<Option<usize>, std::num::ParseIntError> {
-    let Some(after) = rest.strip_prefix(letter) else {
-        return Ok(None);
-    };
-    let (n, after) = split_number(after);
-    *rest = after;
-    n.parse().map(Some)
-}
-
-/// The leading digits of `text`, and what follows them.
-fn split_number(text: &str) -> (&str, &str) {
-    text.split_at(text.find(|c: char| !c.is_ascii_digit()).unwrap_or(text.len()))
-}
-
-impl fmt::Display for Candidate {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let Candidate::Fixed(s) = self else {
-            return f.write_str("rule");
-        };
-        let flag = |on: bool, letter: &'static str| if on { letter } else { "" };
-        let mb = flag(s.multibody, "mb");
-        write!(f, "{mb}{}x{}", s.passes, s.sweeps)?;
-        let (w, p, fast) = (
-            flag(s.warmstart, "w"),
-            flag(s.speculative, "p"),
-            flag(s.fast_rotation, "f"),
-        );
-        write!(f, "{w}{p}{fast}")?;
-        if s.corrective_rad_s != Solver::RAPIER_CORRECTIVE_RAD_S {
-            write!(f, "c{}", s.corrective_rad_s)?;
-        }
-        if s.substeps > 1 {
-            write!(f, "s{}", s.substeps)?;
-        }
-        if let Some(e) = s.escalation {
-            write!(f, "a{}x{}", e.passes, e.sweeps)?;
-        }
-        f.write_str(flag(s.redo, "r"))
-    }
-}
 
 /// A robot to measure: where it comes from, and the genome it grew from.
 #[derive(Clone, Debug)]
@@ -303,12 +170,12 @@ pub struct Runs {
 
 /// Runs every subject alone with each candidate on each drop, `jobs` runs at a time (each
 /// run's wall time is its own; with more than one job they share the machine).
-pub fn measure(subjects: &[Subject], runs: Runs, candidates: &[Candidate], jobs: usize) -> Vec<EffortRow> {
-    let all: Vec<(&Subject, Candidate, Dropping)> = subjects
+pub fn measure(subjects: &[Subject], runs: Runs, candidates: &[SolverEffort], jobs: usize) -> Vec<EffortRow> {
+    let all: Vec<(&Subject, SolverEffort, Dropping)> = subjects
         .iter()
         .flat_map(|s| candidates.iter().map(move |&c| (s, c)))
         .flat_map(|(s, c)| {
-            (0..runs.drops).map(move |k| (s, c, Dropping::nth(c.effort(), &s.individual, k, runs.drops)))
+            (0..runs.drops).map(move |k| (s, c, Dropping::nth(c, &s.individual, k, runs.drops)))
         })
         .collect();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build();
@@ -325,7 +192,7 @@ pub fn measure(subjects: &[Subject], runs: Runs, candidates: &[Candidate], jobs:
 
 /// One subject alone in its world with one candidate, dropped as `dropping` says (an odd
 /// drop solved harder than the candidate: the row names the solver it ran).
-fn run(subject: &Subject, candidate: Candidate, dropping: Dropping, seconds: f64) -> EffortRow {
+fn run(subject: &Subject, candidate: SolverEffort, dropping: Dropping, seconds: f64) -> EffortRow {
     let mut app = alone_app(subject.settings, subject.individual.clone(), dropping);
     let start = Instant::now();
     run_steps(&mut app, steps_in(seconds));
@@ -354,8 +221,8 @@ fn run(subject: &Subject, candidate: Candidate, dropping: Dropping, seconds: f64
             .sum(),
         joints: r.assembly.joints.len(),
         turn_deg: dropping.turn.0.to_degrees(),
-        solver: Candidate::Fixed(solver).to_string(),
-        rule: candidate == Candidate::Rule,
+        solver: SolverEffort::Fixed(solver).to_string(),
+        rule: candidate == SolverEffort::Rule,
         passes: solver.passes,
         sweeps: solver.sweeps,
         multibody: solver.multibody,
@@ -399,10 +266,10 @@ mod tests {
             "16x16pc30s4r",
             "96x96pc30a128x128r",
         ] {
-            let candidate: Candidate = text.parse().unwrap();
+            let candidate: SolverEffort = text.parse().unwrap();
             assert_eq!(candidate.to_string(), text);
         }
-        let Ok(Candidate::Fixed(s)) = "8x6pfc30s2a16x16r".parse() else {
+        let Ok(SolverEffort::Fixed(s)) = "8x6pfc30s2a16x16r".parse() else {
             panic!("not a solver");
         };
         let expected = Solver::impulse(8, 6)
@@ -413,18 +280,21 @@ mod tests {
             .escalating_to(16, 16)
             .redoing();
         assert_eq!(s, expected);
-        assert_eq!("rule".parse(), Ok(Candidate::Rule));
+        assert_eq!("rule".parse(), Ok(SolverEffort::Rule));
     }
 
     #[test]
     fn a_solver_twice_over_doubles_its_passes_and_fourfold_its_sweeps_too_escalation_included() {
         let apply = |text: &str, times: fn(Solver) -> Solver| match text.parse() {
-            Ok(Candidate::Fixed(s)) => Candidate::Fixed(times(s)).to_string(),
+            Ok(SolverEffort::Fixed(s)) => SolverEffort::Fixed(times(s)).to_string(),
             other => panic!("{other:?}"),
         };
-        assert_eq!(apply("12x12pc30a16x16", Solver::twice), "24x12pc30a32x16");
-        assert_eq!(apply("16x16pc30s4", Solver::twice), "32x16pc30s4");
-        assert_eq!(apply("mb8x4", Solver::twice), "mb16x4");
+        assert_eq!(
+            apply("12x12pc30a16x16", Solver::with_twice_the_passes),
+            "24x12pc30a32x16"
+        );
+        assert_eq!(apply("16x16pc30s4", Solver::with_twice_the_passes), "32x16pc30s4");
+        assert_eq!(apply("mb8x4", Solver::with_twice_the_passes), "mb16x4");
         assert_eq!(apply("12x12pc30a16x16", Solver::fourfold), "24x24pc30a32x32");
         assert_eq!(apply("16x16pc30s4", Solver::fourfold), "32x32pc30s4");
         assert_eq!(apply("mb8x4", Solver::fourfold), "mb16x8");
@@ -453,7 +323,7 @@ mod tests {
             "8x4ra16x16",
             "rules",
         ] {
-            assert!(text.parse::<Candidate>().is_err(), "{text:?} was taken");
+            assert!(text.parse::<SolverEffort>().is_err(), "{text:?} was taken");
         }
     }
 }

@@ -1,5 +1,5 @@
 //! The headless mode: the same sim plugins on `MinimalPlugins`, run generation after
-//! generation with a robot picked by rule instead of by eye, as fast as the CPU allows.
+//! generation with a robot picked by `--pick` instead of by eye, as fast as the CPU allows.
 
 use super::rows::{RobotRow, RunRow};
 use crate::breeding::pick;
@@ -9,7 +9,8 @@ use crate::files::{self, FileError};
 use crate::model::GENERATION_SIZE;
 use crate::sim::breed::{Breed, Current};
 use crate::sim::monitor::measured_robots;
-use crate::sim::physics::{PHYSICS_HZ, SolverEffort, steps_in};
+use crate::sim::physics::{PHYSICS_HZ, steps_in};
+use crate::sim::solver::SolverEffort;
 use crate::sim::{headless_app_on, run_steps_with};
 use bevy::prelude::*;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -28,7 +29,7 @@ pub struct Options {
     pub genomes: Vec<PathBuf>,
     /// Threads that step the robots' worlds; the results do not depend on it.
     pub threads: usize,
-    /// How the worlds are solved: the rule, or one solver for every robot (to breed with a
+    /// How the worlds are solved: the solver rule, or one solver for every robot (to breed with a
     /// candidate, as `effort` measures one).
     pub effort: SolverEffort,
     pub progress: bool,
@@ -154,7 +155,7 @@ pub fn run(options: &Options) -> Result<HeadlessRun, HeadlessError> {
         files::save_session(&session_file, &session)?;
         if g + 1 < options.generations {
             bar.set_message(format!("generation {}", g + 1));
-            app.world_mut().write_message(Breed::Evolve(run.picked - 1));
+            app.world_mut().write_message(Breed::Mutants(run.picked - 1));
         }
         generations.push(run);
     }
@@ -168,7 +169,7 @@ pub fn run(options: &Options) -> Result<HeadlessRun, HeadlessError> {
     })
 }
 
-/// The generation that has just run: its rows, the robot the rule picks, saved.
+/// The generation that has just run: its rows, the robot the pick chooses, saved.
 fn generation_run(world: &mut World, options: &Options) -> Result<GenerationRun, HeadlessError> {
     world.resource_scope(|world, population: Mut<Current<Population>>| rows_of(world, &population, options))
 }

@@ -8,6 +8,7 @@ use super::run_folder::STATE_FILE;
 use crate::breeding::{LearnPlan, Settings};
 use crate::files::{self, FileError, Format, Provenance, SavedGenome, to_text};
 use crate::model::{DevParams, Gait, Genotype, Individual};
+use crate::sim::solver::SolverEffort;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -26,7 +27,7 @@ struct LearnArguments {
     /// What the genome grows with (an adopted one's own).
     params: DevParams,
     gait: Option<Gait>,
-    solver: String,
+    solver: SolverEffort,
 }
 
 impl LearnArguments {
@@ -37,7 +38,7 @@ impl LearnArguments {
             genome: learning.robot.genome.genotype(),
             params: learning.robot.genome.params(),
             gait: learning.robot.gait.clone(),
-            solver: super::run_folder::solver_name(learning.effort),
+            solver: learning.effort,
         }
     }
 
@@ -90,8 +91,6 @@ pub enum LearnFolderError {
     Curve(String, String),
     #[error("{0}: its plan: {1}")]
     Plan(String, crate::breeding::LearnPlanError),
-    #[error("{0}: a learning solved by {1:?}, which is not a solver this version knows")]
-    Solver(String, String),
     #[error("{0}: its distribution is not one of the robot's {1} numbers; remove the state to start again")]
     Dimension(String, usize),
 }
@@ -152,16 +151,12 @@ pub fn open_stopped(folder: &Path, threads: usize) -> Result<(Learning, LearnSta
     let path = folder.join(STATE_FILE);
     let file = read_state(&path)?;
     let a = file.arguments;
-    let solver: super::effort::Candidate = a
-        .solver
-        .parse()
-        .map_err(|_| LearnFolderError::Solver(path.display().to_string(), a.solver.clone()))?;
     let learning = Learning {
         settings: a.settings,
         plan: a.plan,
         robot: Individual::grow(a.genome, a.params).with_gait(a.gait),
         threads,
-        effort: solver.effort(),
+        effort: a.solver,
     };
     fits(&path, &learning, &file.state)?;
     Ok((learning, file.state))

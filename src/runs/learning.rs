@@ -8,7 +8,7 @@ use super::search::{Cancelled, Score, Search, Watch, on_pool, scored};
 use crate::breeding::{CurvePoint, LearnPlan, LearnPlanError, Settings};
 use crate::model::{CmaEs, CmaState, Gait, HingeDrive, Individual};
 use crate::sim::assembly::Assembly;
-use crate::sim::physics::SolverEffort;
+use crate::sim::solver::SolverEffort;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::Ordering;

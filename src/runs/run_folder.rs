@@ -6,11 +6,11 @@
 //! over, and the survivors, the archive and the lines are the whole state.
 
 use super::headless::SESSION_FILE;
-use super::search::{Evaluated, GenerationLine, Search, SearchState};
+use super::search::{Behaviour, Evaluated, GenerationLine, Search, SearchState};
 use crate::breeding::{Population, SearchPlan, SearchRecord, Settings};
 use crate::files::{self, FileError, Format, to_text};
 use crate::model::{DevParams, Genotype, Individual, SameBodyAs};
-use crate::sim::physics::SolverEffort;
+use crate::sim::solver::SolverEffort;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -31,8 +31,8 @@ pub struct RunArguments {
     pub settings: Settings,
     pub plan: SearchPlan,
     pub from: Option<Genotype>,
-    /// How its evaluations are solved, as `--solver` names it.
-    pub solver: String,
+    /// How its evaluations are solved (written as `--solver` names it).
+    pub solver: SolverEffort,
 }
 
 impl RunArguments {
@@ -41,7 +41,7 @@ impl RunArguments {
             settings: search.settings,
             plan: search.plan,
             from: search.from.clone(),
-            solver: solver_name(search.effort),
+            solver: search.effort,
         }
     }
 
@@ -64,20 +64,13 @@ impl RunArguments {
             (s.viability != t.viability, "viability"),
             (s.controller != t.controller, "controller"),
             (s.encoding != t.encoding, "encoding"),
+            (s.task != t.task, "task"),
             (a.from != b.from, "from"),
             (a.solver != b.solver, "solver"),
         ]
         .into_iter()
         .find_map(|(differs, name)| differs.then_some(name))
         .or_else(|| (a != b).then_some("arguments"))
-    }
-}
-
-/// "rule", or the candidate every evaluation is solved with.
-pub(super) fn solver_name(effort: SolverEffort) -> String {
-    match effort {
-        SolverEffort::ByRobot => "rule".into(),
-        SolverEffort::Fixed(solver) => super::effort::Candidate::Fixed(solver).to_string(),
     }
 }
 
@@ -144,7 +137,7 @@ struct StateFile {
     arguments: RunArguments,
     lines: Vec<GenerationLine>,
     survivors: Vec<SavedSurvivor>,
-    archive: Vec<[f64; 8]>,
+    archive: Vec<Behaviour>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -167,8 +160,6 @@ pub enum RunFolderError {
     NotARun(String),
     #[error("{0}: {1}")]
     Curve(String, String),
-    #[error("{0}: a run solved by {1:?}, which is not a solver this version knows")]
-    Solver(String, String),
     #[error("{0}: its plan: {1}")]
     Plan(String, crate::breeding::PlanError),
     #[error(transparent)]
@@ -226,16 +217,12 @@ pub fn open_stopped(folder: &Path, threads: usize) -> Result<(Search, SearchStat
     let path = folder.join(STATE_FILE);
     let file = read_state_file(&path)?;
     let a = &file.arguments;
-    let solver: super::effort::Candidate = a
-        .solver
-        .parse()
-        .map_err(|_| RunFolderError::Solver(path.display().to_string(), a.solver.clone()))?;
     let search = Search {
         settings: a.settings,
         plan: a.plan,
         from: a.from.clone(),
         threads,
-        effort: solver.effort(),
+        effort: a.solver,
         prune: super::search::Prune::Hopeless,
     };
     Ok((search, file.into_state()))
@@ -330,8 +317,8 @@ pub fn finish(
 fn best_genome(name: &str, search: &Search, r: &Evaluated) -> crate::files::SavedGenome {
     let s = &search.settings;
     let solved = match search.effort {
-        SolverEffort::ByRobot => String::new(),
-        SolverEffort::Fixed(_) => format!(", solver {}", solver_name(search.effort)),
+        SolverEffort::Rule => String::new(),
+        SolverEffort::Fixed(_) => format!(", solver {}", search.effort),
     };
     let provenance = crate::files::Provenance {
         seed: Some(s.seed),

@@ -7,7 +7,8 @@ use crate::breeding::CurvePoint;
 use crate::breeding::{Outsider, SearchPlan, SearchRecord, Settings};
 use crate::model::{Genotype, Individual, Morphology, Taken, draw_until_viable, slot_rng};
 use crate::sim::monitor::measured_robots;
-use crate::sim::physics::{SolverEffort, steps_in};
+use crate::sim::physics::steps_in;
+use crate::sim::solver::SolverEffort;
 use crate::sim::{Dropping, alone_app, run_steps};
 use rand::RngExt;
 use rayon::prelude::*;
@@ -98,7 +99,7 @@ impl From<&GenerationLine> for CurvePoint {
 pub struct SearchState {
     pub lines: Vec<GenerationLine>,
     pub survivors: Vec<Evaluated>,
-    pub archive: Vec<[f64; 8]>,
+    pub archive: Vec<Behaviour>,
 }
 
 /// How far a run has got, and whether it is asked to stop: shared with whoever watches it
@@ -210,21 +211,29 @@ fn survival_bar(search: &Search, parents: &[Evaluated]) -> Option<f64> {
     }
 }
 
+/// A robot drawn for a generation and not yet evaluated: the generation it was born in and
+/// its slot there.
+struct Newborn {
+    individual: Individual,
+    born: u32,
+    slot: usize,
+}
+
 /// Every robot evaluated, in parallel, each counted in `watch` as it is done; with a `bar`
 /// ([`survival_bar`]), a robot's drops stop once one scores at or below it ([`measure`]).
 fn evaluate_each(
     search: &Search,
     watch: &Watch,
-    robots: Vec<(Individual, u32, usize)>,
+    robots: Vec<Newborn>,
     bar: Option<f64>,
 ) -> Result<Vec<Evaluated>, Cancelled> {
     robots
         .into_par_iter()
-        .map(|(i, born, slot)| {
+        .map(|n| {
             if watch.cancel.load(Ordering::Relaxed) {
                 return None;
             }
-            let done = evaluate_counted(Scoring { search, watch }, i, born, slot, bar);
+            let done = evaluate_counted(Scoring { search, watch }, n, bar);
             watch.evaluated.fetch_add(1, Ordering::Relaxed);
             Some(done)
         })
@@ -238,7 +247,7 @@ fn select(
     search: &Search,
     watch: &Watch,
     robots: &mut Vec<Evaluated>,
-    archive: &mut Vec<[f64; 8]>,
+    archive: &mut Vec<Behaviour>,
 ) -> Result<(), Cancelled> {
     score(search.plan.fitness, robots, archive);
     robots.sort_by(ranking);
@@ -301,7 +310,7 @@ fn generation_seed(search: &Search, generation: u32) -> u64 {
 }
 
 /// mu viable robots: random genomes, or mutants of `from`, each from its own stream.
-fn first_generation(search: &Search) -> Vec<(Individual, u32, usize)> {
+fn first_generation(search: &Search) -> Vec<Newborn> {
     let seed = generation_seed(search, 0);
     let nursery = search.settings.nursery();
     let mut taken = Taken::default();
@@ -313,14 +322,18 @@ fn first_generation(search: &Search) -> Vec<(Individual, u32, usize)> {
                 Some(g) => draw_until_viable(|| g.mutate(rate, params, &mut rng), nursery, &mut taken),
                 None => draw_until_viable(|| Genotype::random(encoding, &mut rng), nursery, &mut taken),
             };
-            (individual, 0, slot)
+            Newborn {
+                individual,
+                born: 0,
+                slot,
+            }
         })
         .collect()
 }
 
 /// lambda children, each a viable mutant of the winner of a binary tournament among the
 /// parents (ranked best first, so the lower index wins a tie).
-fn children(search: &Search, parents: &[Evaluated], generation: u32) -> Vec<(Individual, u32, usize)> {
+fn children(search: &Search, parents: &[Evaluated], generation: u32) -> Vec<Newborn> {
     let seed = generation_seed(search, generation);
     (0..search.plan.population)
         .map(|slot| {
@@ -333,11 +346,11 @@ fn children(search: &Search, parents: &[Evaluated], generation: u32) -> Vec<(Ind
             let mut taken = Taken::with_parent(&parent.body_plan);
             let params = search.settings.params;
             let draw = || parent.genome.mutate(search.settings.rate, params, &mut rng);
-            (
-                draw_until_viable(draw, search.settings.nursery(), &mut taken),
-                generation,
+            Newborn {
+                individual: draw_until_viable(draw, search.settings.nursery(), &mut taken),
+                born: generation,
                 slot,
-            )
+            }
         })
         .collect()
 }
@@ -362,9 +375,11 @@ pub fn evaluate(search: &Search, individual: Individual, born: u32, slot: usize)
             search,
             watch: &watch,
         },
-        individual,
-        born,
-        slot,
+        Newborn {
+            individual,
+            born,
+            slot,
+        },
         None,
     )
 }
@@ -394,13 +409,12 @@ pub fn scored(search: &Search, effort: SolverEffort, individual: &Individual, wa
 }
 
 /// [`evaluate`], its drops counted in the scoring's watch and cut short at `bar` ([`measure`]).
-fn evaluate_counted(
-    scoring: Scoring,
-    individual: Individual,
-    born: u32,
-    slot: usize,
-    bar: Option<f64>,
-) -> Evaluated {
+fn evaluate_counted(scoring: Scoring, newborn: Newborn, bar: Option<f64>) -> Evaluated {
+    let Newborn {
+        individual,
+        born,
+        slot,
+    } = newborn;
     let measured = if individual.viable {
         measure(scoring, scoring.search.effort, &individual, bar)
     } else {
@@ -519,7 +533,7 @@ fn distance_fitness(r: &Evaluated) -> f64 {
 /// Every robot's fitness: its distance (0 when flagged), or its novelty against the other
 /// viable robots and the archive, the most novel viable one of the newest generation joining
 /// the archive; a robot kept non-viable scores 0 either way.
-fn score(fitness: Fitness, robots: &mut [Evaluated], archive: &mut Vec<[f64; 8]>) {
+fn score(fitness: Fitness, robots: &mut [Evaluated], archive: &mut Vec<Behaviour>) {
     match fitness {
         Fitness::Distance | Fitness::Push => {
             for r in robots.iter_mut() {
@@ -528,7 +542,7 @@ fn score(fitness: Fitness, robots: &mut [Evaluated], archive: &mut Vec<[f64; 8]>
         }
         Fitness::Novelty => {
             // A robot kept non-viable has no place in the space: it is nobody's neighbour.
-            let points: Vec<Option<[f64; 8]>> = robots
+            let points: Vec<Option<Behaviour>> = robots
                 .iter()
                 .map(|r| r.individual.viable.then(|| behaviour(&r.individual)))
                 .collect();
@@ -557,11 +571,17 @@ fn score(fitness: Fitness, robots: &mut [Evaluated], archive: &mut Vec<[f64; 8]>
     }
 }
 
-/// SPEC 10's morphology space.
-fn behaviour(individual: &Individual) -> [f64; 8] {
+/// A robot's place in SPEC 10's morphology space, where novelty is measured: size / 100,
+/// symmetry, regularity, limbs / size, limb length, branching, coverage and proportion.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Behaviour(pub [f64; 8]);
+
+/// Where `individual`'s body is in that space.
+fn behaviour(individual: &Individual) -> Behaviour {
     let m = Morphology::of(&individual.body_plan);
     let size = m.size.max(1) as f64;
-    [
+    Behaviour([
         m.size as f64 / 100.0,
         m.symmetry,
         m.regularity,
@@ -570,13 +590,19 @@ fn behaviour(individual: &Individual) -> [f64; 8] {
         m.branching,
         m.coverage,
         m.proportion,
-    ]
+    ])
 }
 
 /// Mean Euclidean distance from `p` to its [`NOVELTY_NEIGHBOURS`] nearest among `others`.
-fn novelty<'a>(p: &[f64; 8], others: impl Iterator<Item = &'a [f64; 8]>) -> f64 {
+fn novelty<'a>(p: &Behaviour, others: impl Iterator<Item = &'a Behaviour>) -> f64 {
     let mut d: Vec<f64> = others
-        .map(|q| p.iter().zip(q).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt())
+        .map(|q| {
+            p.0.iter()
+                .zip(&q.0)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
         .collect();
     d.sort_by(f64::total_cmp);
     d.truncate(NOVELTY_NEIGHBOURS);
@@ -687,7 +713,7 @@ mod tests {
             },
             from: None,
             threads: 1,
-            effort: SolverEffort::ByRobot,
+            effort: SolverEffort::Rule,
             prune: Prune::Hopeless,
         }
     }
@@ -701,7 +727,7 @@ mod tests {
         let drawn = first_generation(&short_search(3));
         let full: Vec<Evaluated> = drawn
             .into_iter()
-            .map(|(i, _, slot)| evaluate(&search, i, u32::from(slot == 2), slot % 2))
+            .map(|n| evaluate(&search, n.individual, u32::from(n.slot == 2), n.slot % 2))
             .collect();
         let mut robots = full.clone();
         // The leader's distance was lucky and is unconfirmed; the second parent's confirmed.

@@ -10,13 +10,14 @@ use crate::sim::arena::DropSide;
 use crate::sim::monitor::measured_robots;
 use crate::sim::physics::{PHYSICS_HZ, steps_in};
 use crate::sim::{headless_app, run_steps_with};
+use std::ops::RangeInclusive;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Simulated seconds a trial runs unless told otherwise.
 pub const DEFAULT_TRIAL_S: f64 = 30.0;
 /// Shortest and longest trial the window offers.
-pub const TRIAL_RANGE_S: (f64, f64) = (6.0, 600.0);
+pub const TRIAL_RANGE_S: RangeInclusive<f64> = 6.0..=600.0;
 
 /// What one robot did in the trial.
 #[derive(Clone, Debug)]

@@ -8,9 +8,8 @@
 use super::SimSet;
 use super::assembly::{Assembly, Linkage, SegmentPlan};
 use super::breed::{Current, GenerationStarted};
-use super::physics::{
-    self, CLEARANCE_M, DROP_HEIGHT_M, FRICTION, GROUND_GROUP, Solver, SolverEffort, hinge_joint,
-};
+use super::physics::{self, CLEARANCE_M, DROP_HEIGHT_M, FRICTION, GROUND_GROUP, hinge_joint};
+use super::solver::{Solver, SolverEffort};
 use super::terrain;
 use crate::breeding::Population;
 use crate::model::{self, BlockKind, BodyPlan, Footprint, Task};
@@ -422,9 +421,15 @@ fn spawn_parts(parent: &mut ChildSpawnerCommands, segment: &SegmentPlan, body_or
         );
         // In one bundle: the window dresses a part as soon as it is added.
         match part.hinge {
-            Some((axis, block_centre)) => {
-                let anchor = block_centre - part.centre;
-                parent.spawn((drawn, HingeHalf { axis, anchor }));
+            Some(hinge) => {
+                let anchor = hinge.block_centre - part.centre;
+                parent.spawn((
+                    drawn,
+                    HingeHalf {
+                        axis: hinge.axis,
+                        anchor,
+                    },
+                ));
             }
             None => {
                 parent.spawn(drawn);
@@ -469,7 +474,7 @@ fn spawn_joints(
         let link = solver.multibody && linkage != Linkage::ClosesLoop;
         let reversed = link && linkage == Linkage::Link { child_is_base: true };
         let joint = TypedJoint::GenericJoint(GenericJoint {
-            raw: hinge_joint(assembly, j, solver, reversed),
+            raw: hinge_joint(assembly, j, solver.speculative, reversed),
         });
         let (first, second) = j.ends(reversed);
         let hinge = commands.spawn_empty().id();

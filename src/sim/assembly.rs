@@ -21,9 +21,15 @@ pub struct Part {
     /// Cuboid half-extents, metres.
     pub half_extents: Vec3,
     pub mass_kg: f32,
-    /// For a hinge block's part: its hinge axis and its block's centre (the joint's anchor),
-    /// in the robot's frame.
-    pub hinge: Option<(Vec3, Vec3)>,
+    /// For a hinge block's part: its hinge, in the robot's frame.
+    pub hinge: Option<HingeAt>,
+}
+
+/// Where a hinge block's hinge is: its axis, and its block's centre (the joint's anchor).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HingeAt {
+    pub axis: Vec3,
+    pub block_centre: Vec3,
 }
 
 /// Blocks joined rigidly: one dynamic rigid body.
@@ -288,10 +294,10 @@ fn block_parts(plan: &BodyPlan) -> Vec<(usize, Part)> {
     let mut parts = Vec::new();
     for (i, b) in plan.blocks.iter().enumerate() {
         let centre = centre_of(plan, i);
-        let hinge = b
-            .axis
-            .filter(|_| b.kind == BlockKind::Hinge)
-            .map(|a| (to_vec3(a), centre));
+        let hinge = b.axis.filter(|_| b.kind == BlockKind::Hinge).map(|a| HingeAt {
+            axis: to_vec3(a),
+            block_centre: centre,
+        });
         match (b.kind, b.forward) {
             (BlockKind::Hinge, Some(forward)) => {
                 // Split across the forward axis: two slabs half a block thick.

@@ -23,7 +23,7 @@ pub enum Breed {
     /// Generation 0 of a fresh lineage from this seed.
     NewRandom(u64),
     /// Nine viable mutants of robot `slot` (0-based).
-    Evolve(usize),
+    Mutants(usize),
     /// Genomes from outside (loaded files), each unchanged in its slot, and mutants of the
     /// first in the slots left.
     Adopt(Vec<Outsider>),
@@ -67,7 +67,7 @@ pub enum Cause {
         seed: u64,
     },
     /// Mutants of robot `parent` (0-based) of the previous generation.
-    Evolved {
+    Bred {
         parent: usize,
     },
     Adopted {
@@ -195,9 +195,9 @@ impl Breeder<'_> {
                 self.population.new_random(seed);
                 (Origin::Random, Cause::Random { seed })
             }
-            Breed::Evolve(robot) => {
-                self.population.evolve(robot)?;
-                (Origin::Evolved { from, robot }, Cause::Evolved { parent: robot })
+            Breed::Mutants(robot) => {
+                self.population.breed(robot)?;
+                (Origin::Bred { from, robot }, Cause::Bred { parent: robot })
             }
             Breed::Adopt(genomes) => {
                 self.population.adopt_all(genomes.clone())?;

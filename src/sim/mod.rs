@@ -9,6 +9,7 @@ pub mod clock;
 pub mod controller;
 pub mod monitor;
 pub mod physics;
+pub mod solver;
 pub mod stepper;
 pub mod terrain;
 
@@ -111,16 +112,16 @@ pub fn headless_app_on(population: Population, threads: usize) -> App {
 /// experiment, so their distances differ only by the solver's errors.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dropping {
-    pub effort: physics::SolverEffort,
+    pub effort: solver::SolverEffort,
     pub turn: arena::DropTurn,
     pub side: arena::DropSide,
 }
 
 impl Dropping {
-    pub fn nth(effort: physics::SolverEffort, individual: &Individual, k: u32, n: u32) -> Dropping {
+    pub fn nth(effort: solver::SolverEffort, individual: &Individual, k: u32, n: u32) -> Dropping {
         let effort = match k % 2 {
             0 => effort,
-            _ => effort.twice(&assembly::Assembly::of(&individual.body_plan)),
+            _ => effort.with_twice_the_passes(&assembly::Assembly::of(&individual.body_plan)),
         };
         Dropping {
             effort,

@@ -11,8 +11,10 @@ use super::breed::GenerationStarted;
 use super::clock::SETTLE_S;
 use super::physics::{
     ABSURD_DISTANCE_M, ABSURD_SPEED_M_S, ABSURD_SPIN_RAD_S, ANCHOR_TOLERANCE_M, HINGE_LIMIT_RAD,
-    OVERSTRAINED_ANCHOR_M, OVERSTRAINED_STOP_RAD, Pace, STOP_TOLERANCE_RAD, STRAINED_ANCHOR_M,
-    STRAINED_STOP_RAD,
+    STOP_TOLERANCE_RAD,
+};
+use super::solver::{
+    OVERSTRAINED_ANCHOR_M, OVERSTRAINED_STOP_RAD, Pace, STRAINED_ANCHOR_M, STRAINED_STOP_RAD,
 };
 use bevy::prelude::*;
 use bevy_rapier3d::rapier::dynamics::{RigidBody, RigidBodyHandle, RigidBodySet};

@@ -10,7 +10,8 @@ use super::arena::{Hinge, Robot, RobotParts, Segment};
 use super::clock::SimClock;
 use super::controller::{HingeControl, TickLog};
 use super::monitor::{self, RobotMeasure, Strain};
-use super::physics::{ESCALATION_HOLD_STEPS, Ground, PHYSICS_HZ, Pace, Solver, aimed_at, drive};
+use super::physics::{Ground, PHYSICS_HZ, aimed_at, drive};
+use super::solver::{ESCALATION_HOLD_STEPS, Pace, Solver};
 use super::terrain::BallBody;
 use crate::model::{
     BodyReading, HingeDrive, SETTLE_STEPS, STEPS_PER_TICK, SensingHinge, reported_tick, sense_and_tick,

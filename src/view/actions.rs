@@ -2,7 +2,7 @@
 //! the concern that carries it out. Each group has one handler, in its own file, gated by the
 //! mode it works in; what arrives in the wrong mode is answered here.
 
-use super::Mode;
+use super::{ActionSet, Mode};
 use crate::breeding::{LearnPlan, SearchPlan, Settings};
 use crate::sim::arena::DropSide;
 use bevy::prelude::*;
@@ -128,8 +128,8 @@ pub enum ViewAction {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum BreedAction {
-    /// Nine mutants of the selected robot.
-    Evolve,
+    /// Nine mutants of the selected robot (Breed from selected, E).
+    FromSelected,
     /// Generation 0 of a new lineage, from the next seed.
     NewRandom,
     /// Drop the same robots again.
@@ -307,26 +307,9 @@ impl SortBy {
     }
 }
 
-/// Within [`ActionSet::CarryOut`], the handlers another folder's follow: the files' handler
-/// before the cards' new deal of a generation.
-#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum CarryOutOrder {
-    Files,
-    Cards,
-}
-
-/// In `Update`, the keys ask before the handlers carry out, so a key acts in its own frame.
-#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum ActionSet {
-    Ask,
-    CarryOut,
-}
-
 pub(in crate::view) fn plugin(app: &mut App) {
     app.add_message::<UiAction>()
         .init_resource::<Status>()
-        .configure_sets(Update, (ActionSet::Ask, ActionSet::CarryOut).chain())
-        .configure_sets(Update, (CarryOutOrder::Files, CarryOutOrder::Cards).chain())
         .add_systems(OnExit(Mode::Live), drop_pending)
         .add_systems(OnExit(Mode::Replay), drop_pending)
         .add_systems(

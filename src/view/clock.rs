@@ -4,9 +4,10 @@
 //! buttons in the side panel.
 
 use super::Mode;
-use super::actions::{ActionSet, BreedAction, ClockAction, UiAction};
+use super::actions::{BreedAction, ClockAction, UiAction};
 use crate::model::Controller;
 use crate::sim::clock::{CYCLE_S, MAX_SPEED, MIN_SPEED, Phase, SETTLE_S, SimClock};
+use crate::view::ActionSet;
 use crate::view::theme::action_button;
 use bevy::prelude::*;
 use bevy_egui::egui;

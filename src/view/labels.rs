@@ -4,10 +4,10 @@
 use super::input::PanelArea;
 use super::replay::Replay;
 use super::scenery::PAD_FRACTION;
-use super::side_panel::PanelSet;
 use super::theme::SELECTED_MARK;
 use super::{Mode, Selection};
 use crate::sim::arena::Pads;
+use crate::view::PanelSet;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 use bevy_panorbit_camera::PanOrbitCamera;

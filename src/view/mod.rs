@@ -40,6 +40,30 @@ pub const WINDOW_MAX_LINES: usize = 3;
 /// The window's size in logical pixels; screenshots have this size at scale factor 1.
 pub const WINDOW_SIZE: (u32, u32) = (1280, 720);
 
+/// In `Update`, the keys ask before the handlers carry out, so a key acts in its own frame.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ActionSet {
+    Ask,
+    CarryOut,
+}
+
+/// Within [`ActionSet::CarryOut`], the handlers another folder's follow: the files' handler
+/// before the cards' new deal of a generation.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum CarryOutOrder {
+    Files,
+    Cards,
+}
+
+/// The panels are drawn in this order each pass: the side panel takes its strip first, the
+/// replay panel the bottom of what is left, and the labels go over the rest.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PanelSet {
+    Side,
+    Bottom,
+    Labels,
+}
+
 /// What the window's commands need beyond the sim, without drawing anything: the mode, the
 /// selection and the handler of every [`actions::UiAction`]. The window adds it; tests add
 /// it to a headless app (with `StatesPlugin`) to drive the handlers.
@@ -50,6 +74,8 @@ pub fn controls(app: &mut App, saved_genomes: PathBuf, select: Option<usize>) {
             hovered: None,
         })
         .init_state::<Mode>()
+        .configure_sets(Update, (ActionSet::Ask, ActionSet::CarryOut).chain())
+        .configure_sets(Update, (CarryOutOrder::Files, CarryOutOrder::Cards).chain())
         .add_plugins((
             actions::plugin,
             breeding::plugin,
@@ -101,7 +127,11 @@ pub fn app(options: GuiOptions) -> App {
     })
     .add_plugins(crate::sim::plugin);
     controls(&mut app, options.saved_genomes, options.select);
-    app.add_plugins((
+    app.configure_sets(
+        bevy_egui::EguiPrimaryContextPass,
+        (PanelSet::Side, PanelSet::Bottom, PanelSet::Labels).chain(),
+    )
+    .add_plugins((
         input::window_plugin,
         scenery::plugin,
         terrain::plugin,

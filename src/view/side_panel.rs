@@ -9,7 +9,6 @@ use crate::runs::trial::TRIAL_RANGE_S;
 use crate::sim::arena::DropSide;
 use crate::sim::breed::Current;
 use crate::sim::clock::SimClock;
-use crate::view::Mode;
 use crate::view::actions::{
     BreedAction, FileAction, HistoryAction, PlotAction, Status, TrialAction, UiAction, ViewAction,
 };
@@ -25,6 +24,7 @@ use crate::view::search::search_row;
 use crate::view::state::Selection;
 use crate::view::theme::{ERROR_COLOUR, action_button};
 use crate::view::trial::Trials;
+use crate::view::{Mode, PanelSet};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
@@ -34,21 +34,8 @@ use egui::RichText;
 /// most of a 1280-pixel window to the robots.
 const PANEL_WIDTH: f32 = 350.0;
 
-/// The panels are drawn in this order each pass: the side panel takes its strip first, the
-/// replay panel the bottom of what is left, and the labels go over the rest.
-#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum PanelSet {
-    Side,
-    Bottom,
-    Labels,
-}
-
 pub(in crate::view) fn plugin(app: &mut App) {
-    app.configure_sets(
-        EguiPrimaryContextPass,
-        (PanelSet::Side, PanelSet::Bottom, PanelSet::Labels).chain(),
-    )
-    .add_systems(EguiPrimaryContextPass, side_panel.in_set(PanelSet::Side));
+    app.add_systems(EguiPrimaryContextPass, side_panel.in_set(PanelSet::Side));
 }
 
 /// What the frame reads; each group's part brings its own.
@@ -140,8 +127,8 @@ fn header(ui: &mut egui::Ui, frame: &Frame, actions: &mut MessageWriter<UiAction
 fn action_buttons(ui: &mut egui::Ui, frame: &Frame, actions: &mut MessageWriter<UiAction>) {
     let chosen = frame.selection.selected.is_some();
     ui.horizontal(|ui| {
-        let evolve = UiAction::Breed(BreedAction::Evolve);
-        action_button(ui, chosen, "Evolve from selected (E)", evolve, actions);
+        let evolve = UiAction::Breed(BreedAction::FromSelected);
+        action_button(ui, chosen, "Breed from selected (E)", evolve, actions);
         let random = UiAction::Breed(BreedAction::NewRandom);
         action_button(ui, true, "New random (R)", random, actions);
     });
@@ -202,7 +189,7 @@ fn trial_row(ui: &mut egui::Ui, trials: &Trials, actions: &mut MessageWriter<UiA
             actions,
         );
         let field = egui::DragValue::new(&mut seconds)
-            .range(TRIAL_RANGE_S.0..=TRIAL_RANGE_S.1)
+            .range(TRIAL_RANGE_S)
             .speed(1.0)
             .suffix(" s");
         ui.add_enabled(idle, field);
@@ -259,7 +246,7 @@ fn lineage(population: &Population) -> String {
 
 fn status_line(ui: &mut egui::Ui, status: &Status) {
     if status.text.is_empty() {
-        ui.label(RichText::new("Click a robot you like, then Evolve.").small());
+        ui.label(RichText::new("Click a robot you like, then Breed from selected (E).").small());
         return;
     }
     let text = RichText::new(&status.text).small();

@@ -1,4 +1,4 @@
-//! Each pad's arena (SPEC 13) as its robot meets it: the terraces and the rough ground's
+//! Each pad's arena (model §13) as its robot meets it: the terraces and the rough ground's
 //! field, drawn within the robot's square of the floor (each arena reaches metres out, and
 //! nine side by side would overlap), and the push arena's ball wherever it rolls.
 

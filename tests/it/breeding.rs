@@ -11,9 +11,9 @@ use watchmaker::view::history::{Row, rows};
 
 /// Evolves robot `robot` of the session's current generation, as the window does.
 fn evolve(session: &mut Session, population: &mut Population, robot: usize) {
-    population.evolve(robot).unwrap();
+    population.breed(robot).unwrap();
     let from = session.current;
-    session.record(Origin::Evolved { from, robot }, population);
+    session.record(Origin::Bred { from, robot }, population);
 }
 
 /// Three generations evolved from robot 5 each time, two steps back, then robot 3 of

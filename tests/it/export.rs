@@ -89,7 +89,7 @@ fn export_writes_ron_json_and_the_body_plan_of_each_chosen_robot() {
 fn an_export_of_mutants_says_what_mutated_in_each() {
     let dir = Scratch::new("files-export-diff");
     let mut p = population();
-    p.evolve(4).unwrap();
+    p.breed(4).unwrap();
     let t = SystemTime::UNIX_EPOCH + Duration::from_secs(1_765_000_000);
     let export = export_of(dir.path(), &p, &[1], t).unwrap();
     let names = file_names(&export);

@@ -182,7 +182,13 @@ impl Window {
 
     /// `watchmaker gui` and `args` in `dir`, on a display of its own.
     fn launch(dir: &Path, args: &[&str]) -> Window {
-        let display = format!(":{}", 90 + std::process::id() % 400);
+        Window::launch_on(0, dir, args)
+    }
+
+    /// As [`Window::launch`], on display `screen` (0 or 1) of this test process's two, so
+    /// that two windows can be open at once.
+    fn launch_on(screen: u32, dir: &Path, args: &[&str]) -> Window {
+        let display = format!(":{}", 90 + (std::process::id() % 400) * 2 + screen);
         let size = format!("{}x{}x24", WINDOW_SIZE.0, WINDOW_SIZE.1);
         let xvfb = Command::new("Xvfb")
             .args([display.as_str(), "-screen", "0", &size])
@@ -721,7 +727,7 @@ fn an_automated_run_killed_with_its_window_resumes_when_the_session_is_reopened(
         },
         from: Some(generation_0.robots()[4].genome.genotype()),
         threads: 2,
-        effort: watchmaker::sim::physics::SolverEffort::ByRobot,
+        effort: watchmaker::sim::solver::SolverEffort::Rule,
         prune: watchmaker::runs::search::Prune::Hopeless,
     };
     let finished = search::run(&uninterrupted, &Watch::default(), None, |_| {}).unwrap();
@@ -925,4 +931,120 @@ fn learn_a_gait_makes_the_same_nine_with_the_robot_on_its_gait() {
             .enumerate()
             .all(|(k, r)| (k == 0) == r.gait.is_some())
     );
+}
+
+/// The autosaved session files in `dir`'s session folder.
+fn session_files(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut files: Vec<_> = std::fs::read_dir(dir.join("saved_genomes/sessions"))
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "ron"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// The generations of a session file, as (generation, parent) in file order.
+fn tree(file: &Path) -> Vec<(u32, Option<usize>)> {
+    let session = watchmaker::files::load_session(file).unwrap();
+    session.nodes.iter().map(|n| (n.generation, n.parent())).collect()
+}
+
+/// One session in two windows: the second finds it locked and goes on in a copy, so each
+/// window's generations end up whole in a file of its own; a window killed with SIGKILL leaves
+/// no lock behind, and the next window opens the session and writes into it without a word.
+#[test]
+fn a_session_open_in_two_windows_keeps_both_windows_generations() {
+    if !display_available() {
+        return;
+    }
+    let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = Scratch::new("gui-two-windows");
+    let mut first = Window::launch_on(0, dir.path(), &["--seed", "4"]);
+    let first_id = first.rendering();
+    first.press(&first_id, "9", "selected robot 9");
+    first.press(&first_id, "e", "generation 1: nine mutants of robot 9");
+    std::thread::sleep(Duration::from_secs(3));
+    let files = session_files(dir.path());
+    let [file] = files.as_slice() else {
+        panic!("not one session file: {files:?}");
+    };
+    let file = file.clone();
+    let shown = file.display().to_string();
+    let mut second = Window::launch_on(1, dir.path(), &["--session", shown.as_str()]);
+    let second_id = second.rendering();
+    assert!(
+        second.wait_for("this window goes on in a copy, ", Duration::from_secs(30)),
+        "the second window did not say the session is locked: {:?}",
+        second.seen
+    );
+    let said = second
+        .seen
+        .iter()
+        .find(|l| l.contains("goes on in a copy"))
+        .unwrap()
+        .clone();
+    assert!(
+        said.contains(&format!("is in use by process {}", first.app.id())),
+        "{said}"
+    );
+    let copy = said
+        .split_once("goes on in a copy, ")
+        .and_then(|(_, rest)| rest.split_once(", whose"))
+        .map(|(path, _)| std::path::PathBuf::from(path))
+        .unwrap();
+    assert_ne!(copy, file);
+    // The steps that lost a branch: the second window goes back and breeds from robot 2,
+    // then the first breeds from robot 1.
+    second.press(&second_id, "ctrl+z", "generation 0 again");
+    second.press(&second_id, "2", "selected robot 2");
+    second.press(&second_id, "e", "generation 1: nine mutants of robot 2");
+    first.press(&first_id, "1", "selected robot 1");
+    first.press(&first_id, "e", "generation 2: nine mutants of robot 1");
+    std::thread::sleep(Duration::from_secs(3));
+    let _ = first.app.kill();
+    let _ = first.app.wait();
+    drop(second);
+    assert_eq!(
+        tree(&file),
+        [(0, None), (1, Some(0)), (2, Some(1))],
+        "the first window's line"
+    );
+    assert_eq!(
+        tree(&copy),
+        [(0, None), (1, Some(0)), (1, Some(0))],
+        "the second window's branch beside the generations it copied"
+    );
+    for (path, wanted) in [(&file, "gen 2 · robot 1 of gen 1"), (&copy, "2 branches")] {
+        let out = Command::new(env!("CARGO_BIN_EXE_watchmaker"))
+            .arg("session")
+            .arg(path)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success() && text.contains(wanted),
+            "{}: {text}",
+            path.display()
+        );
+    }
+    // The first window was killed holding its lock; the next window takes it.
+    let mut third = Window::launch_on(0, dir.path(), &["--session", shown.as_str()]);
+    let third_id = third.rendering();
+    third.press(&third_id, "3", "selected robot 3");
+    third.press(&third_id, "e", "generation 3: nine mutants of robot 3");
+    std::thread::sleep(Duration::from_secs(3));
+    assert!(
+        !third
+            .seen
+            .iter()
+            .any(|l| l.contains("in use by") || l.contains("copy")),
+        "{:?}",
+        third.seen
+    );
+    drop(third);
+    assert_eq!(tree(&file).len(), 4, "the third window wrote into the session");
+    assert_eq!(session_files(dir.path()).len(), 2, "no other copy");
 }

@@ -114,9 +114,8 @@ mod learn {
     use std::path::Path;
     use std::process::{Command, Stdio};
     use watchmaker::files;
-    use watchmaker::runs::effort::Candidate;
     use watchmaker::sim::assembly::Assembly;
-    use watchmaker::sim::physics::SolverEffort;
+    use watchmaker::sim::solver::Solver;
 
     /// Robot 6 of seed 4's generation 0: seven blocks, three actuated hinges.
     fn three_hinges(dir: &Path) -> String {
@@ -187,7 +186,9 @@ mod learn {
         let gait = learned.gait.clone().expect("learned.ron carries its gait");
         assert_eq!(gait.hinges.len(), 3);
         assert_eq!(learned.format_version, 6);
-        let fourfold = Candidate::Fixed(SolverEffort::needed(&Assembly::of(&learned.body_plan())).fourfold());
+        let fourfold = watchmaker::sim::solver::SolverEffort::Fixed(
+            Solver::by_rule(&Assembly::of(&learned.body_plan())).fourfold(),
+        );
         let solver = fourfold.to_string();
         let rows = ok(&watchmaker(
             &[

@@ -2,7 +2,8 @@
 //! breeding (sessions), sim (the physics and the arena in a headless app), files (on disk),
 //! export, runs (headless runs, picks, trials), view (the window's handlers, headless), gui
 //! (the real window under Xvfb), cli (the commands as a user runs them), direct (the
-//! direct encoding through every layer) and layers (the model's parts import in order).
+//! direct encoding through every layer), layers (every folder imports in order) and manual
+//! (the docs cite the model's sections and name no issue).
 
 mod breeding;
 mod cli;
@@ -12,9 +13,11 @@ mod files;
 mod gui;
 mod layers;
 mod learning;
+mod manual;
 mod runs;
 mod sim;
 mod tasks;
+mod vendor;
 mod view;
 
 use std::fs;

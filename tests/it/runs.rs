@@ -5,7 +5,7 @@ use watchmaker::breeding::{Pick, Population, Settings};
 use watchmaker::model::Controller;
 use watchmaker::runs::headless::{self, Options};
 use watchmaker::sim::monitor::RobotMeasure;
-use watchmaker::sim::physics::SolverEffort;
+use watchmaker::sim::solver::SolverEffort;
 
 fn run_row(displacement_m: f32, worst_stop_excess_rad: f32) -> watchmaker::runs::rows::RunRow {
     watchmaker::runs::rows::RunRow {
@@ -80,7 +80,7 @@ fn the_farthest_lineage_of_seed_1_keeps_its_joints(controller: Controller) {
         out: dir.path().join("o"),
         genomes: Vec::new(),
         threads: watchmaker::sim::cores(),
-        effort: SolverEffort::ByRobot,
+        effort: SolverEffort::Rule,
         progress: false,
     };
     let run = headless::run(&options).unwrap();
@@ -145,7 +145,7 @@ fn small_distance_search(
         },
         from: None,
         threads,
-        effort: SolverEffort::ByRobot,
+        effort: SolverEffort::Rule,
         prune: watchmaker::runs::search::Prune::Hopeless,
     }
 }
@@ -244,19 +244,24 @@ fn evolution_is_the_same_on_any_number_of_threads_and_scores_distance_by_the_sim
         let (_, m) = watchmaker::sim::monitor::measured_robots(app.world_mut())[0];
         f64::from(m.displacement_m)
     };
-    let rule = SolverEffort::needed(&watchmaker::sim::assembly::Assembly::of(
+    let rule = watchmaker::sim::solver::Solver::by_rule(&watchmaker::sim::assembly::Assembly::of(
         &best.individual.body_plan,
     ));
     let unturned = drop(0.0, SolverEffort::Fixed(rule.fourfold()));
-    let turned = drop(std::f32::consts::PI, SolverEffort::Fixed(rule.fourfold().twice()));
+    let turned = drop(
+        std::f32::consts::PI,
+        SolverEffort::Fixed(rule.fourfold().with_twice_the_passes()),
+    );
     assert_ne!(
         unturned.to_bits(),
         turned.to_bits(),
         "a turned drop is another trajectory"
     );
     assert_eq!(best.distance_m.to_bits(), unturned.min(turned).to_bits());
-    let by_rule =
-        drop(0.0, SolverEffort::ByRobot).min(drop(std::f32::consts::PI, SolverEffort::Fixed(rule.twice())));
+    let by_rule = drop(0.0, SolverEffort::Rule).min(drop(
+        std::f32::consts::PI,
+        SolverEffort::Fixed(rule.with_twice_the_passes()),
+    ));
     assert_ne!(
         by_rule.to_bits(),
         best.distance_m.to_bits(),

@@ -16,7 +16,8 @@ use watchmaker::sim::breed::{Breed, Current};
 use watchmaker::sim::clock::SimClock;
 use watchmaker::sim::controller::HingeControl;
 use watchmaker::sim::monitor::{RobotMeasure, hinge_angle, measured_robots};
-use watchmaker::sim::physics::{MOTOR_TORQUE_NM, Solver, SolverEffort};
+use watchmaker::sim::physics::MOTOR_TORQUE_NM;
+use watchmaker::sim::solver::{Solver, SolverEffort};
 use watchmaker::sim::stepper::Escalated;
 use watchmaker::sim::{headless_app, run_steps};
 
@@ -45,7 +46,7 @@ fn hinge(pos: Voxel, axis: Voxel, forward: Voxel) -> Block {
 
 /// An app whose generation is these body plans (the genomes are placeholders).
 fn app_with(plans: Vec<BodyPlan>) -> App {
-    app_solved_by(plans, SolverEffort::ByRobot)
+    app_solved_by(plans, SolverEffort::Rule)
 }
 
 fn app_solved_by(plans: Vec<BodyPlan>, effort: SolverEffort) -> App {
@@ -172,12 +173,12 @@ fn the_rule_weighs_the_body_not_only_its_joints() {
     let held = |passes, sweeps| {
         Solver::impulse(passes, sweeps)
             .speculative()
-            .correcting_at(watchmaker::sim::physics::HELD_CORRECTIVE_RAD_S)
+            .correcting_at(watchmaker::sim::solver::HELD_CORRECTIVE_RAD_S)
             .redoing()
     };
-    let rule = |plan: &BodyPlan| SolverEffort::needed(&Assembly::of(plan));
+    let rule = |plan: &BodyPlan| Solver::by_rule(&Assembly::of(plan));
     assert_eq!(Assembly::of(&heavy).joints.len(), 1);
-    assert!(Assembly::of(&heavy).mass_kg() >= watchmaker::sim::physics::HEAVY_ROBOT_KG);
+    assert!(Assembly::of(&heavy).mass_kg() >= watchmaker::sim::solver::HEAVY_ROBOT_KG);
     assert_eq!(rule(&light), held(12, 12).escalating_to(16, 16));
     assert_eq!(rule(&heavy), held(24, 24).escalating_to(32, 32));
 }
@@ -663,7 +664,7 @@ fn twenty_generations_leak_no_entities() {
     run_steps(&mut app, 2);
     let mut extra = Vec::new();
     for _ in 0..20 {
-        app.world_mut().write_message(Breed::Evolve(0));
+        app.world_mut().write_message(Breed::Mutants(0));
         // One frame: the new robots take their first physics step in it, and Rapier must
         // hold only them by then (the old bodies would collide with them otherwise).
         app.update();
@@ -853,7 +854,7 @@ fn a_single_block_and_an_empty_body_plan_run_without_a_panic() {
 fn the_population_records_its_lineage() {
     let mut p = Population::random(Settings::default());
     let parent = p.robots()[4].genome.clone();
-    p.evolve(4).unwrap();
+    p.breed(4).unwrap();
     assert_eq!(p.generation(), 1);
     assert!(
         p.robots().iter().all(|r| r.genome != parent),
@@ -862,7 +863,7 @@ fn the_population_records_its_lineage() {
     let record = p.current();
     assert_eq!(record.parent.map(|r| (r.generation, r.slot)), Some((0, 4)));
     assert_ne!(record.seed, p.lineage()[0].seed);
-    assert!(p.evolve(9).is_err(), "there is no robot 10");
+    assert!(p.breed(9).is_err(), "there is no robot 10");
 
     let saved = saved_genome(&p, 2).unwrap();
     assert_eq!(saved.provenance.generation, Some(1));
@@ -988,7 +989,7 @@ fn with_distinct_bodies_no_mutant_repeats_its_parent_or_a_sibling_unmarked() {
             let generation0 = Population::random(settings);
             for slot in 0..9 {
                 let mut p = Population::random(settings);
-                p.evolve(slot).unwrap();
+                p.breed(slot).unwrap();
                 let parent = &generation0.robots()[slot].body_plan;
                 for (k, kid) in p.robots().iter().enumerate() {
                     draws += kid.draws;

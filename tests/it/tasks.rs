@@ -8,7 +8,7 @@ use bevy::prelude::*;
 use watchmaker::breeding::{Population, Settings};
 use watchmaker::model::{Individual, Task, random_generation};
 use watchmaker::sim::arena::{BlockPart, PartOf, Robot, Segment};
-use watchmaker::sim::physics::SolverEffort;
+use watchmaker::sim::solver::SolverEffort;
 use watchmaker::sim::terrain::BallBody;
 use watchmaker::sim::{Dropping, alone_app};
 
@@ -131,7 +131,7 @@ fn dropped(individual: Individual, task: Task, k: u32, n: u32) -> App {
         task,
         ..Settings::default()
     };
-    let dropping = Dropping::nth(SolverEffort::ByRobot, &individual, k, n);
+    let dropping = Dropping::nth(SolverEffort::Rule, &individual, k, n);
     let mut app = alone_app(settings, individual, dropping);
     app.update();
     app

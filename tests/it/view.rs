@@ -17,10 +17,11 @@ use watchmaker::sim::arena::{DropSide, Layout, Pads, Robot};
 use watchmaker::sim::breed::Current;
 use watchmaker::sim::clock::SimClock;
 use watchmaker::sim::monitor::measured_robots;
+use watchmaker::view::ActionSet;
 use watchmaker::view::actions::SortBy;
 use watchmaker::view::actions::{
-    ActionSet, BreedAction, CardAction, ClockAction, FileAction, HistoryAction, LearnAction, PlotAction,
-    ReplayControl, SearchAction, Status, TrialAction, UiAction, ViewAction,
+    BreedAction, CardAction, ClockAction, FileAction, HistoryAction, LearnAction, PlotAction, ReplayControl,
+    SearchAction, Status, TrialAction, UiAction, ViewAction,
 };
 use watchmaker::view::breeding::NextSeed;
 use watchmaker::view::cards::Cards;
@@ -104,7 +105,7 @@ fn a_new_generation_reaches_the_respawn_before_the_camera_and_the_measurements_r
     let parent = (0..9)
         .find(|&slot| {
             let mut next = Population::random(Settings::default());
-            next.evolve(slot).unwrap();
+            next.breed(slot).unwrap();
             Layout::of(next.robots().iter().map(|r| &r.body_plan)).spacing != old_spacing
         })
         .expect("some parent changes the spacing");
@@ -114,7 +115,7 @@ fn a_new_generation_reaches_the_respawn_before_the_camera_and_the_measurements_r
         .iter(app.world())
         .collect();
     send(&mut app, UiAction::View(ViewAction::Focus(parent)));
-    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    send(&mut app, UiAction::Breed(BreedAction::FromSelected));
 
     let new_spacing = app.world().resource::<Pads>().spacing;
     assert_ne!(new_spacing, old_spacing);
@@ -291,7 +292,7 @@ fn kind(action: &UiAction) -> &'static str {
         UiAction::View(ViewAction::Select(_)) => "Select",
         UiAction::View(ViewAction::Focus(_)) => "Focus",
         UiAction::View(ViewAction::Overview) => "Overview",
-        UiAction::Breed(BreedAction::Evolve) => "Evolve",
+        UiAction::Breed(BreedAction::FromSelected) => "Evolve",
         UiAction::Breed(BreedAction::NewRandom) => "NewRandom",
         UiAction::Breed(BreedAction::Restart) => "Restart",
         UiAction::Breed(BreedAction::Load(_)) => "Load",
@@ -351,7 +352,7 @@ fn live_cases(genome: &Path) -> Vec<(UiAction, Check)> {
             a.follow == Some(4) && a.selected == Some(4)
         }),
         (UiAction::View(ViewAction::Overview), |_, a| a.follow.is_none()),
-        (UiAction::Breed(BreedAction::Evolve), |b, a| {
+        (UiAction::Breed(BreedAction::FromSelected), |b, a| {
             a.generation == b.generation + 1
         }),
         (UiAction::Breed(BreedAction::NewRandom), |b, a| {
@@ -405,7 +406,7 @@ fn live_cases(genome: &Path) -> Vec<(UiAction, Check)> {
             a.trial_running || a.trial_shown
         }),
         (UiAction::Trial(TrialAction::SetSeconds(1e9)), |_, a| {
-            a.trial_seconds == watchmaker::runs::trial::TRIAL_RANGE_S.1
+            a.trial_seconds == *watchmaker::runs::trial::TRIAL_RANGE_S.end()
         }),
         (
             UiAction::Trial(TrialAction::SetSide(DropSide::UpsideDown)),
@@ -498,7 +499,7 @@ fn replay_cases(genome: &Path) -> Vec<(UiAction, Check)> {
 fn live(dir: &Path) -> App {
     let mut app = controls_app(dir);
     send(&mut app, UiAction::View(ViewAction::Select(0)));
-    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    send(&mut app, UiAction::Breed(BreedAction::FromSelected));
     send(&mut app, UiAction::History(HistoryAction::Back));
     watchmaker::sim::run_steps(&mut app, 30);
     send(&mut app, UiAction::View(ViewAction::Focus(0)));
@@ -621,7 +622,7 @@ fn back_a_branch_and_picks_are_autosaved_and_the_session_reopens_where_it_was() 
     let mut app = controls_app_saving(dir.path(), SessionPath::new_file(file.clone()));
     for _ in 0..3 {
         send(&mut app, UiAction::View(ViewAction::Select(4)));
-        send(&mut app, UiAction::Breed(BreedAction::Evolve));
+        send(&mut app, UiAction::Breed(BreedAction::FromSelected));
     }
     send(&mut app, UiAction::History(HistoryAction::Back));
     send(&mut app, UiAction::History(HistoryAction::Back));
@@ -632,7 +633,7 @@ fn back_a_branch_and_picks_are_autosaved_and_the_session_reopens_where_it_was() 
         "a generation shown again comes back with its pick selected"
     );
     send(&mut app, UiAction::View(ViewAction::Select(2)));
-    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    send(&mut app, UiAction::Breed(BreedAction::FromSelected));
     send(&mut app, UiAction::View(ViewAction::Select(6)));
     let session = app.world().resource::<Current<Session>>().0.clone();
     assert_eq!(parents(&session), [None, Some(0), Some(1), Some(2), Some(1)]);
@@ -668,7 +669,7 @@ fn a_session_opened_from_the_load_list_replaces_the_session_and_is_autosaved_int
     let first = dir.path().join("sessions").join("first.ron");
     let mut app = controls_app_saving(dir.path(), SessionPath::new_file(first.clone()));
     send(&mut app, UiAction::View(ViewAction::Select(1)));
-    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    send(&mut app, UiAction::Breed(BreedAction::FromSelected));
     send(&mut app, UiAction::View(ViewAction::Select(3)));
     let bred = genomes(&app);
     let session = app.world().resource::<Current<Session>>().0.clone();
@@ -690,7 +691,7 @@ fn a_session_opened_from_the_load_list_replaces_the_session_and_is_autosaved_int
     assert_eq!(app.world().resource::<Current<Session>>().0, session);
     assert_eq!(genomes(&app), bred);
     assert_eq!(app.world().resource::<Selection>().selected, Some(3));
-    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    send(&mut app, UiAction::Breed(BreedAction::FromSelected));
     let grown = watchmaker::files::load_session(&first).unwrap();
     assert_eq!(grown.nodes.len(), 3, "the opened file goes on being written");
     assert!(!other.exists(), "the new window's own file was never needed");
@@ -794,7 +795,7 @@ fn the_settings_choose_the_controller_of_the_next_generation() {
         }),
     );
     send(&mut app, UiAction::View(ViewAction::Select(4)));
-    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    send(&mut app, UiAction::Breed(BreedAction::FromSelected));
     let population = app.world().resource::<Current<Population>>().0.clone();
     assert_eq!(
         (population.generation(), population.current().settings.controller),
@@ -847,7 +848,7 @@ fn the_settings_choose_the_direct_encoding_and_its_picks_mutate_by_spec_11() {
     let direct = |app: &App| genomes(app).iter().all(|g| g.encoding() == Encoding::Direct);
     assert!(direct(&app), "New random draws direct genomes");
     send(&mut app, UiAction::View(ViewAction::Select(4)));
-    send(&mut app, UiAction::Breed(BreedAction::Evolve));
+    send(&mut app, UiAction::Breed(BreedAction::FromSelected));
     let population = app.world().resource::<Current<Population>>().0.clone();
     assert_eq!(population.generation(), 1);
     assert!(direct(&app), "their mutants too");
@@ -1129,7 +1130,7 @@ fn a_learned_gait_is_a_generation_of_the_same_nine_whose_card_says_before_and_af
         e.to_string(),
         "a learned gait needs format_version 6, and this file says 5"
     );
-    app.world_mut().write_message(Breed::Evolve(2));
+    app.world_mut().write_message(Breed::Mutants(2));
     app.update();
     let population = app.world().resource::<Current<Population>>();
     assert!(

@@ -6,9 +6,10 @@ use super::sine::Sinusoid;
 use crate::model::timing::{CYCLE_S, SETTLE_S};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
+use std::ops::RangeInclusive;
 
 /// The periods a gait may have, in seconds.
-pub const GAIT_PERIOD_S: (f64, f64) = (1.0, 12.0);
+pub const GAIT_PERIOD_S: RangeInclusive<f64> = 1.0..=12.0;
 
 /// One actuated hinge's part of a gait: its number (birth order), amplitude and phase.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -45,7 +46,7 @@ impl GaitWave {
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum GaitError {
-    #[error("a gait's period must be {lo}..={hi} s, not {0}", lo = GAIT_PERIOD_S.0, hi = GAIT_PERIOD_S.1)]
+    #[error("a gait's period must be {lo}..={hi} s, not {0}", lo = *GAIT_PERIOD_S.start(), hi = *GAIT_PERIOD_S.end())]
     Period(String),
     #[error("a gait's amplitude must be 0..=pi/3, not {0} (hinge {1})")]
     Amplitude(String, usize),
@@ -73,7 +74,7 @@ impl Gait {
             })
             .collect();
         Gait {
-            period_s: GAIT_PERIOD_S.0 + (GAIT_PERIOD_S.1 - GAIT_PERIOD_S.0) * unit(at(0)),
+            period_s: *GAIT_PERIOD_S.start() + (*GAIT_PERIOD_S.end() - *GAIT_PERIOD_S.start()) * unit(at(0)),
             hinges,
         }
     }
@@ -81,7 +82,8 @@ impl Gait {
     /// A vector that [`Gait::of_vector`] maps to this gait (for the `actuated` hinges; one it
     /// does not name starts at SPEC 14's pi/6 and pi).
     pub fn vector(&self, actuated: &[usize]) -> Vec<f64> {
-        let mut x = vec![(self.period_s - GAIT_PERIOD_S.0) / (GAIT_PERIOD_S.1 - GAIT_PERIOD_S.0)];
+        let mut x =
+            vec![(self.period_s - *GAIT_PERIOD_S.start()) / (*GAIT_PERIOD_S.end() - *GAIT_PERIOD_S.start())];
         for hinge in actuated {
             let (amplitude, phase) = self
                 .hinges
@@ -136,7 +138,7 @@ impl Gait {
     /// Its numbers within SPEC 14's ranges, each hinge named once and within a body of
     /// `hinges` hinges (what a file must hold).
     pub fn validate(&self, hinges: usize) -> Result<(), GaitError> {
-        let (lo, hi) = GAIT_PERIOD_S;
+        let (lo, hi) = (*GAIT_PERIOD_S.start(), *GAIT_PERIOD_S.end());
         if !(lo..=hi).contains(&self.period_s) {
             return Err(GaitError::Period(self.period_s.to_string()));
         }

@@ -5,6 +5,7 @@
 use crate::model::fingerprint::fnv1a;
 use rand::{Rng, RngExt, seq::SliceRandom};
 use serde::{Deserialize, Serialize};
+use std::ops::RangeInclusive;
 
 /// Precision `p` of the GRN: every tag is in `0..PRECISION`.
 pub const PRECISION: u8 = 64;
@@ -15,9 +16,9 @@ pub const CHECKPOINTS_PER_SURFACE: usize = 121;
 /// Length of chromosome 3: one surface per protein identifier.
 pub const HORMONE_LEN: usize = PRECISION as usize * CHECKPOINTS_PER_SURFACE;
 /// Range of `beta` and `delta` (chromosome 2).
-pub const DYNAMICS_RANGE: (f64, f64) = (0.5, 2.0);
+pub const DYNAMICS_RANGE: RangeInclusive<f64> = 0.5..=2.0;
 /// Range of every checkpoint (chromosome 3).
-pub const CHECKPOINT_RANGE: (f64, f64) = (-1.0, 1.0);
+pub const CHECKPOINT_RANGE: RangeInclusive<f64> = -1.0..=1.0;
 /// Non-output proteins of a random genome: 4 inputs and 12 regulatory (25% / 75%).
 pub const RANDOM_INPUTS: usize = 4;
 pub const RANDOM_REGULATORY: usize = 12;
@@ -143,7 +144,7 @@ pub enum GenomeError {
         "proteins[{index}] is {found:?}, but the {OUTPUT_COUNT} output proteins must come first and only there"
     )]
     OutputsNotFirst { index: usize, found: ProteinKind },
-    #[error("{field} = {value:?} is outside [{lo:?}, {hi:?}]", lo = DYNAMICS_RANGE.0, hi = DYNAMICS_RANGE.1)]
+    #[error("{field} = {value:?} is outside [{lo:?}, {hi:?}]", lo = *DYNAMICS_RANGE.start(), hi = *DYNAMICS_RANGE.end())]
     DynamicsOutOfRange { field: &'static str, value: f64 },
     #[error("hormones has {0} checkpoints, expected exactly {HORMONE_LEN} (64 surfaces x 121)")]
     HormoneCount(usize),
@@ -193,7 +194,7 @@ impl GrnGenome {
             }
         }
         for (field, value) in [("beta", self.beta), ("delta", self.delta)] {
-            if !(DYNAMICS_RANGE.0..=DYNAMICS_RANGE.1).contains(&value) {
+            if !DYNAMICS_RANGE.contains(&value) {
                 return Err(GenomeError::DynamicsOutOfRange { field, value });
             }
         }
@@ -204,7 +205,7 @@ impl GrnGenome {
             .hormones
             .iter()
             .enumerate()
-            .find(|(_, v)| !(CHECKPOINT_RANGE.0..=CHECKPOINT_RANGE.1).contains(*v))
+            .find(|(_, v)| !CHECKPOINT_RANGE.contains(*v))
         {
             return Err(GenomeError::CheckpointOutOfRange { index, value });
         }
@@ -242,11 +243,11 @@ impl GrnGenome {
 }
 
 pub(crate) fn random_dynamics(rng: &mut impl Rng) -> f64 {
-    rng.random_range(DYNAMICS_RANGE.0..=DYNAMICS_RANGE.1)
+    rng.random_range(DYNAMICS_RANGE)
 }
 
 pub(crate) fn random_checkpoint(rng: &mut impl Rng) -> f64 {
-    rng.random_range(CHECKPOINT_RANGE.0..=CHECKPOINT_RANGE.1)
+    rng.random_range(CHECKPOINT_RANGE)
 }
 
 #[cfg(test)]

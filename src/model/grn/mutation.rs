@@ -146,7 +146,7 @@ mod tests {
         #[test]
         fn a_low_rate_still_never_clones(seed in any::<u64>()) {
             let parent = GrnGenome::random(&mut seeded_rng(seed));
-            let child = mutate(&parent, MutationRate::new(RATE_RANGE.0).unwrap(), &mut seeded_rng(seed ^ 1));
+            let child = mutate(&parent, MutationRate::new(*RATE_RANGE.start()).unwrap(), &mut seeded_rng(seed ^ 1));
             prop_assert_ne!(child, parent);
         }
     }

@@ -11,7 +11,8 @@ use crate::breeding::Population;
 use crate::files::Document;
 use crate::files::saved_genomes::outsider;
 use crate::sim::breed::{Breed, BreedRefused, Cause, Current, GenerationStarted};
-use crate::view::actions::{ActionSet, BreedAction, Status, UiAction};
+use crate::view::ActionSet;
+use crate::view::actions::{BreedAction, Status, UiAction};
 use crate::view::history::SessionPath;
 use crate::view::{Mode, Selection};
 use bevy::ecs::system::SystemParam;
@@ -62,12 +63,12 @@ struct BreedControls<'w> {
 fn breed(mut actions: MessageReader<UiAction>, mut b: BreedControls) {
     for action in actions.read().filter_map(UiAction::breed) {
         match action {
-            BreedAction::Evolve => match b.selection.selected.take() {
+            BreedAction::FromSelected => match b.selection.selected.take() {
                 None => b
                     .status
-                    .fail("Evolve: click the robot you like first (or press 1-9)"),
+                    .fail("Breed: click the robot you like first (or press 1-9)"),
                 Some(slot) => {
-                    b.requests.write(Breed::Evolve(slot));
+                    b.requests.write(Breed::Mutants(slot));
                 }
             },
             BreedAction::NewRandom => {
@@ -133,7 +134,7 @@ fn announce(
                     line_limit(&population)
                 )
             }
-            Cause::Evolved { parent } => {
+            Cause::Bred { parent } => {
                 format!(
                     "generation {}: nine mutants of robot {}",
                     g.generation,

@@ -45,7 +45,7 @@ fn settings_grid(ui: &mut egui::Ui, settings: &mut Settings, next_seed: &mut u64
     ui.label("mutation rate");
     ui.add(
         egui::DragValue::new(&mut rate)
-            .range(RATE_RANGE.0..=RATE_RANGE.1)
+            .range(RATE_RANGE)
             .speed(0.005)
             .max_decimals(4),
     );
@@ -105,7 +105,7 @@ fn genome_rows(ui: &mut egui::Ui, settings: &mut Settings) {
                 }
             })
             .response
-            .on_hover_text("what drives the hinges of New random and Evolve's robots");
+            .on_hover_text("what drives the hinges of New random's robots and the mutants'");
     });
     ui.end_row();
     task_rows(ui, &mut settings.task);

@@ -13,7 +13,8 @@ use crate::model::{Controller, Difference, Encoding, Morphology};
 use crate::sim::arena::Robot;
 use crate::sim::breed::{Current, GenerationStarted};
 use crate::sim::monitor::RobotMeasure;
-use crate::view::actions::{ActionSet, CardAction, CarryOutOrder, SortBy, UiAction};
+use crate::view::actions::{CardAction, SortBy, UiAction};
+use crate::view::{ActionSet, CarryOutOrder};
 use bevy::prelude::*;
 use std::collections::{BTreeMap, HashMap};
 
@@ -78,7 +79,7 @@ pub struct RobotCard {
 pub struct HingeTrace {
     pub targets: Vec<[f64; 2]>,
     pub angles: Vec<[f64; 2]>,
-    /// What a sensing hinge read at its ticks (SPEC 12); empty under the other controllers.
+    /// What a sensing hinge read at its ticks (model §12); empty under the other controllers.
     pub senses: SenseTraces,
 }
 

@@ -70,8 +70,9 @@ fn robot_card(ui: &mut egui::Ui, view: &CardsView, slot: usize, actions: &mut Me
                 ui.label("moved –");
             }
         }
-        let draws = if robot.draws == 1 { "draw" } else { "draws" };
-        ui.label(format!("· {} {draws}", robot.draws));
+        let tries = if robot.draws == 1 { "try" } else { "tries" };
+        ui.label(format!("· {} {tries}", robot.draws))
+            .on_hover_text("genomes tried before this one grew a viable body");
         export_box(ui, slot, card, actions);
     });
     measures_line(ui, &card.morphology);

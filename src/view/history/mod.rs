@@ -13,7 +13,8 @@ pub use crate::breeding::{Row, row_text, rows};
 use crate::breeding::Session;
 use crate::files::saved_genomes::{self, SavedGenomesError};
 use crate::sim::breed::{Breed, BreedRefused, Cause, Current, GenerationStarted};
-use crate::view::actions::{ActionSet, HistoryAction, Status, UiAction};
+use crate::view::ActionSet;
+use crate::view::actions::{HistoryAction, Status, UiAction};
 use crate::view::{Mode, Selection};
 use bevy::prelude::*;
 use std::path::PathBuf;
@@ -131,7 +132,7 @@ fn after_breeding(
             }
             Cause::First
             | Cause::Random { .. }
-            | Cause::Evolved { .. }
+            | Cause::Bred { .. }
             | Cause::Adopted { .. }
             | Cause::Searched { .. }
             | Cause::Restart => {}

@@ -6,7 +6,8 @@
 use crate::sim::arena::{Pads, Robot};
 use crate::sim::breed::{Cause, GenerationStarted};
 use crate::sim::monitor::RobotMeasure;
-use crate::view::actions::{ActionSet, UiAction, ViewAction};
+use crate::view::ActionSet;
+use crate::view::actions::{UiAction, ViewAction};
 use crate::view::{Mode, Selection};
 use bevy::camera::Viewport;
 use bevy::camera::visibility::RenderLayers;

@@ -1,9 +1,10 @@
 //! The keyboard, as [`UiAction`]s: one table for the live arena and one for the replay.
 //! Keys are ignored while egui has the keyboard (a text field or a number being typed).
 
+use crate::view::ActionSet;
 use crate::view::Mode;
 use crate::view::actions::{
-    ActionSet, BreedAction, ClockAction, FileAction, HistoryAction, LearnAction, PlotAction, ReplayControl,
+    BreedAction, ClockAction, FileAction, HistoryAction, LearnAction, PlotAction, ReplayControl,
     SearchAction, TrialAction, UiAction, ViewAction,
 };
 use bevy::prelude::*;
@@ -51,7 +52,7 @@ fn live(keys: Res<ButtonInput<KeyCode>>, mut actions: MessageWriter<UiAction>) {
     }
     let bindings = [
         (KeyCode::Home, UiAction::View(ViewAction::Overview)),
-        (KeyCode::KeyE, UiAction::Breed(BreedAction::Evolve)),
+        (KeyCode::KeyE, UiAction::Breed(BreedAction::FromSelected)),
         (KeyCode::KeyR, UiAction::Breed(BreedAction::NewRandom)),
         (KeyCode::Space, UiAction::Breed(BreedAction::Restart)),
         (KeyCode::KeyP, UiAction::Clock(ClockAction::TogglePause)),

@@ -1,4 +1,4 @@
-//! "Learn a gait" (W): CMA-ES tunes the selected robot's hinges (SPEC 14, `runs::learning`)
+//! "Learn a gait" (W): CMA-ES tunes the selected robot's hinges (model §14, `runs::learning`)
 //! on a thread of its own, the live arena running on, as an automated run does. At its end
 //! the same nine become a new generation with that robot driven by its learned gait. Its
 //! state is kept beside the session's file (`<session>.learning/`), so a window killed
@@ -13,8 +13,9 @@ use crate::runs::learn_folder;
 use crate::runs::learning::{LearnLine, LearnState, Learning, learn};
 use crate::runs::search::Cancelled;
 use crate::sim::breed::{Breed, Current};
-use crate::sim::physics::SolverEffort;
-use crate::view::actions::{ActionSet, LearnAction, Status, UiAction};
+use crate::sim::solver::SolverEffort;
+use crate::view::ActionSet;
+use crate::view::actions::{LearnAction, Status, UiAction};
 use crate::view::history::SessionPath;
 use crate::view::job::Job;
 use crate::view::search::{StartedFrom, stopped};
@@ -160,7 +161,7 @@ fn start(s: &mut Start, robot: usize) {
         plan: s.learnings.plan,
         robot: individual.clone(),
         threads: learning_threads(),
-        effort: SolverEffort::ByRobot,
+        effort: SolverEffort::Rule,
     };
     if let Err(e) = learning.actuated() {
         s.status.fail(format!("Learn a gait: {e}"));

@@ -7,11 +7,12 @@ use crate::view::actions::{LearnAction, UiAction};
 use crate::view::search::{Offer, fitness_plot, progress_bar, stopped_row};
 use bevy::prelude::*;
 use bevy_egui::egui;
+use std::ops::RangeInclusive;
 
 /// The window offers shorter ranges than the command line: a learning here shares the
 /// machine with the live arena.
-const TRIES_SHOWN: (u64, u64) = (1, 5000);
-const SECONDS_SHOWN: (f64, f64) = (6.0, 120.0);
+const TRIES_SHOWN: RangeInclusive<u64> = 1..=5000;
+const SECONDS_SHOWN: RangeInclusive<f64> = 6.0..=120.0;
 
 pub fn learn_row(
     ui: &mut egui::Ui,
@@ -52,14 +53,15 @@ pub fn learn_row(
 }
 
 fn plan_fields(ui: &mut egui::Ui, plan: &mut LearnPlan) {
-    let tries = egui::DragValue::new(&mut plan.evaluations).range(TRIES_SHOWN.0..=TRIES_SHOWN.1);
+    let tries = egui::DragValue::new(&mut plan.evaluations).range(TRIES_SHOWN);
     ui.add(tries.suffix(" tries"));
     let seconds = egui::DragValue::new(&mut plan.seconds)
-        .range(SECONDS_SHOWN.0..=SECONDS_SHOWN.1)
+        .range(SECONDS_SHOWN)
         .speed(1.0);
     ui.add(seconds.suffix(" s"));
-    let drops = egui::DragValue::new(&mut plan.drops).range(DROPS_RANGE.0..=DROPS_RANGE.1);
-    ui.add(drops.suffix(" drops"));
+    let suffix = if plan.drops == 1 { " drop" } else { " drops" };
+    let drops = egui::DragValue::new(&mut plan.drops).range(DROPS_RANGE);
+    ui.add(drops.suffix(suffix));
 }
 
 /// The learning under way: its progress bar, Cancel, and its best and median so far.

@@ -8,9 +8,9 @@
 use super::Plots;
 use crate::breeding::{Origin, Performance, SearchRecord, Session};
 use crate::sim::breed::Current;
+use crate::view::PanelSet;
 use crate::view::cards::Cards;
 use crate::view::search::series;
-use crate::view::side_panel::PanelSet;
 use crate::view::state::Selection;
 use crate::view::trial::Trials;
 use bevy::prelude::*;

@@ -12,19 +12,21 @@ use crate::sim::arena::{Pads, Segment};
 use crate::sim::assembly::grid_offset_m;
 use crate::sim::breed::Current;
 use crate::sim::clock::SimClock;
-use crate::view::actions::{ActionSet, ReplayControl, Status, UiAction};
+use crate::view::ActionSet;
+use crate::view::actions::{ReplayControl, Status, UiAction};
 use crate::view::input::Aim;
 use crate::view::{Mode, Selection};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_panorbit_camera::PanOrbitCamera;
+use std::ops::RangeInclusive;
 
 const REPLAY_YAW_RAD: f32 = 0.6;
 const REPLAY_PITCH_RAD: f32 = 0.5;
 const EDGE_M: f32 = BLOCK_EDGE_M as f32;
 /// Default playback speed, development steps per second.
 pub const DEFAULT_STEPS_PER_S: f32 = 2.0;
-pub const STEPS_PER_S_RANGE: (f32, f32) = (0.25, 20.0);
+pub const STEPS_PER_S_RANGE: RangeInclusive<f32> = 0.25..=20.0;
 
 /// The replay of robot `slot`'s growth.
 #[derive(Resource, Debug)]
@@ -131,7 +133,7 @@ impl Replay {
             ReplayControl::Seek(to) => self.seek(to),
             ReplayControl::TogglePlay => self.toggle_play(),
             ReplayControl::SetRate(rate) if rate.is_finite() => {
-                self.steps_per_s = rate.clamp(STEPS_PER_S_RANGE.0, STEPS_PER_S_RANGE.1);
+                self.steps_per_s = rate.clamp(*STEPS_PER_S_RANGE.start(), *STEPS_PER_S_RANGE.end());
             }
             // Leaving is the mode's business (`control` below).
             ReplayControl::SetRate(_) | ReplayControl::Leave => {}

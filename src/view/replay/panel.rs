@@ -4,9 +4,9 @@
 
 use super::{Replay, STEPS_PER_S_RANGE};
 use crate::view::Mode;
+use crate::view::PanelSet;
 use crate::view::actions::{ReplayControl, UiAction};
 use crate::view::input::PanelArea;
-use crate::view::side_panel::PanelSet;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 use egui::RichText;
@@ -97,7 +97,7 @@ fn controls(ui: &mut egui::Ui, replay: &Replay, actions: &mut MessageWriter<UiAc
         }
         let mut rate = replay.steps_per_s;
         let speed = egui::DragValue::new(&mut rate)
-            .range(STEPS_PER_S_RANGE.0..=STEPS_PER_S_RANGE.1)
+            .range(STEPS_PER_S_RANGE)
             .speed(0.1)
             .suffix(" steps/s");
         if ui.add(speed).changed() {

@@ -1,4 +1,4 @@
-//! "Evolve automatically" (A): an automated run (SPEC 10, `runs::search`) from the
+//! "Evolve automatically" (A): an automated run (model §10, `runs::search`) from the
 //! selected robot, on a thread of its own as a trial is, the live arena running on. Its best
 //! nine distinct bodies then become a new generation made from that robot, recorded whole in
 //! the session; the panel's part is `panel.rs`, and a run that outlives its window
@@ -13,8 +13,9 @@ pub use stopped::{StartedFrom, StoppedRun};
 use crate::breeding::{Population, SearchPlan, Session};
 use crate::runs::search::{self, Cancelled, GenerationLine, Search, SearchState};
 use crate::sim::breed::{Breed, Current};
-use crate::sim::physics::SolverEffort;
-use crate::view::actions::{ActionSet, SearchAction, Status, UiAction};
+use crate::sim::solver::SolverEffort;
+use crate::view::ActionSet;
+use crate::view::actions::{SearchAction, Status, UiAction};
 use crate::view::history::SessionPath;
 use crate::view::job::Job;
 use crate::view::{Mode, Selection};
@@ -151,7 +152,7 @@ fn start(s: &mut Start, robot: usize) {
         plan: s.searches.plan,
         from: Some(individual.genome.genotype()),
         threads: search_threads(),
-        effort: SolverEffort::ByRobot,
+        effort: SolverEffort::Rule,
         prune: crate::runs::search::Prune::Hopeless,
     };
     let from = StartedFrom {

@@ -9,12 +9,13 @@ use crate::view::actions::{SearchAction, UiAction};
 use bevy::prelude::*;
 use bevy_egui::egui;
 use egui_plot::{Legend, Line, Plot, PlotPoints};
+use std::ops::RangeInclusive;
 
 /// The window offers shorter ranges than the command line: a run here shares the machine
 /// with the live arena.
 const GENERATIONS_SHOWN: u32 = 1000;
 const POPULATION_SHOWN: usize = 200;
-const SECONDS_SHOWN: (f64, f64) = (6.0, 120.0);
+const SECONDS_SHOWN: RangeInclusive<f64> = 6.0..=120.0;
 const DROPS_HINT: &str = "A robot scores the smallest distance of its drops: each turned about \
     the vertical, every second one solved twice as hard";
 
@@ -49,16 +50,17 @@ pub fn search_row(
         ui.horizontal(|ui| {
             let generations = egui::DragValue::new(&mut plan.generations).range(1..=GENERATIONS_SHOWN);
             ui.add(generations.suffix(" generations"));
-            let population =
-                egui::DragValue::new(&mut plan.population).range(POPULATION_RANGE.0..=POPULATION_SHOWN);
+            let population = egui::DragValue::new(&mut plan.population)
+                .range(*POPULATION_RANGE.start()..=POPULATION_SHOWN);
             ui.add(population.prefix("of "));
             let seconds = egui::DragValue::new(&mut plan.seconds)
-                .range(SECONDS_SHOWN.0..=SECONDS_SHOWN.1)
+                .range(SECONDS_SHOWN)
                 .speed(1.0);
             ui.add(seconds.suffix(" s"));
             if plan.fitness.is_run() {
-                let drops = egui::DragValue::new(&mut plan.drops).range(DROPS_RANGE.0..=DROPS_RANGE.1);
-                ui.add(drops.suffix(" drops")).on_hover_text(DROPS_HINT);
+                let suffix = if plan.drops == 1 { " drop" } else { " drops" };
+                let drops = egui::DragValue::new(&mut plan.drops).range(DROPS_RANGE);
+                ui.add(drops.suffix(suffix)).on_hover_text(DROPS_HINT);
             }
         });
     });

@@ -10,8 +10,9 @@ use crate::runs::trial::{self, DEFAULT_TRIAL_S, TRIAL_RANGE_S, TrialResult};
 use crate::sim::arena::DropSide;
 use crate::sim::breed::Current;
 use crate::sim::physics::steps_in;
+use crate::view::ActionSet;
 use crate::view::Mode;
-use crate::view::actions::{ActionSet, Status, TrialAction, UiAction};
+use crate::view::actions::{Status, TrialAction, UiAction};
 use bevy::prelude::*;
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -96,7 +97,7 @@ fn carry_out(
                 status.ok(format!("trial of {seconds:.0} s, landing {side}, started"));
             }
             TrialAction::SetSeconds(s) => {
-                trials.seconds = s.clamp(TRIAL_RANGE_S.0, TRIAL_RANGE_S.1);
+                trials.seconds = s.clamp(*TRIAL_RANGE_S.start(), *TRIAL_RANGE_S.end());
             }
             TrialAction::SetSide(side) => trials.side = side,
             TrialAction::Close => trials.shown = None,

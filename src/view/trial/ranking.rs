@@ -3,8 +3,8 @@
 use super::Trials;
 use crate::breeding::Session;
 use crate::sim::breed::Current;
+use crate::view::PanelSet;
 use crate::view::actions::{TrialAction, UiAction, ViewAction};
-use crate::view::side_panel::PanelSet;
 use crate::view::theme::{ERROR_COLOUR, action_button};
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
