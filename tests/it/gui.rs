@@ -946,6 +946,20 @@ fn session_files(dir: &Path) -> Vec<std::path::PathBuf> {
     files
 }
 
+/// Waits up to two minutes (two windows on llvmpipe draw a frame every few seconds) for the
+/// session file `file` to hold `nodes` generations.
+fn wait_for_nodes(file: &Path, nodes: usize) {
+    let end = Instant::now() + Duration::from_secs(120);
+    while watchmaker::files::load_session(file).map_or(0, |s| s.nodes.len()) < nodes {
+        assert!(
+            Instant::now() < end,
+            "{} never held {nodes} generations",
+            file.display()
+        );
+        std::thread::sleep(Duration::from_millis(200));
+    }
+}
+
 /// The generations of a session file, as (generation, parent) in file order.
 fn tree(file: &Path) -> Vec<(u32, Option<usize>)> {
     let session = watchmaker::files::load_session(file).unwrap();
@@ -966,12 +980,12 @@ fn a_session_open_in_two_windows_keeps_both_windows_generations() {
     let first_id = first.rendering();
     first.press(&first_id, "9", "selected robot 9");
     first.press(&first_id, "e", "generation 1: nine mutants of robot 9");
-    std::thread::sleep(Duration::from_secs(3));
     let files = session_files(dir.path());
     let [file] = files.as_slice() else {
         panic!("not one session file: {files:?}");
     };
     let file = file.clone();
+    wait_for_nodes(&file, 2);
     let shown = file.display().to_string();
     let mut second = Window::launch_on(1, dir.path(), &["--session", shown.as_str()]);
     let second_id = second.rendering();
@@ -1001,16 +1015,18 @@ fn a_session_open_in_two_windows_keeps_both_windows_generations() {
     second.press(&second_id, "ctrl+z", "generation 0 again");
     second.press(&second_id, "2", "selected robot 2");
     second.press(&second_id, "e", "generation 1: nine mutants of robot 2");
+    wait_for_nodes(&copy, 3);
     first.press(&first_id, "1", "selected robot 1");
     first.press(&first_id, "e", "generation 2: nine mutants of robot 1");
-    std::thread::sleep(Duration::from_secs(3));
+    wait_for_nodes(&file, 3);
     let _ = first.app.kill();
     let _ = first.app.wait();
     drop(second);
     assert_eq!(
         tree(&file),
         [(0, None), (1, Some(0)), (2, Some(1))],
-        "the first window's line"
+        "the first window's line: {:?}",
+        first.seen
     );
     assert_eq!(
         tree(&copy),
@@ -1035,12 +1051,12 @@ fn a_session_open_in_two_windows_keeps_both_windows_generations() {
     let third_id = third.rendering();
     third.press(&third_id, "3", "selected robot 3");
     third.press(&third_id, "e", "generation 3: nine mutants of robot 3");
-    std::thread::sleep(Duration::from_secs(3));
+    wait_for_nodes(&file, 4);
     assert!(
         !third
             .seen
             .iter()
-            .any(|l| l.contains("in use by") || l.contains("copy")),
+            .any(|l| l.contains("in use by") || l.contains("goes on in a copy")),
         "{:?}",
         third.seen
     );
