@@ -334,10 +334,18 @@ impl Window {
         );
     }
 
-    /// The window's title, once it has had a few frames to follow the generation.
+    /// Waits up to a minute for the window's title to be `title`: it follows the generation a
+    /// frame after it is made (and autosaved), and a frame can take seconds under llvmpipe.
     fn titled(&self, id: &str, title: &str) {
-        std::thread::sleep(Duration::from_secs(3));
-        assert_eq!(self.xdotool(&["getwindowname", id]), title);
+        let end = Instant::now() + Duration::from_secs(60);
+        loop {
+            let shown = self.xdotool(&["getwindowname", id]);
+            if shown == title {
+                return;
+            }
+            assert!(Instant::now() < end, "the title is {shown:?}, not {title:?}");
+            std::thread::sleep(Duration::from_millis(250));
+        }
     }
 
     /// Waits up to `timeout` for a log line containing `text`.

@@ -1,0 +1,48 @@
+"""The learning study's table: each body's distance before and after 300 tries, its size and
+actuated hinges, and the period learned; Wilcoxon signed-rank per group, and the generative
+against direct gap before and after (Mann-Whitney)."""
+import csv, json, re, subprocess, sys, pathlib
+from scipy.stats import wilcoxon, mannwhitneyu
+from statistics import median
+
+root = pathlib.Path('.')
+exe = 'watchmaker'
+rows = []
+for line in subprocess.run(['bash', 'scripts/learning_study_jobs.sh'], capture_output=True, text=True).stdout.splitlines():
+    label, genome = line.split()
+    learned = root / label / 'learned.ron'
+    if not learned.exists():
+        continue
+    text = learned.read_text()
+    m = re.search(r'learned: Some\("([^"]*)"\)', text)
+    summary = m.group(1) if m else ''
+    nums = re.search(r'before ([0-9.]+) m, after ([0-9.]+) m', summary)
+    period = float(re.search(r'period_s: ([0-9.e+-]+)', text).group(1))
+    hinges = text.count('amplitude:')
+    plan = json.loads(subprocess.run([exe, 'develop', genome, '--json'], capture_output=True, text=True).stdout)
+    blocks = len(plan['blocks'] if 'blocks' in plan else plan['body']['blocks'])
+    curve = list(csv.DictReader(open(root / label / 'learning.csv')))
+    rows.append(dict(label=label, group=label.split('/')[0], blocks=blocks, hinges=hinges,
+                     before=float(nums.group(1)), after=float(nums.group(2)), period=period,
+                     tries=int(curve[-1]['evaluations'])))
+w = csv.writer(sys.stdout)
+w.writerow(['body', 'blocks', 'actuated hinges', 'before m', 'after m', 'gain m', 'period s', 'tries'])
+for r in rows:
+    w.writerow([r['label'], r['blocks'], r['hinges'], f"{r['before']:.3f}", f"{r['after']:.3f}",
+                f"{r['after'] - r['before']:.3f}", f"{r['period']:.2f}", r['tries']])
+print()
+for g in sorted({r['group'] for r in rows}):
+    rs = [r for r in rows if r['group'] == g]
+    b, a = [r['before'] for r in rs], [r['after'] for r in rs]
+    p = wilcoxon(a, b).pvalue if len(rs) >= 5 else float('nan')
+    print(f"{g}: n={len(rs)} median before {median(b):.3f} after {median(a):.3f} "
+          f"median ratio {median([x / max(y, 1e-9) for x, y in zip(a, b)]):.2f} Wilcoxon p={p:.4g} "
+          f"median period {median([r['period'] for r in rs]):.2f} s")
+gen = [r for r in rows if r['group'] == 'grn-20']
+dire = [r for r in rows if r['group'] == 'direct-20']
+if len(gen) >= 3 and len(dire) >= 3:
+    for when in ['before', 'after']:
+        x, y = [r[when] for r in gen], [r[when] for r in dire]
+        u = mannwhitneyu(x, y, alternative='two-sided')
+        print(f"generative vs direct {when}: medians {median(x):.3f} / {median(y):.3f}, "
+              f"gap {median(x) - median(y):.3f} m, p={u.pvalue:.4g}, A12={u.statistic / (len(x) * len(y)):.2f}")
