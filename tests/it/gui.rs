@@ -635,13 +635,8 @@ fn evolve_automatically_makes_a_generation_that_a_kill_does_not_lose() {
     // SIGKILL: nothing gets to run on the way out.
     let _ = window.app.kill();
     let _ = window.app.wait();
-    let sessions = dir.path().join("saved_genomes/sessions");
-    let file = std::fs::read_dir(&sessions)
-        .unwrap()
-        .next()
-        .unwrap()
-        .unwrap()
-        .path();
+    // The session file, not the lock the killed window left beside it.
+    let file = session_files(dir.path()).remove(0);
     let session = watchmaker::files::load_session(&file).unwrap();
     let node = &session.nodes[session.current];
     let watchmaker::breeding::Origin::Searched {
