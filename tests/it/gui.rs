@@ -1067,3 +1067,67 @@ fn a_session_open_in_two_windows_keeps_both_windows_generations() {
     assert_eq!(tree(&file).len(), 4, "the third window wrote into the session");
     assert_eq!(session_files(dir.path()).len(), 2, "no other copy");
 }
+
+/// A learning killed (SIGKILL) with its window, after its first generation: the window
+/// reopened on the session offers it, Shift+W resumes it, and it ends as a generation whose
+/// robot carries the gait of all its tries, the learning's state then gone.
+#[test]
+fn a_learning_killed_with_its_window_resumes_when_the_session_is_reopened() {
+    if !display_available() {
+        return;
+    }
+    let _turn = ONE_WINDOW_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = Scratch::new("gui-learn-resume");
+    // Robot 2 of seed 1 has 2 actuated hinges: generations of 8 tries, 3 of them.
+    let plan = [
+        "--learn-tries",
+        "24",
+        "--learn-seconds",
+        "6",
+        "--learn-drops",
+        "1",
+    ];
+    let mut args = vec!["--seed", "1"];
+    args.extend(plan);
+    let mut window = Window::launch(dir.path(), &args);
+    let id = window.rendering();
+    window.press(&id, "2", "selected robot 2");
+    window.press(&id, "w", "learning a gait for robot 2: 24 tries");
+    let file = session_files(dir.path()).remove(0);
+    let state = file.with_extension("learning").join("state.ron");
+    let end = Instant::now() + Duration::from_secs(600);
+    while !std::fs::read_to_string(&state).is_ok_and(|s| s.contains("evaluations: 8,")) {
+        assert!(Instant::now() < end, "no learning state after a generation");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    drop(window);
+    let shown = file.display().to_string();
+    let mut args = plan.to_vec();
+    args.extend(["--session", shown.as_str()]);
+    let mut window = Window::launch(dir.path(), &args);
+    let id = window.rendering();
+    assert!(
+        window.wait_for("of 24 tries: Shift+W resumes it", Duration::from_secs(60)),
+        "no offer: {:?}",
+        window.seen
+    );
+    window.press(&id, "shift+w", "learning of robot 2 of gen 0, stopped after");
+    assert!(
+        window.wait_for("robot 2 with its learned gait", Duration::from_secs(900)),
+        "the resumed learning never ended: {:?}",
+        window.seen
+    );
+    window.titled(&id, "Watchmaker - generation 1 (seed 1)");
+    drop(window);
+    assert!(!state.exists(), "the finished learning took its state away");
+    let session = watchmaker::files::load_session(&file).unwrap();
+    let watchmaker::breeding::Origin::Learned {
+        robot: 1, learning, ..
+    } = &session.nodes[session.current].origin
+    else {
+        panic!("the current generation is not the learning's");
+    };
+    assert_eq!(learning.evaluations, 24);
+    let regrown = session.regrow(session.current).unwrap();
+    assert_eq!(regrown.robots()[1].gait.as_ref(), Some(&learning.gait));
+}
