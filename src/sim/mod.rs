@@ -38,6 +38,7 @@ pub enum SimSet {
 /// host app (`MinimalPlugins` + `TransformPlugin`, or `DefaultPlugins`).
 pub fn plugin(app: &mut App) {
     app.configure_sets(PreUpdate, (SimSet::Breed, SimSet::Spawn, SimSet::Reset).chain())
+        .init_resource::<solver::SolverEffort>()
         .add_plugins((
             breed::plugin,
             physics::plugin,

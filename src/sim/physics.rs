@@ -5,7 +5,6 @@
 //! one cannot reach the others. `stepper.rs` steps them.
 
 use super::assembly::{Assembly, Joint, SegmentPlan};
-use super::solver::SolverEffort;
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 use bevy_rapier3d::rapier::dynamics::{
@@ -162,7 +161,6 @@ pub(super) fn plugin(app: &mut App) {
     // worlds in between, a block of steps each (`stepper.rs`).
     let sets = [PhysicsSet::SyncBackend, PhysicsSet::Writeback];
     app.insert_resource(Time::<Fixed>::from_hz(PHYSICS_HZ))
-        .init_resource::<SolverEffort>()
         .insert_resource(TimestepMode::Fixed {
             dt: STEP_S as f32,
             substeps: 1,

@@ -4,16 +4,13 @@
 //! spelled as `watchmaker effort --solver` takes it.
 
 use super::assembly::Assembly;
-use crate::model::PHYSICS_HZ;
+use super::physics::STEP_S;
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::TimestepMode;
 use bevy_rapier3d::rapier::dynamics::IntegrationParameters;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
-
-/// One physics step, seconds.
-const STEP_S: f64 = 1.0 / PHYSICS_HZ;
 
 /// How one robot's world is solved: solver passes of Gauss-Seidel sweeps each, its joints as
 /// impulse joints or as a multibody (reduced coordinates, held exactly), whether joint

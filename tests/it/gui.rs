@@ -905,13 +905,7 @@ fn learn_a_gait_makes_the_same_nine_with_the_robot_on_its_gait() {
     }
     let _ = window.app.kill();
     let _ = window.app.wait();
-    let sessions = dir.path().join("saved_genomes/sessions");
-    let file = std::fs::read_dir(&sessions)
-        .unwrap()
-        .flatten()
-        .map(|e| e.path())
-        .find(|p| p.extension().is_some_and(|x| x == "ron"))
-        .unwrap();
+    let file = session_files(dir.path()).remove(0);
     let session = watchmaker::files::load_session(&file).unwrap();
     let node = &session.nodes[session.current];
     let watchmaker::breeding::Origin::Learned {

@@ -29,17 +29,6 @@ fn place(part: &str) -> Option<u8> {
     ORDER.iter().find(|(name, _)| *name == part).map(|&(_, p)| p)
 }
 
-fn sources(dir: &Path, found: &mut Vec<PathBuf>) {
-    for entry in fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            sources(&path, found);
-        } else if path.extension().is_some_and(|e| e == "rs") {
-            found.push(path);
-        }
-    }
-}
-
 /// The names after each `prefix` in `code` (`crate::model::body::X` gives `body`).
 fn names_after<'a>(code: &'a str, prefix: &str) -> Vec<&'a str> {
     code.match_indices(prefix)
@@ -56,8 +45,7 @@ fn names_after<'a>(code: &'a str, prefix: &str) -> Vec<&'a str> {
 #[test]
 fn the_model_imports_only_the_parts_before_each_part() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/model");
-    let mut files = Vec::new();
-    sources(&root, &mut files);
+    let files = crate::files_under(&root, "rs");
     let (mut wrong, mut siblings) = (Vec::new(), BTreeSet::new());
     for path in &files {
         let rel = path.strip_prefix(&root).unwrap();
@@ -114,8 +102,7 @@ struct Module {
 
 /// Every module under `src`, as `crate::` names it.
 fn modules(src: &Path) -> Vec<Module> {
-    let mut files = Vec::new();
-    sources(src, &mut files);
+    let files = crate::files_under(src, "rs");
     files
         .into_iter()
         .filter_map(|file| {

@@ -3,23 +3,11 @@
 //! nor any command's help says "SPEC".
 
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// Every file under `dir` whose name ends with `ext`.
-fn files(dir: &Path, ext: &str, found: &mut Vec<PathBuf>) {
-    for entry in fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            files(&path, ext, found);
-        } else if path.extension().is_some_and(|e| e == ext) {
-            found.push(path);
-        }
-    }
 }
 
 /// The numbers after each `marker` in `text`: "SPEC 9.2's" gives "9.2".
@@ -51,9 +39,8 @@ fn sections() -> Vec<String> {
 fn every_section_of_the_model_that_is_cited_is_in_docs_model_md() {
     let have = sections();
     assert!(have.len() >= 14, "docs/model.md has sections {have:?}");
-    let mut sources = Vec::new();
-    files(&root().join("src"), "rs", &mut sources);
-    files(&root().join("docs"), "md", &mut sources);
+    let mut sources = crate::files_under(&root().join("src"), "rs");
+    sources.extend(crate::files_under(&root().join("docs"), "md"));
     sources.push(root().join("README.md"));
     let mut missing = Vec::new();
     let mut count = 0;
@@ -96,8 +83,7 @@ fn the_manual_names_no_issue() {
 
 #[test]
 fn neither_the_window_nor_any_command_s_help_says_spec() {
-    let mut view = Vec::new();
-    files(&root().join("src/view"), "rs", &mut view);
+    let view = crate::files_under(&root().join("src/view"), "rs");
     let in_view: Vec<_> = view
         .iter()
         .filter(|p| fs::read_to_string(p).unwrap().contains("SPEC"))
@@ -129,7 +115,7 @@ fn neither_the_window_nor_any_command_s_help_says_spec() {
 #[test]
 fn every_link_of_the_manual_leads_to_a_file_that_exists() {
     let mut pages = vec![root().join("README.md")];
-    files(&root().join("docs"), "md", &mut pages);
+    pages.extend(crate::files_under(&root().join("docs"), "md"));
     let mut broken = Vec::new();
     for page in pages {
         let text = fs::read_to_string(&page).unwrap();

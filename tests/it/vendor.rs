@@ -10,21 +10,16 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn files_under(dir: &Path, root: &Path, found: &mut BTreeSet<String>) {
-    for entry in fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            files_under(&path, root, found);
-        } else {
-            found.insert(path.strip_prefix(root).unwrap().to_str().unwrap().to_string());
-        }
-    }
+/// The files under `root`, as paths relative to it.
+fn relative_files(root: &Path) -> BTreeSet<String> {
+    crate::files_under(root, "")
+        .iter()
+        .map(|p| p.strip_prefix(root).unwrap().to_str().unwrap().to_string())
+        .collect()
 }
 
 fn copy_tree(from: &Path, to: &Path) {
-    let mut files = BTreeSet::new();
-    files_under(from, from, &mut files);
-    for rel in files {
+    for rel in relative_files(from) {
         let target = to.join(&rel);
         fs::create_dir_all(target.parent().unwrap()).unwrap();
         fs::copy(from.join(&rel), target).unwrap();
@@ -54,8 +49,7 @@ pub fn differences_from_published(label: &str, tree: &Path, patch: &Path, sums: 
         .lines()
         .filter_map(|l| l.split_once("  ").map(|(_, p)| p.to_string()))
         .collect();
-    let mut present = BTreeSet::new();
-    files_under(&copy, &copy, &mut present);
+    let present = relative_files(&copy);
     let mut wrong: Vec<String> = listed
         .symmetric_difference(&present)
         .map(|f| format!("{f}: in one of the published crate and the vendored copy only"))
