@@ -415,3 +415,85 @@ impl TryFrom<String> for SolverEffort {
         text.parse()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_lever_reads_back_as_it_is_written() {
+        for text in [
+            "4x1",
+            "mb8x4",
+            "12x12w",
+            "8x8p",
+            "8x8f",
+            "8x8c30",
+            "8x6pc30a16x16",
+            "8x4ws2",
+            "16x16pfc100s4a32x16",
+            "24x24pc30a32x32r",
+            "16x16pc30s4r",
+            "96x96pc30a128x128r",
+        ] {
+            let effort: SolverEffort = text.parse().unwrap();
+            assert_eq!(effort.to_string(), text);
+        }
+        let Ok(SolverEffort::Fixed(s)) = "8x6pfc30s2a16x16r".parse() else {
+            panic!("not a solver");
+        };
+        let expected = Solver::impulse(8, 6)
+            .speculative()
+            .spinning_fast()
+            .correcting_at(30)
+            .substepped(2)
+            .escalating_to(16, 16)
+            .redoing();
+        assert_eq!(s, expected);
+        assert_eq!("rule".parse(), Ok(SolverEffort::Rule));
+    }
+
+    #[test]
+    fn a_solver_twice_over_doubles_its_passes_and_fourfold_its_sweeps_too_escalation_included() {
+        let apply = |text: &str, times: fn(Solver) -> Solver| match text.parse() {
+            Ok(SolverEffort::Fixed(s)) => SolverEffort::Fixed(times(s)).to_string(),
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(
+            apply("12x12pc30a16x16", Solver::with_twice_the_passes),
+            "24x12pc30a32x16"
+        );
+        assert_eq!(apply("16x16pc30s4", Solver::with_twice_the_passes), "32x16pc30s4");
+        assert_eq!(apply("mb8x4", Solver::with_twice_the_passes), "mb16x4");
+        assert_eq!(apply("12x12pc30a16x16", Solver::fourfold), "24x24pc30a32x32");
+        assert_eq!(apply("16x16pc30s4", Solver::fourfold), "32x32pc30s4");
+        assert_eq!(apply("mb8x4", Solver::fourfold), "mb16x8");
+    }
+
+    #[test]
+    fn a_misspelt_solver_is_refused() {
+        for text in [
+            "",
+            "8",
+            "8x",
+            "x8",
+            "0x4",
+            "8x129",
+            "8x4q",
+            "8x4c",
+            "8x4c0",
+            "8x4cx",
+            "8x4s0",
+            "8x4s17",
+            "8x4a",
+            "8x4a16",
+            "8x4a16x16p",
+            "8x4fp",
+            "8x4rr",
+            "8x4ra16x16",
+            "rules",
+        ] {
+            assert!(text.parse::<SolverEffort>().is_err(), "{text:?} was taken");
+        }
+    }
+}
