@@ -337,14 +337,11 @@ impl Window {
     /// Waits up to a minute for the window's title to be `title`: it follows the generation a
     /// frame after it is made (and autosaved), and a frame can take seconds under llvmpipe.
     fn titled(&self, id: &str, title: &str) {
-        let end = Instant::now() + Duration::from_secs(60);
-        loop {
+        if !wait_until(Duration::from_secs(60), || {
+            self.xdotool(&["getwindowname", id]) == title
+        }) {
             let shown = self.xdotool(&["getwindowname", id]);
-            if shown == title {
-                return;
-            }
-            assert!(Instant::now() < end, "the title is {shown:?}, not {title:?}");
-            std::thread::sleep(Duration::from_millis(250));
+            panic!("the title is {shown:?}, not {title:?}");
         }
     }
 
@@ -654,9 +651,9 @@ fn evolve_automatically_makes_a_generation_that_a_kill_does_not_lose() {
 /// generation `generation`.
 fn run_folder_after(sessions: &Path, generation: u32) -> std::path::PathBuf {
     let wanted = format!("generation: {generation},");
-    let end = Instant::now() + Duration::from_secs(900);
-    loop {
-        let found = std::fs::read_dir(sessions)
+    let mut found = None;
+    let seen = wait_until(Duration::from_secs(900), || {
+        found = std::fs::read_dir(sessions)
             .into_iter()
             .flatten()
             .flatten()
@@ -664,13 +661,12 @@ fn run_folder_after(sessions: &Path, generation: u32) -> std::path::PathBuf {
                 let path = e.path();
                 path.extension().is_some_and(|x| x == "automated")
                     && std::fs::read_to_string(path.join("state.ron")).is_ok_and(|s| s.contains(&wanted))
-            });
-        if let Some(entry) = found {
-            return entry.path();
-        }
-        assert!(Instant::now() < end, "no run state of generation {generation}");
-        std::thread::sleep(Duration::from_millis(50));
-    }
+            })
+            .map(|e| e.path());
+        found.is_some()
+    });
+    assert!(seen, "no run state of generation {generation}");
+    found.unwrap()
 }
 
 /// An automated run killed (SIGKILL) with its window: the window reopened on the session
@@ -946,15 +942,23 @@ fn session_files(dir: &Path) -> Vec<std::path::PathBuf> {
 /// Waits up to two minutes (two windows on llvmpipe draw a frame every few seconds) for the
 /// session file `file` to hold `nodes` generations.
 fn wait_for_nodes(file: &Path, nodes: usize) {
-    let end = Instant::now() + Duration::from_secs(120);
-    while watchmaker::files::load_session(file).map_or(0, |s| s.nodes.len()) < nodes {
-        assert!(
-            Instant::now() < end,
-            "{} never held {nodes} generations",
-            file.display()
-        );
-        std::thread::sleep(Duration::from_millis(200));
+    let held = wait_until(Duration::from_secs(120), || {
+        watchmaker::files::load_session(file).map_or(0, |s| s.nodes.len()) >= nodes
+    });
+    assert!(held, "{} never held {nodes} generations", file.display());
+}
+
+/// Asks `done` every 50 ms until it says yes (true) or `timeout` has passed (false): for what
+/// a window shows or writes a few frames later, and a frame can take seconds under llvmpipe.
+fn wait_until(timeout: Duration, mut done: impl FnMut() -> bool) -> bool {
+    let end = Instant::now() + timeout;
+    while !done() {
+        if Instant::now() >= end {
+            return false;
+        }
+        std::thread::sleep(Duration::from_millis(50));
     }
+    true
 }
 
 /// The generations of a session file, as (generation, parent) in file order.
@@ -1089,11 +1093,10 @@ fn a_learning_killed_with_its_window_resumes_when_the_session_is_reopened() {
     window.press(&id, "w", "learning a gait for robot 2: 24 tries");
     let file = session_files(dir.path()).remove(0);
     let state = file.with_extension("learning").join("state.ron");
-    let end = Instant::now() + Duration::from_secs(600);
-    while !std::fs::read_to_string(&state).is_ok_and(|s| s.contains("evaluations: 8,")) {
-        assert!(Instant::now() < end, "no learning state after a generation");
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    let saved = wait_until(Duration::from_secs(600), || {
+        std::fs::read_to_string(&state).is_ok_and(|s| s.contains("evaluations: 8,"))
+    });
+    assert!(saved, "no learning state after a generation");
     drop(window);
     let shown = file.display().to_string();
     let mut args = plan.to_vec();
