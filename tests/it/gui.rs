@@ -708,8 +708,12 @@ fn an_automated_run_killed_with_its_window_resumes_when_the_session_is_reopened(
         window.seen
     );
     window.titled(&id, "Watchmaker - generation 1 (seed 1)");
+    wait_for_nodes(&file, 2);
+    assert!(
+        wait_until(Duration::from_secs(60), || !folder.exists()),
+        "the finished run, saved, took its state away"
+    );
     drop(window);
-    assert!(!folder.exists(), "the finished run took its state away");
     let session = watchmaker::files::load_session(&file).unwrap();
     let generation_0 = session.regrow(0).unwrap();
     let record = generation_0.current();
@@ -899,6 +903,13 @@ fn learn_a_gait_makes_the_same_nine_with_the_robot_on_its_gait() {
             std::env::temp_dir().join("watchmaker-learned-gait.png"),
         );
     }
+    let held = wait_until(Duration::from_secs(120), || {
+        session_files(dir.path())
+            .first()
+            .and_then(|f| watchmaker::files::load_session(f).ok())
+            .is_some_and(|s| s.nodes.len() >= 2)
+    });
+    assert!(held, "the learned generation was never saved");
     let _ = window.app.kill();
     let _ = window.app.wait();
     let file = session_files(dir.path()).remove(0);
@@ -1115,8 +1126,12 @@ fn a_learning_killed_with_its_window_resumes_when_the_session_is_reopened() {
         window.seen
     );
     window.titled(&id, "Watchmaker - generation 1 (seed 1)");
+    wait_for_nodes(&file, 2);
+    assert!(
+        wait_until(Duration::from_secs(60), || !state.exists()),
+        "the finished learning, saved, took its state away"
+    );
     drop(window);
-    assert!(!state.exists(), "the finished learning took its state away");
     let session = watchmaker::files::load_session(&file).unwrap();
     let watchmaker::breeding::Origin::Learned {
         robot: 1, learning, ..

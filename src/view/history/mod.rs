@@ -52,6 +52,11 @@ impl SessionPath {
             ..default()
         }
     }
+
+    /// Whether the session file holds `session` as it is.
+    pub fn holds(&self, session: &Session) -> bool {
+        self.path.is_some() && self.written.as_ref() == Some(session)
+    }
 }
 
 /// Whether the history window is open (H).

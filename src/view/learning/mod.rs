@@ -18,7 +18,7 @@ use crate::view::ActionSet;
 use crate::view::actions::{LearnAction, Status, UiAction};
 use crate::view::history::SessionPath;
 use crate::view::job::Job;
-use crate::view::search::{StartedFrom, stopped};
+use crate::view::search::{Made, StartedFrom, Unsaved, stopped};
 use crate::view::{Mode, Selection};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
@@ -278,9 +278,11 @@ fn offer_stopped(file: Res<SessionPath>, mut learnings: ResMut<Learnings>, mut s
 }
 
 /// Takes in a finished learning: the same nine again with the robot on its gait, back at
-/// the generation it started in if the person has moved on meanwhile.
+/// the generation it started in if the person has moved on meanwhile; its folder goes once
+/// that generation is saved.
 fn collect(
     mut learnings: ResMut<Learnings>,
+    mut unsaved: ResMut<Unsaved>,
     session: Res<Current<Session>>,
     mut requests: MessageWriter<Breed>,
     mut status: ResMut<Status>,
@@ -291,13 +293,16 @@ fn collect(
     let Some(ended_as) = running.job.join() else {
         return;
     };
-    if let Some(Err(e)) = running.folder.as_deref().map(stopped::end) {
-        status.fail(format!("the learning's state was not removed: {e}"));
-    }
+    let end = |status: &mut Status, folder: Option<&Path>| {
+        if let Some(Err(e)) = folder.map(stopped::end) {
+            status.fail(format!("the learning's state was not removed: {e}"));
+        }
+    };
     match ended_as {
         Ok(Ok(finished)) => {
             let Some(best) = finished.best else {
                 status.fail("the learning ended without a gait");
+                end(&mut status, running.folder.as_deref());
                 return;
             };
             let from = running.from;
@@ -315,11 +320,17 @@ fn collect(
                 robot: from.robot,
                 learning: Box::new(learning),
             });
+            if let Some(folder) = running.folder.take() {
+                unsaved.keep_until_saved(folder, Made::Learning);
+            }
         }
-        Ok(Err(Cancelled)) => status.ok(format!(
-            "learning cancelled after {} tries; nothing recorded",
-            running.tried()
-        )),
+        Ok(Err(Cancelled)) => {
+            status.ok(format!(
+                "learning cancelled after {} tries; nothing recorded",
+                running.tried()
+            ));
+            end(&mut status, running.folder.as_deref());
+        }
         Err(_) => status.fail("the learning failed (its thread panicked)"),
     }
 }

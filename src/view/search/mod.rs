@@ -1,14 +1,16 @@
 //! "Evolve automatically" (A): an automated run (model §10, `runs::search`) from the
 //! selected robot, on a thread of its own as a trial is, the live arena running on. Its best
 //! nine distinct bodies then become a new generation made from that robot, recorded whole in
-//! the session; the panel's part is `panel.rs`, and a run that outlives its window
-//! `stopped.rs`.
+//! the session; the panel's part is `panel.rs`, a run that outlives its window
+//! `stopped.rs`, and a finished one's folder kept until its generation is saved `unsaved.rs`.
 
 mod panel;
 pub mod stopped;
+mod unsaved;
 
 pub use panel::{Offer, fitness_plot, progress_bar, search_row, series, stopped_row};
 pub use stopped::{StartedFrom, StoppedRun};
+pub use unsaved::{Made, Unsaved};
 
 use crate::breeding::{Population, SearchPlan, Session};
 use crate::runs::search::{self, Cancelled, GenerationLine, Search, SearchState};
@@ -62,6 +64,7 @@ pub struct Searches {
 
 pub(in crate::view) fn plugin(app: &mut App) {
     app.init_resource::<Searches>()
+        .init_resource::<Unsaved>()
         .add_systems(
             Update,
             (carry_out, collect)
@@ -69,7 +72,13 @@ pub(in crate::view) fn plugin(app: &mut App) {
                 .run_if(in_state(Mode::Live))
                 .in_set(ActionSet::CarryOut),
         )
-        .add_systems(Last, offer_stopped.run_if(resource_changed::<SessionPath>));
+        .add_systems(
+            Last,
+            (
+                offer_stopped.run_if(resource_changed::<SessionPath>),
+                unsaved::end_saved,
+            ),
+        );
 }
 
 /// What starting a run reads.
@@ -251,9 +260,11 @@ fn offer_stopped(file: Res<SessionPath>, mut searches: ResMut<Searches>, mut sta
 }
 
 /// Takes in a finished run: its best become a generation made from the robot it started
-/// from, back at the generation it started in if the person has moved on meanwhile.
+/// from, back at the generation it started in if the person has moved on meanwhile; its
+/// folder goes once that generation is saved.
 fn collect(
     mut searches: ResMut<Searches>,
+    mut unsaved: ResMut<Unsaved>,
     session: Res<Current<Session>>,
     mut selection: ResMut<Selection>,
     mut requests: MessageWriter<Breed>,
@@ -264,11 +275,6 @@ fn collect(
     };
     let Some(ended_as) = running.job.join() else {
         return;
-    };
-    let ended = |status: &mut Status| {
-        if let Some(Err(e)) = running.folder.as_deref().map(stopped::end) {
-            status.fail(format!("the automated run's state was not removed: {e}"));
-        }
     };
     match ended_as {
         Ok(Ok(finished)) => {
@@ -282,7 +288,9 @@ fn collect(
                 robot: Some(from.robot),
                 run: Box::new(run),
             });
-            ended(&mut status);
+            if let Some(folder) = running.folder.take() {
+                unsaved.keep_until_saved(folder, Made::Search);
+            }
             // As after Evolve: nothing is picked in the new generation yet.
             selection.selected = None;
         }
@@ -291,7 +299,9 @@ fn collect(
                 "automated run cancelled after {} evaluations; nothing recorded",
                 running.evaluated()
             ));
-            ended(&mut status);
+            if let Some(Err(e)) = running.folder.as_deref().map(stopped::end) {
+                status.fail(format!("the automated run's state was not removed: {e}"));
+            }
         }
         Err(_) => status.fail("the automated run failed (its thread panicked)"),
     }

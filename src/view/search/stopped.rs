@@ -1,8 +1,8 @@
 //! An automated run that outlives its window: while it runs, its state after every
 //! generation (`runs::run_folder`) and where it started go into a folder beside the session's
 //! file (`session-….automated/`); the window closed or killed, the session reopened offers
-//! it, and resuming it gives the generation an uninterrupted run gives. A run that ends or is
-//! cancelled takes its folder with it.
+//! it, and resuming it gives the generation an uninterrupted run gives. A cancelled run
+//! takes its folder with it, a finished one once its generation is saved (`unsaved.rs`).
 
 use crate::files::{self, FileError, Format, to_text};
 use crate::runs::run_folder::{self, RunFolderError};
