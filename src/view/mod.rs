@@ -55,6 +55,14 @@ pub enum CarryOutOrder {
     Cards,
 }
 
+/// In `Last`, the session is autosaved before what waits for it to be on disk (a finished
+/// run's folder) looks.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SaveSet {
+    Autosave,
+    Saved,
+}
+
 /// The panels are drawn in this order each pass: the side panel takes its strip first, the
 /// replay panel the bottom of what is left, and the labels go over the rest.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -76,6 +84,7 @@ pub fn controls(app: &mut App, saved_genomes: PathBuf, select: Option<usize>) {
         .init_state::<Mode>()
         .configure_sets(Update, (ActionSet::Ask, ActionSet::CarryOut).chain())
         .configure_sets(Update, (CarryOutOrder::Files, CarryOutOrder::Cards).chain())
+        .configure_sets(Last, (SaveSet::Autosave, SaveSet::Saved).chain())
         .add_plugins((
             actions::plugin,
             breeding::plugin,

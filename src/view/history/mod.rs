@@ -13,9 +13,8 @@ pub use crate::breeding::{Row, row_text, rows};
 use crate::breeding::Session;
 use crate::files::saved_genomes::{self, SavedGenomesError};
 use crate::sim::breed::{Breed, BreedRefused, Cause, Current, GenerationStarted};
-use crate::view::ActionSet;
 use crate::view::actions::{HistoryAction, Status, UiAction};
-use crate::view::{Mode, Selection};
+use crate::view::{ActionSet, Mode, SaveSet, Selection};
 use bevy::prelude::*;
 use std::path::PathBuf;
 
@@ -90,7 +89,8 @@ pub(in crate::view) fn plugin(app: &mut App) {
                 lock::claim.run_if(resource_changed::<SessionPath>),
                 autosave.run_if(resource_changed::<Current<Session>>),
             )
-                .chain(),
+                .chain()
+                .in_set(SaveSet::Autosave),
         );
 }
 

@@ -16,11 +16,10 @@ use crate::breeding::{Population, SearchPlan, Session};
 use crate::runs::search::{self, Cancelled, GenerationLine, Search, SearchState};
 use crate::sim::breed::{Breed, Current};
 use crate::sim::solver::SolverEffort;
-use crate::view::ActionSet;
 use crate::view::actions::{SearchAction, Status, UiAction};
 use crate::view::history::SessionPath;
 use crate::view::job::Job;
-use crate::view::{Mode, Selection};
+use crate::view::{ActionSet, Mode, SaveSet, Selection};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use std::path::PathBuf;
@@ -76,7 +75,7 @@ pub(in crate::view) fn plugin(app: &mut App) {
             Last,
             (
                 offer_stopped.run_if(resource_changed::<SessionPath>),
-                unsaved::end_saved,
+                unsaved::end_saved.in_set(SaveSet::Saved),
             ),
         );
 }
