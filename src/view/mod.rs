@@ -55,8 +55,9 @@ pub enum CarryOutOrder {
     Cards,
 }
 
-/// In `Last`, the session is autosaved before what waits for it to be on disk (a finished
-/// run's folder) looks.
+/// In `PostUpdate`, the session is autosaved, then what waits for it to be on disk (a
+/// finished run's folder) looks: before `Last`, where the window's title goes out, and the
+/// frame's drawing, so nothing of a generation shows before the file holds it.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SaveSet {
     Autosave,
@@ -84,7 +85,7 @@ pub fn controls(app: &mut App, saved_genomes: PathBuf, select: Option<usize>) {
         .init_state::<Mode>()
         .configure_sets(Update, (ActionSet::Ask, ActionSet::CarryOut).chain())
         .configure_sets(Update, (CarryOutOrder::Files, CarryOutOrder::Cards).chain())
-        .configure_sets(Last, (SaveSet::Autosave, SaveSet::Saved).chain())
+        .configure_sets(PostUpdate, (SaveSet::Autosave, SaveSet::Saved).chain())
         .add_plugins((
             actions::plugin,
             breeding::plugin,

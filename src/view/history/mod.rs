@@ -84,7 +84,7 @@ pub(in crate::view) fn plugin(app: &mut App) {
                 .in_set(ActionSet::CarryOut),
         )
         .add_systems(
-            Last,
+            PostUpdate,
             (
                 lock::claim.run_if(resource_changed::<SessionPath>),
                 autosave.run_if(resource_changed::<Current<Session>>),

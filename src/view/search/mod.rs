@@ -71,13 +71,8 @@ pub(in crate::view) fn plugin(app: &mut App) {
                 .run_if(in_state(Mode::Live))
                 .in_set(ActionSet::CarryOut),
         )
-        .add_systems(
-            Last,
-            (
-                offer_stopped.run_if(resource_changed::<SessionPath>),
-                unsaved::end_saved.in_set(SaveSet::Saved),
-            ),
-        );
+        .add_systems(PostUpdate, unsaved::end_saved.in_set(SaveSet::Saved))
+        .add_systems(Last, offer_stopped.run_if(resource_changed::<SessionPath>));
 }
 
 /// What starting a run reads.
