@@ -67,7 +67,8 @@ pub(super) fn end_saved(
             k.recorded = true;
         }
     }
-    if unsaved.kept.is_empty() || !file.holds(&session) {
+    // Comparing the session with the file's is left until there is something to end.
+    if !unsaved.kept.iter().any(|k| k.recorded) || !file.holds(&session) {
         return;
     }
     for k in unsaved.kept.extract_if(.., |k| k.recorded) {
