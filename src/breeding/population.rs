@@ -39,6 +39,22 @@ pub enum SettingsError {
 }
 
 impl Settings {
+    /// The first setting but the seed that differs from `other`'s, as the command line names
+    /// it: what a run's folder tells a run of other arguments.
+    pub fn first_difference(&self, other: &Settings) -> Option<&'static str> {
+        let (s, t) = (self, other);
+        [
+            (s.rate != t.rate, "rate"),
+            (s.params != t.params, "development parameters"),
+            (s.viability != t.viability, "viability"),
+            (s.controller != t.controller, "controller"),
+            (s.encoding != t.encoding, "encoding"),
+            (s.task != t.task, "task"),
+        ]
+        .into_iter()
+        .find_map(|(differs, name)| differs.then_some(name))
+    }
+
     /// The ranges a genome file and the command line hold them to (the rate and the
     /// controller are checked as they are read).
     pub fn validate(&self) -> Result<(), SettingsError> {

@@ -95,7 +95,8 @@ pub struct HeadlessArgs {
     /// Print the results as JSON instead of tables.
     #[arg(long)]
     pub json: bool,
-    /// Folder for the picked genomes (default saved_genomes/headless-<UTC timestamp>).
+    /// Folder for the picked genomes, the lineage and the run so far (default
+    /// saved_genomes/headless-<UTC timestamp>); a killed run goes on in it.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Start from this genome file (robot 1, unchanged; its mutants fill the other slots).

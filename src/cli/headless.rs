@@ -42,7 +42,9 @@ pub fn headless(args: HeadlessArgs, out: &mut impl Write) -> Result<(), CliError
         effort: args.solver,
         progress: true,
     };
-    let run = headless::run(&options)?;
+    let run = headless::run(&options, |note| {
+        let _ = writeln!(io::stderr(), "{note}");
+    })?;
     for g in &run.generations {
         let _ = writeln!(io::stderr(), "saved {}", g.saved.display());
     }

@@ -53,7 +53,7 @@ fn runs_in(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
 /// when that cannot be read (a folder of curves alone).
 pub fn fitness_of(dir: &Path) -> Option<crate::breeding::Fitness> {
     let first = runs_in(dir).ok()?.into_iter().next()?;
-    let session = crate::files::load_session(&first.join(super::headless::SESSION_FILE)).ok()?;
+    let session = crate::files::load_session(&first.join(super::run_folder::SESSION_FILE)).ok()?;
     session.nodes.iter().rev().find_map(|n| match &n.origin {
         crate::breeding::Origin::Searched { run, .. } => Some(run.plan.fitness),
         crate::breeding::Origin::Random
@@ -66,7 +66,7 @@ pub fn fitness_of(dir: &Path) -> Option<crate::breeding::Fitness> {
 /// The task the runs in `dir` were on, if its first run's session says.
 pub fn task_of(dir: &Path) -> Option<crate::model::Task> {
     let first = runs_in(dir).ok()?.into_iter().next()?;
-    let session = crate::files::load_session(&first.join(super::headless::SESSION_FILE)).ok()?;
+    let session = crate::files::load_session(&first.join(super::run_folder::SESSION_FILE)).ok()?;
     session.nodes.last().map(|n| n.settings.task)
 }
 

@@ -1,10 +1,13 @@
 //! The headless mode: the same sim plugins on `MinimalPlugins`, run generation after
 //! generation with a robot picked by `--pick` instead of by eye, as fast as the CPU allows.
 
+use super::headless_folder::{self, HeadlessArguments, HeadlessFolderError, RunSoFar};
+pub use super::rows::{GenerationRun, HeadlessRun};
 use super::rows::{RobotRow, RunRow};
+use super::run_folder::{self, RunFolderError};
 use crate::breeding::pick;
 use crate::breeding::{Outsider, Pick, Population, Session, Settings};
-use crate::files::saved_genomes::{self, SavedGenomesError};
+use crate::files::saved_genomes;
 use crate::files::{self, FileError};
 use crate::model::GENERATION_SIZE;
 use crate::sim::breed::{Breed, Current};
@@ -14,7 +17,7 @@ use crate::sim::solver::SolverEffort;
 use crate::sim::{headless_app_on, run_steps_with};
 use bevy::prelude::*;
 use indicatif::{ProgressBar, ProgressStyle};
-use serde::Serialize;
+use std::cmp::Ordering;
 use std::path::PathBuf;
 
 #[derive(Clone, Debug)]
@@ -35,40 +38,10 @@ pub struct Options {
     pub progress: bool,
 }
 
-/// The lineage of a run, as a session file in `--out` (what `gui --session` will open).
-pub const SESSION_FILE: &str = "session.ron";
-
 /// Upper bounds that keep a typo from running for days.
 pub const MAX_GENERATIONS: u32 = 100_000;
 pub const MAX_SECONDS: f64 = 3_600.0;
 pub const MAX_THREADS: usize = 256;
-
-/// A whole run: what `headless --json` prints.
-#[derive(Debug, Serialize)]
-pub struct HeadlessRun {
-    pub seed: u64,
-    pub seconds: f64,
-    pub pick: String,
-    pub settings: Settings,
-    pub generations: Vec<GenerationRun>,
-}
-
-/// One generation of a run: its robots' rows and the one picked.
-#[derive(Debug, Serialize)]
-pub struct GenerationRun {
-    pub generation: u32,
-    pub seed: u64,
-    /// The robot (1..=9) of the previous generation these are mutants of.
-    pub parent: Option<usize>,
-    /// The genome file an adopted generation starts from.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub adopted: Option<String>,
-    pub robots: Vec<RobotRow>,
-    /// 1..=9.
-    pub picked: usize,
-    /// The picked genome's file.
-    pub saved: PathBuf,
-}
 
 #[derive(Debug, thiserror::Error)]
 pub enum HeadlessError {
@@ -81,9 +54,13 @@ pub enum HeadlessError {
     #[error("--genome given {0} times: a generation holds at most {GENERATION_SIZE}")]
     Genomes(usize),
     #[error(transparent)]
-    Save(#[from] SavedGenomesError),
-    #[error(transparent)]
     File(#[from] FileError),
+    #[error(transparent)]
+    Folder(#[from] HeadlessFolderError),
+    #[error(transparent)]
+    Lock(#[from] RunFolderError),
+    #[error("{folder}: holds {done} generations, more than --generations {asked}")]
+    Longer { folder: String, done: u32, asked: u32 },
 }
 
 pub fn validate(options: &Options) -> Result<(), HeadlessError> {
@@ -109,10 +86,10 @@ pub fn check_seconds(seconds: f64) -> Result<(), HeadlessError> {
     }
 }
 
-/// The genome files to start from, read before anything is written.
-/// The genome files, each on the run's task (which may not be the one it was bred on).
-fn outsiders(options: &Options) -> Result<Vec<Outsider>, HeadlessError> {
-    options
+/// What the run is asked for, its genome files read (each on the run's task, which may not
+/// be the one it was bred on) before anything is written.
+fn arguments(options: &Options) -> Result<HeadlessArguments, HeadlessError> {
+    let genomes = options
         .genomes
         .iter()
         .map(|path| {
@@ -122,54 +99,139 @@ fn outsiders(options: &Options) -> Result<Vec<Outsider>, HeadlessError> {
                 ..outsider
             })
         })
-        .collect()
+        .collect::<Result<Vec<_>, HeadlessError>>()?;
+    Ok(HeadlessArguments {
+        settings: options.settings,
+        seconds: options.seconds,
+        pick: options.pick.to_string(),
+        genomes,
+        solver: options.effort,
+    })
 }
 
-/// Runs every generation, saving each picked genome into `options.out`.
-pub fn run(options: &Options) -> Result<HeadlessRun, HeadlessError> {
+/// Runs every generation not yet in `options.out`, writing each into it (so a run stopped
+/// half-way goes on from where it was), and returns the whole run; `note` hears whether it
+/// goes on from a folder's run or finds it finished.
+pub fn run(options: &Options, note: impl Fn(&str)) -> Result<HeadlessRun, HeadlessError> {
     validate(options)?;
-    let outsiders = outsiders(options)?;
-    saved_genomes::create_dir(&options.out)?;
-    let steps = steps_in(options.seconds);
-    let bar = progress_bar(options, steps);
-    let session_file = options.out.join(SESSION_FILE);
-    let mut app = headless_app_on(Population::random(options.settings), options.threads);
-    app.insert_resource(options.effort);
-    if !outsiders.is_empty() {
-        // Adopted as Load adopts: generation 1, on top of the seed's generation 0.
-        app.world_mut().write_message(Breed::Adopt(outsiders));
+    let arguments = arguments(options)?;
+    let lock = run_folder::lock(&options.out)?;
+    let so_far = headless_folder::open(&options.out, &arguments)?;
+    let run = match start(options, so_far, note)? {
+        Start::Finished(run) => run,
+        Start::From { run, session } => breed_on(options, &arguments, run, session)?,
+    };
+    lock.release();
+    Ok(run)
+}
+
+/// Where a run starts from.
+enum Start {
+    /// The folder's run has every generation asked for.
+    Finished(HeadlessRun),
+    /// The generations so far, and the lineage to breed on from (none for a new run).
+    From {
+        run: HeadlessRun,
+        session: Option<Session>,
+    },
+}
+
+fn start(options: &Options, so_far: Option<RunSoFar>, note: impl Fn(&str)) -> Result<Start, HeadlessError> {
+    let Some(s) = so_far else {
+        let run = new_run(options, steps_in(options.seconds));
+        return Ok(Start::From { run, session: None });
+    };
+    let (done, folder) = (s.run.generations.len() as u32, options.out.display());
+    match done.cmp(&options.generations) {
+        Ordering::Greater => Err(HeadlessError::Longer {
+            folder: folder.to_string(),
+            done,
+            asked: options.generations,
+        }),
+        Ordering::Equal => {
+            note(&format!("{folder}: finished, left alone"));
+            Ok(Start::Finished(s.run))
+        }
+        Ordering::Less => {
+            note(&format!("resuming after generation {} from {folder}", done - 1));
+            let session = Some(s.session);
+            Ok(Start::From { run: s.run, session })
+        }
     }
-    let mut generations: Vec<GenerationRun> = Vec::new();
-    for g in 0..options.generations {
+}
+
+/// Runs the generations after `run`'s, the first made from `session`'s last pick (or, with
+/// no session, from the seed), each written into the folder as it ends.
+fn breed_on(
+    options: &Options,
+    arguments: &HeadlessArguments,
+    mut run: HeadlessRun,
+    session: Option<Session>,
+) -> Result<HeadlessRun, HeadlessError> {
+    let done = run.generations.len() as u32;
+    let steps = steps_in(options.seconds);
+    let bar = progress_bar(options, steps, done);
+    let last_pick = run.generations.last().map(|g| g.picked - 1);
+    let mut app = app_going_on(options, arguments, session.zip(last_pick));
+    for g in done..options.generations {
         app.update(); // spawns the generation; the clock restarts at 0
         run_steps_with(&mut app, steps, |step| {
-            let done = u64::from(g) * steps + step;
-            if done.is_multiple_of(30) {
-                bar.set_position(done);
+            let at = u64::from(g) * steps + step;
+            if at.is_multiple_of(30) {
+                bar.set_position(at);
             }
         });
-        let run = generation_run(app.world_mut(), options)?;
-        let mut session = app.world_mut().resource_mut::<Current<Session>>();
-        session.pick(run.picked - 1);
-        // After every generation, so a run stopped half-way still opens where it was.
-        files::save_session(&session_file, &session)?;
+        let generation = generation_run(app.world_mut(), options)?;
+        let picked = generation.picked - 1;
+        run.generations.push(generation);
+        let world = app.world_mut();
+        world.resource_mut::<Current<Session>>().pick(picked);
+        let (session, population) = (
+            world.resource::<Current<Session>>(),
+            world.resource::<Current<Population>>(),
+        );
+        headless_folder::write(&options.out, arguments, population, session, &run)?;
         if g + 1 < options.generations {
             bar.set_message(format!("generation {}", g + 1));
-            app.world_mut().write_message(Breed::Mutants(run.picked - 1));
+            app.world_mut().write_message(Breed::Mutants(picked));
         }
-        generations.push(run);
     }
     bar.finish_and_clear();
-    Ok(HeadlessRun {
+    Ok(run)
+}
+
+/// A run with no generation yet.
+fn new_run(options: &Options, steps: u64) -> HeadlessRun {
+    HeadlessRun {
         seed: options.settings.seed,
         seconds: steps as f64 / PHYSICS_HZ,
         pick: options.pick.to_string(),
         settings: options.settings,
-        generations,
-    })
+        generations: Vec::new(),
+    }
 }
 
-/// The generation that has just run: its rows, the robot the pick chooses, saved.
+/// The app whose next update spawns the run's next generation: generation 0 of the seed (or
+/// the genome files, adopted as Load adopts them: generation 1, on top of it), or the mutants
+/// of a lineage's last pick (0-based).
+fn app_going_on(options: &Options, arguments: &HeadlessArguments, lineage: Option<(Session, usize)>) -> App {
+    let mut app = headless_app_on(Population::random(options.settings), options.threads);
+    app.insert_resource(options.effort);
+    let world = app.world_mut();
+    match lineage {
+        Some((session, last_pick)) => {
+            world.write_message(Breed::Resume(Box::new(session)));
+            world.write_message(Breed::Mutants(last_pick));
+        }
+        None if !arguments.genomes.is_empty() => {
+            world.write_message(Breed::Adopt(arguments.genomes.clone()));
+        }
+        None => {}
+    }
+    app
+}
+
+/// The generation that has just run: its rows and the robot the pick chooses.
 fn generation_run(world: &mut World, options: &Options) -> Result<GenerationRun, HeadlessError> {
     world.resource_scope(|world, population: Mut<Current<Population>>| rows_of(world, &population, options))
 }
@@ -185,7 +247,6 @@ fn rows_of(
         .collect();
     let runs: Vec<RunRow> = robots.iter().filter_map(|r| r.run.clone()).collect();
     let picked = pick(options.pick, &runs, population.current().seed);
-    let saved = saved_genomes::save_robot(&options.out, population, picked)?;
     Ok(GenerationRun {
         generation: population.generation(),
         seed: population.current().seed,
@@ -193,11 +254,11 @@ fn rows_of(
         adopted: population.current().source.clone(),
         robots,
         picked: picked + 1,
-        saved,
+        saved: headless_folder::pick_path(&options.out, population.generation(), picked),
     })
 }
 
-fn progress_bar(options: &Options, steps: u64) -> ProgressBar {
+fn progress_bar(options: &Options, steps: u64, done: u32) -> ProgressBar {
     if !options.progress {
         return ProgressBar::hidden();
     }
@@ -207,6 +268,7 @@ fn progress_bar(options: &Options, steps: u64) -> ProgressBar {
             .expect("a valid template")
             .progress_chars("=> "),
     );
-    bar.set_message("generation 0");
+    bar.set_position(u64::from(done) * steps);
+    bar.set_message(format!("generation {done}"));
     bar
 }

@@ -3,12 +3,14 @@
 //! prints them as they are.
 
 use crate::breeding::Performance;
+use crate::breeding::Settings;
 use crate::model::{BlockCounts, Individual, Morphology, SameBodyAs};
 use crate::sim::arena::Robot;
 use crate::sim::monitor::RobotMeasure;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RobotRow {
     /// 1..=9, as the window numbers the pads.
     pub robot: usize,
@@ -29,7 +31,7 @@ pub struct RobotRow {
 }
 
 /// What a robot did in the arena.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunRow {
     pub hinges: usize,
     /// Hinge numbers (birth order) welded shut by a loop.
@@ -140,4 +142,31 @@ impl Performance for RunRow {
     fn joints_gave_way(&self) -> bool {
         RunRow::joints_gave_way(self)
     }
+}
+
+/// A whole run: what `headless --json` prints.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HeadlessRun {
+    pub seed: u64,
+    pub seconds: f64,
+    pub pick: String,
+    pub settings: Settings,
+    pub generations: Vec<GenerationRun>,
+}
+
+/// One generation of a run: its robots' rows and the one picked.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GenerationRun {
+    pub generation: u32,
+    pub seed: u64,
+    /// The robot (1..=9) of the previous generation these are mutants of.
+    pub parent: Option<usize>,
+    /// The genome file an adopted generation starts from.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub adopted: Option<String>,
+    pub robots: Vec<RobotRow>,
+    /// 1..=9.
+    pub picked: usize,
+    /// The picked genome's file.
+    pub saved: PathBuf,
 }

@@ -5,7 +5,6 @@
 //! generation comes from the run's seed and the generation's number: no generator carries
 //! over, and the survivors, the archive and the lines are the whole state.
 
-use super::headless::SESSION_FILE;
 use super::search::{Behaviour, Evaluated, GenerationLine, Search, SearchState};
 use crate::breeding::{Population, SearchPlan, SearchRecord, Settings};
 use crate::files::{self, FileError, Format, to_text};
@@ -14,6 +13,8 @@ use crate::sim::solver::SolverEffort;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+/// The lineage of a run, as a session file in its folder (what `gui --session` opens).
+pub const SESSION_FILE: &str = "session.ron";
 /// The state of an unfinished run, in its folder.
 pub const STATE_FILE: &str = "state.ron";
 /// A finished run's curve; its presence without a state marks the run finished.
@@ -59,17 +60,12 @@ impl RunArguments {
             (a.plan.seconds.to_bits() != b.plan.seconds.to_bits(), "seconds"),
             (a.plan.fitness != b.plan.fitness, "fitness"),
             (a.plan.drops != b.plan.drops, "drops"),
-            (s.rate != t.rate, "rate"),
-            (s.params != t.params, "development parameters"),
-            (s.viability != t.viability, "viability"),
-            (s.controller != t.controller, "controller"),
-            (s.encoding != t.encoding, "encoding"),
-            (s.task != t.task, "task"),
-            (a.from != b.from, "from"),
-            (a.solver != b.solver, "solver"),
         ]
         .into_iter()
         .find_map(|(differs, name)| differs.then_some(name))
+        .or_else(|| s.first_difference(t))
+        .or_else(|| (a.from != b.from).then_some("from"))
+        .or_else(|| (a.solver != b.solver).then_some("solver"))
         .or_else(|| (a != b).then_some("arguments"))
     }
 }
@@ -167,7 +163,7 @@ pub enum RunFolderError {
 }
 
 /// The lock file a run holds in its folder while it writes there.
-const LOCK_FILE: &str = "lock";
+pub const LOCK_FILE: &str = "lock";
 
 /// Takes the lock of the run folder `folder` (created if missing), so that no second
 /// process writes into it; release it once the run's files are written.

@@ -364,12 +364,119 @@ fn headless_prints_the_same_tables_twice_and_saves_each_pick() {
         files.sort();
         assert_eq!(
             files,
-            ["gen0-robot6.ron", "gen1-robot7.ron", "session.ron"],
-            "two picks and the lineage"
+            [
+                "gen0-robot6.ron",
+                "gen1-robot7.ron",
+                "headless.ron",
+                "session.ron"
+            ],
+            "two picks, the run and the lineage"
         );
     }
     // A saved pick loads back and grows.
     ok(&watchmaker(&["develop", "a/gen1-robot7.ron"], dir.path()));
+}
+
+/// `headless --seed 4 --seconds 6 --generations G --out o`, run in `dir/within`.
+fn headless_in(within: &str, generations: &str, seed: &str, dir: &Path) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_watchmaker"));
+    let args = [
+        "headless",
+        "--seed",
+        seed,
+        "--seconds",
+        "6",
+        "--generations",
+        generations,
+    ];
+    command
+        .args(args)
+        .args(["--out", "o"])
+        .current_dir(dir.join(within));
+    fs::create_dir_all(dir.join(within)).unwrap();
+    command
+}
+
+/// `headless` killed (SIGKILL) part way keeps the generations it finished; while it runs, a
+/// second process is refused the folder; run again with another seed it is refused in one
+/// line and the folder is untouched; the same command finishes with the very files and
+/// tables of a run never interrupted; once finished it is left alone, and with more
+/// `--generations` it breeds on as a longer run does. A folder of other files is refused.
+#[test]
+fn a_headless_run_killed_part_way_goes_on_to_the_same_bytes() {
+    let dir = Scratch::new(&format!("cli-{}", line!()));
+    let d = dir.path();
+    let whole = ok(&headless_in("whole", "3", "4", d).output().unwrap());
+    let longer = ok(&headless_in("longer", "4", "4", d).output().unwrap());
+    let cut = d.join("cut/o");
+    let mut child = headless_in("cut", "3", "4", d)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // A guard against a run that never gets there, not a measure of its speed.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(600);
+    while !fs::read_to_string(cut.join("headless.ron")).is_ok_and(|s| s.contains("generation: 1,")) {
+        assert!(std::time::Instant::now() < deadline && child.try_wait().unwrap().is_none());
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let second = headless_in("cut", "3", "4", d).output().unwrap();
+    assert!(
+        !second.status.success() && stderr(&second).contains("in use by process"),
+        "{}",
+        stderr(&second)
+    );
+    child.kill().unwrap();
+    child.wait().unwrap();
+    // The lock file holds the pid of whoever took the lock last: not the run's.
+    let run_files = |folder: &Path| {
+        let mut files = run_folder(folder);
+        files.retain(|(name, _)| name != "lock");
+        files
+    };
+    let kept = run_files(&cut);
+    let refused = headless_in("cut", "3", "5", d).output().unwrap();
+    let e = stderr(&refused);
+    assert!(!refused.status.success() && e.lines().count() == 1, "{e}");
+    assert!(e.contains("o/headless.ron") && e.contains("seed differs"), "{e}");
+    assert!(run_files(&cut) == kept, "the folder is untouched");
+
+    let resumed = headless_in("cut", "3", "4", d).output().unwrap();
+    assert!(
+        stderr(&resumed).contains("resuming after generation 1 from o"),
+        "{}",
+        stderr(&resumed)
+    );
+    assert_eq!(
+        ok(&resumed),
+        whole,
+        "every generation's table, the earlier ones too"
+    );
+    let files = run_folder(&cut);
+    assert!(files == run_folder(&d.join("whole/o")), "byte for byte");
+    let again = headless_in("cut", "3", "4", d).output().unwrap();
+    assert!(
+        stderr(&again).contains("o: finished, left alone"),
+        "{}",
+        stderr(&again)
+    );
+    assert_eq!(ok(&again), whole);
+    assert!(files == run_folder(&cut), "a finished run is left alone");
+    assert_eq!(ok(&headless_in("cut", "4", "4", d).output().unwrap()), longer);
+    assert!(
+        run_folder(&cut) == run_folder(&d.join("longer/o")),
+        "one more generation"
+    );
+
+    fs::create_dir_all(d.join("other/o")).unwrap();
+    fs::write(d.join("other/o/notes.txt"), "mine").unwrap();
+    let other = headless_in("other", "3", "4", d).output().unwrap();
+    let e = stderr(&other);
+    assert!(
+        !other.status.success() && e.lines().count() == 1 && e.contains("not a headless run's folder"),
+        "{e}"
+    );
+    assert_eq!(fs::read_to_string(d.join("other/o/notes.txt")).unwrap(), "mine");
 }
 
 #[test]

@@ -83,7 +83,7 @@ fn the_farthest_lineage_of_seed_1_keeps_its_joints(controller: Controller) {
         effort: SolverEffort::Rule,
         progress: false,
     };
-    let run = headless::run(&options).unwrap();
+    let run = headless::run(&options, |_| {}).unwrap();
     let mut flagged = Vec::new();
     for g in &run.generations {
         for r in &g.robots {
