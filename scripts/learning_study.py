@@ -22,14 +22,18 @@ for line in subprocess.run(['bash', 'scripts/learning_study_jobs.sh'], capture_o
     plan = json.loads(subprocess.run([exe, 'develop', genome, '--json'], capture_output=True, text=True).stdout)
     blocks = len(plan['blocks'] if 'blocks' in plan else plan['body']['blocks'])
     curve = list(csv.DictReader(open(root / label / 'learning.csv')))
+    best = [float(c['best']) for c in curve]
+    # The tries after which the best first came within 5% of the final best.
+    near = next(int(c['evaluations']) for c, b in zip(curve, best) if b >= 0.95 * best[-1])
     rows.append(dict(label=label, group=label.split('/')[0], blocks=blocks, hinges=hinges,
                      before=float(nums.group(1)), after=float(nums.group(2)), period=period,
-                     tries=int(curve[-1]['evaluations'])))
+                     tries=int(curve[-1]['evaluations']), near=near))
 w = csv.writer(sys.stdout)
-w.writerow(['body', 'blocks', 'actuated hinges', 'before m', 'after m', 'gain m', 'period s', 'tries'])
+w.writerow(['body', 'blocks', 'actuated hinges', 'before m', 'after m', 'gain m', 'period s', 'tries',
+            'tries to 95% of the final best'])
 for r in rows:
     w.writerow([r['label'], r['blocks'], r['hinges'], f"{r['before']:.3f}", f"{r['after']:.3f}",
-                f"{r['after'] - r['before']:.3f}", f"{r['period']:.2f}", r['tries']])
+                f"{r['after'] - r['before']:.3f}", f"{r['period']:.2f}", r['tries'], r['near']])
 print()
 for g in sorted({r['group'] for r in rows}) + ['all']:
     rs = [r for r in rows if g in (r['group'], 'all')]

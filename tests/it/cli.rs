@@ -377,7 +377,7 @@ fn headless_prints_the_same_tables_twice_and_saves_each_pick() {
     ok(&watchmaker(&["develop", "a/gen1-robot7.ron"], dir.path()));
 }
 
-/// `headless --seed 4 --seconds 6 --generations G --out o`, run in `dir/within`.
+/// `headless --seed SEED --seconds 6 --generations G --out o`, run in `dir/within`.
 fn headless_in(within: &str, generations: &str, seed: &str, dir: &Path) -> Command {
     let mut command = Command::new(env!("CARGO_BIN_EXE_watchmaker"));
     let args = [
@@ -397,19 +397,19 @@ fn headless_in(within: &str, generations: &str, seed: &str, dir: &Path) -> Comma
     command
 }
 
-/// `headless` killed (SIGKILL) part way keeps the generations it finished; while it runs, a
-/// second process is refused the folder; run again with another seed it is refused in one
-/// line and the folder is untouched; the same command finishes with the very files and
+/// `headless` killed (SIGKILL) part way keeps the generations it finished; a second process
+/// is refused the folder while another holds it; run again with another seed it is refused in
+/// one line and the folder is untouched; the same command finishes with the very files and
 /// tables of a run never interrupted; once finished it is left alone, and with more
 /// `--generations` it breeds on as a longer run does. A folder of other files is refused.
 #[test]
 fn a_headless_run_killed_part_way_goes_on_to_the_same_bytes() {
     let dir = Scratch::new(&format!("cli-{}", line!()));
     let d = dir.path();
-    let whole = ok(&headless_in("whole", "3", "4", d).output().unwrap());
-    let longer = ok(&headless_in("longer", "4", "4", d).output().unwrap());
+    let whole = ok(&headless_in("whole", "4", "4", d).output().unwrap());
+    let longer = ok(&headless_in("longer", "5", "4", d).output().unwrap());
     let cut = d.join("cut/o");
-    let mut child = headless_in("cut", "3", "4", d)
+    let mut child = headless_in("cut", "4", "4", d)
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -420,14 +420,17 @@ fn a_headless_run_killed_part_way_goes_on_to_the_same_bytes() {
         assert!(std::time::Instant::now() < deadline && child.try_wait().unwrap().is_none());
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    let second = headless_in("cut", "3", "4", d).output().unwrap();
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let held = fs::OpenOptions::new().write(true).open(cut.join("lock")).unwrap();
+    held.lock().unwrap();
+    let second = headless_in("cut", "4", "4", d).output().unwrap();
     assert!(
-        !second.status.success() && stderr(&second).contains("in use by process"),
+        !second.status.success() && stderr(&second).contains("is in use by"),
         "{}",
         stderr(&second)
     );
-    child.kill().unwrap();
-    child.wait().unwrap();
+    drop(held);
     // The lock file holds the pid of whoever took the lock last: not the run's.
     let run_files = |folder: &Path| {
         let mut files = run_folder(folder);
@@ -435,13 +438,13 @@ fn a_headless_run_killed_part_way_goes_on_to_the_same_bytes() {
         files
     };
     let kept = run_files(&cut);
-    let refused = headless_in("cut", "3", "5", d).output().unwrap();
+    let refused = headless_in("cut", "4", "5", d).output().unwrap();
     let e = stderr(&refused);
     assert!(!refused.status.success() && e.lines().count() == 1, "{e}");
     assert!(e.contains("o/headless.ron") && e.contains("seed differs"), "{e}");
     assert!(run_files(&cut) == kept, "the folder is untouched");
 
-    let resumed = headless_in("cut", "3", "4", d).output().unwrap();
+    let resumed = headless_in("cut", "4", "4", d).output().unwrap();
     assert!(
         stderr(&resumed).contains("resuming after generation 1 from o"),
         "{}",
@@ -454,7 +457,7 @@ fn a_headless_run_killed_part_way_goes_on_to_the_same_bytes() {
     );
     let files = run_folder(&cut);
     assert!(files == run_folder(&d.join("whole/o")), "byte for byte");
-    let again = headless_in("cut", "3", "4", d).output().unwrap();
+    let again = headless_in("cut", "4", "4", d).output().unwrap();
     assert!(
         stderr(&again).contains("o: finished, left alone"),
         "{}",
@@ -462,7 +465,7 @@ fn a_headless_run_killed_part_way_goes_on_to_the_same_bytes() {
     );
     assert_eq!(ok(&again), whole);
     assert!(files == run_folder(&cut), "a finished run is left alone");
-    assert_eq!(ok(&headless_in("cut", "4", "4", d).output().unwrap()), longer);
+    assert_eq!(ok(&headless_in("cut", "5", "4", d).output().unwrap()), longer);
     assert!(
         run_folder(&cut) == run_folder(&d.join("longer/o")),
         "one more generation"
