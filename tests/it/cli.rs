@@ -409,17 +409,9 @@ fn a_headless_run_killed_part_way_goes_on_to_the_same_bytes() {
     let whole = ok(&headless_in("whole", "4", "4", d).output().unwrap());
     let longer = ok(&headless_in("longer", "5", "4", d).output().unwrap());
     let cut = d.join("cut/o");
-    let mut child = headless_in("cut", "4", "4", d)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    // A guard against a run that never gets there, not a measure of its speed.
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(600);
-    while !fs::read_to_string(cut.join("headless.ron")).is_ok_and(|s| s.contains("generation: 1,")) {
-        assert!(std::time::Instant::now() < deadline && child.try_wait().unwrap().is_none());
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+    let mut command = headless_in("cut", "4", "4", d);
+    command.stdout(Stdio::null()).stderr(Stdio::null());
+    let mut child = running_until(command, &cut.join("headless.ron"), "generation: 1,");
     child.kill().unwrap();
     child.wait().unwrap();
     let held = fs::OpenOptions::new().write(true).open(cut.join("lock")).unwrap();
@@ -1447,26 +1439,32 @@ fn run_args(args: &[String], dir: &Path) -> Output {
 /// Starts `args` and waits until the run's state holds generation `generation` (a run is
 /// killed while the generation after it is being evaluated).
 fn started_until(args: &[String], dir: &Path, generation: u32) -> std::process::Child {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_watchmaker"))
+    let mut command = Command::new(env!("CARGO_BIN_EXE_watchmaker"));
+    command
         .args(args)
         .current_dir(dir)
         .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let out = args.last().unwrap();
-    let state = dir.join(out).join("run-0/state.ron");
-    let wanted = format!("generation: {generation},");
+        .stderr(Stdio::piped());
+    let state = dir.join(args.last().unwrap()).join("run-0/state.ron");
+    running_until(command, &state, &format!("generation: {generation},"))
+}
+
+/// Starts `command` and waits until `file` holds `text`, to kill it part way.
+pub(crate) fn running_until(mut command: Command, file: &Path, text: &str) -> std::process::Child {
+    let mut child = command.spawn().unwrap();
     // A guard against a run that never gets there, not a measure of its speed.
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(900);
-    while !fs::read_to_string(&state).is_ok_and(|s| s.contains(&wanted)) {
+    while !fs::read_to_string(file).is_ok_and(|s| s.contains(text)) {
         assert!(
             std::time::Instant::now() < deadline,
-            "no state of generation {generation}"
+            "{} never held {text}",
+            file.display()
         );
+        let ended = child.try_wait().unwrap();
         assert!(
-            child.try_wait().unwrap().is_none(),
-            "the run ended before generation {generation}"
+            ended.is_none(),
+            "the run ended before {} held {text}",
+            file.display()
         );
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
@@ -1474,7 +1472,7 @@ fn started_until(args: &[String], dir: &Path, generation: u32) -> std::process::
 }
 
 /// The run's folder: its file names and their bytes.
-fn run_folder(dir: &Path) -> Vec<(String, Vec<u8>)> {
+pub(crate) fn run_folder(dir: &Path) -> Vec<(String, Vec<u8>)> {
     let mut files: Vec<(String, Vec<u8>)> = fs::read_dir(dir)
         .unwrap()
         .flatten()

@@ -109,7 +109,7 @@ fn the_same_seed_draws_the_same_samples_on_any_pool() {
 
 mod learn {
     use crate::Scratch;
-    use crate::cli::{ok, stderr, watchmaker};
+    use crate::cli::{ok, run_folder, running_until, stderr, watchmaker};
     use std::fs;
     use std::path::Path;
     use std::process::{Command, Stdio};
@@ -141,21 +141,6 @@ mod learn {
             "--out",
             out,
         ]
-    }
-
-    fn folder(dir: &Path) -> Vec<(String, Vec<u8>)> {
-        let mut files: Vec<_> = fs::read_dir(dir)
-            .unwrap()
-            .flatten()
-            .map(|e| {
-                (
-                    e.file_name().to_string_lossy().into_owned(),
-                    fs::read(e.path()).unwrap(),
-                )
-            })
-            .collect();
-        files.sort();
-        files
     }
 
     /// The `best` column of learning.csv.
@@ -247,22 +232,16 @@ mod learn {
         );
 
         ok(&watchmaker(&args(&robot, "one", "1"), dir.path()));
-        assert_eq!(folder(&dir.path().join("one")), folder(&dir.path().join("two")));
+        assert_eq!(
+            run_folder(&dir.path().join("one")),
+            run_folder(&dir.path().join("two"))
+        );
 
         let cut = dir.path().join("cut");
-        let mut child = Command::new(env!("CARGO_BIN_EXE_watchmaker"))
-            .args(args(&robot, "cut", "2"))
-            .current_dir(dir.path())
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
-        // A guard against a learning that never gets there, not a measure of its speed.
-        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(600);
-        while !fs::read_to_string(cut.join("state.ron")).is_ok_and(|s| s.contains("evaluations: 27,")) {
-            assert!(std::time::Instant::now() < deadline && child.try_wait().unwrap().is_none());
-            std::thread::sleep(std::time::Duration::from_millis(20));
-        }
+        let mut command = Command::new(env!("CARGO_BIN_EXE_watchmaker"));
+        command.args(args(&robot, "cut", "2")).current_dir(dir.path());
+        command.stdout(Stdio::null()).stderr(Stdio::null());
+        let mut child = running_until(command, &cut.join("state.ron"), "evaluations: 27,");
         child.kill().unwrap();
         child.wait().unwrap();
         assert!(!cut.join("learned.ron").exists());
@@ -277,10 +256,10 @@ mod learn {
             said,
             "the lines it prints, the earlier ones again first"
         );
-        assert_eq!(folder(&cut), folder(&dir.path().join("two")));
+        assert_eq!(run_folder(&cut), run_folder(&dir.path().join("two")));
         let again = ok(&watchmaker(&args(&robot, "cut", "2"), dir.path()));
         assert!(again.contains("left alone"), "{again}");
-        assert_eq!(folder(&cut), folder(&dir.path().join("two")));
+        assert_eq!(run_folder(&cut), run_folder(&dir.path().join("two")));
     }
 
     /// What cannot be learned is refused in one line, naming what is wrong.
