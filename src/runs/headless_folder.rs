@@ -11,6 +11,7 @@ use super::run_folder::{LOCK_FILE, SESSION_FILE};
 use crate::breeding::{Outsider, Population, Session, SessionError, Settings};
 use crate::files::saved_genomes::{SavedGenomesError, robot_file_name, saved_genome};
 use crate::files::{self, FileError, Format, to_text};
+use crate::model::GENERATION_SIZE;
 use crate::sim::solver::SolverEffort;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -129,8 +130,11 @@ fn read(path: &Path, arguments: &HeadlessArguments) -> Result<RunSoFar, Headless
         .check()
         .map_err(|e| HeadlessFolderError::Lineage(shown.clone(), e))?;
     // A headless lineage is one branch: a generation a node, the last one current.
-    let generations = file.run.generations.len();
-    if generations == 0 || session.path(session.current).len() != generations {
+    let generations = &file.run.generations;
+    let picks_a_robot = generations
+        .iter()
+        .all(|g| (1..=GENERATION_SIZE).contains(&g.picked));
+    if !picks_a_robot || generations.is_empty() || session.path(session.current).len() != generations.len() {
         return Err(HeadlessFolderError::Disagree(shown));
     }
     // The generation it goes on from must grow as it grew (by this version of the program).

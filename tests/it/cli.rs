@@ -401,7 +401,8 @@ fn headless_in(within: &str, generations: &str, seed: &str, dir: &Path) -> Comma
 /// is refused the folder while another holds it; run again with another seed it is refused in
 /// one line and the folder is untouched; the same command finishes with the very files and
 /// tables of a run never interrupted; once finished it is left alone, and with more
-/// `--generations` it breeds on as a longer run does. A folder of other files is refused.
+/// `--generations` it breeds on as a longer run does. A cut or hostile `headless.ron`, and a
+/// folder of other files, are refused.
 #[test]
 fn a_headless_run_killed_part_way_goes_on_to_the_same_bytes() {
     let dir = Scratch::new(&format!("cli-{}", line!()));
@@ -462,6 +463,22 @@ fn a_headless_run_killed_part_way_goes_on_to_the_same_bytes() {
         run_folder(&cut) == run_folder(&d.join("longer/o")),
         "one more generation"
     );
+
+    // A cut or a hostile headless.ron is refused in one line, never with a panic.
+    let state = fs::read_to_string(cut.join("headless.ron")).unwrap();
+    for bad in [
+        &state[..state.len() / 2],
+        &state.replacen("picked: ", "picked: 1000", 1),
+    ] {
+        fs::write(cut.join("headless.ron"), bad).unwrap();
+        let out = headless_in("cut", "5", "4", d).output().unwrap();
+        let e = stderr(&out);
+        assert!(
+            !out.status.success() && e.lines().count() == 1 && !e.contains("panicked"),
+            "{e}"
+        );
+        assert!(e.contains("o/headless.ron"), "{e}");
+    }
 
     fs::create_dir_all(d.join("other/o")).unwrap();
     fs::write(d.join("other/o/notes.txt"), "mine").unwrap();
