@@ -10,7 +10,7 @@ use crate::breeding::{Outsider, Pick, Population, Session, Settings};
 use crate::files::saved_genomes;
 use crate::files::{self, FileError};
 use crate::model::GENERATION_SIZE;
-use crate::sim::breed::{Breed, Current};
+use crate::sim::breed::{Breed, BreedRefused, Current};
 use crate::sim::monitor::measured_robots;
 use crate::sim::physics::{PHYSICS_HZ, steps_in};
 use crate::sim::solver::SolverEffort;
@@ -59,6 +59,8 @@ pub enum HeadlessError {
     Folder(#[from] HeadlessFolderError),
     #[error(transparent)]
     Lock(#[from] RunFolderError),
+    #[error(transparent)]
+    Refused(#[from] BreedRefused),
     #[error("{folder}: holds {done} generations, more than --generations {asked}")]
     Longer { folder: String, done: u32, asked: u32 },
 }
@@ -175,6 +177,9 @@ fn breed_on(
     let mut app = app_going_on(options, arguments, session.zip(last_pick));
     for g in done..options.generations {
         app.update(); // spawns the generation; the clock restarts at 0
+        if let Some(e) = refused(app.world()) {
+            return Err(e.into());
+        }
         run_steps_with(&mut app, steps, |step| {
             let at = u64::from(g) * steps + step;
             if at.is_multiple_of(30) {
@@ -198,6 +203,13 @@ fn breed_on(
     }
     bar.finish_and_clear();
     Ok(run)
+}
+
+/// What the breeding refused in the update just run (a lineage that does not regrow as it
+/// grew, say): the generation asked for was not made, so the run cannot go on.
+fn refused(world: &World) -> Option<BreedRefused> {
+    let refusals = world.resource::<Messages<BreedRefused>>();
+    refusals.iter_current_update_messages().next().cloned()
 }
 
 /// A run with no generation yet.

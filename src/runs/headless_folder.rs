@@ -137,10 +137,6 @@ fn read(path: &Path, arguments: &HeadlessArguments) -> Result<RunSoFar, Headless
     if !picks_a_robot || generations.is_empty() || session.path(session.current).len() != generations.len() {
         return Err(HeadlessFolderError::Disagree(shown));
     }
-    // The generation it goes on from must grow as it grew (by this version of the program).
-    session
-        .regrow(session.current)
-        .map_err(|e| HeadlessFolderError::Lineage(shown, e))?;
     Ok(RunSoFar {
         session,
         run: file.run,
@@ -148,8 +144,8 @@ fn read(path: &Path, arguments: &HeadlessArguments) -> Result<RunSoFar, Headless
 }
 
 /// Writes what a generation adds to the folder (created if missing), `headless.ron` last:
-/// the last pick of `run`, robot of `population` (its current generation), the lineage
-/// `session`, and the run.
+/// the last pick of `run`, a robot of `population` (its current generation), into the file
+/// its row names; the lineage `session`; and the run.
 pub fn write(
     folder: &Path,
     arguments: &HeadlessArguments,
@@ -158,10 +154,11 @@ pub fn write(
     run: &HeadlessRun,
 ) -> Result<(), HeadlessFolderError> {
     crate::files::saved_genomes::create_dir(folder)?;
-    let picked = run.generations.last().map_or(0, |g| g.picked - 1);
-    let saved = saved_genome(population, picked).ok_or(SavedGenomesError::NoSuchRobot(picked))?;
-    let pick = pick_path(folder, population.generation(), picked);
-    files::write_replacing(&pick, to_text(&saved, Format::Ron).as_bytes())?;
+    if let Some(last) = run.generations.last() {
+        let slot = last.picked - 1;
+        let saved = saved_genome(population, slot).ok_or(SavedGenomesError::NoSuchRobot(slot))?;
+        files::write_replacing(&last.saved, to_text(&saved, Format::Ron).as_bytes())?;
+    }
     files::save_session(&folder.join(SESSION_FILE), session)?;
     let file = StateFile {
         format: STATE_FORMAT,
